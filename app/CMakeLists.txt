@@ -1,0 +1,20 @@
+# The CLI's shared pieces (parameter schema, scene loading, output writers) as a library so that
+# tests can drive them; one cmd_*.cpp per subcommand.
+add_library(vibrocoat_app_core parameters.cpp output.cpp)
+target_include_directories(vibrocoat_app_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(vibrocoat_app_core PRIVATE
+  VIBROCOAT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(vibrocoat_app_core PUBLIC CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
+  PRIVATE vibrocoat_warnings)
+
+add_executable(vibrocoat
+  main.cpp
+  cmd_run.cpp
+  cmd_trajectory.cpp
+  cmd_sweep.cpp
+  tablet_scene.cpp
+  cmd_dem.cpp)
+target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)
+target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)
+set_target_properties(vibrocoat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,77 @@
+// `vibrocoat run SCENE.toml`: reads the scene's `kind` and hands the file to that command.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <map>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+std::map<std::string, SceneRunner>& registry() {
+  static std::map<std::string, SceneRunner> kinds;
+  return kinds;
+}
+
+struct RunArgs {
+  std::string scene, out;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void register_scene_kind(const std::string& kind, SceneRunner runner) {
+  registry()[kind] = std::move(runner);
+}
+
+const SceneRunner* find_scene_kind(const std::string& kind) {
+  auto it = registry().find(kind);
+  return it == registry().end() ? nullptr : &it->second;
+}
+
+std::string scene_kinds() {
+  std::string out;
+  for (const auto& [k, v] : registry()) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+std::string default_out_dir(const std::string& name) {
+  return (std::filesystem::path("out") / std::filesystem::path(name).stem()).string();
+}
+
+void add_run_command(CLI::App& root) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = root.add_subcommand("run", "Run any scene file (its `kind` key names the command)");
+  cmd->add_option("scene", args->scene, "TOML scene file")->required();
+  cmd->add_option("--out", args->out, "output directory (default out/<scene name>)");
+  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
+  cmd->callback([args] {
+    if (!std::filesystem::exists(args->scene))
+      throw InputError(fmt::format("{}: scene file not found", args->scene));
+    toml::table table;
+    try {
+      table = toml::parse_file(args->scene);
+    } catch (const toml::parse_error& e) {
+      throw InputError(fmt::format("{}:{}: TOML syntax error: {}", args->scene,
+                                   e.source().begin.line, e.description()));
+    }
+    const auto kind = table["kind"].value<std::string>();
+    if (!kind)
+      throw InputError(fmt::format("{}:1: key 'kind' is missing (allowed: {})", args->scene,
+                                   scene_kinds()));
+    const SceneRunner* runner = find_scene_kind(*kind);
+    if (!runner)
+      throw InputError(fmt::format("{}:{}: key 'kind': value '{}' is not allowed (allowed: {})",
+                                   args->scene, table["kind"].node()->source().begin.line, *kind,
+                                   scene_kinds()));
+    const std::string out = args->out.empty() ? default_out_dir(args->scene) : args->out;
+    const int rc = (*runner)(args->scene, args->overrides, out);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vibrocoat::app

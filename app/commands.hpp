@@ -1,0 +1,32 @@
+/// The vibrocoat subcommands. Each one lives in its own cmd_*.cpp and registers itself on the
+/// root CLI11 app; `run` dispatches a scene file to the command named by its `kind` key.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI { class App; }
+
+namespace vibrocoat::app {
+
+/// A subcommand's entry point when driven by a scene file: `vibrocoat run SCENE.toml`.
+/// `overrides` are the --set KEY=VALUE strings; `out_dir` empty means the default.
+using SceneRunner = std::function<int(const std::string& scene_path,
+                                      const std::vector<std::string>& overrides,
+                                      const std::string& out_dir)>;
+void register_scene_kind(const std::string& kind, SceneRunner runner);
+const SceneRunner* find_scene_kind(const std::string& kind);
+std::string scene_kinds();
+
+void add_run_command(CLI::App& root);
+void add_trajectory_command(CLI::App& root);
+void add_sweep_command(CLI::App& root);
+void add_bifurcation_command(CLI::App& root);
+void add_dem_command(CLI::App& root);
+void add_crosscheck_command(CLI::App& root);
+void add_bench_command(CLI::App& root);
+
+/// Default output directory "out/<stem of scene or command name>".
+std::string default_out_dir(const std::string& name);
+
+}  // namespace vibrocoat::app

@@ -1,0 +1,3 @@
+# Google Benchmark programs (speed goals live here, never in unit tests).
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE vibrocoat_dem_lite benchmark::benchmark vibrocoat_warnings)

@@ -1,0 +1,16 @@
+add_library(vibrocoat_hybrid
+  hybrid_system.cpp
+  simulator.cpp
+  time_guard_locator.cpp
+  cvode/cvode_handles.cpp
+  cvode/cvode_backend.cpp
+  analytic_backend.cpp
+  models/drum_tablet.cpp
+  models/bouncing_ball.cpp
+  models/drum_kinematics.cpp
+  models/tablet_run.cpp)
+
+target_include_directories(vibrocoat_hybrid PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vibrocoat_hybrid
+  PUBLIC Eigen3::Eigen Boost::headers
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt vibrocoat_warnings)

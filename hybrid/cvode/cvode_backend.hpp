@@ -1,0 +1,43 @@
+/// The CVODE backend: each mode of dimension > 0 is integrated by CVODE (SUNDIALS 6) with its
+/// rootfinding locating the mode's guards (CVodeRootInit + CVodeSetRootDirection, a fresh
+/// CVodeReInit at every segment start). Zero-dimensional modes integrate nothing: their guards
+/// are functions of time, located by time_guard_locator.
+#pragma once
+#include <map>
+#include <memory>
+
+#include "hybrid/backend.hpp"
+#include "hybrid/cvode/cvode_handles.hpp"
+
+namespace vibrocoat::hybrid {
+
+enum class CvodeMethod { Adams, BDF };
+
+struct CvodeOptions {
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  CvodeMethod method = CvodeMethod::Adams;
+  long max_steps = 100000;  // per segment
+};
+
+class CvodeBackend : public Backend {
+ public:
+  explicit CvodeBackend(CvodeOptions options = {});
+  ~CvodeBackend() override;
+  std::string name() const override { return "cvode"; }
+  std::string description() const override;
+  SegmentResult advance(const HybridSystem& sys, int mode, double t0, const Vec& x0,
+                        const Vec& p, double t_stop, const SampleGrid& grid,
+                        const SampleSink& sink) override;
+  const CvodeOptions& options() const { return options_; }
+
+ private:
+  struct Solver;  // one CVODE instance per state dimension, reused across segments
+  Solver& solver_for(int dim);
+
+  CvodeOptions options_;
+  cvode::ContextHandle context_;  // first member constructed, last destroyed
+  std::map<int, std::unique_ptr<Solver>> solvers_;
+};
+
+}  // namespace vibrocoat::hybrid

@@ -1,0 +1,98 @@
+/// A hybrid automaton: modes with their own state dimension (zero allowed), vector fields,
+/// guard (witness) functions with a crossing direction, and resets that choose the next mode.
+///
+/// Conventions, stated once:
+///  - A guard fires on (t0, t1] of a segment only if it was non-zero at the segment start t0 and
+///    crosses zero in its direction; a guard that starts at exactly zero is armed once it leaves
+///    zero. This is what stops a guard from re-firing right after its own reset.
+///  - Guards of a mode are listed in priority order: when several fire at the same instant the
+///    first listed wins (e.g. lift-off before slip).
+///  - A guard value that only touches zero (an extremum at exactly 0) does not fire: the exact
+///    sign decides.
+///  - A reset is a map (t, x-, p-) -> (mode+, x+, p+) with a list of named events (one impact can
+///    be followed at once by a relaunch); it may depend on t only through T-periodic functions.
+///  - `p` are segment constants: frozen along a segment, set by the reset that starts it (the
+///    fixed wall position of a resting body, the launch point of a flight). Times stored in p are
+///    local times of that segment.
+#pragma once
+#include <Eigen/Core>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vibrocoat::hybrid {
+
+using Vec = Eigen::VectorXd;
+
+enum class Crossing { Falling, Rising, Either };
+
+struct GuardSpec {
+  std::string name;
+  Crossing direction = Crossing::Falling;
+};
+
+/// One event produced by a reset, with the mode entered after it.
+struct EventTag {
+  std::string name;
+  int mode_after = 0;
+  bool ambiguous = false;  // a singular case resolved by a documented convention
+};
+
+struct Transition {
+  std::vector<EventTag> events;
+  int mode = 0;
+  Vec x, p;
+  bool stop = false;  // the run ends here (e.g. the system decided the motion is over)
+};
+
+class HybridSystem {
+ public:
+  virtual ~HybridSystem() = default;
+
+  virtual int mode_count() const = 0;
+  virtual std::string mode_name(int mode) const = 0;
+  virtual int dimension(int mode) const = 0;
+
+  /// dx/dt = f(t, x; p) of a mode with dimension > 0.
+  virtual void vector_field(int mode, double t, const double* x, const Vec& p,
+                            double* dxdt) const = 0;
+
+  /// The guards active in `mode` (priority order).
+  virtual const std::vector<GuardSpec>& guards(int mode, const Vec& p) const = 0;
+  virtual void guard_values(int mode, double t, const double* x, const Vec& p,
+                            double* g) const = 0;
+  /// d/dt of each guard along the mode's flow. Required where guards are located as functions of
+  /// time (zero-dimensional modes; exact-flow modes under the analytic backend), to find roots
+  /// that come in pairs between two samples.
+  virtual void guard_rates(int mode, double t, const double* x, const Vec& p, double* dg) const;
+
+  virtual Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const = 0;
+
+  /// Makes a requested start state consistent (a body placed at rest where it cannot rest
+  /// slides or leaves at once). Default: the state as given, no events.
+  virtual Transition admit(int mode, double t, const Vec& x, const Vec& p) const;
+
+  /// Forcing period T (> 0 if the system is T-periodic in t; 0 otherwise).
+  virtual double period() const { return 0.0; }
+  /// Longest step a backend may take in `mode` (guards are sampled at least this often).
+  virtual double max_step(int /*mode*/) const { return std::numeric_limits<double>::infinity(); }
+
+  /// Closed-form flow of a mode, where one exists (a parabola, a frozen state).
+  virtual bool has_exact_flow(int /*mode*/) const { return false; }
+  virtual void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
+                          Vec& x) const;
+};
+
+/// A numerical failure (solver error, Zeno without a policy): says what failed and when.
+class NumericalError : public std::runtime_error {
+ public:
+  NumericalError(const std::string& what, double t) : std::runtime_error(what), t_(t) {}
+  double time() const { return t_; }
+
+ private:
+  double t_;
+};
+
+}  // namespace vibrocoat::hybrid

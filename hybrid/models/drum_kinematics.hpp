@@ -1,0 +1,82 @@
+/// Kinematics and contact forces of a point tablet on the wall of the rocking drum, in the
+/// conventions of MODEL.md (derived there, not taken from the article's Eqs. 11-37, which carry
+/// sign errors):
+///   theta(t) = (a/R) sin(omega t) about the pivot P (origin), drum centre at (R, 0) in the drum
+///   frame, wall point X(psi) = C + R (sin psi, -cos psi), inward normal n = (-sin psi, cos psi),
+///   tangent t = (cos psi, sin psi).
+/// All forces are per unit mass (m/s^2). With a fixed drum-frame point X the inertial
+/// acceleration is (theta'' J - theta'^2) X, so the wall must supply
+///   N_rest = R theta'' cos psi + R theta'^2 (1 + sin psi) + g cos(psi + theta)
+///   F_rest = R theta'' (1 + sin psi) - R theta'^2 cos psi + g sin(psi + theta)
+/// (normal and tangential), and a body sliding with dpsi/dt = w needs
+///   N_slide = N_rest + 2 R theta' w + R w^2      (Coriolis and centripetal, MODEL.md items 2-3)
+///   R dw/dt = f_friction - F_rest.
+#pragma once
+#include <cmath>
+
+namespace vibrocoat::hybrid::models {
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+/// Counter-clockwise rotation by angle `th`.
+inline Vec2 rotate(Vec2 a, double th) {
+  const double c = std::cos(th), s = std::sin(th);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
+}
+/// k x a (rotation by +90 degrees).
+inline Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
+
+class DrumKinematics {
+ public:
+  DrumKinematics(double R, double a_over_R, double Fr, double g);
+
+  double R() const { return R_; }
+  double g() const { return g_; }
+  double eps() const { return eps_; }      // a/R = theta_max
+  double omega() const { return omega_; }  // sqrt(Fr g / a)
+  double period() const { return period_; }
+  double Fr() const { return Fr_; }
+
+  double theta(double t) const { return eps_ * std::sin(omega_ * t); }
+  double theta_dot(double t) const { return eps_ * omega_ * std::cos(omega_ * t); }
+  double theta_ddot(double t) const { return -eps_ * omega_ * omega_ * std::sin(omega_ * t); }
+  double theta_dddot(double t) const {
+    return -eps_ * omega_ * omega_ * omega_ * std::cos(omega_ * t);
+  }
+  /// theta(t0 + tau) - theta(t0) without cancellation: 2 eps cos(w(2 t0 + tau)/2) sin(w tau/2).
+  double theta_change(double t0, double tau) const;
+
+  /// Drum-frame point of the wall at psi, and the drum centre (R, 0).
+  Vec2 wall_point(double psi) const { return {R_ + R_ * std::sin(psi), -R_ * std::cos(psi)}; }
+  /// Inertial position of the drum centre at time t.
+  Vec2 centre(double t) const { const double th = theta(t); return {R_ * std::cos(th), R_ * std::sin(th)}; }
+  /// C(t0 + tau) - C(t0) without cancellation.
+  Vec2 centre_change(double t0, double tau) const;
+  Vec2 centre_velocity(double t) const {
+    const double th = theta(t), w = theta_dot(t);
+    return {-R_ * w * std::sin(th), R_ * w * std::cos(th)};
+  }
+  /// Inertial velocity of the drum's material point at inertial position x.
+  Vec2 frame_velocity(double t, Vec2 x) const { return theta_dot(t) * perp(x); }
+
+  /// Polar angle about C of a drum-frame point (MODEL.md psi).
+  double psi_of(Vec2 drum_point) const { return std::atan2(drum_point.x - R_, -drum_point.y); }
+
+  double normal_rest(double t, double psi) const;
+  double tangential_rest(double t, double psi) const;
+  double normal_rest_rate(double t, double psi) const;
+  double tangential_rest_rate(double t, double psi) const;
+  double normal_slide(double t, double psi, double w) const {
+    return normal_rest(t, psi) + 2 * R_ * theta_dot(t) * w + R_ * w * w;
+  }
+
+ private:
+  double R_, eps_, Fr_, g_, omega_, period_;
+};
+
+}  // namespace vibrocoat::hybrid::models

@@ -1,0 +1,343 @@
+#include "hybrid/models/drum_tablet.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vibrocoat::hybrid::models {
+namespace {
+
+// Slide-mode segment constants p = {s, free}.
+constexpr int kDir = 0, kFree = 1;
+// Flight-mode segment constants p = {t_launch, psi_launch, theta_launch}.
+constexpr int kTl = 0, kPsiL = 1, kThL = 2;
+// Guards are sampled at least this many times per vibration period.
+constexpr double kSamplesPerPeriod = 32;
+// Flights younger than this fraction of a period are "inside" by definition (blanking window).
+constexpr double kBlankingPeriods = 1e-9;
+constexpr int kClock = 4;  // flight state: time since launch
+
+constexpr int kUnset = -1;
+
+EventTag tag(const char* name, bool ambiguous = false) { return {name, kUnset, ambiguous}; }
+
+double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
+
+}  // namespace
+
+DrumTablet::DrumTablet(const DrumTabletParams& params)
+    : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g) {
+  if (infinite_friction()) rest_guards_ = {{"liftoff", Crossing::Falling}};
+  else
+    rest_guards_ = {{"liftoff", Crossing::Falling},
+                    {"slip_backward", Crossing::Falling},
+                    {"slip_forward", Crossing::Falling}};
+  slide_guards_ = {{"liftoff", Crossing::Falling}, {"stop", Crossing::Falling}};
+  free_slide_guards_ = {{"liftoff", Crossing::Falling}, {"friction_sign", Crossing::Falling}};
+  flight_guards_ = {{"impact", Crossing::Falling}};
+}
+
+std::string DrumTablet::mode_name(int mode) const {
+  switch (mode) {
+    case kRest: return "rest";
+    case kSlide: return "slide";
+    case kFlight: return "flight";
+  }
+  throw std::out_of_range("DrumTablet: no mode " + std::to_string(mode));
+}
+
+int DrumTablet::dimension(int mode) const { return mode == kRest ? 0 : mode == kSlide ? 2 : 5; }
+
+double DrumTablet::max_step(int) const { return kin_.period() / kSamplesPerPeriod; }
+
+Vec DrumTablet::rest_constants(double psi) { return Vec::Constant(1, psi); }
+
+void DrumTablet::vector_field(int mode, double t, const double* x, const Vec& p,
+                              double* dxdt) const {
+  if (mode == kSlide) {
+    const double psi = x[0], w = x[1];
+    const double friction =
+        p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(t, psi, w) * p[kDir];
+    dxdt[0] = w;
+    dxdt[1] = (friction - kin_.tangential_rest(t, psi)) / kin_.R();
+  } else if (mode == kFlight) {
+    dxdt[0] = x[2];
+    dxdt[1] = x[3];
+    dxdt[2] = 0.0;
+    dxdt[3] = 0.0;
+    dxdt[kClock] = 1.0;
+  } else {
+    throw std::logic_error("DrumTablet: rest has no vector field");
+  }
+}
+
+const std::vector<GuardSpec>& DrumTablet::guards(int mode, const Vec& p) const {
+  if (mode == kRest) return rest_guards_;
+  if (mode == kSlide) return p[kFree] != 0 ? free_slide_guards_ : slide_guards_;
+  return flight_guards_;
+}
+
+Vec2 DrumTablet::flight_displacement(const double* x) const {
+  return {x[0], x[1] - 0.5 * kin_.g() * x[kClock] * x[kClock]};
+}
+
+Vec2 DrumTablet::flight_velocity(const double* x) const {
+  return {x[2], x[3] - kin_.g() * x[kClock]};
+}
+
+double DrumTablet::flight_gap(const double* x, const Vec& p) const {
+  const double R = kin_.R();
+  const Vec2 r0 = rotate({R * std::sin(p[kPsiL]), -R * std::cos(p[kPsiL])}, p[kThL]);
+  // Displacement relative to the drum centre's own motion; small quantities only, so the
+  // third-order gap of a grazing flight is not lost to cancellation against R.
+  const Vec2 d = flight_displacement(x) - kin_.centre_change(p[kTl], x[kClock]);
+  const Vec2 r = r0 + d;
+  const double r_len = std::sqrt(dot(r, r));
+  return -(2 * dot(r0, d) + dot(d, d)) / (R + r_len);
+}
+
+void DrumTablet::guard_values(int mode, double t, const double* x, const Vec& p,
+                              double* g) const {
+  if (mode == kRest) {
+    const double N = kin_.normal_rest(t, p[0]);
+    g[0] = N;
+    if (!infinite_friction()) {
+      const double F = kin_.tangential_rest(t, p[0]);
+      g[1] = params_.mu * N - F;
+      g[2] = params_.mu * N + F;
+    }
+  } else if (mode == kSlide) {
+    g[0] = kin_.normal_slide(t, x[0], x[1]);
+    g[1] = p[kFree] != 0 ? p[kDir] * kin_.tangential_rest(t, x[0]) : p[kDir] * x[1];
+  } else {
+    const double tau = x[kClock];
+    if (tau <= kBlankingPeriods * kin_.period()) {
+      g[0] = 1.0;  // the flight has just left the wall: inside by construction
+      return;
+    }
+    const double wt = kin_.omega() * tau;
+    g[0] = flight_gap(x, p) / (kin_.R() * wt * wt * wt);
+  }
+}
+
+void DrumTablet::guard_rates(int mode, double t, const double* x, const Vec& p,
+                             double* dg) const {
+  if (mode == kRest) {
+    const double dN = kin_.normal_rest_rate(t, p[0]);
+    dg[0] = dN;
+    if (!infinite_friction()) {
+      const double dF = kin_.tangential_rest_rate(t, p[0]);
+      dg[1] = params_.mu * dN - dF;
+      dg[2] = params_.mu * dN + dF;
+    }
+  } else if (mode == kFlight) {
+    const double tau = x[kClock];
+    if (tau <= kBlankingPeriods * kin_.period()) {
+      dg[0] = 0.0;
+      return;
+    }
+    const double R = kin_.R(), t_now = p[kTl] + tau;
+    const Vec2 x0 = rotate(kin_.wall_point(p[kPsiL]), p[kThL]);
+    const Vec2 r = x0 + flight_displacement(x) - kin_.centre(t_now);
+    const Vec2 vrel = flight_velocity(x) - kin_.centre_velocity(t_now);
+    const double gap_rate = -dot(r, vrel) / std::sqrt(dot(r, r));
+    const double w = kin_.omega();
+    dg[0] = (gap_rate * tau - 3 * flight_gap(x, p)) / (R * w * w * w * tau * tau * tau * tau);
+  } else {
+    throw std::logic_error("DrumTablet: slide guards are located by an ODE backend");
+  }
+}
+
+void DrumTablet::exact_flow(int mode, double t0, const Vec& x0, const Vec&, double t,
+                            Vec& x) const {
+  if (mode != kFlight) throw std::logic_error("DrumTablet: only flights have an exact flow");
+  const double tau = t - t0;
+  x.resize(5);
+  x << x0[0] + x0[2] * tau, x0[1] + x0[3] * tau, x0[2], x0[3], x0[kClock] + tau;
+}
+
+Transition DrumTablet::launch(double t, double psi, double w, double vn,
+                              std::vector<EventTag> events) const {
+  const double th = kin_.theta(t);
+  const Vec2 normal{-std::sin(psi), std::cos(psi)}, tangent{std::cos(psi), std::sin(psi)};
+  const Vec2 x_wall = rotate(kin_.wall_point(psi), th);
+  const Vec2 v = rotate(kin_.R() * w * tangent + vn * normal, th) + kin_.frame_velocity(t, x_wall);
+  Transition tr;
+  tr.events = std::move(events);
+  tr.mode = kFlight;
+  tr.x = Vec(5);
+  tr.x << 0.0, 0.0, v.x, v.y, 0.0;
+  tr.p = Vec(3);
+  tr.p << t, psi, th;
+  return tr;
+}
+
+Transition DrumTablet::lift_off_from_rest(double t, double psi, std::vector<EventTag> events) const {
+  if (infinite_friction()) {
+    // Gap of the free parabola ~ C tau^3 with 6C = -dN/dt + 2 theta' F (the Coriolis push of the
+    // sliding that the released tangential force starts). C < 0: it would re-enter at once.
+    const double F = kin_.tangential_rest(t, psi);
+    const double C6 = -kin_.normal_rest_rate(t, psi) + 2 * kin_.theta_dot(t) * F;
+    if (C6 < 0) {
+      events.push_back(tag("slip", true));
+      Transition tr;
+      tr.events = std::move(events);
+      tr.mode = kSlide;
+      tr.x = Vec(2);
+      tr.x << psi, 0.0;
+      tr.p = Vec(2);
+      tr.p << sign_of(F), 1.0;
+      return tr;
+    }
+  }
+  events.push_back(tag("liftoff"));
+  return launch(t, psi, 0.0, 0.0, std::move(events));
+}
+
+Transition DrumTablet::contact(double t, double psi, double w, std::vector<EventTag> events) const {
+  const double N = kin_.normal_rest(t, psi);
+  auto rest = [&] {
+    Transition tr;
+    tr.events = std::move(events);
+    tr.mode = kRest;
+    tr.x = Vec();
+    tr.p = rest_constants(psi);
+    return tr;
+  };
+  auto slide = [&](double speed, double dir) {
+    Transition tr;
+    tr.events = std::move(events);
+    tr.mode = kSlide;
+    tr.x = Vec(2);
+    tr.x << psi, speed;
+    tr.p = Vec(2);
+    tr.p << dir, 0.0;
+    return tr;
+  };
+  // Leaving at the touch-down instant when the wall cannot push (N <= 0 and falling).
+  auto cannot_hold = [&](double normal) {
+    return normal < 0 || (normal == 0 && kin_.normal_rest_rate(t, psi) < 0);
+  };
+  auto relaunch = [&](double speed) {
+    events.push_back(tag("relaunch"));
+    return launch(t, psi, speed, 0.0, std::move(events));
+  };
+
+  if (!infinite_friction()) {
+    if (w != 0) {
+      if (kin_.normal_slide(t, psi, w) < 0) return relaunch(w);
+      return slide(w, sign_of(w));
+    }
+    if (cannot_hold(N)) return relaunch(0.0);
+    const double F = kin_.tangential_rest(t, psi);
+    if (std::fabs(F) > params_.mu * N) {
+      events.push_back(tag("slip"));
+      return slide(0.0, F > 0 ? -1.0 : 1.0);
+    }
+    return rest();
+  }
+  // mu = inf: `stick` callers pass w = 0; `limit` keeps w until friction or lift-off ends it.
+  if (w != 0) {
+    if (kin_.normal_slide(t, psi, w) < 0) return relaunch(w);
+    if (N >= 0) {
+      events.push_back(tag("stick"));
+      return rest();
+    }
+    const double thd = kin_.theta_dot(t);
+    const double w_star = -thd + sign_of(w) * std::sqrt(thd * thd - N / kin_.R());
+    return relaunch(w_star);
+  }
+  if (cannot_hold(N)) return relaunch(0.0);
+  return rest();
+}
+
+Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const Vec& p) const {
+  Transition tr;
+  if (mode == kRest) {
+    const double psi = p[0];
+    if (guard == 0) tr = lift_off_from_rest(t, psi, {});
+    else {
+      tr.events = {tag("slip")};
+      tr.mode = kSlide;
+      tr.x = Vec(2);
+      tr.x << psi, 0.0;
+      tr.p = Vec(2);
+      tr.p << (guard == 1 ? -1.0 : 1.0), 0.0;
+    }
+  } else if (mode == kSlide) {
+    const double psi = x[0], w = x[1];
+    const bool free = p[kFree] != 0;
+    if (guard == 0) {
+      tr = launch(t, psi, w, 0.0, {tag("liftoff", free)});
+    } else if (free) {
+      tr = contact(t, psi, 0.0, {tag("stick", true)});  // infinite friction acts again
+    } else {
+      const double N = kin_.normal_rest(t, psi), F = kin_.tangential_rest(t, psi);
+      if (N < 0) tr = launch(t, psi, 0.0, 0.0, {tag("liftoff")});
+      else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, {tag("stick")});
+      else {
+        tr.events = {tag("reverse")};
+        tr.mode = kSlide;
+        tr.x = Vec(2);
+        tr.x << psi, 0.0;
+        tr.p = Vec(2);
+        tr.p << -p[kDir], 0.0;
+      }
+    }
+  } else {
+    // Impact: where the flight meets the wall, in the drum frame.
+    const double th = kin_.theta(t);
+    const Vec2 xi = rotate(kin_.wall_point(p[kPsiL]), p[kThL]) + flight_displacement(x.data());
+    const double psi = kin_.psi_of(rotate(xi, -th));
+    const Vec2 v_rel = rotate(flight_velocity(x.data()) - kin_.frame_velocity(t, xi), -th);
+    const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
+    double w = dot(v_rel, {std::cos(psi), std::sin(psi)}) / kin_.R();
+    if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
+    std::vector<EventTag> events{tag("impact")};
+    const double rebound = -params_.restitution * vn;
+    if (rebound > params_.capture_speed) {
+      tr = launch(t, psi, w, rebound, std::move(events));
+    } else {
+      if (params_.restitution > 0) events.push_back(tag("capture"));
+      tr = contact(t, psi, w, std::move(events));
+    }
+  }
+  for (auto& e : tr.events)
+    if (e.mode_after == kUnset) e.mode_after = tr.mode;
+  return tr;
+}
+
+Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) const {
+  if (mode != kRest) return HybridSystem::admit(mode, t, x, p);
+  const double psi = p[0];
+  const double N = kin_.normal_rest(t, psi);
+  Transition tr;
+  if (N < 0 || (N == 0 && kin_.normal_rest_rate(t, psi) < 0)) tr = lift_off_from_rest(t, psi, {});
+  else tr = contact(t, psi, 0.0, {});
+  for (auto& e : tr.events)
+    if (e.mode_after == kUnset) e.mode_after = tr.mode;
+  return tr;
+}
+
+TabletPosition DrumTablet::position(int mode, double t, const Vec& x, const Vec& p) const {
+  TabletPosition pos;
+  const double th = kin_.theta(t);
+  if (mode == kFlight) {
+    pos.inertial = rotate(kin_.wall_point(p[kPsiL]), p[kThL]) + flight_displacement(x.data());
+    pos.drum = rotate(pos.inertial, -th);
+    pos.psi = kin_.psi_of(pos.drum);
+  } else {
+    pos.psi = mode == kRest ? p[0] : x[0];
+    pos.drum = kin_.wall_point(pos.psi);
+    pos.inertial = rotate(pos.drum, th);
+  }
+  return pos;
+}
+
+Vec2 DrumTablet::relative_velocity(int mode, double t, const Vec& x, const Vec& p) const {
+  if (mode == kRest) return {};
+  if (mode == kSlide) return kin_.R() * x[1] * Vec2{std::cos(x[0]), std::sin(x[0])};
+  const TabletPosition pos = position(mode, t, x, p);
+  return rotate(flight_velocity(x.data()) - kin_.frame_velocity(t, pos.inertial), -kin_.theta(t));
+}
+
+}  // namespace vibrocoat::hybrid::models

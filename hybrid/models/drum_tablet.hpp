@@ -1,0 +1,118 @@
+/// The single tablet in the rocking drum (the article's single-tablet model, in MODEL.md's
+/// conventions) as a hybrid automaton with three modes:
+///   rest   dim 0, p = {psi}            nothing integrated; guards are functions of t
+///   slide  dim 2, x = {psi, dpsi/dt}   p = {s, free}: s = sign of dpsi/dt, free = 1 for the
+///                                      frictionless N = 0+ slide of the mu = inf singular case
+///   flight dim 5, x = {zx, zy, wx, wy, s} the flight in the freely falling frame: inertial
+///                                      displacement from the launch point is z - g s^2/2 e_y,
+///                                      inertial velocity w - g s e_y, s = time since launch;
+///                                      z' = w, w' = 0, s' = 1. p = {t_launch, psi_launch,
+///                                      theta_launch}. A parabola: exact flow available.
+/// Events: slip, liftoff, impact, stick, reverse, relaunch, capture (MODEL.md, INTERFACE.md).
+///
+/// Rules taken here (MODEL.md):
+///  - Impact: relative normal velocity -> -e times itself; tangential kept (finite mu, and
+///    mu = inf with `limit`), or zeroed (mu = inf with `stick`). With e = 0 (or after capture)
+///    the contact is then admitted: N < 0 at once means an immediate `relaunch`.
+///  - Zeno policy for e > 0: a rebound slower than `capture_speed` (relative normal, m/s) is
+///    captured: treated as e = 0 and logged as `capture`.
+///  - mu = inf, `limit`: the tangential velocity kept at impact is killed by infinitely strong
+///    friction unless contact is lost first: leave at once if N_slide(w) < 0; else rest if
+///    N_rest >= 0; else leave with the w* in (0, w) at which N_slide(w*) = 0.
+///  - mu = inf singular lift-off (gap ~ C tau^3 with C < 0, high on the side wall): the tablet
+///    slides frictionlessly with N >= 0 (free = 1) until the friction it needs to rest changes
+///    sign, then sticks; both events are flagged ambiguous.
+///  - The impact guard of a flight is gap / tau^3 (tau = time since launch): a flight starts on
+///    the wall, where the gap vanishes to third order at a grazing lift-off; dividing it out gives
+///    a guard that is positive at the start, so a micro-second flight's impact is found and
+///    cannot be taken at the launch instant. That gap is O(tau^3) (1e-20 m after a
+///    microsecond), so the state must carry it to round-off: in the freely falling frame the
+///    motion is uniform, which every linear multistep method (CVODE's first, order-1 steps
+///    included) integrates exactly, whereas the inertial parabola would carry CVODE's O(h^2)
+///    start-up truncation error, larger than the gap. Below 1e-9 T after launch the gap is not
+///    resolvable in double precision and the guard reports "inside" (a documented blanking
+///    window, far shorter than any flight).
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hybrid/hybrid_system.hpp"
+#include "hybrid/models/drum_kinematics.hpp"
+
+namespace vibrocoat::hybrid::models {
+
+enum class MuInfImpact { Stick, Limit };
+
+struct DrumTabletParams {
+  double R = 0.1;          // drum radius (m)
+  double a_over_R = 0.03;  // peak amplitude at the centre / R
+  double Fr = 3.0;         // a omega^2 / g
+  double g = 9.81;         // m/s^2
+  double mu = std::numeric_limits<double>::infinity();  // tablet-wall Coulomb friction
+  MuInfImpact mu_inf_impact = MuInfImpact::Stick;
+  double restitution = 0.0;
+  double capture_speed = 1e-6;  // m/s, Zeno policy for restitution > 0
+};
+
+enum DrumMode : int { kRest = 0, kSlide = 1, kFlight = 2 };
+
+/// Where the tablet is, whatever the mode.
+struct TabletPosition {
+  double psi = 0;       // polar angle about the centre, drum frame (rad)
+  Vec2 drum;            // drum-frame position (m), origin at the pivot
+  Vec2 inertial;        // inertial position (m)
+};
+
+class DrumTablet final : public HybridSystem {
+ public:
+  explicit DrumTablet(const DrumTabletParams& params);
+
+  const DrumTabletParams& params() const { return params_; }
+  const DrumKinematics& kinematics() const { return kin_; }
+  bool infinite_friction() const { return std::isinf(params_.mu); }
+
+  // HybridSystem
+  int mode_count() const override { return 3; }
+  std::string mode_name(int mode) const override;
+  int dimension(int mode) const override;
+  void vector_field(int mode, double t, const double* x, const Vec& p,
+                    double* dxdt) const override;
+  const std::vector<GuardSpec>& guards(int mode, const Vec& p) const override;
+  void guard_values(int mode, double t, const double* x, const Vec& p, double* g) const override;
+  void guard_rates(int mode, double t, const double* x, const Vec& p, double* dg) const override;
+  Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
+  Transition admit(int mode, double t, const Vec& x, const Vec& p) const override;
+  double period() const override { return kin_.period(); }
+  double max_step(int mode) const override;
+  bool has_exact_flow(int mode) const override { return mode == kFlight; }
+  void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
+                  Vec& x) const override;
+
+  /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
+  static Vec rest_constants(double psi);
+  TabletPosition position(int mode, double t, const Vec& x, const Vec& p) const;
+  /// Relative (drum-frame) velocity of the tablet, m/s.
+  Vec2 relative_velocity(int mode, double t, const Vec& x, const Vec& p) const;
+  /// The flight's gap to the wall (m, positive inside), computed without cancellation.
+  double flight_gap(const double* x, const Vec& p) const;
+  /// Inertial displacement from the launch point and inertial velocity of a flight state.
+  Vec2 flight_displacement(const double* x) const;
+  Vec2 flight_velocity(const double* x) const;
+
+ private:
+  /// Puts the tablet on the wall at psi with tangential relative speed w = dpsi/dt and decides
+  /// what follows (rest, slide, or an immediate relaunch). `events` gets what happened.
+  Transition contact(double t, double psi, double w, std::vector<EventTag> events) const;
+  /// Launches a flight from the wall point psi with relative tangential speed w (and relative
+  /// normal speed vn >= 0 inward-positive... outward-negative convention: vn is the rate of the gap).
+  Transition launch(double t, double psi, double w, double vn, std::vector<EventTag> events) const;
+  /// Leaving rest at psi where N_rest reaches 0: a flight, or the singular frictionless slide.
+  Transition lift_off_from_rest(double t, double psi, std::vector<EventTag> events) const;
+
+  DrumTabletParams params_;
+  DrumKinematics kin_;
+  std::vector<GuardSpec> rest_guards_, slide_guards_, free_slide_guards_, flight_guards_;
+};
+
+}  // namespace vibrocoat::hybrid::models

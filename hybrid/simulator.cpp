@@ -1,0 +1,89 @@
+#include "hybrid/simulator.hpp"
+
+#include <fmt/format.h>
+
+#include <deque>
+
+namespace vibrocoat::hybrid {
+
+Simulator::Simulator(const HybridSystem& system, Backend& backend, SimulatorOptions options)
+    : system_(system), backend_(backend), options_(options) {}
+
+Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint start,
+                          TimePoint t_end, const StopPredicate& stop) const {
+  const double T = system_.period();
+  Trajectory traj;
+  TimePoint t = start.rebased(T);
+  Vec x = x0, p = p0;
+  std::deque<double> recent;  // times of the last zeno_events events (s)
+
+  auto record = [&](const std::string& name, int guard, int mode_before, int mode_after,
+                    const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous) {
+    EventRecord e{t, name, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous};
+    if (options_.keep_states) {
+      e.x_before = xb; e.p_before = pb; e.x_after = xa; e.p_after = pa;
+    }
+    traj.events.push_back(std::move(e));
+    if (static_cast<long>(traj.events.size()) > options_.max_events)
+      throw NumericalError(fmt::format("more than {} events", options_.max_events), t.seconds(T));
+    const double ts = t.seconds(T);
+    recent.push_back(ts);
+    if (static_cast<int>(recent.size()) > options_.zeno_events) recent.pop_front();
+    if (static_cast<int>(recent.size()) == options_.zeno_events &&
+        ts - recent.front() < options_.zeno_window)
+      throw NumericalError(fmt::format("Zeno behaviour: {} events within {:g} s, last '{}' at "
+                                       "t = {:.12g} s", options_.zeno_events,
+                                       ts - recent.front(), name, ts), ts);
+    return stop && stop(traj.events.back());
+  };
+  // Applies a transition: logs its events, switches state; returns true if the run must end.
+  auto apply = [&](const Transition& tr, int guard, const Vec& xb) {
+    bool end = tr.stop;
+    int before = mode;
+    for (const auto& tag : tr.events) {
+      end = record(tag.name, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous) || end;
+      before = tag.mode_after;
+    }
+    if (mode != tr.mode || !tr.events.empty()) traj.segments.push_back({tr.mode, tr.p, t});
+    mode = tr.mode;
+    x = tr.x;
+    p = tr.p;
+    return end;
+  };
+
+  traj.segments.push_back({mode, p, t});
+  bool done = record("start", -1, mode, mode, x, p, x, p, false);
+  if (!done) {
+    const Transition first = system_.admit(mode, t.tau, x, p);
+    if (!first.events.empty()) traj.segments.pop_back();
+    done = apply(first, -1, x);
+  }
+  SampleGrid grid{options_.sample_dt};
+  while (!done) {
+    const double tau_stop = t_end.tau_from(t.cycles, T);
+    if (tau_stop <= t.tau) break;
+    const int seg = static_cast<int>(traj.segments.size()) - 1;
+    const std::int64_t origin = t.cycles;
+    auto sink = [&](double tau, const Vec& xs) {
+      traj.samples.push_back({TimePoint{origin, tau}.rebased(T), seg, xs});
+    };
+    SegmentResult r = backend_.advance(system_, mode, t.tau, x, p, tau_stop, grid, sink);
+    t = TimePoint{origin, r.t}.rebased(T);
+    if (r.guard < 0) {
+      x = r.x;
+      break;
+    }
+    const Transition tr = system_.reset(mode, r.guard, t.tau, r.x, p);
+    done = apply(tr, r.guard, r.x);
+  }
+  if (!done || traj.events.back().name != "end") {
+    record("end", -1, mode, mode, x, p, x, p, false);
+  }
+  traj.final_mode = mode;
+  traj.final_x = x;
+  traj.final_p = p;
+  traj.final_t = t;
+  return traj;
+}
+
+}  // namespace vibrocoat::hybrid

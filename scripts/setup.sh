@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian packages vibrocoat needs that are missing (run as root).
+set -euo pipefail
+packages=(build-essential cmake ccache libsundials-dev libeigen3-dev libboost-dev libfmt-dev
+          doctest-dev libcli11-dev libtomlplusplus-dev libbenchmark-dev libomp-dev
+          python3 python3-matplotlib python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
