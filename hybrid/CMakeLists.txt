@@ -5,6 +5,9 @@ add_library(vibrocoat_hybrid
   cvode/cvode_handles.cpp
   cvode/cvode_backend.cpp
   analytic_backend.cpp
+  odeint/odeint_backend.cpp
+  euler/euler_backend.cpp
+  models/work_precision.cpp
   models/drum_tablet.cpp
   models/bouncing_ball.cpp
   models/drum_kinematics.cpp

@@ -7,8 +7,9 @@
 ///    zero. This is what stops a guard from re-firing right after its own reset.
 ///  - Guards of a mode are listed in priority order: when several fire at the same instant the
 ///    first listed wins (e.g. lift-off before slip).
-///  - A guard value that only touches zero (an extremum at exactly 0) does not fire: the exact
-///    sign decides.
+///  - A guard value that only touches zero (an extremum at 0) does not fire. Where a guard is
+///    located as a function of time, it must pass zero by more than 16 ulps of its `scale` (the
+///    size of the terms it is the sum of): below that its sign is round-off.
 ///  - A reset is a map (t, x-, p-) -> (mode+, x+, p+) with a list of named events (one impact can
 ///    be followed at once by a relaunch); it may depend on t only through T-periodic functions.
 ///  - `p` are segment constants: frozen along a segment, set by the reset that starts it (the
@@ -31,6 +32,7 @@ enum class Crossing { Falling, Rising, Either };
 struct GuardSpec {
   std::string name;
   Crossing direction = Crossing::Falling;
+  double scale = 0.0;  // magnitude of the guard's terms; 0: exact sign only
 };
 
 /// One event produced by a reset, with the mode entered after it.

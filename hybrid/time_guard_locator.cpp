@@ -56,12 +56,23 @@ SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p
   if (!(h > 0)) h = t_stop - t0;
   ++stats.segments;
 
+  // A guard must pass zero by more than its round-off level to fire: it is shifted by
+  // 16 ulps of its scale toward the side it fires from (a bias in time of that over its rate,
+  // ~1e-16 s here), so a guard that only touches zero never fires on noise.
+  Vec shift(n);
+  for (int i = 0; i < n; ++i) {
+    const double touch = 16 * kEps * specs[i].scale;
+    shift[i] = specs[i].direction == Crossing::Falling ? touch
+               : specs[i].direction == Crossing::Rising ? -touch
+                                                         : 0.0;
+  }
   Vec x;
   Vec ga(n), gb(n), ra(n), rb(n), gtmp(n), rtmp(n);
   auto eval = [&](double t, Vec& g, Vec& r) {
     state_at(t, x);
     if (n == 0) return;
     sys.guard_values(mode, t, x.data(), p, g.data());
+    g += shift;
     sys.guard_rates(mode, t, x.data(), p, r.data());
     ++stats.guard_evals;
   };
@@ -69,7 +80,7 @@ SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p
     state_at(t, x);
     sys.guard_values(mode, t, x.data(), p, gtmp.data());
     ++stats.guard_evals;
-    return gtmp[i];
+    return gtmp[i] + shift[i];
   };
   auto rate_at = [&](int i, double t) {
     state_at(t, x);
@@ -123,7 +134,7 @@ SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p
           auto rate = [&](double t) { return rate_at(i, t); };
           const double tm = refine(rate, a, b, ra[i], rb[i]);
           const double gm = guard_at(i, tm);
-          if (fires(dir, flo, gm) && gm != 0) {  // touching zero exactly does not fire
+          if (fires(dir, flo, gm) && gm != 0) {
             hi = tm;
             fhi = gm;
             bracketed = true;

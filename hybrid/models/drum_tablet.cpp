@@ -13,7 +13,7 @@ constexpr int kTl = 0, kPsiL = 1, kThL = 2;
 // Guards are sampled at least this many times per vibration period.
 constexpr double kSamplesPerPeriod = 32;
 // Flights younger than this fraction of a period are "inside" by definition (blanking window).
-constexpr double kBlankingPeriods = 1e-9;
+constexpr double kBlankingPeriods = 1e-7;
 constexpr int kClock = 4;  // flight state: time since launch
 
 constexpr int kUnset = -1;
@@ -26,11 +26,14 @@ double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
 
 DrumTablet::DrumTablet(const DrumTabletParams& params)
     : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g) {
-  if (infinite_friction()) rest_guards_ = {{"liftoff", Crossing::Falling}};
+  // Size of the terms of N and F (for the touching test of rest guards).
+  const double force_scale = params.g * (1 + 2 * params.Fr);
+  const double slip_scale = (infinite_friction() ? 0.0 : params.mu + 1) * force_scale;
+  if (infinite_friction()) rest_guards_ = {{"liftoff", Crossing::Falling, force_scale}};
   else
-    rest_guards_ = {{"liftoff", Crossing::Falling},
-                    {"slip_backward", Crossing::Falling},
-                    {"slip_forward", Crossing::Falling}};
+    rest_guards_ = {{"liftoff", Crossing::Falling, force_scale},
+                    {"slip_backward", Crossing::Falling, slip_scale},
+                    {"slip_forward", Crossing::Falling, slip_scale}};
   slide_guards_ = {{"liftoff", Crossing::Falling}, {"stop", Crossing::Falling}};
   free_slide_guards_ = {{"liftoff", Crossing::Falling}, {"friction_sign", Crossing::Falling}};
   flight_guards_ = {{"impact", Crossing::Falling}};

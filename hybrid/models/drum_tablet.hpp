@@ -29,7 +29,7 @@
 ///    microsecond), so the state must carry it to round-off: in the freely falling frame the
 ///    motion is uniform, which every linear multistep method (CVODE's first, order-1 steps
 ///    included) integrates exactly, whereas the inertial parabola would carry CVODE's O(h^2)
-///    start-up truncation error, larger than the gap. Below 1e-9 T after launch the gap is not
+///    start-up truncation error, larger than the gap. Below 1e-7 T after launch the gap is not
 ///    resolvable in double precision and the guard reports "inside" (a documented blanking
 ///    window, far shorter than any flight).
 #pragma once
