@@ -84,7 +84,12 @@ std::string JsonObject::str(int indent) const {
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   const char* env = std::getenv("VIBROCOAT_SCRIPTS");
   const std::string dir = env ? env : VIBROCOAT_SCRIPTS_DIR;
-  std::string cmd = "python3 '" + dir + "/" + script + "'";
+  // Debian's interpreter, where python3-matplotlib lives (a PATH python3 may be another one).
+  const char* py_env = std::getenv("VIBROCOAT_PYTHON");
+  const std::string python = py_env                                             ? py_env
+                             : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                                            : "python3";
+  std::string cmd = python + " '" + dir + "/" + script + "'";
   for (const auto& a : args) cmd += " '" + a + "'";
   cmd += " >/dev/null";
   if (std::system(cmd.c_str()) != 0) {
