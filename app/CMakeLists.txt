@@ -12,6 +12,7 @@ add_executable(vibrocoat
   cmd_run.cpp
   cmd_trajectory.cpp
   cmd_sweep.cpp
+  cmd_bench.cpp
   tablet_scene.cpp
   cmd_dem.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")

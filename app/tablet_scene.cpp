@@ -11,6 +11,8 @@
 #include "app/input_error.hpp"
 #include "hybrid/analytic_backend.hpp"
 #include "hybrid/cvode/cvode_backend.hpp"
+#include "hybrid/euler/euler_backend.hpp"
+#include "hybrid/odeint/odeint_backend.hpp"
 
 namespace vibrocoat::app {
 
@@ -32,7 +34,7 @@ std::vector<ParamSpec> tablet_model_schema() {
 
 std::vector<ParamSpec> backend_schema() {
   return {
-      {"backend", ParamKind::Choice, "cvode", "integrator", 0, 0, false, false, {"cvode", "analytic"}},
+      {"backend", ParamKind::Choice, "cvode", "integrator", 0, 0, false, false, {"cvode", "odeint", "euler", "analytic"}},
       {"method", ParamKind::Choice, "adams", "CVODE linear multistep method", 0, 0, false, false, {"adams", "bdf"}},
       {"rtol", ParamKind::Real, "1e-10", "relative tolerance (cvode, odeint)", 0, 1e300, true},
       {"atol", ParamKind::Real, "1e-12", "absolute tolerance (cvode, odeint)", 0, 1e300, true},
@@ -78,6 +80,8 @@ std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& p) {
   const std::string& name = p.text("backend");
   if (name == "cvode") return std::make_unique<hybrid::CvodeBackend>(o);
   if (name == "analytic") return std::make_unique<hybrid::AnalyticBackend>(o);
+  if (name == "odeint") return std::make_unique<hybrid::OdeintBackend>(hybrid::OdeintOptions{o.rtol, o.atol});
+  if (name == "euler") return std::make_unique<hybrid::EulerBackend>(hybrid::EulerOptions{p.real("dt")});
   throw InputError(fmt::format("{}: key 'backend': value '{}' is not allowed (allowed: {})",
                                p.origin("backend"), name, allowed_range(p.spec("backend"))));
 }

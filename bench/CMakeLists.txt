@@ -1,3 +1,5 @@
 # Google Benchmark programs (speed goals live here, never in unit tests).
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE vibrocoat_dem_lite benchmark::benchmark vibrocoat_warnings)
+add_executable(bench_work_precision work_precision.cpp)
+target_link_libraries(bench_work_precision PRIVATE vibrocoat_hybrid benchmark::benchmark vibrocoat_warnings)

@@ -1,1 +1,262 @@
+// The odeint and euler backends against the analytic reference (issue 3): event sequences,
+// event times, and convergence at each method's expected order.
 #include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hybrid/euler/euler_backend.hpp"
+#include "hybrid/models/work_precision.hpp"
+#include "hybrid/odeint/odeint_backend.hpp"
+#include "hybrid/simulator.hpp"
+#include "tests/hybrid/backends.hpp"
+
+using namespace vibrocoat;
+using hybrid::models::DrumTablet;
+using hybrid::models::run_tablet;
+using hybrid::models::TabletRun;
+namespace wp = hybrid::models;
+
+namespace {
+
+constexpr double kTEnd = 0.5;
+
+struct TightOdeint : hybrid::OdeintBackend {
+  TightOdeint() : hybrid::OdeintBackend(hybrid::OdeintOptions{1e-12, 1e-14}) {}
+};
+struct FineEuler : hybrid::EulerBackend {
+  FineEuler() : hybrid::EulerBackend(hybrid::EulerOptions{1e-6}) {}
+};
+
+TabletRun reference_run(const DrumTablet& model) {
+  auto backend = wp::make_study_backend(wp::reference_config());
+  return run_tablet(model, *backend, 0.0, kTEnd);
+}
+
+TabletRun run_with(const DrumTablet& model, const wp::WpConfig& config) {
+  auto backend = wp::make_study_backend(config);
+  return run_tablet(model, *backend, 0.0, kTEnd);
+}
+
+// Least-squares slope of log(y) against log(x).
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// A toy system for the event rules: x' = 1 from x(0) = 0 (so x = t), with guards given in t.
+class Clock final : public hybrid::HybridSystem {
+ public:
+  explicit Clock(std::vector<hybrid::GuardSpec> specs, double (*g)(int, double))
+      : specs_(std::move(specs)), g_(g) {}
+  int mode_count() const override { return 1; }
+  std::string mode_name(int) const override { return "clock"; }
+  int dimension(int) const override { return 1; }
+  void vector_field(int, double, const double*, const hybrid::Vec&, double* dxdt) const override {
+    dxdt[0] = 1.0;
+  }
+  const std::vector<hybrid::GuardSpec>& guards(int, const hybrid::Vec&) const override {
+    return specs_;
+  }
+  void guard_values(int, double, const double* x, const hybrid::Vec&, double* g) const override {
+    for (size_t i = 0; i < specs_.size(); ++i) g[i] = g_(static_cast<int>(i), x[0]);
+  }
+  hybrid::Transition reset(int, int guard, double, const hybrid::Vec& x,
+                           const hybrid::Vec& p) const override {
+    return {{{specs_[guard].name, 0, false}}, 0, x, p, true};
+  }
+  double max_step(int) const override { return 0.25; }
+
+ private:
+  std::vector<hybrid::GuardSpec> specs_;
+  double (*g_)(int, double);
+};
+
+hybrid::Trajectory run_clock(const Clock& sys, hybrid::Backend& backend) {
+  hybrid::Simulator sim(sys, backend);
+  return sim.run(0, hybrid::Vec::Zero(1), hybrid::Vec(), {0, 0.0}, {0, 5.0});
+}
+
+}  // namespace
+
+TEST_SUITE("hybrid.backends") {
+  TEST_CASE_TEMPLATE("every backend gives the analytic event sequence (names and order) on every "
+                     "reference scene at tight tolerance (euler at dt = 1e-6 s)",
+                     B, test::TightCvode, test::TightCvodeBdf, TightOdeint, FineEuler) {
+    for (const auto& scene : wp::reference_scenes()) {
+      CAPTURE(scene.name);
+      const DrumTablet model(scene.params);
+      const TabletRun ref = reference_run(model);
+      B backend;
+      const TabletRun run = run_tablet(model, backend, 0.0, kTEnd);
+      REQUIRE(ref.trajectory.events.size() > 10);
+      CHECK(wp::event_names(run) == wp::event_names(ref));
+    }
+  }
+
+  TEST_CASE("odeint (default rtol 1e-10, atol 1e-12) puts every event within 1e-9 s of the "
+            "analytic backend's on every reference scene, and the final psi within 1e-9 rad") {
+    for (const auto& scene : wp::reference_scenes()) {
+      CAPTURE(scene.name);
+      const DrumTablet model(scene.params);
+      const TabletRun ref = reference_run(model);
+      hybrid::OdeintBackend backend;
+      const auto e = wp::compare_runs(ref, run_tablet(model, backend, 0.0, kTEnd), model.period());
+      REQUIRE(e.same_sequence);
+      CHECK(e.event_time < 1e-9);
+      CHECK(e.psi < 1e-9);
+    }
+  }
+
+  TEST_CASE("the analytic reference agrees with odeint at rtol 1e-12 (an independent method) to "
+            "1e-10 rad in the final psi on every reference scene") {
+    for (const auto& scene : wp::reference_scenes()) {
+      CAPTURE(scene.name);
+      const DrumTablet model(scene.params);
+      const auto e = wp::compare_runs(reference_run(model),
+                                      run_with(model, {wp::WpMethod::Odeint, 1e-12}),
+                                      model.period());
+      REQUIRE(e.same_sequence);
+      CHECK(e.psi < 1e-10);
+      CHECK(e.event_time < 1e-11);
+    }
+  }
+
+  TEST_CASE("euler converges at first order in dt, impact detection included: log error against "
+            "log dt (dt = 1e-4 ... 3e-6 s) has slope 1 +- 0.25 in event times and final psi") {
+    const std::vector<double> dts{1e-4, 3e-5, 1e-5, 3e-6};
+    for (const auto& scene : wp::reference_scenes()) {
+      CAPTURE(scene.name);
+      const DrumTablet model(scene.params);
+      const TabletRun ref = reference_run(model);
+      std::vector<double> err_t, err_psi;
+      for (double dt : dts) {
+        const auto e = wp::compare_runs(ref, run_with(model, {wp::WpMethod::Euler, dt}),
+                                        model.period());
+        REQUIRE(e.same_sequence);
+        // Each step-end event is late by less than one step; earlier delays shift later events,
+        // so over 0.5 s the error is a modest multiple of dt.
+        CHECK(e.event_time < 20 * dt);
+        err_t.push_back(e.event_time);
+        err_psi.push_back(e.psi);
+      }
+      const double slope_t = log_log_slope(dts, err_t), slope_psi = log_log_slope(dts, err_psi);
+      CAPTURE(slope_t);
+      CAPTURE(slope_psi);
+      MESSAGE(scene.name << ": euler slopes " << slope_t << " (event times), " << slope_psi << " (psi)");
+      CHECK(slope_t == doctest::Approx(1.0).epsilon(0.25));
+      CHECK(slope_psi == doctest::Approx(1.0).epsilon(0.25));
+    }
+  }
+
+  TEST_CASE("cvode (Adams and BDF) error in the final psi is proportional to rtol on the sliding "
+            "scene: log-log slope 1 +- 0.4 over rtol 1e-5 ... 1e-10, and below 1e-8 rad at 1e-10") {
+    const auto scene = wp::reference_scenes().back();  // a/R 0.02, Fr 2, mu 0.4: slides
+    REQUIRE(std::isfinite(scene.params.mu));
+    const DrumTablet model(scene.params);
+    const TabletRun ref = reference_run(model);
+    const std::vector<double> rtols{1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+    for (auto method : {wp::WpMethod::CvodeAdams, wp::WpMethod::CvodeBdf}) {
+      CAPTURE(wp::method_label(method));
+      std::vector<double> err;
+      for (double rtol : rtols) {
+        const auto e = wp::compare_runs(ref, run_with(model, {method, rtol}), model.period());
+        REQUIRE(e.same_sequence);
+        err.push_back(std::max(e.psi, 1e-15));
+      }
+      const double slope = log_log_slope(rtols, err);
+      CAPTURE(slope);
+      CHECK(slope == doctest::Approx(1.0).epsilon(0.4));
+      CHECK(err.back() < 1e-8);
+    }
+  }
+
+  TEST_CASE("odeint error in the final psi falls with rtol on the sliding scene: <= 1e-7 rad at "
+            "rtol 1e-4 (the step cap T/32 already resolves the slide), < 3e-10 rad at 1e-10, "
+            "< 1e-10 at 1e-11") {
+    const auto scene = wp::reference_scenes().back();
+    const DrumTablet model(scene.params);
+    const TabletRun ref = reference_run(model);
+    auto err_at = [&](double rtol) {
+      const auto e = wp::compare_runs(ref, run_with(model, {wp::WpMethod::Odeint, rtol}),
+                                      model.period());
+      REQUIRE(e.same_sequence);
+      return e.psi;
+    };
+    const double e4 = err_at(1e-4), e10 = err_at(1e-10), e11 = err_at(1e-11);
+    CHECK(e4 <= 1e-7);
+    CHECK(e10 < 3e-10);
+    CHECK(e11 < 1e-10);
+    CHECK(e11 < e4 / 100);
+  }
+
+  TEST_CASE("on the mu = inf scenes (flights and rests only) cvode and odeint are exact to 1e-12 "
+            "rad at every rtol from 1e-3: the free-fall-frame flight is integrated exactly") {
+    for (const auto& scene : wp::reference_scenes()) {
+      if (std::isfinite(scene.params.mu)) continue;
+      CAPTURE(scene.name);
+      const DrumTablet model(scene.params);
+      const TabletRun ref = reference_run(model);
+      for (auto method : {wp::WpMethod::CvodeAdams, wp::WpMethod::Odeint}) {
+        for (double rtol : {1e-3, 1e-6}) {
+          const auto e = wp::compare_runs(ref, run_with(model, {method, rtol}), model.period());
+          REQUIRE(e.same_sequence);
+          CHECK(e.psi < 1e-12);
+        }
+      }
+    }
+  }
+
+  TEST_CASE("odeint: of two guards crossing at the same instant the one listed first fires") {
+    const Clock sys({{"second_listed_first", hybrid::Crossing::Falling},
+                     {"first", hybrid::Crossing::Falling}},
+                    [](int, double t) { return 1.3 - t; });
+    hybrid::OdeintBackend backend;
+    const auto tr = run_clock(sys, backend);
+    REQUIRE(tr.events.size() >= 2);
+    CHECK(tr.events[1].name == "second_listed_first");
+    CHECK(tr.events[1].t.seconds(0) == doctest::Approx(1.3).epsilon(1e-15));
+  }
+
+  TEST_CASE("odeint: a guard starting at zero is armed once it leaves zero, then fires at its "
+            "next crossing in its direction; a crossing in the other direction does not fire") {
+    // g = t (t - 1)(t - 2): 0 at the start, positive on (0, 1), falls through 0 at t = 1 (not
+    // its direction) and rises through 0 at t = 2.
+    const Clock rising({{"rise", hybrid::Crossing::Rising}},
+                       [](int, double t) { return t * (t - 1) * (t - 2); });
+    hybrid::OdeintBackend backend;
+    const auto tr = run_clock(rising, backend);
+    REQUIRE(tr.events.size() >= 2);
+    CHECK(tr.events[1].name == "rise");
+    CHECK(std::fabs(tr.events[1].t.seconds(0) - 2.0) < 1e-14);
+  }
+
+  TEST_CASE("odeint: a guard that only touches zero (an extremum at 0 between steps) does not fire") {
+    const Clock touch({{"touch", hybrid::Crossing::Falling}},
+                      [](int, double t) { return (t - 1.1) * (t - 1.1); });
+    hybrid::OdeintBackend backend;
+    const auto tr = run_clock(touch, backend);
+    CHECK(tr.events.back().name == "end");
+    CHECK(tr.events.size() == 2);
+  }
+
+  TEST_CASE("euler: events fire at the first step end past the crossing (no refinement), on the "
+            "grid k dt of the segment") {
+    const Clock sys({{"cross", hybrid::Crossing::Falling}}, [](int, double t) { return 1.23456 - t; });
+    hybrid::EulerBackend backend(hybrid::EulerOptions{0.01});
+    const auto tr = run_clock(sys, backend);
+    REQUIRE(tr.events.size() >= 2);
+    CHECK(tr.events[1].name == "cross");
+    CHECK(tr.events[1].t.seconds(0) == doctest::Approx(1.24).epsilon(1e-12));
+  }
+}
