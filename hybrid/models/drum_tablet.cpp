@@ -15,6 +15,9 @@ constexpr double kSamplesPerPeriod = 32;
 // Flights younger than this fraction of a period are "inside" by definition (blanking window).
 constexpr double kBlankingPeriods = 1e-7;
 constexpr int kClock = 4;  // flight state: time since launch
+// A mu = inf flight that re-enters the wall this soon after leaving it with zero normal speed is
+// the singular case (the free parabola cannot leave): it becomes the N = 0+ frictionless slide.
+constexpr double kReentryPeriods = 1e-6;
 
 constexpr int kUnset = -1;
 
@@ -296,6 +299,20 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     double w = dot(v_rel, {std::cos(psi), std::sin(psi)}) / kin_.R();
     if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
     std::vector<EventTag> events{tag("impact")};
+    if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
+      // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+
+      // until the friction needed to rest changes sign.
+      events.push_back(tag("slip", true));
+      tr.events = std::move(events);
+      tr.mode = kSlide;
+      tr.x = Vec(2);
+      tr.x << psi, w;
+      tr.p = Vec(2);
+      tr.p << sign_of(kin_.tangential_rest(t, psi)), 1.0;
+      for (auto& e : tr.events)
+        if (e.mode_after == kUnset) e.mode_after = tr.mode;
+      return tr;
+    }
     const double rebound = -params_.restitution * vn;
     if (rebound > params_.capture_speed) {
       tr = launch(t, psi, w, rebound, std::move(events));

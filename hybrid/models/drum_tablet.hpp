@@ -21,7 +21,9 @@
 ///    N_rest >= 0; else leave with the w* in (0, w) at which N_slide(w*) = 0.
 ///  - mu = inf singular lift-off (gap ~ C tau^3 with C < 0, high on the side wall): the tablet
 ///    slides frictionlessly with N >= 0 (free = 1) until the friction it needs to rest changes
-///    sign, then sticks; both events are flagged ambiguous.
+///    sign, then sticks; both events are flagged ambiguous. The same treatment applies when a
+///    `limit` relaunch (tangential speed kept, zero normal speed) meets the wall again within
+///    1e-6 T: that free parabola could not leave either.
 ///  - The impact guard of a flight is gap / tau^3 (tau = time since launch): a flight starts on
 ///    the wall, where the gap vanishes to third order at a grazing lift-off; dividing it out gives
 ///    a guard that is positive at the start, so a micro-second flight's impact is found and

@@ -164,3 +164,34 @@ TEST_SUITE("hybrid.drum_tablet") {
       CHECK(ra.trajectory.events[i].t.seconds(T) >= ra.trajectory.events[i - 1].t.seconds(T));
   }
 }
+
+TEST_SUITE("hybrid.drum_tablet.mu_inf_rules") {
+  TEST_CASE("stick and limit agree event for event until the first immediate relaunch") {
+    auto prm = drum(0.03, 4.0);
+    const DrumTablet stick(prm);
+    prm.mu_inf_impact = hybrid::models::MuInfImpact::Limit;
+    const DrumTablet limit(prm);
+    TightCvode a, b;
+    const auto rs = run_tablet(stick, a, 0.0, 0.5).trajectory.events;
+    const auto rl = run_tablet(limit, b, 0.0, 0.5).trajectory.events;
+    size_t first_relaunch = rs.size();
+    for (size_t i = 0; i < rs.size(); ++i)
+      if (rs[i].name == "relaunch") { first_relaunch = i; break; }
+    REQUIRE(first_relaunch < rs.size());
+    REQUIRE(rl.size() > first_relaunch);
+    for (size_t i = 0; i + 1 < first_relaunch; ++i) {
+      CHECK(rs[i].name == rl[i].name);
+      CHECK(std::fabs(rs[i].t.seconds(stick.period()) - rl[i].t.seconds(limit.period())) < 1e-9);
+    }
+  }
+
+  TEST_CASE("limit rule on the side wall: a relaunch that cannot leave slides (flagged), no relaunch chain") {
+    auto prm = drum(0.03, 3.5);
+    prm.mu_inf_impact = hybrid::models::MuInfImpact::Limit;
+    const DrumTablet model(prm);
+    TightCvode backend;
+    const auto run = run_tablet(model, backend, 0.0, 0.5);
+    CHECK(run.trajectory.events.size() < 100);
+    CHECK(events_named(run.trajectory, "relaunch").size() < 10);
+  }
+}
