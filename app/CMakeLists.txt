@@ -12,10 +12,12 @@ add_executable(vibrocoat
   cmd_run.cpp
   cmd_trajectory.cpp
   cmd_sweep.cpp
+  cmd_bifurcation.cpp
   cmd_bench.cpp
   tablet_scene.cpp
   cmd_dem.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)
+target_link_libraries(vibrocoat PRIVATE vibrocoat_bifurcation)
 set_target_properties(vibrocoat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   add_run_command(root);
   add_trajectory_command(root);
   add_sweep_command(root);
+  add_bifurcation_command(root);
   add_bench_command(root);
   try {
     root.parse(argc, argv);

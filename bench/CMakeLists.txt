@@ -3,3 +3,6 @@ add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE vibrocoat_dem_lite benchmark::benchmark vibrocoat_warnings)
 add_executable(bench_work_precision work_precision.cpp)
 target_link_libraries(bench_work_precision PRIVATE vibrocoat_hybrid benchmark::benchmark vibrocoat_warnings)
+add_executable(bench_orbit_diagram bench_orbit_diagram.cpp)
+target_link_libraries(bench_orbit_diagram PRIVATE vibrocoat_bifurcation benchmark::benchmark
+  vibrocoat_warnings)

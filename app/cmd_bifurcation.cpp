@@ -1,0 +1,376 @@
+// `vibrocoat bifurcation [SCENE.toml] [flags]` and scenes of kind "bifurcation": the orbit
+// diagram, continued branches of periodic orbits, their bifurcations, and the period-doubling
+// boundary in (a/R, Fr) (INTERFACE.md; bifurcation/analysis.hpp says how).
+//
+// Keys besides the single-tablet model's (flags alike, '_' -> '-'):
+//   model          drum | flat          the rocking drum, or its flat-wall limit (Gamma = Fr)
+//   param          Fr | a-over-R | mu   the parameter varied (mu: not implemented in this version)
+//   from, to       range of param       default 1, 8 for Fr; 0.005, 0.08 for a-over-R
+//   section        strobe | liftoff | impact | frozen   (default frozen for drum, liftoff for
+//                  flat; flat: frozen = liftoff; drum: liftoff and impact are recorded along the
+//                  frozen-position map's returns; strobe: flat only, the gap at strobe_phase)
+//   psi_star       wall position of the frozen-position map (rad)
+//   strobe_phase   phase of the stroboscopic section (rad)
+//   grid_points    parameter values of the orbit diagram
+//   transient      map returns dropped at each value;  record  returns recorded
+//   period_tol     period detection tolerance (rad);  max_period  longest period detected
+//   max_switch_period  branch switching at period doublings up to this period
+//   ds, ds_max, locate_tol  continuation step, largest step, special-point bracket in param
+//   boundary_from, boundary_to, boundary_points  the a/R values of the PD boundary
+//                  (boundary_points = 0: none)
+//   threads        OpenMP threads (0: all cores);  no_plot  skip the PNGs
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/output.hpp"
+#include "app/tablet_scene.hpp"
+#include "bifurcation/analysis.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/flat_wall.hpp"
+#include "bifurcation/pd_boundary.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+namespace bif = vibrocoat::bifurcation;
+constexpr double kPi = std::numbers::pi;
+
+std::vector<ParamSpec> bifurcation_schema() {
+  auto s = tablet_model_schema();
+  s.push_back({"model", ParamKind::Choice, "drum", "drum, or its flat-wall limit", 0, 0, false,
+               false, {"drum", "flat"}});
+  s.push_back({"param", ParamKind::Choice, "Fr", "the parameter varied", 0, 0, false, false,
+               {"Fr", "a-over-R", "mu"}});
+  s.push_back({"from", ParamKind::Real, "", "start of the range (default 1 for Fr, 0.005 for a-over-R)"});
+  s.push_back({"to", ParamKind::Real, "", "end of the range (default 8 for Fr, 0.08 for a-over-R)"});
+  s.push_back({"section", ParamKind::Choice, "", "Poincare section (default frozen for drum, liftoff for flat)",
+               0, 0, false, false, {"strobe", "liftoff", "impact", "frozen"}});
+  s.push_back({"psi_star", ParamKind::Real, "0", "wall position of the frozen-position map (rad)",
+               -kPi / 2, kPi / 2, true, true});
+  s.push_back({"strobe_phase", ParamKind::Real, "0", "phase of the stroboscopic section (rad)", 0,
+               2 * kPi, false, true});
+  s.push_back({"grid_points", ParamKind::Integer, "281", "parameter values of the orbit diagram", 2, 1e6});
+  s.push_back({"transient", ParamKind::Integer, "300", "map returns dropped at each value", 0, 1e8});
+  s.push_back({"record", ParamKind::Integer, "64", "map returns recorded at each value", 2, 1e6});
+  s.push_back({"period_tol", ParamKind::Real, "1e-7", "period detection tolerance (rad)", 0, 1, true});
+  s.push_back({"max_period", ParamKind::Integer, "32", "longest period detected", 1, 1000});
+  s.push_back({"max_switch_period", ParamKind::Integer, "8",
+               "branch switching at period doublings up to this period", 1, 1024});
+  s.push_back({"ds", ParamKind::Real, "0.01", "first continuation step", 0, 1, true});
+  s.push_back({"ds_max", ParamKind::Real, "0.05", "largest continuation step", 0, 10, true});
+  s.push_back({"locate_tol", ParamKind::Real, "1e-10", "bracket of located special points (param units)", 0, 1, true});
+  s.push_back({"boundary_from", ParamKind::Real, "0.01", "first a/R of the PD boundary", 0, 0.5, true, true});
+  s.push_back({"boundary_to", ParamKind::Real, "0.05", "last a/R of the PD boundary", 0, 0.5, true, true});
+  s.push_back({"boundary_points", ParamKind::Integer, "9", "a/R values of the PD boundary (0: none)", 0, 10000});
+  s.push_back({"threads", ParamKind::Integer, "0", "OpenMP threads (0: all cores)", 0, 1024});
+  s.push_back({"no_plot", ParamKind::Flag, "", "do not draw the PNGs"});
+  return s;
+}
+
+struct Setup {
+  std::string model, param, param_name, section;
+  double from = 1, to = 8;
+  hybrid::models::DrumTabletParams tablet;
+  bif::MapFactory factory;
+  bif::MapFamily boundary_family;  // maps in Fr at a given a/R
+  std::string method;
+};
+
+Setup make_setup(const ParamSet& p) {
+  Setup s;
+  s.model = p.text("model");
+  s.param = p.text("param");
+  s.tablet = tablet_params(p);
+  s.section = p.has("section") ? p.text("section") : (s.model == "drum" ? "frozen" : "liftoff");
+  if (s.param == "mu")
+    throw std::runtime_error(
+        "param mu: the finite-mu frozen-position map (state: phase and tangential velocity) is "
+        "not implemented in this version; use --param Fr or a-over-R");
+  if (s.model == "flat" && s.param != "Fr")
+    throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
+                                 "(allowed: Fr; the flat-wall limit has no a/R)",
+                                 p.origin("param"), s.param));
+  if (s.model == "drum" && s.section == "strobe")
+    throw InputError(fmt::format("{}: key 'section': value 'strobe' is not allowed with model "
+                                 "drum (allowed: frozen, liftoff, impact)",
+                                 p.origin("section")));
+  if (s.model == "drum" && (!std::isinf(s.tablet.mu) ||
+                            s.tablet.mu_inf_impact != hybrid::models::MuInfImpact::Stick ||
+                            s.tablet.restitution != 0))
+    throw std::runtime_error(
+        "the drum's frozen-position map is implemented for mu = inf, mu_inf_impact = stick and "
+        "restitution = 0 (a 1-D map of the lift-off phase); other settings are not implemented "
+        "in this version");
+  const bool fr = s.param == "Fr";
+  s.param_name = fr ? "Fr" : "a_over_R";
+  s.from = p.has("from") ? p.real("from") : (fr ? 1.0 : 0.005);
+  s.to = p.has("to") ? p.real("to") : (fr ? 8.0 : 0.08);
+  const double lo = std::min(s.from, s.to), hi = std::max(s.from, s.to);
+  if (fr && (lo <= 0 || hi > 100))
+    throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
+                                 "0 < X <= 100 for Fr)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
+  if (!fr && (lo <= 0 || hi >= 0.5))
+    throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
+                                 "0 < X < 0.5 for a-over-R)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
+  bif::DrumMapOptions dm;
+  dm.psi_star = p.real("psi_star");
+  const double strobe = p.real("strobe_phase");
+  if (s.model == "flat") {
+    s.factory = [strobe] { return std::unique_ptr<bif::PoincareMap>(new bif::FlatWallMap(strobe)); };
+    s.boundary_family = [strobe](double) {
+      return std::unique_ptr<bif::PoincareMap>(new bif::FlatWallMap(strobe));
+    };
+  } else {
+    const auto tablet = s.tablet;
+    const auto which = fr ? bif::DrumParameter::Fr : bif::DrumParameter::AOverR;
+    s.factory = [tablet, which, dm] {
+      return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(tablet, which, dm));
+    };
+    s.boundary_family = [tablet, dm](double a) {
+      auto t = tablet;
+      t.a_over_R = a;
+      return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(t, bif::DrumParameter::Fr, dm));
+    };
+  }
+  s.method = s.factory()->description();
+  return s;
+}
+
+bif::SectionKind section_kind(const std::string& section) {
+  if (section == "strobe") return bif::SectionKind::Strobe;
+  if (section == "impact") return bif::SectionKind::Impact;
+  return bif::SectionKind::Liftoff;
+}
+
+/// Forcing period (s) at a parameter value, for omega_B = drift / (cycles T).
+double period_at(const Setup& s, double lambda) {
+  const double a_over_r = s.param_name == "Fr" ? s.tablet.a_over_R : lambda;
+  const double fr = s.param_name == "Fr" ? lambda : s.tablet.Fr;
+  return 2 * kPi / std::sqrt(fr * s.tablet.g / (a_over_r * s.tablet.R));
+}
+
+std::string write_orbit_diagram(const Setup& s, const bif::AnalysisResult& r) {
+  std::ostringstream out;
+  out << "param,value,section_phase,param_name,section,period,cycles_per_period,aux,iterate\n";
+  const auto kind = section_kind(s.section);
+  for (const auto& c : r.diagram) {
+    int iterate = 0;
+    for (const auto& rec : c.records) {
+      if (rec.kind != kind) continue;
+      const double value = kind == bif::SectionKind::Strobe ? rec.value : rec.phase;
+      const double aux = kind == bif::SectionKind::Strobe ? 0.0 : rec.value;
+      out << fmt::format("{:.12g},{:.12g},{:.12g},{},{},{},{:.6g},{:.9g},{}\n", c.lambda, value,
+                         rec.phase, s.param_name, s.section, c.period, c.cycles, aux, iterate++);
+    }
+    if (c.records.empty())
+      out << fmt::format("{:.12g},nan,nan,{},{},{},0,0,-1\n", c.lambda, s.param_name, s.section,
+                         c.period);
+  }
+  return out.str();
+}
+
+std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
+  const auto map = s.factory();
+  std::ostringstream out;
+  out << "branch,param,period,stable,max_abs_multiplier,param_name,orbit_point,phase,"
+         "multiplier_re,multiplier_im,test_pd,test_fold,signature,cycles,drift,omega_B\n";
+  for (const auto& b : r.branches) {
+    for (const auto& pt : b.points) {
+      std::vector<bif::Vec> orbit;
+      try {
+        orbit = bif::iterate_map(*map, pt.x, pt.lambda, b.period, false).orbit;
+      } catch (const bif::MapError&) {
+        orbit = {pt.x};
+      }
+      const auto m = pt.multipliers.empty() ? std::complex<double>(0, 0) : pt.multipliers.front();
+      const double omega_b =
+          (s.model == "drum" && pt.cycles > 0) ? pt.drift / (pt.cycles * period_at(s, pt.lambda)) : 0.0;
+      for (size_t k = 0; k < orbit.size(); ++k)
+        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g}\n",
+                           b.id, pt.lambda, b.period, pt.stable ? 1 : 0, bif::max_abs(pt.multipliers),
+                           s.param_name, k, bif::wrap_2pi(orbit[k][0]), m.real(), m.imag(),
+                           pt.test_pd, pt.test_fold, pt.signature, pt.cycles, pt.drift, omega_b);
+    }
+  }
+  return out.str();
+}
+
+std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPoint& sp) {
+  JsonObject o;
+  o.add("type", sp.type);
+  o.add("param", s.param_name);
+  o.add("value", sp.lambda);
+  o.add("a_over_R", s.param_name == "a_over_R" ? sp.lambda : s.tablet.a_over_R);
+  o.add("Fr", s.param_name == "Fr" ? sp.lambda : s.tablet.Fr);
+  o.add("mu", s.tablet.mu);
+  o.add("multiplier", sp.multiplier.real());
+  o.add("multiplier_imag", sp.multiplier.imag());
+  o.add_raw("bracket", fmt::format("[{}, {}]", json_number(sp.lambda_lo), json_number(sp.lambda_hi)));
+  o.add("converged", sp.converged);
+  o.add("branch", sp.branch);
+  o.add("period", sp.period);
+  o.add("phase", sp.x.size() ? bif::wrap_2pi(sp.x[0]) : 0.0);
+  o.add("signature_before", sp.signature_before);
+  o.add("signature_after", sp.signature_after);
+  o.add("smooth", sp.type == "period_doubling" || sp.type == "fold" || sp.type == "branch_point");
+  o.add("note", sp.note);
+  o.add("model", s.model);
+  o.add("mu_inf_impact", p.text("mu_inf_impact"));
+  o.add("psi_star", p.real("psi_star"));
+  o.add("method", s.method);
+  o.add("locate_tol", p.real("locate_tol"));
+  o.add("newton_tol", 1e-11);
+  return o.str(0);
+}
+
+int run_bifurcation(ParamSet& params, const std::string& out_dir) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  Setup s = make_setup(params);
+  bif::AnalysisOptions o;
+  o.from = s.from;
+  o.to = s.to;
+  o.grid_points = static_cast<int>(params.integer("grid_points"));
+  o.transient = static_cast<int>(params.integer("transient"));
+  o.record = static_cast<int>(params.integer("record"));
+  o.period_tol = params.real("period_tol");
+  o.max_period = static_cast<int>(params.integer("max_period"));
+  o.max_switch_period = static_cast<int>(params.integer("max_switch_period"));
+  o.threads = static_cast<int>(params.integer("threads"));
+  o.x0 = bif::Vec::Constant(1, 0.5);
+  o.continuation.ds = params.real("ds");
+  o.continuation.ds_max = params.real("ds_max");
+  o.continuation.locate_tol = params.real("locate_tol");
+  if (s.param_name == "a_over_R") o.continuation.param_scale = 0.01;
+  const bif::AnalysisResult r = bif::analyse(s.factory, o);
+
+  // The PD boundary in (a/R, Fr), from Fr = 2 (the sticking orbit) upward.
+  std::vector<bif::BoundaryPoint> boundary;
+  const int nb = static_cast<int>(params.integer("boundary_points"));
+  if (nb > 0) {
+    bif::ContinuationOptions co = o.continuation;
+    co.param_scale = 1;
+    co.lambda_min = 1.05;
+    co.lambda_max = 20;
+    boundary = bif::period_doubling_boundary(
+        s.boundary_family,
+        bif::linear_grid(params.real("boundary_from"), params.real("boundary_to"), nb),
+        o.x0, 2.0, 50, co, o.threads);
+  }
+
+  const std::filesystem::path dir(out_dir);
+  write_file_atomic(dir / "orbit_diagram.csv", write_orbit_diagram(s, r));
+  write_file_atomic(dir / "branches.csv", write_branches(s, r));
+  std::string json = "[\n";
+  for (size_t i = 0; i < r.special.size(); ++i)
+    json += "  " + special_json(s, params, r.special[i]) + (i + 1 < r.special.size() ? ",\n" : "\n");
+  json += "]\n";
+  write_file_atomic(dir / "bifurcations.json", json);
+  std::ostringstream bcsv;
+  bcsv << "a_over_R,Fr,found,converged,type,multiplier,bracket_lo,bracket_hi,model,psi_star\n";
+  for (const auto& b : boundary)
+    bcsv << fmt::format("{:.9g},{:.12g},{},{},{},{:.9g},{:.12g},{:.12g},{},{}\n", b.second,
+                        b.found ? b.lambda : std::nan(""), b.found ? 1 : 0, b.converged ? 1 : 0,
+                        b.type.empty() ? "none" : b.type, b.multiplier, b.lambda_lo, b.lambda_hi,
+                        s.model, params.real("psi_star"));
+  write_file_atomic(dir / "pd_boundary.csv", bcsv.str());
+
+  JsonObject summary;
+  summary.add("model", s.model);
+  summary.add("param", s.param_name);
+  summary.add("from", s.from);
+  summary.add("to", s.to);
+  summary.add("section", s.section);
+  summary.add("method", s.method);
+  summary.add("continuation", "pseudo-arclength, Newton corrector tol 1e-11, step " +
+                                  fmt::format("{} .. {}", params.real("ds"), params.real("ds_max")) +
+                                  "; special points by TOMS 748 / bisection along the branch");
+  summary.add("locate_tol", params.real("locate_tol"));
+  summary.add("period_tol", o.period_tol);
+  summary.add("grid_points", o.grid_points);
+  summary.add("transient", o.transient);
+  summary.add("record", o.record);
+  summary.add("branches", static_cast<long>(r.branches.size()));
+  summary.add("bifurcations", static_cast<long>(r.special.size()));
+  summary.add("diagram_seconds", r.diagram_seconds);
+  summary.add("continuation_seconds", r.continuation_seconds);
+  std::string params_json = "{";
+  bool first = true;
+  for (const auto& [k, v] : params.as_text()) {
+    params_json += (first ? "" : ", ") + json_escape(k) + ": " + json_escape(v);
+    first = false;
+  }
+  summary.add_raw("parameters", params_json + "}");
+  summary.add("wall_seconds",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  write_file_atomic(dir / "summary.json", summary.str() + "\n");
+
+  if (!params.flag("no_plot")) run_plot_script("plot_bifurcation.py", {dir.string()});
+
+  std::cout << fmt::format("{} model, {} from {} to {}: {} branches, {} bifurcations\n", s.model,
+                           s.param_name, s.from, s.to, r.branches.size(), r.special.size());
+  for (const auto& sp : r.special)
+    std::cout << fmt::format("  {:<16} {} = {:.10f}  period {}  branch {}  multiplier {:+.6f}  {}{}\n",
+                             sp.type, s.param_name, sp.lambda, sp.period, sp.branch,
+                             sp.multiplier.real(), sp.converged ? "converged" : "not converged",
+                             sp.note.empty() ? "" : "  (" + sp.note + ")");
+  if (!boundary.empty()) {
+    std::cout << "period-doubling boundary (Fr at the first period doubling of the primary orbit):\n";
+    for (const auto& b : boundary)
+      std::cout << (b.found ? fmt::format("  a/R = {:.4f}: Fr = {:.8f} ({}{})\n", b.second, b.lambda,
+                                          b.type, b.converged ? "" : ", not converged")
+                            : fmt::format("  a/R = {:.4f}: none ({})\n", b.second, b.note));
+  }
+  std::cout << "-> " << out_dir << "\n";
+  return 0;
+}
+
+struct BifurcationArgs {
+  std::map<std::string, std::string> raw;
+  std::string out, scene;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void add_bifurcation_command(CLI::App& root) {
+  auto args = std::make_shared<BifurcationArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "bifurcation", "Orbit diagram, continued periodic orbits, period doubling and other bifurcations");
+  cmd->add_option("scene", args->scene, "optional TOML scene (kind = \"bifurcation\"); flags override it");
+  add_schema_flags(*cmd, bifurcation_schema(), args->raw);
+  cmd->add_option("--out", args->out, "output directory (default out/bifurcation)");
+  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
+  cmd->callback([args] {
+    ParamSet params(bifurcation_schema());
+    if (!args->scene.empty()) {
+      if (!std::filesystem::exists(args->scene))
+        throw InputError(fmt::format("{}: scene file not found", args->scene));
+      load_scene(params, args->scene);
+    }
+    apply_overrides(params, args->overrides);
+    apply_flags(params, args->raw);
+    const std::string out = !args->out.empty() ? args->out
+                            : args->scene.empty() ? default_out_dir("bifurcation")
+                                                  : default_out_dir(args->scene);
+    const int rc = run_bifurcation(params, out);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+  register_scene_kind("bifurcation", [](const std::string& scene, const std::vector<std::string>& sets,
+                                        const std::string& out) {
+    ParamSet params(bifurcation_schema());
+    load_scene(params, scene);
+    apply_overrides(params, sets);
+    return run_bifurcation(params, out);
+  });
+}
+
+}  // namespace vibrocoat::app

@@ -1,0 +1,153 @@
+#include "bifurcation/analysis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+
+namespace vibrocoat::bifurcation {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Continues `start` both ways and joins the halves into one branch ordered along the arc.
+Branch continue_both_ways(const PoincareMap& map, const PeriodicOrbit& start,
+                          ContinuationOptions o, int id) {
+  o.direction = -1;
+  Branch back = continue_branch(map, start, o, id);
+  o.direction = +1;
+  Branch fwd = continue_branch(map, start, o, id);
+  Branch b;
+  b.id = id;
+  b.period = start.period;
+  b.points.assign(back.points.rbegin(), back.points.rend());
+  if (!fwd.points.empty() && !b.points.empty()) b.points.pop_back();
+  b.points.insert(b.points.end(), fwd.points.begin(), fwd.points.end());
+  b.special = back.special;
+  b.special.insert(b.special.end(), fwd.special.begin(), fwd.special.end());
+  b.end_reason = "backward: " + back.end_reason + "; forward: " + fwd.end_reason;
+  b.corrector_failures = back.corrector_failures + fwd.corrector_failures;
+  return b;
+}
+
+}  // namespace
+
+bool orbit_on_branch(const PoincareMap& map, const Branch& b, const PeriodicOrbit& orbit,
+                     double tol) {
+  // A branch of period p also carries the orbits of period k p (the same orbit, k times).
+  if (b.period <= 0 || orbit.period % b.period != 0 || b.points.size() < 2) return false;
+  std::vector<Vec> points;
+  try {
+    points = iterate_map(map, orbit.x, orbit.lambda, orbit.period, false).orbit;
+  } catch (const MapError&) {
+    points = {orbit.x};
+  }
+  for (size_t i = 0; i + 1 < b.points.size(); ++i) {
+    const auto& p = b.points[i];
+    const auto& q = b.points[i + 1];
+    const double lo = std::min(p.lambda, q.lambda), hi = std::max(p.lambda, q.lambda);
+    if (orbit.lambda < lo || orbit.lambda > hi) continue;
+    const double s = hi > lo ? (orbit.lambda - p.lambda) / (q.lambda - p.lambda) : 0.5;
+    const Vec x = p.x + s * angle_difference(map, q.x, p.x);
+    for (const auto& y : points)
+      if (angle_difference(map, y, x).lpNorm<Eigen::Infinity>() < tol) return true;
+  }
+  return false;
+}
+
+AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
+  AnalysisResult res;
+  auto t0 = std::chrono::steady_clock::now();
+  OrbitDiagramOptions od;
+  od.grid = linear_grid(o.from, o.to, o.grid_points);
+  od.x0 = o.x0;
+  od.transient = o.transient;
+  od.record = o.record;
+  od.period_tol = o.period_tol;
+  od.max_period = o.max_period;
+  od.threads = o.threads;
+  res.diagram = orbit_diagram(factory, od);
+  res.diagram_seconds = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const auto map = factory();
+  ContinuationOptions co = o.continuation;
+  co.lambda_min = std::min(o.from, o.to);
+  co.lambda_max = std::max(o.from, o.to);
+  const double range = co.lambda_max - co.lambda_min;
+  struct Seed {
+    PeriodicOrbit orbit;
+    int direction = 0;  // 0: both ways; +-1: away from the period doubling it was switched at
+  };
+  std::deque<Seed> queue;
+  // Seeds: the middle column of each run of equal (period, cycles) in the diagram.
+  const auto& cols = res.diagram;
+  for (size_t i = 0; i < cols.size();) {
+    size_t j = i + 1;
+    while (j < cols.size() && cols[j].period == cols[i].period &&
+           std::abs(cols[j].cycles - cols[i].cycles) < 0.5)
+      ++j;
+    const auto& c = cols[(i + j - 1) / 2];
+    if (c.period > 0 && c.period <= o.max_seed_period && !c.states.empty()) {
+      PeriodicOrbit orbit = find_periodic_orbit(*map, c.states.front(), c.lambda, c.period);
+      if (orbit.converged) queue.push_back({orbit, 0});
+    }
+    i = j;
+  }
+  while (!queue.empty() && static_cast<int>(res.branches.size()) < o.max_branches) {
+    const Seed seed = queue.front();
+    queue.pop_front();
+    bool covered = false;
+    for (const auto& b : res.branches) covered = covered || orbit_on_branch(*map, b, seed.orbit);
+    if (covered) continue;
+    const int id = static_cast<int>(res.branches.size());
+    Branch b;
+    if (seed.direction == 0) {
+      b = continue_both_ways(*map, seed.orbit, co, id);
+    } else {
+      ContinuationOptions one = co;
+      one.direction = seed.direction;
+      b = continue_branch(*map, seed.orbit, one, id);
+    }
+    // A branch that mostly retraces a known one (reached through a non-smooth point) is a
+    // duplicate.
+    int sampled = 0, known = 0;
+    for (size_t k = 0; k < b.points.size(); k += 5) {
+      PeriodicOrbit probe;
+      probe.x = b.points[k].x;
+      probe.lambda = b.points[k].lambda;
+      probe.period = b.period;
+      ++sampled;
+      for (const auto& other : res.branches)
+        if (orbit_on_branch(*map, other, probe)) { ++known; break; }
+    }
+    if (sampled > 0 && 2 * known > sampled) continue;
+    for (const auto& sp : b.special) {
+      if (sp.type != "period_doubling" || 2 * sp.period > o.max_switch_period) continue;
+      PeriodicOrbit two = switch_at_period_doubling(*map, sp, o.switch_offset * range);
+      if (two.converged) queue.push_front({two, two.lambda > sp.lambda ? +1 : -1});
+    }
+    res.branches.push_back(std::move(b));
+  }
+  for (const auto& b : res.branches)
+    res.special.insert(res.special.end(), b.special.begin(), b.special.end());
+  std::sort(res.special.begin(), res.special.end(),
+            [](const SpecialPoint& a, const SpecialPoint& b) { return a.lambda < b.lambda; });
+  // The same point met twice (the orbit's other phase ordering, or both halves of a branch).
+  std::vector<SpecialPoint> unique;
+  for (const auto& sp : res.special) {
+    bool dup = false;
+    for (const auto& u : unique)
+      dup = dup || (u.type == sp.type &&
+                    (u.period % sp.period == 0 || sp.period % u.period == 0) &&
+                    std::abs(u.lambda - sp.lambda) <= 1e-7 * std::max(1.0, std::abs(sp.lambda)));
+    if (!dup) unique.push_back(sp);
+  }
+  res.special = std::move(unique);
+  res.continuation_seconds = seconds_since(t0);
+  return res;
+}
+
+}  // namespace vibrocoat::bifurcation

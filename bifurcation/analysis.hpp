@@ -1,0 +1,44 @@
+/// One bifurcation study of a Poincare-map family over a parameter range: the brute-force orbit
+/// diagram, then every distinct periodic orbit the diagram shows continued in both directions
+/// (seeded by Newton from the diagram's states), with branch switching at each period doubling
+/// onto the doubled branch (up to max_switch_period). What `vibrocoat bifurcation` runs.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/orbit_diagram.hpp"
+
+namespace vibrocoat::bifurcation {
+
+struct AnalysisOptions {
+  double from = 1, to = 8;
+  int grid_points = 281;
+  int transient = 300;
+  int record = 64;
+  double period_tol = 1e-7;
+  int max_period = 32;         // of the orbit diagram's period detection
+  int max_seed_period = 8;     // orbits of longer period are not continued
+  int max_switch_period = 8;   // branch switching at period doublings up to this period
+  int max_branches = 24;
+  double switch_offset = 1e-4; // parameter offset of the doubled-branch seed (times the range)
+  Vec x0;
+  int threads = 0;
+  ContinuationOptions continuation;  // lambda_min/max are set to [from, to]
+};
+
+struct AnalysisResult {
+  std::vector<OrbitColumn> diagram;
+  std::vector<Branch> branches;
+  std::vector<SpecialPoint> special;  // all branches, by parameter value
+  double diagram_seconds = 0, continuation_seconds = 0;
+};
+
+AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& options);
+
+/// True if the orbit through x at lambda lies on branch b (b's period divides the orbit's, and
+/// the orbit passes within tol of the branch interpolated at lambda).
+bool orbit_on_branch(const PoincareMap& map, const Branch& b, const PeriodicOrbit& orbit,
+                     double tol = 1e-4);
+
+}  // namespace vibrocoat::bifurcation

@@ -1,0 +1,434 @@
+#include "bifurcation/continuation.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+
+namespace vibrocoat::bifurcation {
+namespace {
+
+/// The extended system of one branch: F(u) = P^k(x) - x with u = (x, lambda / scale).
+class BranchSystem {
+ public:
+  BranchSystem(const PoincareMap& map, int period, const ContinuationOptions& o)
+      : map_(map), period_(period), o_(o), n_(map.dimension()) {}
+
+  int n() const { return n_; }
+  double lambda(const Vec& u) const { return u[n_] * o_.param_scale; }
+
+  struct Eval {
+    Vec f;
+    Mat j;  // n x (n + 1)
+    Mat monodromy;
+    std::string signature;
+    double drift = 0, cycles = 0;
+  };
+
+  Eval eval(const Vec& u) const {
+    const Vec x = u.head(n_);
+    const Iterate it = iterate_map(map_, x, lambda(u), period_, true);
+    Eval e;
+    e.f = angle_difference(map_, it.x, x);
+    e.j.resize(n_, n_ + 1);
+    e.j.leftCols(n_) = it.monodromy - Mat::Identity(n_, n_);
+    e.j.col(n_) = it.dparam * o_.param_scale;
+    e.monodromy = it.monodromy;
+    e.signature = it.signature;
+    e.drift = it.drift;
+    e.cycles = it.cycles;
+    return e;
+  }
+
+  /// Unit tangent at u, oriented along `previous`.
+  std::optional<Vec> tangent(const Vec& u, const Vec& previous) const {
+    const Eval e = eval(u);
+    return tangent_of(e, previous);
+  }
+
+  std::optional<Vec> tangent_of(const Eval& e, const Vec& previous) const {
+    Mat a(n_ + 1, n_ + 1);
+    a.topRows(n_) = e.j;
+    a.row(n_) = previous.transpose();
+    Vec rhs = Vec::Zero(n_ + 1);
+    rhs[n_] = 1;
+    Eigen::FullPivLU<Mat> lu(a);
+    if (!lu.isInvertible()) return std::nullopt;
+    Vec t = lu.solve(rhs);
+    if (!t.allFinite() || t.norm() == 0) return std::nullopt;
+    t.normalize();
+    if (t.dot(previous) < 0) t = -t;
+    return t;
+  }
+
+  struct Corrected {
+    bool ok = false;
+    Vec u;
+    int iterations = 0;
+  };
+
+  /// Newton on {F(u) = 0, c.(u - anchor) = 0}.
+  Corrected correct(const Vec& guess, const Vec& anchor, const Vec& c) const {
+    Corrected r;
+    r.u = guess;
+    try {
+      for (int it = 0; it <= o_.newton_max_iterations; ++it) {
+        const Eval e = eval(r.u);
+        r.iterations = it;
+        const double res = e.f.lpNorm<Eigen::Infinity>();
+        if (!std::isfinite(res)) return r;
+        Vec rhs(n_ + 1);
+        rhs.head(n_) = -e.f;
+        rhs[n_] = -c.dot(r.u - anchor);
+        if (res <= o_.newton_tol && std::abs(rhs[n_]) <= o_.newton_tol) {
+          r.ok = true;
+          return r;
+        }
+        if (it == o_.newton_max_iterations) return r;
+        Mat a(n_ + 1, n_ + 1);
+        a.topRows(n_) = e.j;
+        a.row(n_) = c.transpose();
+        Eigen::FullPivLU<Mat> lu(a);
+        if (!lu.isInvertible()) return r;
+        const Vec du = lu.solve(rhs);
+        if (!du.allFinite()) return r;
+        r.u += du;
+      }
+    } catch (const MapError&) {
+      r.ok = false;
+    }
+    return r;
+  }
+
+  BranchPoint point(const Vec& u) const {
+    const Eval e = eval(u);
+    return point_of(u, e);
+  }
+
+  BranchPoint point_of(const Vec& u, const Eval& e) const {
+    BranchPoint p;
+    p.x = u.head(n_);
+    p.lambda = lambda(u);
+    p.multipliers = floquet_multipliers(e.monodromy);
+    p.test_pd = test_period_doubling(e.monodromy);
+    p.test_fold = test_fold(e.monodromy);
+    p.signature = e.signature;
+    p.drift = e.drift;
+    p.cycles = e.cycles;
+    p.stable = max_abs(p.multipliers) < 1.0;
+    return p;
+  }
+
+  /// The branch point between ua and ub at chord fraction theta, projected orthogonally to the
+  /// chord.
+  Corrected project(const Vec& ua, const Vec& ub, double theta) const {
+    const Vec chord = ub - ua;
+    const Vec c = chord / chord.norm();
+    const Vec guess = ua + theta * chord;
+    return correct(guess, guess, c);
+  }
+
+  const PoincareMap& map() const { return map_; }
+  int period() const { return period_; }
+  const ContinuationOptions& options() const { return o_; }
+
+ private:
+  const PoincareMap& map_;
+  int period_;
+  const ContinuationOptions& o_;
+  int n_;
+};
+
+Vec to_u(const BranchPoint& p, double scale) {
+  Vec u(p.x.size() + 1);
+  u.head(p.x.size()) = p.x;
+  u[p.x.size()] = p.lambda / scale;
+  return u;
+}
+
+bool sign_change(double a, double b) { return (a < 0 && b >= 0) || (a >= 0 && b < 0); }
+
+/// Fills a special point from the branch at chord fraction theta.
+void finish_point(const BranchSystem& sys, const Vec& ua, const Vec& ub, double lo, double hi,
+                  double target, SpecialPoint& sp) {
+  const auto mid = sys.project(ua, ub, 0.5 * (lo + hi));
+  const auto plo = sys.project(ua, ub, lo), phi = sys.project(ua, ub, hi);
+  const Vec chord = ub - ua;
+  auto lam = [&](const BranchSystem::Corrected& c, double th) {
+    return c.ok ? sys.lambda(c.u) : sys.lambda(Vec(ua + th * chord));
+  };
+  sp.lambda_lo = lam(plo, lo);
+  sp.lambda_hi = lam(phi, hi);
+  if (sp.lambda_lo > sp.lambda_hi) std::swap(sp.lambda_lo, sp.lambda_hi);
+  const Vec u = mid.ok ? mid.u : Vec(ua + 0.5 * (lo + hi) * chord);
+  sp.lambda = sys.lambda(u);
+  sp.x = u.head(sys.n());
+  sp.converged = sp.converged && mid.ok &&
+                 (sp.lambda_hi - sp.lambda_lo) <= 10 * sys.options().locate_tol;
+  try {
+    const auto e = sys.eval(u);
+    sp.monodromy = e.monodromy;
+    const auto m = floquet_multipliers(e.monodromy);
+    sp.multiplier = std::isnan(target) ? (m.empty() ? 0.0 : m.front())
+                                       : nearest_multiplier(m, target);
+  } catch (const MapError&) {
+    sp.converged = false;
+  }
+}
+
+/// Two branch points bracketing a special point, as extended vectors, and the scale of the
+/// chord used to stop the location (its parameter extent, or 1e-3 of its length at a fold).
+struct Bracket {
+  Bracket(const BranchSystem& sys, const BranchPoint& a_, const BranchPoint& b_)
+      : a(a_), b(b_), period(sys.period()) {
+    const double scale = sys.options().param_scale;
+    ua = to_u(a, scale);
+    ub = to_u(b, scale);
+    span = std::max(std::abs(b.lambda - a.lambda), (ub - ua).norm() * 1e-3);
+  }
+  SpecialPoint point() const {
+    SpecialPoint sp;
+    sp.period = period;
+    sp.signature_before = a.signature;
+    sp.signature_after = b.signature;
+    return sp;
+  }
+  const BranchPoint& a;
+  const BranchPoint& b;
+  int period;
+  Vec ua, ub;
+  double span = 0;
+};
+
+SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const BranchPoint& b,
+                           bool period_doubling, double tangent_dlambda_a,
+                           double tangent_dlambda_b) {
+  const Bracket br(sys, a, b);
+  const Vec& ua = br.ua;
+  const Vec& ub = br.ub;
+  const double span = br.span;
+  SpecialPoint sp = br.point();
+  sp.converged = true;
+  bool failed = false;
+  auto f = [&](double theta) {
+    if (theta <= 0) return period_doubling ? a.test_pd : a.test_fold;
+    if (theta >= 1) return period_doubling ? b.test_pd : b.test_fold;
+    const auto c = sys.project(ua, ub, theta);
+    if (!c.ok) { failed = true; return 0.0; }
+    const auto e = sys.eval(c.u);
+    return period_doubling ? test_period_doubling(e.monodromy) : test_fold(e.monodromy);
+  };
+  const double tol = sys.options().locate_tol;
+  auto stop = [&](double lo, double hi) { return std::abs(hi - lo) * span <= 0.5 * tol; };
+  std::uintmax_t max_iter = 200;
+  double lo = 0, hi = 1;
+  try {
+    const auto r = boost::math::tools::toms748_solve(
+        f, 0.0, 1.0, period_doubling ? a.test_pd : a.test_fold,
+        period_doubling ? b.test_pd : b.test_fold, stop, max_iter);
+    lo = r.first;
+    hi = r.second;
+  } catch (const std::exception&) {
+    failed = true;
+  } catch (...) {
+    failed = true;
+  }
+  if (failed || max_iter >= 200) sp.converged = false;
+  if (period_doubling) {
+    sp.type = "period_doubling";
+  } else {
+    sp.type = (tangent_dlambda_a * tangent_dlambda_b < 0) ? "fold" : "branch_point";
+  }
+  finish_point(sys, ua, ub, lo, hi, period_doubling ? -1.0 : 1.0, sp);
+  return sp;
+}
+
+SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint& a,
+                                     const BranchPoint& b) {
+  const Bracket br(sys, a, b);
+  const Vec& ua = br.ua;
+  const Vec& ub = br.ub;
+  const double span = br.span;
+  SpecialPoint sp = br.point();
+  sp.type = sys.map().classify_change(a.signature, b.signature);
+  sp.converged = true;
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 200 && (hi - lo) * span > 0.5 * sys.options().locate_tol; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const auto c = sys.project(ua, ub, mid);
+    std::string sig;
+    if (c.ok) {
+      try {
+        sig = sys.eval(c.u).signature;
+      } catch (const MapError&) {
+      }
+    }
+    if (c.ok && sig == a.signature) lo = mid;
+    else hi = mid;
+  }
+  if (sign_change(a.test_pd, b.test_pd))
+    sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
+  else if (sign_change(a.test_fold, b.test_fold))
+    sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
+  finish_point(sys, ua, ub, lo, hi, std::nan(""), sp);
+  // The multiplier reported for a non-smooth point is the largest one on its far side.
+  const auto m = b.multipliers;
+  if (!m.empty()) sp.multiplier = m.front();
+  return sp;
+}
+
+}  // namespace
+
+Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
+                       const ContinuationOptions& o, int branch_id) {
+  Branch br;
+  br.id = branch_id;
+  br.period = start.period;
+  BranchSystem sys(map, start.period, o);
+  const int n = sys.n();
+  Vec u(n + 1);
+  u.head(n) = start.x;
+  u[n] = start.lambda / o.param_scale;
+  Vec t0 = Vec::Zero(n + 1);
+  t0[n] = o.direction >= 0 ? 1.0 : -1.0;
+  BranchSystem::Eval e;
+  try {
+    e = sys.eval(u);
+  } catch (const MapError& err) {
+    br.end_reason = std::string("map failed at the start: ") + err.what();
+    return br;
+  }
+  auto t = sys.tangent_of(e, t0);
+  if (!t) {
+    br.end_reason = "no tangent at the start (singular extended Jacobian)";
+    return br;
+  }
+  br.points.push_back(sys.point_of(u, e));
+  double ds = o.ds;
+  double dlambda_prev = (*t)[n];
+  while (static_cast<int>(br.points.size()) < o.max_points) {
+    const Vec pred = u + ds * (*t);
+    const auto c = sys.correct(pred, pred, *t);
+    std::optional<Vec> tn;
+    BranchSystem::Eval en;
+    bool ok = c.ok;
+    if (ok) {
+      try {
+        en = sys.eval(c.u);
+        tn = sys.tangent_of(en, *t);
+      } catch (const MapError&) {
+        ok = false;
+      }
+      ok = ok && tn.has_value();
+    }
+    // A corrector that lands far from the prediction has jumped to another orbit (or another
+    // lift of the same one): reject, as a tangent that turns too much (unless at ds_min scale,
+    // where a kink of a piecewise-smooth branch is accepted).
+    if (ok && (c.u - u).norm() > 2 * ds + 1e-12) ok = false;
+    if (ok && tn->dot(*t) < o.min_chord_cos && ds > 10 * o.ds_min) ok = false;
+    if (!ok) {
+      ++br.corrector_failures;
+      ds *= 0.5;
+      if (ds < o.ds_min) {
+        br.end_reason = "step below ds_min (no orbit continues the branch: the map is "
+                        "discontinuous or the orbit ends here)";
+        // Record where the branch stops: the map jumps there (a landing that crosses the
+        // upper edge of the lift-off window, or a flight that now touches the wall earlier).
+        // Named by the signature change if there is one, else a grazing (same event sequence,
+        // impact jumps).
+        const double edge = 1e-6 * std::max(1.0, std::abs(o.lambda_max - o.lambda_min));
+        const bool at_range_end = br.points.back().lambda - o.lambda_min < edge ||
+                                  o.lambda_max - br.points.back().lambda < edge;
+        if (!at_range_end) try {
+          const Vec ahead = u + 4 * o.ds_min * (*t);
+          const Iterate it = iterate_map(map, ahead.head(n), sys.lambda(ahead), start.period,
+                                         false);
+          const BranchPoint& last = br.points.back();
+          SpecialPoint sp;
+          sp.type = it.signature != last.signature
+                        ? map.classify_change(last.signature, it.signature)
+                        : "grazing";
+          sp.branch = br.id;
+          sp.period = start.period;
+          sp.lambda = last.lambda;
+          sp.lambda_lo = std::min(sp.lambda, sys.lambda(ahead));
+          sp.lambda_hi = std::max(sp.lambda, sys.lambda(ahead));
+          sp.x = last.x;
+          sp.converged = false;
+          sp.signature_before = last.signature;
+          sp.signature_after = it.signature;
+          sp.note = "branch ends: the map is discontinuous here, no orbit beyond";
+          if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
+          br.special.push_back(sp);
+        } catch (const MapError&) {
+        }
+        break;
+      }
+      continue;
+    }
+    const BranchPoint prev = br.points.back();
+    const BranchPoint next = sys.point_of(c.u, en);
+    const double dlambda_next = (*tn)[n];
+    if (prev.signature != next.signature) {
+      br.special.push_back(locate_signature_change(sys, prev, next));
+    } else {
+      if (sign_change(prev.test_pd, next.test_pd))
+        br.special.push_back(locate_smooth(sys, prev, next, true, dlambda_prev, dlambda_next));
+      if (sign_change(prev.test_fold, next.test_fold))
+        br.special.push_back(locate_smooth(sys, prev, next, false, dlambda_prev, dlambda_next));
+    }
+    for (auto& sp : br.special) sp.branch = br.id;
+    br.points.push_back(next);
+    u = c.u;
+    t = tn;
+    dlambda_prev = dlambda_next;
+    if (c.iterations <= 3) ds = std::min(1.5 * ds, o.ds_max);
+    if (next.lambda < o.lambda_min || next.lambda > o.lambda_max) {
+      br.end_reason = "left the parameter range";
+      break;
+    }
+  }
+  if (br.end_reason.empty()) br.end_reason = "max_points reached";
+  return br;
+}
+
+PeriodicOrbit switch_at_period_doubling(const PoincareMap& map, const SpecialPoint& pd,
+                                        double offset, const ShootingOptions& shooting) {
+  const int n = map.dimension();
+  Vec v = Vec::Ones(n);
+  if (n > 1 && pd.monodromy.rows() == n) {
+    Eigen::EigenSolver<Mat> es(pd.monodromy, true);
+    int best = 0;
+    for (int i = 1; i < n; ++i)
+      if (std::abs(es.eigenvalues()[i] + 1.0) < std::abs(es.eigenvalues()[best] + 1.0)) best = i;
+    v = es.eigenvectors().col(best).real();
+    v.normalize();
+  }
+  const double d = std::abs(offset);
+  PeriodicOrbit none;
+  none.converged = false;
+  for (double side : {+1.0, -1.0}) {
+    const double lambda = pd.lambda + side * d;
+    for (double c : {1.0, 0.3, 3.0, 0.1, 10.0}) {
+      for (double sx : {+1.0, -1.0}) {
+        const Vec x0 = pd.x + sx * c * std::sqrt(d) * v;
+        PeriodicOrbit orbit = find_periodic_orbit(map, x0, lambda, 2 * pd.period, shooting);
+        if (!orbit.converged) continue;
+        // Genuine period 2k: P^k(x) differs from x.
+        try {
+          const Iterate half = iterate_map(map, orbit.x, lambda, pd.period, false);
+          if (angle_difference(map, half.x, orbit.x).lpNorm<Eigen::Infinity>() > 1e-7)
+            return orbit;
+        } catch (const MapError&) {
+        }
+      }
+    }
+  }
+  return none;
+}
+
+}  // namespace vibrocoat::bifurcation

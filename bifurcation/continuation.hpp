@@ -1,0 +1,88 @@
+/// Pseudo-arclength continuation of periodic orbits of a Poincare map in one parameter, with
+/// step-size control, test functions, location of special points and branch switching.
+///
+/// Unknowns u = (x, lambda / param_scale). Predictor: the tangent, the null vector of
+/// [DP^k - I, dP^k/dlambda]. Corrector: Newton on {P^k(x) - x = 0, t.(u - u_pred) = 0}.
+/// Step control: the step grows by 1.5 after a corrector that converged in <= 3 iterations,
+/// halves on failure (no convergence, a corrected point farther than 2 ds from the last one, or
+/// a tangent turning by more than acos(min_chord_cos)), and the branch ends below ds_min.
+///
+/// Along the branch (BifurcationKit / COCO practice, STYLE.md):
+///  - det(DP^k + I) changes sign: period doubling (a multiplier through -1);
+///  - det(DP^k - I) changes sign: fold if lambda turns back there, else a branch point;
+///  - the signature changes: a non-smooth bifurcation (border collision or grazing, named by the
+///    map). Test functions are compared only between points of equal signature: across a
+///    signature change the multipliers jump, which is noted on the non-smooth point.
+/// Special points are located on the branch: a point between two bracketing branch points is
+/// parametrised by its position theta in [0, 1] along their chord and projected onto the branch
+/// orthogonally to the chord (Newton); the test function of theta is solved by TOMS 748 (smooth
+/// points), the signature change by bisection (non-smooth points), until the bracket in lambda
+/// is below locate_tol.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "bifurcation/shooting.hpp"
+
+namespace vibrocoat::bifurcation {
+
+struct ContinuationOptions {
+  double ds = 0.01;        // first step (scaled arclength)
+  double ds_min = 1e-7;
+  double ds_max = 0.05;
+  int max_points = 2000;
+  double lambda_min = -1e300, lambda_max = 1e300;  // the branch ends where it leaves this range
+  double param_scale = 1.0;  // lambda enters the arclength as lambda / param_scale
+  int direction = +1;        // initial sign of d lambda
+  double newton_tol = 1e-11;
+  int newton_max_iterations = 12;
+  double locate_tol = 1e-10;  // bracket width in lambda of located special points
+  double min_chord_cos = 0.5; // a step whose tangent turns more than this is retried smaller
+};
+
+struct BranchPoint {
+  Vec x;
+  double lambda = 0;
+  Multipliers multipliers;
+  double test_pd = 0, test_fold = 0;
+  std::string signature;
+  double drift = 0, cycles = 0;
+  bool stable = false;
+};
+
+struct SpecialPoint {
+  std::string type;  // period_doubling, fold, branch_point, border_collision, grazing
+  int branch = 0;
+  int period = 1;
+  double lambda = 0;
+  double lambda_lo = 0, lambda_hi = 0;  // bracketing interval
+  bool converged = false;
+  Vec x;
+  std::complex<double> multiplier;  // nearest -1 (PD), +1 (fold), largest modulus otherwise
+  Mat monodromy;
+  std::string signature_before, signature_after;
+  std::string note;
+};
+
+struct Branch {
+  int id = 0;
+  int period = 1;
+  std::vector<BranchPoint> points;
+  std::vector<SpecialPoint> special;
+  std::string end_reason;
+  int corrector_failures = 0;
+};
+
+/// Continues the converged orbit `start` until the branch leaves [lambda_min, lambda_max], or
+/// the step falls below ds_min, or max_points is reached.
+Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
+                       const ContinuationOptions& options, int branch_id = 0);
+
+/// Branch switching at a period doubling of a period-k orbit: seeds the period-2k orbit from the
+/// eigenvector of the multiplier -1, on either side of the bifurcation, and returns the first
+/// genuine period-2k orbit found (converged = false if none). `offset` is the parameter offset
+/// of the seed from the bifurcation.
+PeriodicOrbit switch_at_period_doubling(const PoincareMap& map, const SpecialPoint& pd,
+                                        double offset, const ShootingOptions& shooting = {});
+
+}  // namespace vibrocoat::bifurcation

@@ -1,0 +1,190 @@
+#include "bifurcation/flat_wall.hpp"
+
+#include <boost/math/tools/toms748_solve.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+namespace vibrocoat::bifurcation {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+/// A ball put at rest within this much phase of the window's upper edge stays at rest (N ~ 0
+/// and rising there: it would re-land at once).
+constexpr double kWindowEdge = 1e-9;
+
+double one_minus_cos(double d) {
+  const double s = std::sin(0.5 * d);
+  return 2 * s * s;
+}
+
+double d_minus_sin(double d) {
+  if (std::abs(d) < 0.05) {
+    const double d2 = d * d;
+    return d * d2 / 6 * (1 - d2 / 20 * (1 - d2 / 42 * (1 - d2 / 72)));
+  }
+  return d - std::sin(d);
+}
+
+/// Waiting at rest: identity inside the lift-off window, else the next lift-off.
+struct Wait {
+  double phase = 0;       // lifted
+  double d_phase = 0;     // d out / d in
+  double d_gamma = 0;     // d out / d Gamma
+  bool waited = false;
+};
+
+Wait wait_for_lift_off(double phi, double gamma) {
+  const double phi_l = flat_lift_off_phase(gamma);
+  const double s = std::fmod(phi, kTwoPi) + (phi < 0 ? kTwoPi : 0.0);
+  Wait w;
+  if (s >= phi_l && s < kPi - phi_l - kWindowEdge) {
+    w.phase = phi;
+    w.d_phase = 1;
+    return w;
+  }
+  w.waited = true;
+  w.phase = phi - s + phi_l + (s < phi_l ? 0.0 : kTwoPi);
+  w.d_gamma = -1.0 / (gamma * std::sqrt(gamma * gamma - 1));
+  return w;
+}
+
+double solve_increasing_or_decreasing(const std::function<double(double)>& f, double a, double b,
+                                      double fa, double fb) {
+  if (fb == 0) return b;
+  if (fa == 0) return a;
+  std::uintmax_t iter = 200;
+  boost::math::tools::eps_tolerance<double> tol(std::numeric_limits<double>::digits - 2);
+  const auto r = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, iter);
+  return 0.5 * (r.first + r.second);
+}
+
+}  // namespace
+
+double flat_lift_off_phase(double gamma) {
+  if (!(gamma > 1)) throw MapError(fmt::format("flat wall: no lift-off for Fr = {} <= 1", gamma));
+  return std::asin(1.0 / gamma);
+}
+
+double flat_gap(double phi0, double gamma, double d) {
+  return gamma * std::sin(phi0) * one_minus_cos(d) + gamma * std::cos(phi0) * d_minus_sin(d) -
+         0.5 * d * d;
+}
+
+double flat_gap_rate(double phi0, double gamma, double d) {
+  return gamma * std::sin(phi0) * std::sin(d) + gamma * std::cos(phi0) * one_minus_cos(d) - d;
+}
+
+FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles) {
+  const double phi_l = flat_lift_off_phase(gamma);
+  // Zeros of h'' (window edges) after the launch, as flight durations.
+  std::vector<double> edges;
+  const double k0 = std::floor(phi0 / kTwoPi) - 1;
+  const double d_max = kTwoPi * max_cycles;
+  for (double k = k0; edges.empty() || edges.back() < d_max; k += 1) {
+    for (double e : {phi_l + kTwoPi * k, kPi - phi_l + kTwoPi * k}) {
+      const double d = e - phi0;
+      if (d > kWindowEdge) edges.push_back(d);
+    }
+  }
+  auto h = [&](double d) { return flat_gap(phi0, gamma, d); };
+  auto hp = [&](double d) { return flat_gap_rate(phi0, gamma, d); };
+  FlatFlight f;
+  // The first piece, from the launch to the first edge, lies in the window (h'' >= 0 with
+  // h = h' = 0 at the launch): no root there.
+  for (size_t i = 0; i + 1 < edges.size(); ++i) {
+    const double a = edges[i], b = edges[i + 1];
+    const double hpa = hp(a), hpb = hp(b);
+    double pieces[3] = {a, b, b};
+    int count = 1;
+    bool local_min = false;
+    if ((hpa < 0 && hpb > 0) || (hpa > 0 && hpb < 0)) {
+      const double c = solve_increasing_or_decreasing(hp, a, b, hpa, hpb);
+      pieces[1] = c;
+      pieces[2] = b;
+      count = 2;
+      local_min = hpa < 0;
+    }
+    for (int j = 0; j < count; ++j) {
+      const double p = pieces[j], q = pieces[j + 1];
+      const double hq = h(q);
+      if (hq <= 0) {
+        const double hpp = h(p);
+        const double d = solve_increasing_or_decreasing(h, p, q, hpp, hq);
+        f.duration = d;
+        const double rate = hp(d);
+        f.impact_speed = -rate;
+        const double h_phi0 = gamma * std::cos(phi0) * one_minus_cos(d) -
+                              gamma * std::sin(phi0) * d_minus_sin(d);
+        const double h_gamma = 0.5 * d * d / gamma;
+        f.d_duration_d_phi0 = -h_phi0 / rate;
+        f.d_duration_d_gamma = -h_gamma / rate;
+        return f;
+      }
+      if (j == 0 && local_min) ++f.near_misses;
+    }
+  }
+  throw MapError(fmt::format("flat wall: no impact within {} cycles (Fr = {}, launch phase {})",
+                             max_cycles, gamma, phi0));
+}
+
+std::string FlatWallMap::description() const {
+  return "flat-wall lift-off map (completely inelastic ball, Gamma = Fr): exact gap, first impact "
+         "by monotone pieces + TOMS 748 to full double precision; analytic Jacobian (implicit "
+         "function theorem on the impact and lift-off conditions)";
+}
+
+MapStep FlatWallMap::step(const Vec& x, double gamma, const MapRequest& request) const {
+  const double phi = x[0];
+  const Wait start = wait_for_lift_off(phi, gamma);
+  const FlatFlight flight = flat_first_impact(start.phase, gamma, max_cycles_);
+  const double phi1 = start.phase + flight.duration;
+  const Wait land = wait_for_lift_off(phi1, gamma);
+  MapStep s;
+  s.x = Vec::Constant(1, wrap_2pi(land.phase));
+  s.cycles = (land.phase - phi) / kTwoPi;
+  s.signature = fmt::format("F{}{}", flight.near_misses, land.waited ? "S" : "R");
+  if (request.jacobian) {
+    const double dphi1 = (1 + flight.d_duration_d_phi0) * start.d_phase;
+    const double dphi1_dg =
+        (1 + flight.d_duration_d_phi0) * start.d_gamma + flight.d_duration_d_gamma;
+    s.jacobian = Mat::Constant(1, 1, land.d_phase * dphi1);
+    s.dparam = Vec::Constant(1, land.d_phase * dphi1_dg + land.d_gamma);
+  }
+  if (request.records) {
+    s.records.push_back({SectionKind::Liftoff, wrap_2pi(start.phase), flight.duration / kTwoPi});
+    s.records.push_back({SectionKind::Impact, wrap_2pi(phi1), flight.impact_speed});
+    // Strobe crossings in [phi, next lift-off): the gap (units g / omega^2), 0 at rest.
+    const double first = phi - wrap_2pi(phi) + wrap_2pi(strobe_phase_);
+    for (double ps = first < phi ? first + kTwoPi : first; ps < land.phase; ps += kTwoPi) {
+      const double gap =
+          (ps > start.phase && ps < phi1) ? flat_gap(start.phase, gamma, ps - start.phase) : 0.0;
+      s.records.push_back({SectionKind::Strobe, wrap_2pi(strobe_phase_), gap});
+    }
+  }
+  return s;
+}
+
+std::string FlatWallMap::classify_change(const std::string& a, const std::string& b) const {
+  // Signatures of k returns: "F<m><R|S>|F<m><R|S>|...". Grazing if any near-miss count differs.
+  auto misses = [](const std::string& s) {
+    std::vector<std::string> m;
+    std::string cur;
+    bool in = false;
+    for (char c : s) {
+      if (c == 'F') { in = true; cur.clear(); }
+      else if (in && (c == 'R' || c == 'S')) { m.push_back(cur); in = false; }
+      else if (in) cur += c;
+    }
+    return m;
+  };
+  return misses(a) != misses(b) ? "grazing" : "border_collision";
+}
+
+}  // namespace vibrocoat::bifurcation

@@ -1,0 +1,47 @@
+/// The period-doubling boundary in a plane of two parameters (a/R, Fr): for each value of the
+/// second parameter, the primary period-1 branch is continued in lambda (Fr) from its stable
+/// start until its first period doubling, which is located to locate_tol (natural-parameter
+/// continuation of the bifurcation point in the second parameter, each value independent, so the
+/// values are shared among OpenMP threads).
+///
+/// Counted as the boundary: the first smooth period doubling (a multiplier through -1), or a
+/// border collision at which a multiplier jumps across -1 (a non-smooth period doubling), which
+/// is flagged in `type`.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bifurcation/continuation.hpp"
+
+namespace vibrocoat::bifurcation {
+
+struct BoundaryPoint {
+  double second = 0;   // e.g. a/R
+  bool found = false;
+  double lambda = 0;   // e.g. Fr at the period doubling
+  double lambda_lo = 0, lambda_hi = 0;
+  bool converged = false;
+  std::string type;    // period_doubling or border_collision
+  double multiplier = 0;
+  std::string note;    // why none was found
+};
+
+/// `family(second)` makes the map at one value of the second parameter (varying lambda).
+using MapFamily = std::function<std::unique_ptr<PoincareMap>(double second)>;
+
+/// `x0` and `transient` find the start orbit at lambda_start (iterate, then Newton).
+std::vector<BoundaryPoint> period_doubling_boundary(const MapFamily& family,
+                                                    const std::vector<double>& second_values,
+                                                    const Vec& x0, double lambda_start,
+                                                    int transient,
+                                                    const ContinuationOptions& options,
+                                                    int threads = 0);
+
+/// The stable period-1 orbit at lambda reached from x0 after `transient` returns (converged =
+/// false if the iterates do not settle on a period-1 orbit).
+PeriodicOrbit settle_on_orbit(const PoincareMap& map, const Vec& x0, double lambda,
+                              int transient, int period = 1);
+
+}  // namespace vibrocoat::bifurcation

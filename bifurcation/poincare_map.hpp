@@ -1,0 +1,84 @@
+/// A one-parameter family of Poincare maps x' = P(x; lambda), the object that the periodic-orbit,
+/// continuation and orbit-diagram machinery of this module works on (STYLE.md: bifurcation uses
+/// the hybrid model only through its Poincare map).
+///
+/// Conventions, stated once:
+///  - Components flagged by is_angle() are phases (rad, period 2 pi). A map accepts any real value
+///    there and returns its image reduced to [0, 2 pi); differences of angle components are taken
+///    modulo 2 pi (angle_difference), so a branch may be followed with an unwrapped lift.
+///  - `signature` names the event sequence of one return (e.g. "F0R": a flight with no near miss
+///    that ends in an immediate relaunch). Along a branch, a change of signature is a non-smooth
+///    (border-collision or grazing) bifurcation; the map itself says which (classify_change).
+///  - Maps may hold mutable solver state: one instance per thread (MapFactory).
+#pragma once
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vibrocoat::bifurcation {
+
+using Vec = Eigen::VectorXd;
+using Mat = Eigen::MatrixXd;
+
+enum class SectionKind { Strobe, Liftoff, Impact };
+
+/// One crossing of a section recorded during a return (for orbit diagrams): the forcing phase
+/// omega t mod 2 pi of the crossing and one value that describes the state there (see the map).
+struct SectionRecord {
+  SectionKind kind = SectionKind::Liftoff;
+  double phase = 0;
+  double value = 0;
+};
+
+struct MapRequest {
+  bool jacobian = false;  // fill MapStep::jacobian and MapStep::dparam
+  bool records = false;   // fill MapStep::records
+};
+
+struct MapStep {
+  Vec x;              // P(x), angle components in [0, 2 pi)
+  Mat jacobian;       // dP/dx (when requested)
+  Vec dparam;         // dP/dlambda (when requested; empty: the caller differences in lambda)
+  std::string signature;
+  double drift = 0;   // Delta psi of the return (rad), 0 where the model has none
+  double cycles = 0;  // forcing periods elapsed during the return
+  std::vector<SectionRecord> records;
+};
+
+/// The map cannot be evaluated there (no lift-off, no landing within the search horizon, solver
+/// failure). Continuation treats it as a failed step; orbit diagrams mark the column failed.
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class PoincareMap {
+ public:
+  virtual ~PoincareMap() = default;
+  virtual int dimension() const = 0;
+  virtual bool is_angle(int /*component*/) const { return false; }
+  /// The continuation parameter, e.g. "Fr".
+  virtual std::string parameter_name() const = 0;
+  /// Method and tolerances, recorded with every result.
+  virtual std::string description() const = 0;
+  virtual MapStep step(const Vec& x, double lambda, const MapRequest& request) const = 0;
+  /// Name of the non-smooth bifurcation at which the signature changes from a to b.
+  virtual std::string classify_change(const std::string& /*a*/, const std::string& /*b*/) const {
+    return "border_collision";
+  }
+};
+
+using MapFactory = std::function<std::unique_ptr<PoincareMap>()>;
+
+/// a - b with angle components reduced to (-pi, pi].
+Vec angle_difference(const PoincareMap& map, const Vec& a, const Vec& b);
+/// x with angle components reduced to [0, 2 pi).
+Vec reduce_angles(const PoincareMap& map, const Vec& x);
+double wrap_2pi(double phase);
+double wrap_pi(double phase);
+
+}  // namespace vibrocoat::bifurcation

@@ -1,0 +1,162 @@
+#include "bifurcation/shooting.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace vibrocoat::bifurcation {
+
+double wrap_2pi(double phase) {
+  constexpr double two_pi = 2 * std::numbers::pi;
+  double r = std::fmod(phase, two_pi);
+  if (r < 0) r += two_pi;
+  if (r >= two_pi) r -= two_pi;
+  return r;
+}
+
+double wrap_pi(double phase) {
+  double r = wrap_2pi(phase);
+  if (r > std::numbers::pi) r -= 2 * std::numbers::pi;
+  return r;
+}
+
+Vec angle_difference(const PoincareMap& map, const Vec& a, const Vec& b) {
+  Vec d = a - b;
+  for (int i = 0; i < d.size(); ++i)
+    if (map.is_angle(i)) d[i] = wrap_pi(d[i]);
+  return d;
+}
+
+Vec reduce_angles(const PoincareMap& map, const Vec& x) {
+  Vec r = x;
+  for (int i = 0; i < r.size(); ++i)
+    if (map.is_angle(i)) r[i] = wrap_2pi(r[i]);
+  return r;
+}
+
+namespace {
+
+Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
+  if (s.dparam.size() == x.size()) return s.dparam;
+  const double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
+  const MapRequest plain{};
+  const Vec up = map.step(x, lambda + h, plain).x;
+  const Vec down = map.step(x, lambda - h, plain).x;
+  return angle_difference(map, up, down) / (2 * h);
+}
+
+}  // namespace
+
+Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian) {
+  const int n = map.dimension();
+  Iterate it;
+  it.x = x0;
+  if (jacobian) {
+    it.monodromy = Mat::Identity(n, n);
+    it.dparam = Vec::Zero(n);
+  }
+  MapRequest request;
+  request.jacobian = jacobian;
+  for (int i = 0; i < k; ++i) {
+    it.orbit.push_back(it.x);
+    MapStep s = map.step(it.x, lambda, request);
+    if (jacobian) {
+      // d x_{i+1} = J dx_i + b dlambda: chain both.
+      const Vec b = step_dparam(map, it.x, lambda, s);
+      it.dparam = s.jacobian * it.dparam + b;
+      it.monodromy = s.jacobian * it.monodromy;
+    }
+    it.signature += (i ? "|" : "") + s.signature;
+    it.drift += s.drift;
+    it.cycles += s.cycles;
+    it.x = s.x;
+  }
+  return it;
+}
+
+Multipliers floquet_multipliers(const Mat& monodromy) {
+  Multipliers m;
+  if (monodromy.size() == 0) return m;
+  if (monodromy.rows() == 1) {
+    m.emplace_back(monodromy(0, 0), 0.0);
+    return m;
+  }
+  Eigen::EigenSolver<Mat> es(monodromy, false);
+  for (int i = 0; i < es.eigenvalues().size(); ++i) m.push_back(es.eigenvalues()[i]);
+  std::sort(m.begin(), m.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  return m;
+}
+
+double max_abs(const Multipliers& m) {
+  double r = 0;
+  for (const auto& z : m) r = std::max(r, std::abs(z));
+  return r;
+}
+
+std::complex<double> nearest_multiplier(const Multipliers& m, double target) {
+  std::complex<double> best(std::nan(""), 0);
+  double d = INFINITY;
+  for (const auto& z : m)
+    if (std::abs(z - target) < d) { d = std::abs(z - target); best = z; }
+  return best;
+}
+
+double test_period_doubling(const Mat& monodromy) {
+  return (monodromy + Mat::Identity(monodromy.rows(), monodromy.cols())).determinant();
+}
+
+double test_fold(const Mat& monodromy) {
+  return (monodromy - Mat::Identity(monodromy.rows(), monodromy.cols())).determinant();
+}
+
+void evaluate_orbit(const PoincareMap& map, PeriodicOrbit& orbit) {
+  const Iterate it = iterate_map(map, orbit.x, orbit.lambda, orbit.period, true);
+  orbit.monodromy = it.monodromy;
+  orbit.multipliers = floquet_multipliers(it.monodromy);
+  orbit.signature = it.signature;
+  orbit.drift = it.drift;
+  orbit.cycles = it.cycles;
+  orbit.residual = angle_difference(map, it.x, orbit.x).lpNorm<Eigen::Infinity>();
+}
+
+PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double lambda,
+                                  int period, const ShootingOptions& options) {
+  PeriodicOrbit orbit;
+  orbit.x = x0;
+  orbit.lambda = lambda;
+  orbit.period = period;
+  const int n = map.dimension();
+  try {
+    for (int iter = 0; iter <= options.max_iterations; ++iter) {
+      const Iterate it = iterate_map(map, orbit.x, lambda, period, true);
+      const Vec g = angle_difference(map, it.x, orbit.x);
+      orbit.residual = g.lpNorm<Eigen::Infinity>();
+      orbit.iterations = iter;
+      orbit.monodromy = it.monodromy;
+      orbit.signature = it.signature;
+      orbit.drift = it.drift;
+      orbit.cycles = it.cycles;
+      if (orbit.residual <= options.tol) {
+        orbit.converged = true;
+        break;
+      }
+      if (iter == options.max_iterations) break;
+      const Mat jg = it.monodromy - Mat::Identity(n, n);
+      Eigen::FullPivLU<Mat> lu(jg);
+      if (!lu.isInvertible()) break;
+      Vec dx = lu.solve(-g);
+      const double norm = dx.lpNorm<Eigen::Infinity>();
+      if (norm > options.max_step) dx *= options.max_step / norm;
+      orbit.x += dx;
+    }
+  } catch (const MapError&) {
+    orbit.converged = false;
+  }
+  orbit.multipliers = floquet_multipliers(orbit.monodromy);
+  return orbit;
+}
+
+}  // namespace vibrocoat::bifurcation

@@ -1,0 +1,69 @@
+/// Periodic orbits of a Poincare map by Newton shooting on G(x) = P^k(x) - x = 0 (angle components
+/// modulo 2 pi) with the dense Jacobian DP^k - I; DP^k is the chain product of the one-return
+/// Jacobians the map supplies (analytic or saltation-matrix derivatives, never differences here).
+/// Floquet multipliers are the eigenvalues of DP^k (Eigen's EigenSolver).
+#pragma once
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "bifurcation/poincare_map.hpp"
+
+namespace vibrocoat::bifurcation {
+
+using Multipliers = std::vector<std::complex<double>>;
+
+/// k returns of the map from x0, with the chained Jacobians when requested.
+struct Iterate {
+  Vec x;            // P^k(x0), angles reduced
+  Mat monodromy;    // DP^k
+  Vec dparam;       // dP^k / dlambda
+  std::string signature;  // the k one-return signatures joined by '|'
+  double drift = 0, cycles = 0;
+  std::vector<Vec> orbit;  // x0, P(x0), ..., P^(k-1)(x0)
+};
+
+/// Relative step of the central difference in lambda used when a map gives no dP/dlambda.
+inline constexpr double kParamDifferenceStep = 1e-6;
+
+Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian);
+
+/// Eigenvalues of DP^k, sorted by decreasing modulus.
+Multipliers floquet_multipliers(const Mat& monodromy);
+double max_abs(const Multipliers& m);
+/// The multiplier nearest `target` (-1 for period doubling, +1 for a fold).
+std::complex<double> nearest_multiplier(const Multipliers& m, double target);
+/// det(DP^k + I) (period doubling) and det(DP^k - I) (fold) test functions.
+double test_period_doubling(const Mat& monodromy);
+double test_fold(const Mat& monodromy);
+
+struct ShootingOptions {
+  double tol = 1e-12;     // on |G|_inf (rad for phases)
+  int max_iterations = 40;
+  double max_step = 0.5;  // Newton step clipped to this infinity norm
+};
+
+struct PeriodicOrbit {
+  Vec x;
+  double lambda = 0;
+  int period = 1;  // map returns per orbit
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;
+  Mat monodromy;
+  Multipliers multipliers;
+  std::string signature;
+  double drift = 0;   // Delta psi per orbit
+  double cycles = 0;  // forcing periods per orbit
+  bool stable() const { return max_abs(multipliers) < 1.0; }
+};
+
+/// Newton shooting at fixed lambda. Never throws on non-convergence (converged = false);
+/// MapError from the map is caught the same way.
+PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double lambda,
+                                  int period, const ShootingOptions& options = {});
+
+/// Fills monodromy, multipliers, signature, drift and cycles of an orbit at (x, lambda).
+void evaluate_orbit(const PoincareMap& map, PeriodicOrbit& orbit);
+
+}  // namespace vibrocoat::bifurcation

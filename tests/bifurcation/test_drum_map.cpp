@@ -1,0 +1,118 @@
+// The drum's frozen-position map (mu = inf, stick) on the hybrid single-tablet model.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "bifurcation/analysis.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/flat_wall.hpp"
+#include "bifurcation/pd_boundary.hpp"
+#include "tests/bifurcation/test_maps.hpp"
+
+using namespace vibrocoat::bifurcation;
+using vibrocoat::hybrid::models::DrumTabletParams;
+
+namespace {
+
+const double kFlatPd = std::sqrt(4 + std::numbers::pi * std::numbers::pi);
+
+MapFamily drum_family() {
+  return [](double a_over_r) {
+    DrumTabletParams p;
+    p.a_over_R = a_over_r;
+    return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
+  };
+}
+
+std::vector<BoundaryPoint> boundary(const std::vector<double>& a) {
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 8;
+  return period_doubling_boundary(drum_family(), a, Vec::Constant(1, 0.5), 2.0, 50, o);
+}
+
+}  // namespace
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("drum frozen map: the implicit-function (saltation) derivative of the lift-off phase "
+          "agrees with central differences to 1e-6") {
+  int checked = 0;
+  for (double a : {0.02, 0.03, 0.04}) {
+    DrumTabletParams p;
+    p.a_over_R = a;
+    DrumFrozenMap map(p, DrumParameter::Fr);
+    for (double fr : {2.5, 3.8, 4.5, 5.0, 6.0, 7.5}) {
+      for (double phase : {0.3, 0.6, 0.9, 1.2, 1.5, 2.0}) {
+        testing::DerivativePair d;
+        if (!testing::derivative_pair(map, phase, fr, d)) continue;
+        CAPTURE(a);
+        CAPTURE(fr);
+        CAPTURE(phase);
+        CHECK(std::abs(d.analytic - d.difference) < 1e-6 * std::max(1.0, std::abs(d.difference)));
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked > 60);
+}
+
+TEST_CASE("drum frozen map: the period doubling tends to the flat-wall value sqrt(4 + pi^2) as "
+          "a/R -> 0") {
+  const auto b = boundary({0.001, 0.002});
+  REQUIRE(b[0].found);
+  REQUIRE(b[1].found);
+  CHECK(b[0].converged);
+  CHECK(b[0].type == "period_doubling");
+  CHECK(std::abs(b[0].multiplier + 1) < 1e-6);
+  // Linear in a/R near 0: extrapolate.
+  const double at_zero = 2 * b[0].lambda - b[1].lambda;
+  CHECK(std::abs(at_zero - kFlatPd) < 2e-3);
+  CHECK(std::abs(b[0].lambda - kFlatPd) < 0.03);
+}
+
+TEST_CASE("drum frozen map: the period-doubling Fr rises with a/R over 0.01-0.05 and stays "
+          "below the paper's Fr of about 5") {
+  const auto b = boundary({0.01, 0.02, 0.03, 0.04, 0.05});
+  for (size_t i = 0; i < b.size(); ++i) {
+    CAPTURE(b[i].second);
+    REQUIRE(b[i].found);
+    CHECK(b[i].converged);
+    CHECK(b[i].lambda > kFlatPd);
+    CHECK(b[i].lambda < 5.0);
+    if (i > 0) CHECK(b[i].lambda > b[i - 1].lambda);
+  }
+}
+
+TEST_CASE("drum frozen map: continued orbits are fixed points, P(x*) = x* to 1e-10, and the "
+          "period-2 orbit found by branch switching is what the orbit diagram shows") {
+  DrumTabletParams p;
+  AnalysisOptions o;
+  o.from = 2;
+  o.to = 5;
+  o.grid_points = 61;
+  o.transient = 200;
+  o.x0 = Vec::Constant(1, 0.5);
+  const auto res = analyse([p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); }, o);
+  REQUIRE(res.branches.size() >= 2);
+  DrumFrozenMap map(p, DrumParameter::Fr);
+  for (const auto& b : res.branches) {
+    for (size_t k = 0; k < b.points.size(); k += 7) {
+      const auto& pt = b.points[k];
+      const Iterate it = iterate_map(map, pt.x, pt.lambda, b.period, false);
+      CHECK(std::abs(wrap_pi(it.x[0] - pt.x[0])) < 1e-10);
+    }
+  }
+  double pd = 0;
+  for (const auto& sp : res.special)
+    if (sp.type == "period_doubling" && sp.period == 1) pd = sp.lambda;
+  REQUIRE(pd > 0);
+  for (const auto& c : res.diagram) {
+    CAPTURE(c.lambda);
+    if (c.lambda < pd - 0.05) CHECK(c.period == 1);
+    if (c.lambda > pd + 0.05 && c.lambda < 4.45) CHECK(c.period == 2);
+  }
+}
+
+}  // TEST_SUITE

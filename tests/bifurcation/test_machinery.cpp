@@ -1,0 +1,135 @@
+// The generic machinery on maps with known bifurcations (no ODE).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/orbit_diagram.hpp"
+#include "bifurcation/shooting.hpp"
+#include "tests/bifurcation/test_maps.hpp"
+
+using namespace vibrocoat::bifurcation;
+using testing::FoldMap;
+using testing::HenonMap;
+using testing::LogisticMap;
+using testing::first_of;
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("Newton shooting finds the logistic fixed point 1 - 1/r with multiplier 2 - r") {
+  LogisticMap map;
+  const PeriodicOrbit o = find_periodic_orbit(map, Vec::Constant(1, 0.5), 2.7, 1);
+  REQUIRE(o.converged);
+  CHECK(o.x[0] == doctest::Approx(1 - 1 / 2.7).epsilon(1e-13));
+  CHECK(o.multipliers.front().real() == doctest::Approx(2 - 2.7).epsilon(1e-12));
+  CHECK(o.iterations <= 8);
+}
+
+TEST_CASE("logistic map: continuation locates the period doubling at r = 3 to 1e-8") {
+  LogisticMap map;
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 0.5), 2.5, 1);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 2.0;
+  o.lambda_max = 3.4;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  const SpecialPoint* pd = first_of(br, "period_doubling");
+  REQUIRE(pd != nullptr);
+  CHECK(pd->converged);
+  CHECK(std::abs(pd->lambda - 3.0) < 1e-8);
+  CHECK(pd->lambda_lo <= pd->lambda_hi);
+  CHECK(pd->multiplier.real() == doctest::Approx(-1).epsilon(1e-7));
+  CHECK(br.special.size() == 1);  // nothing else on this branch
+}
+
+TEST_CASE("logistic map: branch switching at r = 3 follows period 2 to its doubling at "
+          "r = 1 + sqrt(6) to 1e-8") {
+  LogisticMap map;
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 0.5), 2.5, 1);
+  ContinuationOptions o;
+  o.lambda_min = 2.0;
+  o.lambda_max = 3.5;
+  const Branch br = continue_branch(map, start, o);
+  const SpecialPoint* pd = first_of(br, "period_doubling");
+  REQUIRE(pd != nullptr);
+  const PeriodicOrbit two = switch_at_period_doubling(map, *pd, 1e-3);
+  REQUIRE(two.converged);
+  CHECK(two.period == 2);
+  CHECK(two.lambda > 3.0);  // supercritical: period 2 exists beyond r = 3
+  o.direction = two.lambda > pd->lambda ? +1 : -1;
+  const Branch br2 = continue_branch(map, two, o, 1);
+  const SpecialPoint* pd2 = first_of(br2, "period_doubling");
+  REQUIRE(pd2 != nullptr);
+  CHECK(pd2->converged);
+  CHECK(std::abs(pd2->lambda - (1 + std::sqrt(6.0))) < 1e-8);
+  CHECK(pd2->period == 2);
+}
+
+TEST_CASE("Henon map: the 2-D Jacobian chain and EigenSolver give the period doubling at "
+          "a = 3 (1 - b)^2 / 4") {
+  const double b = 0.3;
+  HenonMap map(b);
+  // Fixed point at a = 0.1: x = (-(1 - b) + sqrt((1 - b)^2 + 4a)) / (2a).
+  const double a0 = 0.1;
+  const double x = (-(1 - b) + std::sqrt((1 - b) * (1 - b) + 4 * a0)) / (2 * a0);
+  Vec x0(2);
+  x0 << x, b * x;
+  const PeriodicOrbit start = find_periodic_orbit(map, x0, a0, 1);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 0.0;
+  o.lambda_max = 0.5;
+  const Branch br = continue_branch(map, start, o);
+  const SpecialPoint* pd = first_of(br, "period_doubling");
+  REQUIRE(pd != nullptr);
+  CHECK(std::abs(pd->lambda - 3 * (1 - b) * (1 - b) / 4) < 1e-8);
+}
+
+TEST_CASE("fold map: continuation passes the fold at lambda = 0 and the period doubling at "
+          "lambda = 1 without losing the branch") {
+  FoldMap map;
+  // Start on the lower branch x = -sqrt(0.5), heading to smaller lambda.
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, -0.7), 0.5, 1);
+  REQUIRE(start.converged);
+  CHECK(start.x[0] == doctest::Approx(-std::sqrt(0.5)).epsilon(1e-12));
+  ContinuationOptions o;
+  o.direction = -1;
+  o.lambda_min = -0.5;
+  o.lambda_max = 1.5;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  const SpecialPoint* fold = first_of(br, "fold");
+  REQUIRE(fold != nullptr);
+  CHECK(fold->converged);
+  CHECK(std::abs(fold->lambda) < 1e-8);
+  CHECK(std::abs(fold->x[0]) < 1e-4);
+  const SpecialPoint* pd = first_of(br, "period_doubling");
+  REQUIRE(pd != nullptr);
+  CHECK(std::abs(pd->lambda - 1.0) < 1e-8);
+  // The branch came back on x = +sqrt(lambda) and went on past the period doubling.
+  const BranchPoint& end = br.points.back();
+  CHECK(end.lambda > 1.5);
+  CHECK(end.x[0] == doctest::Approx(std::sqrt(end.lambda)).epsilon(1e-9));
+  CHECK_FALSE(end.stable);
+}
+
+TEST_CASE("logistic orbit diagram: period 1 below r = 3, 2 up to 1 + sqrt(6), 4 up to "
+          "3.5440903, none at r = 3.9") {
+  OrbitDiagramOptions o;
+  o.grid = {2.8, 3.2, 3.5, 3.9};
+  o.x0 = Vec::Constant(1, 0.3);
+  o.transient = 2000;
+  o.record = 200;
+  o.period_tol = 1e-9;
+  o.max_period = 64;
+  const auto cols = orbit_diagram([] { return std::make_unique<LogisticMap>(); }, o);
+  REQUIRE(cols.size() == 4);
+  CHECK(cols[0].period == 1);
+  CHECK(cols[1].period == 2);
+  CHECK(cols[2].period == 4);
+  CHECK(cols[3].period == 0);
+  CHECK(cols[1].cycles == doctest::Approx(2));
+}
+
+}  // TEST_SUITE

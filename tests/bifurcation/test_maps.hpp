@@ -1,0 +1,107 @@
+/// Maps with known bifurcations that need no ODE: the test anchors of the continuation machinery.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/poincare_map.hpp"
+#include "bifurcation/shooting.hpp"
+
+namespace vibrocoat::bifurcation::testing {
+
+/// x' = r x (1 - x): fixed point 1 - 1/r with multiplier 2 - r (period doubling at r = 3), the
+/// period-2 orbit doubles at r = 1 + sqrt(6).
+class LogisticMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "r"; }
+  std::string description() const override { return "logistic map"; }
+  MapStep step(const Vec& x, double r, const MapRequest& q) const override {
+    MapStep s;
+    s.x = Vec::Constant(1, r * x[0] * (1 - x[0]));
+    s.signature.push_back('L');  // (GCC 12 -Wrestrict false positive on = "x")
+    s.cycles = 1;
+    if (q.jacobian) {
+      s.jacobian = Mat::Constant(1, 1, r * (1 - 2 * x[0]));
+      s.dparam = Vec::Constant(1, x[0] * (1 - x[0]));
+    }
+    return s;
+  }
+};
+
+/// x' = x + lambda - x^2: fixed points x = +-sqrt(lambda) meet in a fold at lambda = 0
+/// (multiplier 1); on x = +sqrt(lambda) the multiplier 1 - 2 sqrt(lambda) reaches -1 at
+/// lambda = 1. dP/dlambda is left to the caller's difference (exercises that path).
+class FoldMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "fold map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    MapStep s;
+    s.x = Vec::Constant(1, x[0] + lambda - x[0] * x[0]);
+    s.signature.push_back('P');  // (GCC 12 -Wrestrict false positive on = "x")
+    if (q.jacobian) s.jacobian = Mat::Constant(1, 1, 1 - 2 * x[0]);
+    return s;
+  }
+};
+
+/// A 2-D map with known multipliers: the Henon map x' = 1 - a x^2 + y, y' = b x. Its fixed point
+/// doubles where the multiplier reaches -1: a = 3 (1 - b)^2 / 4.
+class HenonMap final : public PoincareMap {
+ public:
+  explicit HenonMap(double b) : b_(b) {}
+  int dimension() const override { return 2; }
+  std::string parameter_name() const override { return "a"; }
+  std::string description() const override { return "Henon map"; }
+  MapStep step(const Vec& x, double a, const MapRequest& q) const override {
+    MapStep s;
+    s.x = Vec(2);
+    s.x << 1 - a * x[0] * x[0] + x[1], b_ * x[0];
+    s.signature.push_back('H');  // (GCC 12 -Wrestrict false positive on = "x")
+    if (q.jacobian) {
+      s.jacobian = Mat(2, 2);
+      s.jacobian << -2 * a * x[0], 1, b_, 0;
+      s.dparam = Vec(2);
+      s.dparam << -x[0] * x[0], 0;
+    }
+    return s;
+  }
+
+ private:
+  double b_;
+};
+
+/// The first special point of a type on a branch (nullptr: none).
+inline const SpecialPoint* first_of(const Branch& br, const std::string& type) {
+  for (const auto& sp : br.special)
+    if (sp.type == type) return &sp;
+  return nullptr;
+}
+
+/// dP/dx of a 1-D angle map at (phase, lambda) and its central difference (step 1e-6), or false
+/// if the map fails there or the signature changes within the difference stencil.
+struct DerivativePair {
+  double analytic = 0, difference = 0, dparam = 0;
+};
+inline bool derivative_pair(const PoincareMap& map, double phase, double lambda,
+                            DerivativePair& out) {
+  MapRequest jac;
+  jac.jacobian = true;
+  try {
+    const MapStep s = map.step(Vec::Constant(1, phase), lambda, jac);
+    const double h = 1e-6;
+    const MapStep up = map.step(Vec::Constant(1, phase + h), lambda, {});
+    const MapStep dn = map.step(Vec::Constant(1, phase - h), lambda, {});
+    if (up.signature != s.signature || dn.signature != s.signature) return false;
+    out.analytic = s.jacobian(0, 0);
+    out.difference = wrap_pi(up.x[0] - dn.x[0]) / (2 * h);
+    out.dparam = s.dparam.size() ? s.dparam[0] : 0.0;
+    return true;
+  } catch (const MapError&) {
+    return false;
+  }
+}
+
+}  // namespace vibrocoat::bifurcation::testing
