@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_sweep_command(root);
   add_bifurcation_command(root);
   add_bench_command(root);
+  add_dem_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::Success& e) {

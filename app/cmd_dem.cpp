@@ -1,0 +1,466 @@
+// `vibrocoat dem [flags] | SCENE.toml` and scenes of kind "dem": the dem_lite DEM of the coater
+// (issue 5). Writes summary.json, omega_samples.csv, centroid.csv, omega_hist.png, VTK snapshots
+// (snapshots/*.vtp + snapshots.pvd for ParaView) and versioned checkpoints that --resume
+// continues; prints a progress bar with ETA on stderr.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/output.hpp"
+#include "app/parameters.hpp"
+#include "dem_lite/simulation.hpp"
+#include "dem_lite/vtk.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+namespace fs = std::filesystem;
+using dem::DemConfig;
+
+/// A schema entry (all fields named, so no aggregate initialiser is left incomplete).
+ParamSpec spec(std::string key, ParamKind kind, std::string def, std::string help,
+               double lo = -1e300, double hi = 1e300, bool lo_open = false, bool hi_open = false,
+               std::vector<std::string> choices = {}) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.kind = kind;
+  s.default_text = std::move(def);
+  s.help = std::move(help);
+  s.lo = lo;
+  s.hi = hi;
+  s.lo_open = lo_open;
+  s.hi_open = hi_open;
+  s.choices = std::move(choices);
+  return s;
+}
+
+std::vector<ParamSpec> dem_schema() {
+  const double inf = 1e300;
+  using K = ParamKind;
+  return {
+      spec("particles", K::Integer, "800", "number of tablets (spheres of the tablet's volume)", 1, 1e7),
+      spec("a_over_R", K::Real, "0.03", "peak amplitude at the drum centre over drum radius", 0, 0.5, true, true),
+      spec("Fr", K::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false),
+      spec("R", K::Real, "0.1", "drum radius (m)", 0, inf, true),
+      spec("length", K::Real, "0.05", "axial length (m), periodic", 0, inf, true),
+      spec("g", K::Real, "9.81", "gravity (m/s^2)", 0, inf, true),
+      spec("density", K::Real, "1210", "tablet density (kg/m^3)", 0, inf, true),
+      spec("diameter", K::Real, "", "sphere diameter (m); default: the biconvex tablet's equal-volume sphere, 9.424 mm", 0, inf, true),
+      spec("mu_wall", K::Real, "0.9", "tablet-wall Coulomb friction", 0, 1e6),
+      spec("mu_tablet", K::Real, "0.2", "tablet-tablet Coulomb friction", 0, 1e6),
+      spec("e_wall", K::Real, "0.8", "tablet-wall restitution at e_ref_speed", 0, 1, true, false),
+      spec("e_tablet", K::Real, "0.575", "tablet-tablet restitution at e_ref_speed", 0, 1, true, false),
+      spec("e_ref_speed", K::Real, "0.2", "impact speed at which the restitution is calibrated (m/s)", 0, inf, true),
+      spec("young", K::Real, "1e9", "Young's modulus of tablets and wall (Pa)", 0, inf, true),
+      spec("poisson", K::Real, "0.3", "Poisson's ratio of tablets and wall", -1, 0.5, true, true),
+      spec("rolling_resistance", K::Real, "0", "rolling friction coefficient (0: free rolling)", 0, 1),
+      spec("no_rotation", K::Flag, "", "spheres translate only (do not roll)"),
+      spec("wall", K::Choice, "cylinder", "wall geometry", -1e300, 1e300, false, false, {"cylinder", "plates"}),
+      spec("plates", K::Integer, "96", "number of plates of the polygonal wall", 8, 100000),
+      spec("dt", K::Real, "2e-6", "time step (s)", 0, 1e-3, true, false),
+      spec("settle", K::Real, "0.3", "settling time before the vibration starts (s)", 0, inf),
+      spec("t_end", K::Real, "2", "vibration time simulated (s)", 0, inf, true),
+      spec("skip", K::Real, "0.5", "start-up vibration time left out of the statistics (s)", 0, inf),
+      spec("lag", K::Real, "", "the Delta t of Eq. 40 (s); default one vibration period", 0, inf, true),
+      spec("samples_per_lag", K::Integer, "8", "omega_circ sampling phases per lag", 1, 1e6),
+      spec("skin", K::Real, "0.1", "Verlet skin as a fraction of the diameter", 0, 1, true, false),
+      spec("threads", K::Integer, "0", "OpenMP threads (0: all cores)", 0, 1024),
+      spec("seed", K::Integer, "1", "insertion seed", 0, 9e15),
+      spec("snapshot_interval", K::Real, "0.1", "simulated time between VTK snapshots (s); 0: none", 0, inf),
+      spec("checkpoint_interval", K::Real, "0.25", "simulated time between checkpoints (s); 0: only at the end", 0, inf),
+      spec("resume", K::Flag, "", "continue from the newest checkpoint in the output directory"),
+      spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
+      spec("quiet", K::Flag, "", "no progress bar"),
+  };
+}
+
+DemConfig dem_config(const ParamSet& p) {
+  DemConfig c;
+  c.particles = static_cast<int>(p.integer("particles"));
+  c.a_over_R = p.real("a_over_R");
+  c.Fr = p.real("Fr");
+  c.R = p.real("R");
+  c.length = p.real("length");
+  c.g = p.real("g");
+  c.density = p.real("density");
+  if (p.has("diameter")) c.diameter = p.real("diameter");
+  c.mu_wall = p.real("mu_wall");
+  c.mu_tablet = p.real("mu_tablet");
+  c.e_wall = p.real("e_wall");
+  c.e_tablet = p.real("e_tablet");
+  c.e_ref_speed = p.real("e_ref_speed");
+  c.young = p.real("young");
+  c.poisson = p.real("poisson");
+  c.rolling_resistance = p.real("rolling_resistance");
+  c.rotation = !p.flag("no_rotation");
+  c.wall = p.text("wall") == "plates" ? dem::WallKind::Plates : dem::WallKind::Cylinder;
+  c.plates = static_cast<int>(p.integer("plates"));
+  c.dt = p.real("dt");
+  c.settle = p.real("settle");
+  c.t_end = p.real("t_end");
+  c.skip = p.real("skip");
+  c.lag = p.has("lag") ? p.real("lag") : 0.0;
+  c.samples_per_lag = static_cast<int>(p.integer("samples_per_lag"));
+  c.skin = p.real("skin");
+  c.threads = static_cast<int>(p.integer("threads"));
+  c.seed = static_cast<std::uint64_t>(p.integer("seed"));
+  return c;
+}
+
+/// Re-raises a library range error as an InputError at the source of the offending key.
+[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e) {
+  const std::string what = e.what();
+  const auto a = what.find("key '"), b = what.find('\'', a + 5);
+  std::string origin = "parameters";
+  if (a != std::string::npos && b != std::string::npos) {
+    const std::string key = what.substr(a + 5, b - a - 5);
+    if (p.has(key)) origin = p.origin(key);
+  }
+  throw InputError(origin + ": " + what);
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, std::int64_t start, std::int64_t total)
+      : enabled_(enabled), tty_(::isatty(2) != 0), start_(start), total_(total),
+        t0_(std::chrono::steady_clock::now()) {}
+  void update(std::int64_t step, double sim_time, double sim_end, bool force = false) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const double frac = static_cast<double>(step) / total_;
+    const int decile = static_cast<int>(frac * 10);
+    if (!force && (tty_ ? std::chrono::duration<double>(now - last_).count() < 0.25
+                        : decile == last_decile_))
+      return;
+    last_ = now;
+    last_decile_ = decile;
+    const double rate = (step - start_) / std::max(elapsed, 1e-9);
+    const double eta = rate > 0 ? (total_ - step) / rate : NAN;
+    const int width = 30, filled = static_cast<int>(frac * width);
+    std::cerr << fmt::format("{}[{}{}] {:5.1f}%  t = {:.3f}/{:.3f} s  elapsed {}  ETA {}{}",
+                             tty_ ? "\r" : "", std::string(filled, '#'),
+                             std::string(width - filled, ' '), 100 * frac, sim_time, sim_end,
+                             format_duration(elapsed), format_duration(eta), tty_ ? "" : "\n");
+    std::cerr.flush();
+  }
+  void finish() {
+    if (enabled_ && tty_) std::cerr << "\n";
+  }
+
+ private:
+  bool enabled_, tty_;
+  std::int64_t start_, total_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+  int last_decile_ = -1;
+};
+
+constexpr const char* kCheckpointPrefix = "checkpoint_v";
+
+fs::path checkpoint_path(const fs::path& dir, std::int64_t step) {
+  return dir / "checkpoints" /
+         fmt::format("{}{}_{:012}.bin", kCheckpointPrefix, dem::kCheckpointVersion, step);
+}
+
+/// Checkpoints of the current format version in dir/checkpoints, oldest first.
+std::vector<fs::path> list_checkpoints(const fs::path& dir) {
+  std::vector<fs::path> out;
+  const fs::path cdir = dir / "checkpoints";
+  if (!fs::is_directory(cdir)) return out;
+  const std::string prefix = fmt::format("{}{}_", kCheckpointPrefix, dem::kCheckpointVersion);
+  for (const auto& e : fs::directory_iterator(cdir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && e.path().extension() == ".bin") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_checkpoint(const fs::path& dir, const dem::Simulation& sim) {
+  write_file_atomic(checkpoint_path(dir, sim.world().step_count()), sim.checkpoint());
+  auto all = list_checkpoints(dir);
+  while (all.size() > 2) {  // keep the newest two
+    fs::remove(all.front());
+    all.erase(all.begin());
+  }
+}
+
+std::string snapshot_name(std::int64_t step) { return fmt::format("snapshot_{:012}.vtp", step); }
+
+void write_snapshot(const fs::path& dir, const dem::Simulation& sim,
+                    std::vector<std::pair<double, std::string>>& index) {
+  const std::int64_t step = sim.world().step_count();
+  write_file_atomic(dir / "snapshots" / snapshot_name(step), dem::snapshot_vtp(sim.world()));
+  write_file_atomic(dir / "snapshots" / fmt::format("wall_{:012}.vtp", step),
+                    dem::wall_vtp(sim.world()));
+  index.emplace_back(sim.world().time(), snapshot_name(step));
+}
+
+/// snapshots.pvd: the ParaView time series of every snapshot file in dir/snapshots.
+void write_pvd(const fs::path& dir, double dt) {
+  std::vector<std::string> names;
+  if (fs::is_directory(dir / "snapshots"))
+    for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+      if (e.path().extension() == ".vtp") names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& n : names) {
+    const bool wall = n.rfind("wall_", 0) == 0;
+    const std::string digits = n.substr(wall ? 5 : 9, 12);
+    const double t = static_cast<double>(std::stoll(digits)) * dt;
+    s += fmt::format("<DataSet timestep=\"{:.9g}\" part=\"{}\" file=\"snapshots/{}\"/>\n", t,
+                     wall ? 1 : 0, n);
+  }
+  s += "</Collection>\n</VTKFile>\n";
+  write_file_atomic(dir / "snapshots.pvd", s);
+}
+
+std::string json_array(const std::vector<double>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+  return s + "]";
+}
+
+void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig& cfg,
+                   const dem::Simulation& sim, double wall_seconds, std::int64_t steps_run,
+                   bool plot) {
+  const dem::RunSummary s = sim.summarize();
+  const auto& samples = sim.measurements().omega_samples();
+  std::string csv = "t,particle,omega_circ\n";
+  csv.reserve(samples.size() * 40);
+  for (const auto& q : samples) csv += fmt::format("{:.9g},{},{:.9g}\n", q.t, q.particle, q.omega);
+  write_file_atomic(dir / "omega_samples.csv", csv);
+  std::string cen = "t,y,y_drum\n";
+  for (const auto& q : sim.measurements().centroid())
+    cen += fmt::format("{:.9g},{:.12g},{:.12g}\n", q.t, q.y, q.y_drum);
+  write_file_atomic(dir / "centroid.csv", cen);
+
+  JsonObject bimodality;
+  bimodality.add("statistic", s.bimodality.statistic)
+      .add("value", s.bimodality.value)
+      .add("bimodal", s.bimodality.bimodal)
+      .add("sarle_coefficient", s.bimodality.sarle)
+      .add("sarle_threshold", 5.0 / 9.0)
+      .add("bic_one", s.bimodality.fit.bic1)
+      .add("bic_two", s.bimodality.fit.bic2)
+      .add("mixture_weight1", s.bimodality.fit.weight1)
+      .add("mixture_mean1", s.bimodality.fit.mean1)
+      .add("mixture_std1", s.bimodality.fit.std1)
+      .add("mixture_mean2", s.bimodality.fit.mean2)
+      .add("mixture_std2", s.bimodality.fit.std2);
+  JsonObject dt_check;
+  dt_check.add("max_impact_speed", s.max_impact_speed)
+      .add("hertz_contact_time_at_max_speed", s.contact_time_at_max)
+      .add("steps_per_contact", s.steps_per_contact)
+      .add("min_steps_per_contact", dem::kMinStepsPerContact)
+      .add("ok", !s.dt_too_coarse);
+  std::vector<double> speeds{0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0}, e_pair, e_wall;
+  for (double v : speeds) {
+    e_pair.push_back(dem::integrate_collision(sim.world().tablet_law(), v).restitution);
+    e_wall.push_back(dem::integrate_collision(sim.world().wall_law(), v).restitution);
+  }
+  JsonObject restitution;
+  restitution.add_raw("impact_speed", json_array(speeds))
+      .add_raw("tablet_tablet", json_array(e_pair))
+      .add_raw("tablet_wall", json_array(e_wall))
+      .add("reference_speed", cfg.e_ref_speed);
+  JsonObject sub;
+  sub.add("ratio", s.subharmonic.ratio)
+      .add("ratio_drum_frame", s.subharmonic.ratio_drum_frame)
+      .add("amplitude_half_frequency", s.subharmonic.amp_half)
+      .add("amplitude_vibration_frequency", s.subharmonic.amp_full)
+      .add("strobe_alternation", s.subharmonic.strobe_alternation)
+      .add("periods", s.subharmonic.periods);
+  JsonObject par;
+  for (const auto& [k, v] : params.as_text()) par.add(k, v);
+  par.add("diameter_used", cfg.diameter);
+
+  const long particle_steps = static_cast<long>(cfg.particles) * steps_run;
+  JsonObject j;
+  j.add("omega_circ_mean", s.omega_mean)
+      .add("omega_circ_std", s.omega_std)
+      .add("omega_circ_normalized_mean", s.omega_normalized_mean)
+      .add("omega_circ_normalized_std", s.omega_std / std::sqrt(cfg.g / cfg.R))
+      .add("omega_circ_lag", s.lag)
+      .add("samples", s.samples)
+      .add("near_wall_criterion", "tablet centre within one diameter of the wall (drum frame)")
+      .add("particles", cfg.particles)
+      .add("steps", static_cast<long>(sim.world().step_count()))
+      .add("steps_this_run", static_cast<long>(steps_run))
+      .add("dt", cfg.dt)
+      .add("simulated_time", sim.world().time())
+      .add("vibration_period", cfg.period())
+      .add("particle_steps_per_second", wall_seconds > 0 ? particle_steps / wall_seconds : 0.0)
+      .add("wall_seconds", wall_seconds)
+      .add("threads", sim.world().threads())
+      .add_raw("bimodality", bimodality.str(0))
+      .add("subharmonic_ratio", s.subharmonic.ratio)
+      .add_raw("subharmonic", sub.str(0))
+      .add_raw("dt_check", dt_check.str(0))
+      .add_raw("restitution_vs_speed", restitution.str(0))
+      .add("wall", cfg.wall == dem::WallKind::Plates ? fmt::format("{} plates", cfg.plates)
+                                                      : std::string("cylinder"))
+      .add("method",
+           "dem_lite: spheres, Hertz + Kuwabara-Kono normal force (damping calibrated to the "
+           "restitution at e_ref_speed), Mindlin spring-slider capped at mu F_n, velocity Verlet, "
+           "linked cells + Verlet lists, axial periodic")
+      .add_raw("parameters", par.str(0));
+  write_file_atomic(dir / "summary.json", j.str() + "\n");
+  if (plot) run_plot_script("plot_dem.py", {dir.string()});
+}
+
+int run_dem(ParamSet& params, const std::string& out) {
+  const DemConfig cfg = dem_config(params);
+  std::unique_ptr<dem::Simulation> sim;
+  try {
+    cfg.validate();
+    sim = std::make_unique<dem::Simulation>(cfg);
+  } catch (const dem::ConfigError& e) {
+    rethrow_config_error(params, e);
+  }
+  const fs::path dir(out);
+  std::vector<std::pair<double, std::string>> snapshots;
+  if (params.flag("resume")) {
+    const auto cps = list_checkpoints(dir);
+    if (cps.empty())
+      throw InputError(fmt::format("{}: --resume: no checkpoint {}{}_*.bin in {}",
+                                   params.origin("resume"), kCheckpointPrefix,
+                                   dem::kCheckpointVersion, (dir / "checkpoints").string()));
+    try {
+      sim->restore(read_file(cps.back()));
+    } catch (const std::runtime_error& e) {
+      throw InputError(fmt::format("{}: cannot resume: {}", cps.back().string(), e.what()));
+    }
+    std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", cps.back().string(),
+                             sim->world().time());
+  } else {
+    try {
+      sim->start();
+    } catch (const dem::ConfigError& e) {
+      rethrow_config_error(params, e);
+    }
+  }
+  auto steps_of = [&](double interval) {
+    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / cfg.dt)) : 0;
+  };
+  const std::int64_t snap_every = steps_of(params.real("snapshot_interval"));
+  const std::int64_t ckpt_every = steps_of(params.real("checkpoint_interval"));
+  const std::int64_t total = sim->total_steps(), start = sim->world().step_count();
+  const double sim_end = static_cast<double>(total) * cfg.dt;
+  if (snap_every && start == 0) write_snapshot(dir, *sim, snapshots);
+  ProgressBar bar(!params.flag("quiet"), start, total);
+  const auto t0 = std::chrono::steady_clock::now();
+  double io_seconds = 0;
+  bool warned = false;
+  while (!sim->done()) {
+    const std::int64_t now = sim->world().step_count();
+    std::int64_t next = std::min(total, now + 2000);
+    if (snap_every) next = std::min(next, (now / snap_every + 1) * snap_every);
+    if (ckpt_every) next = std::min(next, (now / ckpt_every + 1) * ckpt_every);
+    sim->advance(next - now);
+    const std::int64_t at = sim->world().step_count();
+    const auto io0 = std::chrono::steady_clock::now();
+    if (snap_every && at % snap_every == 0) write_snapshot(dir, *sim, snapshots);
+    if (ckpt_every && at % ckpt_every == 0 && !sim->done()) write_checkpoint(dir, *sim);
+    io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io0).count();
+    if (!warned && sim->world().max_impact_speed() > 0) {
+      const auto& tl = sim->world().tablet_law();
+      const double tc = dem::hertz_contact_time(
+          tl.m_eff, tl.r_eff, dem::effective_young(cfg.young, cfg.poisson),
+          sim->world().max_impact_speed());
+      if (tc / cfg.dt < dem::kMinStepsPerContact) {
+        std::cerr << fmt::format(
+            "\nwarning: dt = {:.3g} s is coarse: the Hertz contact time at the largest impact "
+            "speed so far ({:.3g} m/s) is {:.3g} s = {:.1f} steps (< {:.0f})\n",
+            cfg.dt, sim->world().max_impact_speed(), tc, tc / cfg.dt, dem::kMinStepsPerContact);
+        warned = true;
+      }
+    }
+    bar.update(at, sim->world().time(), sim_end);
+    if (!std::isfinite(sim->world().particles().x[0]))
+      throw std::runtime_error(fmt::format("DEM state became non-finite at t = {:.6f} s (step {})",
+                                           sim->world().time(), at));
+  }
+  bar.update(total, sim->world().time(), sim_end, true);
+  bar.finish();
+  const double wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - io_seconds;
+  write_checkpoint(dir, *sim);
+  if (snap_every) write_pvd(dir, cfg.dt);
+  write_outputs(dir, params, cfg, *sim, wall_seconds, total - start, !params.flag("no_plot"));
+  const dem::RunSummary s = sim->summarize();
+  std::cout << fmt::format(
+      "omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples, lag {:.4g} s; "
+      "bimodal: {}; subharmonic ratio {:.3g}; {:.3g} particle-steps/s -> {}\n",
+      s.omega_mean, s.omega_std, s.omega_normalized_mean, s.samples, s.lag,
+      s.bimodality.bimodal ? "yes" : "no", s.subharmonic.ratio,
+      wall_seconds > 0 ? cfg.particles * static_cast<double>(total - start) / wall_seconds : 0.0,
+      dir.string());
+  return 0;
+}
+
+struct DemArgs {
+  std::map<std::string, std::string> raw;
+  std::string scene, out;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void add_dem_command(CLI::App& root) {
+  auto args = std::make_shared<DemArgs>();
+  CLI::App* cmd = root.add_subcommand("dem", "DEM run of the coater (dem_lite: Hertz-KK spheres)");
+  add_schema_flags(*cmd, dem_schema(), args->raw);
+  cmd->add_option("scene", args->scene, "optional TOML scene file (kind = \"dem\")");
+  cmd->add_option("--out", args->out, "output directory (default out/dem or out/<scene name>)");
+  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
+  cmd->callback([args] {
+    ParamSet params(dem_schema());
+    if (!args->scene.empty()) {
+      if (!fs::exists(args->scene))
+        throw InputError(fmt::format("{}: scene file not found", args->scene));
+      load_scene(params, args->scene);
+    }
+    apply_overrides(params, args->overrides);
+    apply_flags(params, args->raw);
+    const std::string out = !args->out.empty() ? args->out
+                            : args->scene.empty() ? default_out_dir("dem")
+                                                  : default_out_dir(args->scene);
+    run_dem(params, out);
+  });
+  register_scene_kind("dem", [](const std::string& scene, const std::vector<std::string>& sets,
+                                const std::string& out) {
+    ParamSet params(dem_schema());
+    load_scene(params, scene);
+    apply_overrides(params, sets);
+    return run_dem(params, out);
+  });
+}
+
+}  // namespace vibrocoat::app

@@ -1,0 +1,13 @@
+# dem_lite: a light, fast DEM of the vibratory coater (issue 5). Depends on nothing else of the
+# project; OpenMP for the force loops.
+add_library(vibrocoat_dem_lite
+  config.cpp
+  contact_law.cpp
+  walls.cpp
+  neighbor_list.cpp
+  world.cpp
+  measurements.cpp
+  simulation.cpp
+  vtk.cpp)
+target_include_directories(vibrocoat_dem_lite PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vibrocoat_dem_lite PUBLIC OpenMP::OpenMP_CXX PRIVATE vibrocoat_warnings)

@@ -1,0 +1,81 @@
+#include "dem_lite/config.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace vibrocoat::dem {
+namespace {
+
+[[noreturn]] void reject(const char* key, double value, const char* range) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "key '%s': value '%g' is not allowed (allowed: %s)", key, value,
+                range);
+  throw ConfigError(buf);
+}
+
+}  // namespace
+
+double biconvex_equivalent_diameter(double band_diameter, double band_thickness,
+                                    double cap_height) {
+  const double pi = std::numbers::pi;
+  const double a = 0.5 * band_diameter, h = cap_height;
+  const double volume = pi * a * a * band_thickness + 2.0 * pi * h * (3.0 * a * a + h * h) / 6.0;
+  return std::cbrt(6.0 * volume / pi);
+}
+
+double DemConfig::omega() const { return std::sqrt(Fr * g / amplitude()); }
+double DemConfig::period() const { return 2.0 * std::numbers::pi / omega(); }
+double DemConfig::mass() const {
+  return density * std::numbers::pi * diameter * diameter * diameter / 6.0;
+}
+
+void DemConfig::validate() const {
+  if (particles < 1 || particles > 10000000) reject("particles", particles, "1 <= X <= 1e7");
+  if (!(a_over_R > 0 && a_over_R < 0.5)) reject("a_over_R", a_over_R, "0 < X < 0.5");
+  if (!(Fr > 0 && Fr <= 100)) reject("Fr", Fr, "0 < X <= 100");
+  if (!(R > 0)) reject("R", R, "X > 0");
+  if (!(g > 0)) reject("g", g, "X > 0");
+  if (!(density > 0)) reject("density", density, "X > 0");
+  if (!(diameter > 0 && diameter < R)) reject("diameter", diameter, "0 < X < R");
+  if (!(length >= 2.0 * diameter * (1.0 + skin)))
+    reject("length", length, "X >= 2 (1 + skin) diameter (periodic images must not overlap)");
+  if (!(mu_wall >= 0 && std::isfinite(mu_wall))) reject("mu_wall", mu_wall, "0 <= X (finite)");
+  if (!(mu_tablet >= 0 && std::isfinite(mu_tablet)))
+    reject("mu_tablet", mu_tablet, "0 <= X (finite)");
+  if (!(e_wall > 0 && e_wall <= 1)) reject("e_wall", e_wall, "0 < X <= 1");
+  if (!(e_tablet > 0 && e_tablet <= 1)) reject("e_tablet", e_tablet, "0 < X <= 1");
+  if (!(e_ref_speed > 0)) reject("e_ref_speed", e_ref_speed, "X > 0");
+  if (!(young > 0)) reject("young", young, "X > 0");
+  if (!(poisson > -1 && poisson < 0.5)) reject("poisson", poisson, "-1 < X < 0.5");
+  if (!(rolling_resistance >= 0 && rolling_resistance <= 1))
+    reject("rolling_resistance", rolling_resistance, "0 <= X <= 1");
+  if (wall == WallKind::Plates && plates < 8) reject("plates", plates, "8 <= X (integer)");
+  if (!(dt > 0 && dt <= 1e-3)) reject("dt", dt, "0 < X <= 1e-3");
+  if (!(settle >= 0)) reject("settle", settle, "X >= 0");
+  if (!(t_end > 0)) reject("t_end", t_end, "X > 0");
+  if (!(skip >= 0 && skip < t_end)) reject("skip", skip, "0 <= X < t_end");
+  if (!(lag >= 0)) reject("lag", lag, "X >= 0 (0: one period)");
+  if (!(skin > 0 && skin <= 1)) reject("skin", skin, "0 < X <= 1");
+  if (samples_per_lag < 1) reject("samples_per_lag", samples_per_lag, "1 <= X");
+  if (centroid_per_period < 4) reject("centroid_per_period", centroid_per_period, "4 <= X");
+  if (threads < 0 || threads > 1024) reject("threads", threads, "0 <= X <= 1024");
+  if (lag_seconds() < dt) reject("lag", lag_seconds(), "X >= dt");
+}
+
+std::string DemConfig::physics_key() const {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "v1 N=%d aR=%.17g Fr=%.17g R=%.17g L=%.17g g=%.17g rho=%.17g d=%.17g mw=%.17g "
+                "mt=%.17g ew=%.17g et=%.17g ev=%.17g E=%.17g nu=%.17g rr=%.17g rot=%d wall=%d "
+                "plates=%d dt=%.17g settle=%.17g skip=%.17g lag=%.17g skin=%.17g spl=%d cpp=%d "
+                "seed=%llu",
+                particles, a_over_R, Fr, R, length, g, density, diameter, mu_wall, mu_tablet,
+                e_wall, e_tablet, e_ref_speed, young, poisson, rolling_resistance,
+                rotation ? 1 : 0, static_cast<int>(wall), wall == WallKind::Plates ? plates : 0,
+                dt, settle, skip, lag, skin, samples_per_lag, centroid_per_period,
+                static_cast<unsigned long long>(seed));
+  return buf;
+}
+
+}  // namespace vibrocoat::dem

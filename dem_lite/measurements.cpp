@@ -1,0 +1,251 @@
+#include "dem_lite/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "dem_lite/binary_io.hpp"
+
+namespace vibrocoat::dem {
+
+Measurements::Measurements(const DemConfig& cfg, int particles)
+    : dt_(cfg.dt), R_(cfg.R), near_(cfg.diameter), n_(particles) {
+  skip_steps_ = std::llround(cfg.settle / cfg.dt) + std::llround(cfg.skip / cfg.dt);
+  const std::int64_t lag_steps = std::max<std::int64_t>(1, std::llround(cfg.lag_seconds() / cfg.dt));
+  sample_every_ = std::max<std::int64_t>(1, lag_steps / cfg.samples_per_lag);
+  lag_samples_ = static_cast<int>(std::max<std::int64_t>(1, std::llround(
+      static_cast<double>(lag_steps) / static_cast<double>(sample_every_))));
+  lag_ = static_cast<double>(lag_samples_ * sample_every_) * cfg.dt;
+  centroid_every_ = std::max<std::int64_t>(
+      1, std::llround(cfg.period() / cfg.dt / cfg.centroid_per_period));
+  phi_.assign(static_cast<size_t>(lag_samples_ + 1) * n_, 0.0);
+  near_wall_.assign(phi_.size(), 0);
+}
+
+void Measurements::observe(const World& world) {
+  const std::int64_t s = world.step_count() - skip_steps_;
+  if (s < 0) return;
+  const bool omega_due = s % sample_every_ == 0, centroid_due = s % centroid_every_ == 0;
+  if (!omega_due && !centroid_due) return;
+  const DrumState drum = world.drum();
+  const ParticleArrays& p = world.particles();
+  const double tau = world.vibration_time();
+  if (centroid_due) {
+    double y = 0, yd = 0;
+    for (int i = 0; i < n_; ++i) {
+      y += p.y[i];
+      yd += drum.to_drum({p.x[i], p.y[i], 0}).y;
+    }
+    centroid_.push_back({tau, y / n_, yd / n_});
+  }
+  if (!omega_due) return;
+  const int slots = lag_samples_ + 1;
+  const size_t cur = static_cast<size_t>(taken_ % slots) * n_;
+  const size_t prev = static_cast<size_t>((taken_ + slots - 1) % slots) * n_;
+  const double pi = std::numbers::pi;
+  for (int i = 0; i < n_; ++i) {
+    const Vec3 d = drum.to_drum({p.x[i], p.y[i], 0});
+    double phi = polar_angle(d, R_);
+    if (taken_ > 0) {  // unwrap against the previous sample
+      const double before = phi_[prev + i];
+      double jump = phi - std::remainder(before, 2.0 * pi);
+      jump = std::remainder(jump, 2.0 * pi);
+      phi = before + jump;
+    }
+    phi_[cur + i] = phi;
+    near_wall_[cur + i] = world.wall().distance({p.x[i], p.y[i], p.z[i]}, drum) <= near_ ? 1 : 0;
+  }
+  if (taken_ >= lag_samples_) {
+    const size_t old = static_cast<size_t>((taken_ - lag_samples_) % slots) * n_;
+    const double t0 = tau - lag_;
+    for (int i = 0; i < n_; ++i)
+      if (near_wall_[old + i]) samples_.push_back({t0, i, (phi_[cur + i] - phi_[old + i]) / lag_});
+  }
+  ++taken_;
+}
+
+void Measurements::save(std::string& out) const {
+  bin::put(out, taken_);
+  bin::put_vec(out, phi_);
+  bin::put_vec(out, near_wall_);
+  bin::put_vec(out, samples_);
+  bin::put_vec(out, centroid_);
+}
+
+void Measurements::load(const std::string& in, size_t& pos) {
+  taken_ = bin::get<std::int64_t>(in, pos);
+  auto phi = bin::get_vec<double>(in, pos);
+  auto near = bin::get_vec<std::uint8_t>(in, pos);
+  if (phi.size() != phi_.size() || near.size() != near_wall_.size())
+    throw std::runtime_error("checkpoint measurement state does not match the configuration");
+  phi_ = std::move(phi);
+  near_wall_ = std::move(near);
+  samples_ = bin::get_vec<OmegaSample>(in, pos);
+  centroid_ = bin::get_vec<CentroidSample>(in, pos);
+}
+
+Moments moments(const std::vector<double>& v) {
+  Moments m;
+  m.n = static_cast<long>(v.size());
+  if (m.n == 0) return m;
+  double s = 0;
+  for (double x : v) s += x;
+  m.mean = s / m.n;
+  double m2 = 0, m3 = 0, m4 = 0;
+  for (double x : v) {
+    const double d = x - m.mean, d2 = d * d;
+    m2 += d2;
+    m3 += d2 * d;
+    m4 += d2 * d2;
+  }
+  m2 /= m.n;
+  m3 /= m.n;
+  m4 /= m.n;
+  m.std = m.n > 1 ? std::sqrt(m2 * m.n / (m.n - 1)) : 0.0;
+  if (m2 > 0) {
+    m.skewness = m3 / std::pow(m2, 1.5);
+    m.excess_kurtosis = m4 / (m2 * m2) - 3.0;
+  }
+  return m;
+}
+
+double sarle_coefficient(const std::vector<double>& v) {
+  const Moments m = moments(v);
+  const double n = static_cast<double>(m.n);
+  if (n < 4) return 0;
+  // Bias-corrected sample skewness and excess kurtosis (as in SAS / Pfister et al. 2013).
+  const double g = m.skewness * std::sqrt(n * (n - 1)) / (n - 2);
+  const double k = ((n + 1) * m.excess_kurtosis + 6) * (n - 1) / ((n - 2) * (n - 3));
+  return (g * g + 1) / (k + 3 * (n - 1) * (n - 1) / ((n - 2) * (n - 3)));
+}
+
+MixtureFit fit_two_gaussians(const std::vector<double>& v) {
+  MixtureFit f;
+  const Moments m = moments(v);
+  const double n = static_cast<double>(v.size());
+  const double log2pi = std::log(2.0 * std::numbers::pi);
+  if (v.size() < 5 || m.std == 0) return f;
+  double ll1 = 0;
+  const double var = m.std * m.std;
+  for (double x : v) ll1 += -0.5 * (log2pi + std::log(var) + (x - m.mean) * (x - m.mean) / var);
+  f.bic1 = -2 * ll1 + 2 * std::log(n);
+  // EM from a deterministic start: the halves below and above the median.
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t half = sorted.size() / 2;
+  auto part = [&](size_t a, size_t b, double& mu, double& sd) {
+    double s = 0, s2 = 0;
+    for (size_t i = a; i < b; ++i) s += sorted[i];
+    mu = s / (b - a);
+    for (size_t i = a; i < b; ++i) s2 += (sorted[i] - mu) * (sorted[i] - mu);
+    sd = std::sqrt(std::max(s2 / (b - a), 1e-6 * var));
+  };
+  double w = 0.5, mu1, s1, mu2, s2;
+  part(0, half, mu1, s1);
+  part(half, sorted.size(), mu2, s2);
+  double ll2 = -1e300;
+  std::vector<double> resp(v.size());
+  for (int it = 0; it < 500; ++it) {
+    double ll = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const double a = w * std::exp(-0.5 * (v[i] - mu1) * (v[i] - mu1) / (s1 * s1)) / s1;
+      const double b = (1 - w) * std::exp(-0.5 * (v[i] - mu2) * (v[i] - mu2) / (s2 * s2)) / s2;
+      const double tot = std::max(a + b, 1e-300);
+      resp[i] = a / tot;
+      ll += std::log(tot) - 0.5 * log2pi;
+    }
+    double r1 = 0, x1 = 0, x2 = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      r1 += resp[i];
+      x1 += resp[i] * v[i];
+      x2 += (1 - resp[i]) * v[i];
+    }
+    const double r2 = n - r1;
+    if (r1 < 1 || r2 < 1) break;
+    mu1 = x1 / r1;
+    mu2 = x2 / r2;
+    double q1 = 0, q2 = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      q1 += resp[i] * (v[i] - mu1) * (v[i] - mu1);
+      q2 += (1 - resp[i]) * (v[i] - mu2) * (v[i] - mu2);
+    }
+    s1 = std::sqrt(std::max(q1 / r1, 1e-6 * var));
+    s2 = std::sqrt(std::max(q2 / r2, 1e-6 * var));
+    w = r1 / n;
+    const bool converged = std::fabs(ll - ll2) < 1e-9 * std::fabs(ll);
+    ll2 = ll;
+    if (converged) break;
+  }
+  f.weight1 = w;
+  f.mean1 = mu1;
+  f.std1 = s1;
+  f.mean2 = mu2;
+  f.std2 = s2;
+  f.bic2 = -2 * ll2 + 5 * std::log(n);
+  f.ashman_d = std::sqrt(2.0) * std::fabs(mu1 - mu2) / std::sqrt(s1 * s1 + s2 * s2);
+  return f;
+}
+
+Bimodality bimodality(const std::vector<double>& v) {
+  Bimodality b;
+  b.statistic = "ashman_d_of_bic_preferred_2_gaussian_mixture";
+  b.sarle = sarle_coefficient(v);
+  b.fit = fit_two_gaussians(v);
+  const bool two = b.fit.bic1 - b.fit.bic2 > 10.0;
+  const double wmin = std::min(b.fit.weight1, 1 - b.fit.weight1);
+  b.value = two ? b.fit.ashman_d : 0.0;
+  b.bimodal = two && b.fit.ashman_d > 2.0 && wmin > 0.05;
+  return b;
+}
+
+Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period) {
+  Subharmonic s;
+  if (c.size() < 8) return s;
+  const double t0 = c.front().t;
+  const long pairs = static_cast<long>((c.back().t - t0) / (2 * period));
+  s.periods = 2 * pairs;
+  if (pairs < 1) return s;
+  const double t_stop = t0 + 2 * pairs * period - 1e-12;
+  size_t n = 0;
+  double mean = 0, mean_d = 0;
+  for (const auto& q : c) {
+    if (q.t > t_stop) break;
+    mean += q.y;
+    mean_d += q.y_drum;
+    ++n;
+  }
+  mean /= n;
+  mean_d /= n;
+  const double w = 2 * std::numbers::pi / period;
+  std::complex<double> half{}, full{}, half_d{}, full_d{};
+  for (size_t k = 0; k < n; ++k) {
+    const double t = c[k].t - t0;
+    const std::complex<double> eh = std::polar(1.0, -0.5 * w * t), ef = std::polar(1.0, -w * t);
+    half += (c[k].y - mean) * eh;
+    full += (c[k].y - mean) * ef;
+    half_d += (c[k].y_drum - mean_d) * eh;
+    full_d += (c[k].y_drum - mean_d) * ef;
+  }
+  s.amp_half = 2.0 * std::abs(half) / n;
+  s.amp_full = 2.0 * std::abs(full) / n;
+  s.ratio = s.amp_full > 0 ? s.amp_half / s.amp_full : 0;
+  s.ratio_drum_frame = std::abs(full_d) > 0 ? std::abs(half_d) / std::abs(full_d) : 0;
+  // Stroboscopic: the sample nearest each period start.
+  std::vector<double> strobe;
+  size_t k = 0;
+  for (long m = 0; m < s.periods; ++m) {
+    const double target = t0 + m * period;
+    while (k + 1 < n && std::fabs(c[k + 1].t - target) < std::fabs(c[k].t - target)) ++k;
+    strobe.push_back(c[k].y);
+  }
+  const Moments ms = moments(strobe);
+  double alt = 0;
+  for (size_t m = 0; m < strobe.size(); ++m) alt += (m % 2 ? -1.0 : 1.0) * (strobe[m] - ms.mean);
+  alt /= strobe.size();
+  const double pop_std = ms.std * std::sqrt((ms.n - 1.0) / ms.n);  // population std
+  s.strobe_alternation = pop_std > 0 ? std::fabs(alt) / pop_std : 0;
+  return s;
+}
+
+}  // namespace vibrocoat::dem

@@ -1,0 +1,100 @@
+/// Measurements of a DEM run (INTERFACE.md dem outputs).
+///
+/// omega_circ (the article's Eq. 40, MODEL.md): every `sample_every` steps after `skip`, each
+/// tablet's polar angle phi about the drum centre in the drum frame is recorded (unwrapped);
+/// a tablet whose centre is within one diameter of the wall at time t gives the sample
+/// (phi(t + lag) - phi(t)) / lag, lag = samples_per_lag * sample_every * dt (default one period).
+/// Positive omega_circ is circulation toward increasing psi (MODEL.md).
+///
+/// Period-2 bed motion: the bed centroid's height (inertial frame, and in the drum frame) is
+/// sampled centroid_per_period times per vibration period; its Fourier amplitudes at f/2 and f give
+/// the subharmonic ratio, and its stroboscopic sequence (one value per period) an alternation index.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem_lite/world.hpp"
+
+namespace vibrocoat::dem {
+
+struct OmegaSample {
+  double t;        // vibration time of the first position (s)
+  std::int64_t particle;  // 64-bit: no padding bytes in checkpoints
+  double omega;    // rad/s
+};
+
+struct CentroidSample {
+  double t;        // vibration time (s)
+  double y;        // centroid height, inertial frame (m)
+  double y_drum;   // centroid height in the drum frame (m)
+};
+
+class Measurements {
+ public:
+  Measurements() = default;
+  Measurements(const DemConfig& cfg, int particles);
+
+  /// Called after every step; samples when the step is due.
+  void observe(const World& world);
+
+  const std::vector<OmegaSample>& omega_samples() const { return samples_; }
+  const std::vector<CentroidSample>& centroid() const { return centroid_; }
+  std::int64_t sample_every() const { return sample_every_; }
+  int lag_samples() const { return lag_samples_; }
+  double lag() const { return lag_; }
+
+  void save(std::string& out) const;
+  void load(const std::string& in, size_t& pos);
+
+ private:
+  double dt_ = 0, R_ = 0, near_ = 0, lag_ = 0;
+  std::int64_t skip_steps_ = 0, sample_every_ = 1, centroid_every_ = 1;
+  int lag_samples_ = 1, n_ = 0;
+  std::int64_t taken_ = 0;  // phi samples taken so far
+  std::vector<double> phi_;        // (lag_samples + 1) x n ring of unwrapped angles
+  std::vector<std::uint8_t> near_wall_;  // same ring: within one diameter of the wall
+  std::vector<OmegaSample> samples_;
+  std::vector<CentroidSample> centroid_;
+};
+
+struct Moments {
+  long n = 0;
+  double mean = 0, std = 0, skewness = 0, excess_kurtosis = 0;
+};
+Moments moments(const std::vector<double>& v);
+
+/// Sarle's bimodality coefficient b = (g^2 + 1) / (k + 3 (n-1)^2 / ((n-2)(n-3))) with sample
+/// skewness g and excess kurtosis k; b > 5/9 (the uniform distribution's value) suggests bimodality.
+double sarle_coefficient(const std::vector<double>& v);
+
+/// Two-component 1-D Gaussian mixture by EM against one Gaussian.
+struct MixtureFit {
+  double weight1 = 0, mean1 = 0, std1 = 0, mean2 = 0, std2 = 0;
+  double bic1 = 0, bic2 = 0;  // BIC of one and of two components
+  double ashman_d = 0;        // |m1 - m2| sqrt(2) / sqrt(s1^2 + s2^2): > 2 separates the modes
+};
+MixtureFit fit_two_gaussians(const std::vector<double>& v);
+
+struct Bimodality {
+  std::string statistic;  // how the verdict was reached
+  double value = 0;       // Ashman's D of the BIC-preferred mixture (0 if one component wins)
+  double sarle = 0;
+  MixtureFit fit;
+  bool bimodal = false;
+};
+/// Verdict: bimodal when BIC prefers two components (by more than 10) and they are separated
+/// (Ashman's D > 2, both weights > 5%).
+Bimodality bimodality(const std::vector<double>& v);
+
+struct Subharmonic {
+  double ratio = 0;             // |Y(f/2)| / |Y(f)|, inertial centroid height
+  double ratio_drum_frame = 0;  // the same for the drum-frame height
+  double amp_half = 0, amp_full = 0;  // m
+  double strobe_alternation = 0;  // |mean (-1)^n (y_n - mean)| / std(y_n) of the once-per-period
+                                  // heights: ~1 for period-2 motion, ~n^(-1/2) for period 1
+  long periods = 0;              // whole periods used
+};
+Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period);
+
+}  // namespace vibrocoat::dem

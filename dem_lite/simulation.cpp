@@ -1,0 +1,81 @@
+#include "dem_lite/simulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "dem_lite/binary_io.hpp"
+
+namespace vibrocoat::dem {
+namespace {
+constexpr char kMagic[8] = {'V', 'C', 'D', 'E', 'M', 'C', 'K', 'P'};
+}
+
+Simulation::Simulation(const DemConfig& cfg)
+    : cfg_(cfg), world_(cfg), meas_(cfg, cfg.particles) {
+  total_steps_ = world_.settle_steps() + std::llround(cfg.t_end / cfg.dt);
+}
+
+void Simulation::start() { world_.insert(); }
+
+std::int64_t Simulation::advance(std::int64_t max_steps) {
+  std::int64_t k = 0;
+  for (; k < max_steps && !done(); ++k) {
+    world_.step();
+    meas_.observe(world_);
+  }
+  return k;
+}
+
+RunSummary Simulation::summarize() const {
+  RunSummary s;
+  std::vector<double> w;
+  w.reserve(meas_.omega_samples().size());
+  for (const auto& q : meas_.omega_samples()) w.push_back(q.omega);
+  const Moments m = moments(w);
+  s.omega_mean = m.mean;
+  s.omega_std = m.std;
+  s.samples = m.n;
+  s.omega_normalized_mean = m.mean / std::sqrt(cfg_.g / cfg_.R);
+  s.lag = meas_.lag();
+  s.bimodality = bimodality(w);
+  s.subharmonic = subharmonic(meas_.centroid(), cfg_.period());
+  s.max_impact_speed = world_.max_impact_speed();
+  const ContactLaw& tl = world_.tablet_law();
+  if (s.max_impact_speed > 0) {
+    s.contact_time_at_max =
+        hertz_contact_time(tl.m_eff, tl.r_eff, effective_young(cfg_.young, cfg_.poisson),
+                           s.max_impact_speed);
+    s.steps_per_contact = s.contact_time_at_max / cfg_.dt;
+    s.dt_too_coarse = s.steps_per_contact < kMinStepsPerContact;
+  }
+  s.restitution_check_tablet = integrate_collision(tl, cfg_.e_ref_speed).restitution;
+  s.restitution_check_wall = integrate_collision(world_.wall_law(), cfg_.e_ref_speed).restitution;
+  return s;
+}
+
+std::string Simulation::checkpoint() const {
+  std::string out(kMagic, sizeof kMagic);
+  bin::put(out, kCheckpointVersion);
+  bin::put_str(out, cfg_.physics_key());
+  world_.save(out);
+  meas_.save(out);
+  return out;
+}
+
+void Simulation::restore(const std::string& data) {
+  if (data.size() < sizeof kMagic || data.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
+    throw std::runtime_error("not a dem_lite checkpoint");
+  size_t pos = sizeof kMagic;
+  const auto version = bin::get<std::uint32_t>(data, pos);
+  if (version != kCheckpointVersion)
+    throw std::runtime_error("checkpoint version " + std::to_string(version) +
+                             " is not the supported version " +
+                             std::to_string(kCheckpointVersion));
+  const std::string key = bin::get_str(data, pos);
+  if (key != cfg_.physics_key())
+    throw std::runtime_error("checkpoint was written with other parameters: " + key);
+  world_.load(data, pos);
+  meas_.load(data, pos);
+}
+
+}  // namespace vibrocoat::dem

@@ -1,0 +1,57 @@
+/// A whole DEM run: insertion, settling (drum at rest), vibration, measurements, checkpoints.
+/// The caller drives it in chunks of steps (the app prints progress and writes files between
+/// chunks); chunking never changes the result.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dem_lite/measurements.hpp"
+#include "dem_lite/world.hpp"
+
+namespace vibrocoat::dem {
+
+/// Checkpoint format version; a checkpoint of another version is refused.
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct RunSummary {
+  double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;
+  long samples = 0;
+  Bimodality bimodality;
+  Subharmonic subharmonic;
+  double max_impact_speed = 0;     // m/s
+  double contact_time_at_max = 0;  // elastic Hertz duration of a tablet pair at that speed (s)
+  double steps_per_contact = 0;    // contact_time_at_max / dt
+  bool dt_too_coarse = false;      // fewer than kMinStepsPerContact steps per contact
+  double restitution_check_tablet = 0, restitution_check_wall = 0;  // calibration at v_ref
+};
+inline constexpr double kMinStepsPerContact = 25.0;
+
+class Simulation {
+ public:
+  explicit Simulation(const DemConfig& cfg);
+  /// Inserts the particles (seeded).
+  void start();
+  /// Runs at most `max_steps` steps (fewer at the end); returns the steps run.
+  std::int64_t advance(std::int64_t max_steps);
+  bool done() const { return world_.step_count() >= total_steps_; }
+  std::int64_t total_steps() const { return total_steps_; }
+
+  const World& world() const { return world_; }
+  World& world() { return world_; }
+  const Measurements& measurements() const { return meas_; }
+  RunSummary summarize() const;
+
+  /// Versioned binary checkpoint of the whole run state.
+  std::string checkpoint() const;
+  /// Restores a checkpoint; throws std::runtime_error if its version or physics differ.
+  void restore(const std::string& data);
+
+ private:
+  DemConfig cfg_;
+  World world_;
+  Measurements meas_;
+  std::int64_t total_steps_ = 0;
+};
+
+}  // namespace vibrocoat::dem

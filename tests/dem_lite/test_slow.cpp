@@ -1,0 +1,50 @@
+// Long DEM runs (ctest label "slow"): the default 800-tablet scene.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "dem_lite/simulation.hpp"
+
+using namespace vibrocoat::dem;
+
+TEST_SUITE("dem_lite slow") {
+
+TEST_CASE("the 800-tablet bed at Fr 3, a/R 0.03 circulates toward increasing psi and stays in the drum") {
+  DemConfig cfg;  // Table II defaults
+  cfg.t_end = 0.6;
+  cfg.skip = 0.2;
+  cfg.threads = 2;
+  Simulation sim(cfg);
+  sim.start();
+  double worst = 0;
+  while (!sim.done()) {
+    sim.advance(5000);
+    const World& w = sim.world();
+    const auto& p = w.particles();
+    for (int i = 0; i < w.size(); ++i)
+      worst = std::fmax(worst, w.radius() - w.wall().distance({p.x[i], p.y[i], p.z[i]}, w.drum()));
+  }
+  const RunSummary s = sim.summarize();
+  CHECK(worst < 0.02 * cfg.radius());
+  CHECK(s.samples > 1000);
+  CHECK(s.omega_mean > 0.2);  // rad/s; the article's DEM gives order 1 rad/s here
+  CHECK_FALSE(s.dt_too_coarse);
+}
+
+TEST_CASE("below Fr 1 the bed does not circulate") {
+  DemConfig cfg;
+  cfg.particles = 300;
+  cfg.Fr = 0.8;
+  cfg.settle = 0.2;
+  cfg.t_end = 0.6;
+  cfg.skip = 0.2;
+  cfg.threads = 2;
+  Simulation sim(cfg);
+  sim.start();
+  sim.advance(sim.total_steps());
+  const RunSummary s = sim.summarize();
+  CHECK(s.samples > 100);
+  CHECK(std::fabs(s.omega_mean) < 0.05);
+}
+
+}  // TEST_SUITE

@@ -1,0 +1,211 @@
+// Whole-world properties: energy conservation, confinement, determinism, checkpoint-resume,
+// parameter validation.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/dem_lite/dem_test_util.hpp"
+
+using namespace vibrocoat::dem;
+using namespace vibrocoat::dem::testing;
+
+namespace {
+
+/// The vibrocoat executable under test (ctest sets VIBROCOAT_BIN), or "" when it is not built.
+std::string cli_binary() {
+  const char* bin = std::getenv("VIBROCOAT_BIN");
+  if (bin && std::filesystem::exists(bin)) return bin;
+  MESSAGE("VIBROCOAT_BIN not built; CLI check skipped");
+  return "";
+}
+
+}  // namespace
+
+TEST_SUITE("dem_lite world") {
+
+TEST_CASE("energy is conserved to 1e-4 of the kinetic energy with damping and friction off") {
+  DemConfig cfg = small_config(150);
+  cfg.e_tablet = cfg.e_wall = 1.0;
+  cfg.mu_tablet = cfg.mu_wall = 0.0;
+  cfg.settle = 10.0;  // the drum stays still
+  World w(cfg);
+  w.insert();
+  // Throw the bed: every tablet gets 0.5 m/s downward on top of the insertion jitter.
+  for (auto& v : w.particles().vy) v -= 0.5;
+  w.prepare();
+  const double e0 = w.energy().total();
+  double worst = 0, ekin_max = 0;
+  long contacts = 0;
+  for (int k = 0; k < 40000; ++k) {  // 0.08 s: the bed hits the wall and splashes
+    w.step();
+    if (k % 200 == 0) {
+      const Energy e = w.energy();
+      worst = std::fmax(worst, std::fabs(e.total() - e0));
+      ekin_max = std::fmax(ekin_max, e.kinetic);
+      contacts += w.pair_contacts();
+    }
+  }
+  CHECK(contacts > 100);
+  CHECK(worst < 1e-4 * ekin_max);
+}
+
+TEST_CASE("no tablet leaves the drum in a vibrating run at Fr 5") {
+  DemConfig cfg = small_config(200);
+  cfg.Fr = 5;
+  cfg.settle = 0.05;
+  cfg.t_end = 0.15;
+  Simulation sim(cfg);
+  sim.start();
+  double worst_overlap = 0;
+  while (!sim.done()) {
+    sim.advance(100);
+    const World& w = sim.world();
+    const auto& p = w.particles();
+    for (int i = 0; i < w.size(); ++i) {
+      const double dist = w.wall().distance({p.x[i], p.y[i], p.z[i]}, w.drum());
+      REQUIRE(std::isfinite(dist));
+      worst_overlap = std::fmax(worst_overlap, w.radius() - dist);
+    }
+  }
+  CHECK(worst_overlap < 0.02 * cfg.radius());  // the deepest wall overlap stays Hertzian-small
+  CHECK(sim.world().max_impact_speed() > 0.1);  // the bed did move
+}
+
+TEST_CASE("a run is bit-identical for a fixed seed and thread count, and differs for another seed") {
+  for (int threads : {1, 2}) {
+    DemConfig cfg = small_config(120);
+    cfg.threads = threads;
+    cfg.settle = 0.01;
+    cfg.t_end = 0.01;
+    Simulation a(cfg), b(cfg);
+    a.start();
+    b.start();
+    a.advance(a.total_steps());
+    b.advance(b.total_steps());
+    CHECK(a.checkpoint() == b.checkpoint());
+    cfg.seed = 2;
+    Simulation c(cfg);
+    c.start();
+    c.advance(c.total_steps());
+    CHECK(c.world().particles().x != a.world().particles().x);
+  }
+}
+
+TEST_CASE("checkpoint then resume equals the uninterrupted run bit for bit") {
+  DemConfig cfg = small_config(120);
+  cfg.settle = 0.01;
+  cfg.Fr = 4;
+  SUBCASE("1 thread, 0.08 s with omega samples") { cfg.threads = 1; cfg.t_end = 0.08; }
+  SUBCASE("2 threads, 0.01 s") { cfg.threads = 2; cfg.t_end = 0.01; cfg.skip = 0; }
+  Simulation full(cfg);
+  full.start();
+  full.advance(full.total_steps());
+
+  Simulation first(cfg);
+  first.start();
+  first.advance(full.total_steps() / 2 + 17);
+  const std::string saved = first.checkpoint();
+  Simulation resumed(cfg);
+  resumed.restore(saved);
+  resumed.advance(resumed.total_steps());
+  REQUIRE(resumed.done());
+  CHECK(resumed.checkpoint() == full.checkpoint());
+  CHECK(resumed.measurements().omega_samples().size() == full.measurements().omega_samples().size());
+  if (cfg.t_end > 2 * cfg.period()) CHECK(resumed.measurements().omega_samples().size() > 0);
+
+  DemConfig other = cfg;
+  other.mu_wall = 0.5;
+  Simulation wrong(other);
+  CHECK_THROWS_AS(wrong.restore(saved), std::runtime_error);
+  CHECK_THROWS_AS(wrong.restore(saved.substr(0, saved.size() / 2)), std::runtime_error);
+}
+
+TEST_CASE("out-of-range parameters are rejected with the key and the allowed range") {
+  auto rejects = [](auto mutate, const char* key) {
+    DemConfig c;
+    mutate(c);
+    try {
+      c.validate();
+      return false;
+    } catch (const ConfigError& e) {
+      return std::string(e.what()).find(key) != std::string::npos &&
+             std::string(e.what()).find("allowed") != std::string::npos;
+    }
+  };
+  CHECK(rejects([](DemConfig& c) { c.particles = 0; }, "particles"));
+  CHECK(rejects([](DemConfig& c) { c.e_wall = 1.5; }, "e_wall"));
+  CHECK(rejects([](DemConfig& c) { c.dt = -1; }, "dt"));
+  CHECK(rejects([](DemConfig& c) { c.a_over_R = 0.6; }, "a_over_R"));
+  CHECK(rejects([](DemConfig& c) { c.length = 0.01; }, "length"));
+  CHECK(rejects([](DemConfig& c) { c.skip = 5; }, "skip"));
+  CHECK(rejects([](DemConfig& c) { c.mu_wall = -0.1; }, "mu_wall"));
+  DemConfig too_many;
+  too_many.particles = 5000;
+  World w(too_many);
+  CHECK_THROWS_AS(w.insert(), ConfigError);
+}
+
+TEST_CASE("vibrocoat dem rejects bad values with exit status 2 naming the source") {
+  const std::string bin = cli_binary();
+  if (bin.empty()) return;
+  const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_badinput";
+  std::filesystem::create_directories(dir);
+  const auto scene = dir / "bad.toml";
+  std::ofstream(scene) << "kind = \"dem\"\nparticles = 10\nmu_wall = -0.5\n";
+  const auto log = dir / "stderr.txt";
+  auto run = [&](const std::string& args) {
+    const std::string cmd = bin + " " + args + " --out " + (dir / "out").string() +
+                            " >/dev/null 2>" + log.string();
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  auto log_text = [&] {
+    std::ifstream in(log);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK(run("dem --particles 0") == 2);
+  CHECK(log_text().find("particles") != std::string::npos);
+  CHECK(run("dem " + scene.string()) == 2);
+  CHECK(log_text().find("bad.toml:3") != std::string::npos);
+  CHECK(run("run " + scene.string()) == 2);
+  CHECK(run("dem --wall sphere") == 2);
+  CHECK(run("dem --e-tablet 1.5") == 2);
+  CHECK(!std::filesystem::exists(dir / "out" / "summary.json"));
+}
+
+}  // TEST_SUITE
+
+TEST_SUITE("dem_lite cli") {
+
+TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an uninterrupted run") {
+  const std::string bin = cli_binary();
+  if (bin.empty()) return;
+  const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_resume";
+  std::filesystem::remove_all(dir);
+  const std::string common = bin +
+                             " dem --particles 100 --settle 0.02 --skip 0 --threads 1 --no-plot "
+                             "--quiet --snapshot-interval 0 --checkpoint-interval 0.01 ";
+  auto run = [](const std::string& cmd) { return std::system((cmd + " >/dev/null").c_str()); };
+  REQUIRE(run(common + "--t-end 0.08 --out " + (dir / "full").string()) == 0);
+  // "Interrupted" at t_end 0.03, then resumed to 0.08 (t_end may grow on resume).
+  REQUIRE(run(common + "--t-end 0.03 --out " + (dir / "part").string()) == 0);
+  REQUIRE(run(common + "--t-end 0.08 --resume --out " + (dir / "part").string()) == 0);
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = slurp(dir / "full" / "omega_samples.csv");
+  CHECK(a.size() > 100);
+  CHECK(a == slurp(dir / "part" / "omega_samples.csv"));
+  CHECK(slurp(dir / "full" / "centroid.csv") == slurp(dir / "part" / "centroid.csv"));
+  // A different physics parameter refuses to resume (exit 2).
+  const int rc = std::system((common + "--t-end 0.08 --mu-wall 0.3 --resume --out " +
+                              (dir / "part").string() + " >/dev/null 2>&1").c_str());
+  CHECK((WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) == 2);
+}
+
+}  // TEST_SUITE
