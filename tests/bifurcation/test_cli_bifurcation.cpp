@@ -1,0 +1,83 @@
+// `vibrocoat bifurcation` end to end (INTERFACE.md): the output files and their columns, the
+// flat-wall period doubling in bifurcations.json, exit 2 on bad input with no output written.
+// Needs the vibrocoat executable (VIBROCOAT_BIN, set by ctest); skipped without it.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(std::getenv("VIBROCOAT_BIN")) + " " + args +
+                          " >/dev/null 2>/dev/null";
+  return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
+bool have_binary() {
+  const char* bin = std::getenv("VIBROCOAT_BIN");
+  return bin != nullptr && fs::exists(bin);
+}
+
+}  // namespace
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("vibrocoat bifurcation --model flat writes the contract's files and finds the period "
+          "doubling at sqrt(4 + pi^2)") {
+  if (!have_binary()) {
+    MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
+    return;
+  }
+  const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  REQUIRE(run("bifurcation --model flat --from 2 --to 5 --grid-points 61 --boundary-points 0 "
+              "--no-plot --threads 1 --out " + out.string()) == 0);
+  const std::string diagram = read(out / "orbit_diagram.csv");
+  CHECK(diagram.rfind("param,value,section_phase", 0) == 0);
+  const std::string branches = read(out / "branches.csv");
+  CHECK(branches.rfind("branch,param,period,stable,max_abs_multiplier", 0) == 0);
+  const std::string json = read(out / "bifurcations.json");
+  CHECK(json.front() == '[');
+  const auto at = json.find("\"type\": \"period_doubling\"");
+  REQUIRE(at != std::string::npos);
+  const auto v = json.find("\"value\": ", at);
+  REQUIRE(v != std::string::npos);
+  const double value = std::strtod(json.c_str() + v + 9, nullptr);
+  CHECK(std::abs(value - std::sqrt(4 + std::numbers::pi * std::numbers::pi)) < 1e-8);
+  CHECK(json.find("\"converged\": true", at) != std::string::npos);
+  CHECK(json.find("\"method\": ", at) != std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
+  if (!have_binary()) {
+    MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
+    return;
+  }
+  const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_bad_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  CHECK(run("bifurcation --psi-star 3 --out " + out.string()) == 2);
+  CHECK(run("bifurcation --model flat --param a-over-R --out " + out.string()) == 2);
+  CHECK(run("bifurcation --section sideways --out " + out.string()) == 2);
+  CHECK_FALSE(fs::exists(out / "bifurcations.json"));
+}
+
+}  // TEST_SUITE
