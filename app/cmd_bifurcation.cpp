@@ -8,7 +8,8 @@
 //   from, to       range of param       default 1, 8 for Fr; 0.005, 0.08 for a-over-R
 //   section        strobe | liftoff | impact | frozen   (default frozen for drum, liftoff for
 //                  flat; flat: frozen = liftoff; drum: liftoff and impact are recorded along the
-//                  frozen-position map's returns; strobe: flat only, the gap at strobe_phase)
+//                  frozen-position map's returns; strobe: the gap to the wall at strobe_phase,
+//                  g/omega^2 units for flat, m for drum)
 //   psi_star       wall position of the frozen-position map (rad)
 //   strobe_phase   phase of the stroboscopic section (rad)
 //   grid_points    parameter values of the orbit diagram
@@ -99,10 +100,6 @@ Setup make_setup(const ParamSet& p) {
     throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
                                  "(allowed: Fr; the flat-wall limit has no a/R)",
                                  p.origin("param"), s.param));
-  if (s.model == "drum" && s.section == "strobe")
-    throw InputError(fmt::format("{}: key 'section': value 'strobe' is not allowed with model "
-                                 "drum (allowed: frozen, liftoff, impact)",
-                                 p.origin("section")));
   if (s.model == "drum" && (!std::isinf(s.tablet.mu) ||
                             s.tablet.mu_inf_impact != hybrid::models::MuInfImpact::Stick ||
                             s.tablet.restitution != 0))
@@ -124,6 +121,7 @@ Setup make_setup(const ParamSet& p) {
   bif::DrumMapOptions dm;
   dm.psi_star = p.real("psi_star");
   const double strobe = p.real("strobe_phase");
+  dm.strobe_phase = strobe;
   if (s.model == "flat") {
     s.factory = [strobe] { return std::unique_ptr<bif::PoincareMap>(new bif::FlatWallMap(strobe)); };
     s.boundary_family = [strobe](double) {

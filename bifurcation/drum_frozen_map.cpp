@@ -135,6 +135,23 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   if (request.records) {
     s.records.push_back({SectionKind::Liftoff, wrap_2pi(omega * launch->t.tau), s.drift});
     s.records.push_back({SectionKind::Impact, wrap_2pi(omega * impact->t.tau), s.drift});
+    const double ts0 = start.seconds(T);
+    const double phase_s = wrap_2pi(options_.strobe_phase);
+    double ts = (phase_s + 2 * std::numbers::pi * std::ceil((omega * ts0 - phase_s) /
+                                                               (2 * std::numbers::pi))) / omega;
+    const double tau0 = launch->t.tau;
+    const Vec2 X0 = models::rotate(kin.wall_point(psi_star), kin.theta(tau0));
+    const Vec2 V0 = kin.theta_dot(tau0) * models::perp(X0);
+    for (; ts < t2; ts += T) {
+      double gap = 0;
+      if (ts > t0 && ts < t1) {
+        const double sf = ts - t0;
+        const Vec2 xi = X0 + sf * V0 + (0.5 * sf * sf) * Vec2{0.0, -kin.g()};
+        const Vec2 r = xi - kin.centre(ts);
+        gap = kin.R() - std::sqrt(dot(r, r));
+      }
+      s.records.push_back({SectionKind::Strobe, phase_s, gap});
+    }
   }
   if (request.jacobian) {
     const double waited = t0 - start.seconds(T);

@@ -19,6 +19,10 @@
 /// dP/dlambda (Fr, a/R) is a central difference (kParamDifferenceStep); the tests check dP/dphi
 /// against differences.
 ///
+/// Records (orbit diagrams): the lift-off and impact phases with the drift, and at each
+/// crossing of omega t = strobe_phase the tablet's gap to the wall (m; 0 at rest), from the
+/// launch point and velocity of the flight (the parabola) and the drum's centre at that time.
+///
 /// Signature "F<R|S>[A]": relaunched at once (R) or rested (S); A marks a return with an event
 /// the model flags ambiguous (MODEL.md's singular lift-off high on the side wall).
 #pragma once
@@ -39,6 +43,7 @@ enum class DrumParameter { Fr, AOverR };
 struct DrumMapOptions {
   double psi_star = 0.0;
   double max_cycles = 200;  // a return longer than this fails (MapError)
+  double strobe_phase = 0.0;  // stroboscopic records: the gap to the wall (m) at this phase
   double rtol = 1e-10, atol = 1e-12;  // of the analytic backend's ODE part (unused for mu = inf)
 };
 

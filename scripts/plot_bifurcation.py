@@ -98,7 +98,7 @@ def main(d):
                 mfc="none" if m != "x" else c, mew=1.5, label=None if lab in shown else lab)
         shown.add(lab)
     ax.set_xlabel(pname)
-    ax.set_ylabel({"strobe": "gap at the strobe phase (g/omega^2)", "impact": "impact phase (rad)"}
+    ax.set_ylabel({"strobe": "gap at the strobe phase (flat: g/omega^2, drum: m)", "impact": "impact phase (rad)"}
                   .get(section, "lift-off phase omega t mod 2 pi (rad)"))
     if not strobe:
         ax.set_ylim(0, 2 * math.pi)

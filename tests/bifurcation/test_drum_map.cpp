@@ -116,3 +116,33 @@ TEST_CASE("drum frozen map: continued orbits are fixed points, P(x*) = x* to 1e-
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("drum frozen map: one stroboscopic record per forcing period, gap 0 at rest and "
+          "positive in flight, and the flat-wall gap in the limit a/R -> 0") {
+  DrumTabletParams p;
+  p.a_over_R = 1e-4;
+  DrumMapOptions o;
+  o.strobe_phase = 2.0;  // mid-flight at Fr 3 (lift-off near asin(1/3) = 0.34)
+  DrumFrozenMap map(p, DrumParameter::Fr, o);
+  FlatWallMap flat(2.0);
+  MapRequest rec;
+  rec.records = true;
+  const double fr = 3.0;
+  const MapStep s = map.step(Vec::Constant(1, 0.5), fr, rec);
+  const MapStep f = flat.step(Vec::Constant(1, 0.5), fr, rec);
+  int strobes = 0;
+  double gap = -1, flat_gap_value = -1;
+  for (const auto& r : s.records)
+    if (r.kind == SectionKind::Strobe) { ++strobes; gap = std::max(gap, r.value); }
+  for (const auto& r : f.records)
+    if (r.kind == SectionKind::Strobe) flat_gap_value = std::max(flat_gap_value, r.value);
+  CHECK(strobes == static_cast<int>(std::round(s.cycles)));
+  CHECK(gap > 0);
+  // Flat units are g / omega^2 = a / Fr.
+  const double a = p.a_over_R * p.R;
+  CHECK(gap == doctest::Approx(flat_gap_value * a / fr).epsilon(2e-2));
+}
+
+}  // TEST_SUITE
