@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -33,29 +34,45 @@ struct BenchArgs {
 
 struct Timed {
   wp::TabletRun run;
-  double seconds_per_run = 0;  // median
+  double seconds_per_run = 0;      // median wall time (steady_clock)
+  double cpu_seconds_per_run = 0;  // median CPU time of this thread
   int repeats = 0;
-  hybrid::BackendStats stats;  // of one run
+  hybrid::BackendStats stats;      // of one run
 };
 
-// One untimed warm-up run, then enough repeats to fill the budget (at least 3), steady_clock.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size();
+  return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
+// One untimed warm-up run, then enough repeats to fill the budget (at least 3).
 Timed time_runs(const wp::DrumTablet& model, hybrid::Backend& backend, const BenchArgs& args) {
   Timed t;
+  std::vector<double> wall, cpu;
   auto once = [&] {
     backend.reset_stats();
+    const double c0 = thread_cpu_seconds();
     const auto start = std::chrono::steady_clock::now();
     t.run = wp::run_tablet(model, backend, 0.0, kTEnd);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    cpu.push_back(thread_cpu_seconds() - c0);
   };
-  const double warm = once();
+  once();
   t.stats = backend.stats();
-  t.repeats = static_cast<int>(std::clamp(args.budget / std::max(warm, 1e-9), 3.0,
+  t.repeats = static_cast<int>(std::clamp(args.budget / std::max(wall.back(), 1e-9), 3.0,
                                           static_cast<double>(args.max_repeats)));
-  std::vector<double> s;
-  for (int i = 0; i < t.repeats; ++i) s.push_back(once());
-  std::sort(s.begin(), s.end());
-  const size_t m = s.size();
-  t.seconds_per_run = m % 2 ? s[m / 2] : 0.5 * (s[m / 2 - 1] + s[m / 2]);
+  wall.clear();
+  cpu.clear();
+  for (int i = 0; i < t.repeats; ++i) once();
+  t.seconds_per_run = median(wall);
+  t.cpu_seconds_per_run = median(cpu);
   return t;
 }
 
@@ -64,7 +81,7 @@ struct Row {
   std::string backend, method, scene;
   double tolerance = 0;
   wp::WpErrors err;
-  double seconds_per_run = 0;
+  double seconds_per_run = 0, cpu_seconds_per_run = 0;
   int repeats = 0;
   hybrid::BackendStats stats;
   std::string status = "ok";
@@ -73,6 +90,7 @@ struct Row {
       : backend(std::move(b)), method(std::move(m)), scene(std::move(s)), tolerance(tol) {}
   void take(const Timed& t) {
     seconds_per_run = t.seconds_per_run;
+    cpu_seconds_per_run = t.cpu_seconds_per_run;
     repeats = t.repeats;
     stats = t.stats;
   }
@@ -100,12 +118,12 @@ AtError cost_at_error(const std::vector<const Row*>& rows, double target, double
   const Row* best = nullptr;
   for (const Row* row : rows) {
     if (row->status != "ok") continue;
-    if (row->err.psi <= target && (std::isnan(r.seconds) || row->seconds_per_run < r.seconds))
-      r.seconds = row->seconds_per_run;
+    if (row->err.psi <= target && (std::isnan(r.seconds) || row->cpu_seconds_per_run < r.seconds))
+      r.seconds = row->cpu_seconds_per_run;
     if (!best || row->err.psi < best->err.psi) best = row;
   }
   if (std::isnan(r.seconds) && best && best->err.psi > 0) {
-    r.seconds = best->seconds_per_run * std::pow(best->err.psi / target, 1.0 / order);
+    r.seconds = best->cpu_seconds_per_run * std::pow(best->err.psi / target, 1.0 / order);
     r.extrapolated = true;
   }
   return r;
@@ -124,16 +142,26 @@ int run_work_precision(const BenchArgs& args) {
     Row ref{"analytic", "closed_form", scene.name, wp::reference_config().tolerance};
     const Timed ref_timed = time_runs(model, *ref_backend, args);
     ref.take(ref_timed);
-    auto check_backend = wp::make_study_backend({wp::WpMethod::CvodeAdams, 1e-12});
-    const wp::TabletRun check = wp::run_tablet(model, *check_backend, 0.0, kTEnd);
-    // The analytic row's errors are its distance to that cvode run (a bound on its own error).
-    ref.err = wp::compare_runs(check, ref_timed.run, T);
-    reference_json += fmt::format(
-        "{}{{\"scene\": \"{}\", \"events\": {}, \"same_sequence_as_cvode_1e-12\": {}, "
-        "\"max_event_time_difference\": {}, \"psi_difference\": {}}}",
-        reference_json.size() > 1 ? ", " : "", scene.name, ref.err.reference_events,
-        ref.err.same_sequence ? "true" : "false", json_number(ref.err.event_time),
-        json_number(ref.err.psi));
+    // Checks of the reference: cvode Adams and odeint (an independent method) at rtol 1e-12.
+    auto cvode_backend = wp::make_study_backend({wp::WpMethod::CvodeAdams, 1e-12});
+    auto odeint_backend = wp::make_study_backend({wp::WpMethod::Odeint, 1e-12});
+    const wp::WpErrors vs_cvode =
+        wp::compare_runs(wp::run_tablet(model, *cvode_backend, 0.0, kTEnd), ref_timed.run, T);
+    const wp::WpErrors vs_odeint =
+        wp::compare_runs(wp::run_tablet(model, *odeint_backend, 0.0, kTEnd), ref_timed.run, T);
+    // The analytic row's errors are its distance to odeint there (a bound on its own error).
+    ref.err = vs_odeint;
+    auto check_json = [](const wp::WpErrors& e) {
+      return fmt::format("{{\"same_sequence\": {}, \"max_event_time_difference\": {}, "
+                         "\"psi_difference\": {}}}",
+                         e.same_sequence ? "true" : "false", json_number(e.event_time),
+                         json_number(e.psi));
+    };
+    reference_json += fmt::format("{}{{\"scene\": \"{}\", \"events\": {}, \"cvode_adams_1e-12\": {}, "
+                                  "\"odeint_1e-12\": {}}}",
+                                  reference_json.size() > 1 ? ", " : "", scene.name,
+                                  vs_odeint.reference_events, check_json(vs_cvode),
+                                  check_json(vs_odeint));
     const wp::TabletRun& reference = ref_timed.run;
     rows.push_back(ref);
     for (const wp::WpConfig& c : wp::default_sweep()) {
@@ -155,12 +183,12 @@ int run_work_precision(const BenchArgs& args) {
 
   std::string csv =
       "backend,method,scene,tolerance,err_event_time,err_psi,err_omega_circ,seconds_per_run,"
-      "repeats,events,reference_events,matched_events,same_sequence,steps,rhs_evals,"
+      "cpu_seconds_per_run,repeats,events,reference_events,matched_events,same_sequence,steps,rhs_evals,"
       "guard_evals,status\n";
   for (const Row& r : rows)
-    csv += fmt::format("{},{},{},{:g},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{},{},{}\n",
+    csv += fmt::format("{},{},{},{:g},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{},{},{}\n",
                        r.backend, r.method, r.scene, r.tolerance, r.err.event_time, r.err.psi,
-                       r.err.omega_circ, r.seconds_per_run, r.repeats, r.err.events,
+                       r.err.omega_circ, r.seconds_per_run, r.cpu_seconds_per_run, r.repeats, r.err.events,
                        r.err.reference_events, r.err.matched, r.err.same_sequence ? 1 : 0,
                        r.stats.steps, r.stats.rhs_evals, r.stats.guard_evals,
                        r.status);
@@ -181,19 +209,19 @@ int run_work_precision(const BenchArgs& args) {
     // Accuracy of cvode for the cost of euler at dt = 1e-4 s.
     double euler_1e4_cost = NAN, euler_1e4_err = NAN, cvode_err_at_cost = NAN;
     for (const Row* r : euler)
-      if (r->tolerance == 1e-4) { euler_1e4_cost = r->seconds_per_run; euler_1e4_err = r->err.psi; }
+      if (r->tolerance == 1e-4) { euler_1e4_cost = r->cpu_seconds_per_run; euler_1e4_err = r->err.psi; }
     double cvode_min_err = INFINITY;
     for (const Row* r : cvode) {
       if (r->status != "ok") continue;
       cvode_min_err = std::min(cvode_min_err, r->err.psi);
-      if (r->seconds_per_run <= euler_1e4_cost &&
+      if (r->cpu_seconds_per_run <= euler_1e4_cost &&
           (std::isnan(cvode_err_at_cost) || r->err.psi < cvode_err_at_cost))
         cvode_err_at_cost = r->err.psi;
     }
     const double floor = 1e-16;  // errors below round-off are counted as this
     const double speedup = eu6.seconds / cv6.seconds;
     const double accuracy_gain = euler_1e4_err / std::max(cvode_err_at_cost, floor);
-    const double analytic_s = analytic.empty() ? NAN : analytic[0]->seconds_per_run;
+    const double analytic_s = analytic.empty() ? NAN : analytic[0]->cpu_seconds_per_run;
     goals_json += fmt::format(
         "{}\n  {{\"scene\": \"{}\", \"cvode_seconds_at_err_psi_1e-6\": {}, "
         "\"euler_seconds_at_err_psi_1e-6\": {}, \"euler_extrapolated\": {}, "
@@ -215,8 +243,9 @@ int run_work_precision(const BenchArgs& args) {
   goals_json += "\n]";
   goals.add("t_end", kTEnd)
       .add("error_measure", "err_psi: |psi(t_end) - psi_ref(t_end)| (rad)")
-      .add("reference", "analytic backend (slides by CVODE Adams rtol 1e-12, atol 1e-14)")
-      .add_raw("reference_check_against_cvode_adams_1e-12", reference_json)
+      .add("reference", "analytic backend (slides by CVODE Adams rtol 1e-13, atol 1e-15)")
+      .add("time_measure", "goals use cpu_seconds_per_run (median thread CPU time)")
+      .add_raw("reference_checks", reference_json)
       .add_raw("goals", goals_json);
 
   write_file_atomic(dir / "work_precision.csv", csv);

@@ -20,7 +20,7 @@ for ax, scene in zip(axes.flat, scenes):
         if r["scene"] == scene:
             key = f'{r["backend"]} {r["method"]}'
             lines[key].append((max(float(r["err_psi"]), FLOOR),
-                               float(r["seconds_per_run"]) * 1e6, float(r["tolerance"]),
+                               float(r["cpu_seconds_per_run"]) * 1e6, float(r["tolerance"]),
                                r["status"] != "ok"))
     for key, pts in lines.items():
         pts.sort(key=lambda p: p[2], reverse=True)
@@ -33,7 +33,7 @@ for ax, scene in zip(axes.flat, scenes):
     ax.set_title(scene.replace("aR", "a/R ").replace("_Fr", ", Fr ").replace("_mu", ", mu "),
                  fontsize=9)
     ax.set_xlabel("error in final psi (rad)")
-    ax.set_ylabel("CPU time per 0.5 s trajectory (us)")
+    ax.set_ylabel("CPU time per 0.5 s trajectory (us, median)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
 for ax in list(axes.flat)[len(scenes):]:

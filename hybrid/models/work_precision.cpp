@@ -63,7 +63,7 @@ std::vector<WpConfig> default_sweep() {
   return out;
 }
 
-WpConfig reference_config() { return {WpMethod::Analytic, 1e-12}; }
+WpConfig reference_config() { return {WpMethod::Analytic, 1e-13}; }
 
 std::vector<std::string> event_names(const TabletRun& run) {
   std::vector<std::string> names;

@@ -35,7 +35,8 @@ std::unique_ptr<Backend> make_study_backend(const WpConfig& config);
 /// rtol 1e-3 ... 1e-12 (decades) for cvode Adams, cvode BDF and odeint; dt 1e-3 ... 1e-6
 /// (1, 3 per decade) for euler.
 std::vector<WpConfig> default_sweep();
-/// The reference: the analytic backend, its slides by CVODE at rtol 1e-12, atol 1e-14.
+/// The reference: the analytic backend, its slides by CVODE Adams at rtol 1e-13, atol 1e-15
+/// (tighter than every point of the sweep, so no point is the reference's own computation).
 WpConfig reference_config();
 
 struct WpErrors {

@@ -153,7 +153,6 @@ TEST_SUITE("hybrid.backends") {
       const double slope_t = log_log_slope(dts, err_t), slope_psi = log_log_slope(dts, err_psi);
       CAPTURE(slope_t);
       CAPTURE(slope_psi);
-      MESSAGE(scene.name << ": euler slopes " << slope_t << " (event times), " << slope_psi << " (psi)");
       CHECK(slope_t == doctest::Approx(1.0).epsilon(0.25));
       CHECK(slope_psi == doctest::Approx(1.0).epsilon(0.25));
     }
