@@ -250,18 +250,38 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   if (s.param_name == "a_over_R") o.continuation.param_scale = 0.01;
   const bif::AnalysisResult r = bif::analyse(s.factory, o);
 
-  // The PD boundary in (a/R, Fr), from Fr = 2 (the sticking orbit) upward.
+  // The PD boundary in (a/R, Fr): each a/R located on its own (one-parameter continuation
+  // from the sticking orbit at Fr = 2), and the two-parameter continuation of the period
+  // doubling found at the middle a/R, solved exactly at the same a/R values (they must agree).
   std::vector<bif::BoundaryPoint> boundary;
+  bif::PeriodDoublingCurve curve;
   const int nb = static_cast<int>(params.integer("boundary_points"));
   if (nb > 0) {
     bif::ContinuationOptions co = o.continuation;
     co.param_scale = 1;
     co.lambda_min = 1.05;
     co.lambda_max = 20;
-    boundary = bif::period_doubling_boundary(
-        s.boundary_family,
-        bif::linear_grid(params.real("boundary_from"), params.real("boundary_to"), nb),
-        o.x0, 2.0, 50, co, o.threads);
+    const double b_from = params.real("boundary_from"), b_to = params.real("boundary_to");
+    const auto values = bif::linear_grid(b_from, b_to, nb);
+    boundary = bif::period_doubling_boundary(s.boundary_family, values, o.x0, 2.0, 50, co,
+                                             o.threads);
+    const double mid = 0.5 * (b_from + b_to);
+    const auto map = s.boundary_family(mid);
+    const bif::PeriodicOrbit start = bif::settle_on_orbit(*map, o.x0, 2.0, 50);
+    if (start.converged) {
+      const bif::Branch br = bif::continue_branch(*map, start, co);
+      for (const auto& sp : br.special) {
+        if (sp.type != "period_doubling") continue;
+        bif::ContinuationOptions c2 = o.continuation;
+        c2.param_scale = 0.01;
+        const double pad = 0.02 * std::abs(b_to - b_from) + 1e-9;
+        curve = bif::continue_period_doubling(s.boundary_family, sp, mid,
+                                              std::max(1e-6, std::min(b_from, b_to) - pad),
+                                              std::min(0.5, std::max(b_from, b_to) + pad), c2,
+                                              values);
+        break;
+      }
+    }
   }
 
   const std::filesystem::path dir(out_dir);
@@ -273,13 +293,27 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   json += "]\n";
   write_file_atomic(dir / "bifurcations.json", json);
   std::ostringstream bcsv;
-  bcsv << "a_over_R,Fr,found,converged,type,multiplier,bracket_lo,bracket_hi,model,psi_star\n";
-  for (const auto& b : boundary)
-    bcsv << fmt::format("{:.9g},{:.12g},{},{},{},{:.9g},{:.12g},{:.12g},{},{}\n", b.second,
-                        b.found ? b.lambda : std::nan(""), b.found ? 1 : 0, b.converged ? 1 : 0,
-                        b.type.empty() ? "none" : b.type, b.multiplier, b.lambda_lo, b.lambda_hi,
-                        s.model, params.real("psi_star"));
+  bcsv << "a_over_R,Fr,found,converged,type,multiplier,Fr_one_parameter,converged_one_parameter,"
+          "type_one_parameter,model,psi_star,method\n";
+  for (size_t i = 0; i < boundary.size(); ++i) {
+    const auto& b = boundary[i];
+    const bif::BoundaryPoint two = i < curve.at.size() ? curve.at[i] : bif::BoundaryPoint{};
+    bcsv << fmt::format("{:.9g},{:.12g},{},{},{},{:.9g},{:.12g},{},{},{},{},{}\n", b.second,
+                        two.found ? two.lambda : std::nan(""), two.found ? 1 : 0,
+                        two.converged ? 1 : 0, two.type.empty() ? "none" : two.type,
+                        two.multiplier, b.found ? b.lambda : std::nan(""), b.converged ? 1 : 0,
+                        b.type.empty() ? "none" : b.type, s.model, params.real("psi_star"),
+                        "two-parameter pseudo-arclength continuation of {P(x) - x = 0, "
+                        "det(DP + I) = 0}; one-parameter: first period doubling of the primary "
+                        "orbit from Fr = 2");
+  }
   write_file_atomic(dir / "pd_boundary.csv", bcsv.str());
+  std::ostringstream ccsv;
+  ccsv << "a_over_R,Fr,multiplier,found,note\n";
+  for (const auto& c : curve.curve)
+    ccsv << fmt::format("{:.9g},{:.12g},{:.9g},{},\"{}\"\n", c.second, c.lambda, c.multiplier,
+                        c.found ? 1 : 0, c.note);
+  write_file_atomic(dir / "pd_curve.csv", ccsv.str());
 
   JsonObject summary;
   summary.add("model", s.model);
@@ -321,11 +355,17 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
                              sp.multiplier.real(), sp.converged ? "converged" : "not converged",
                              sp.note.empty() ? "" : "  (" + sp.note + ")");
   if (!boundary.empty()) {
-    std::cout << "period-doubling boundary (Fr at the first period doubling of the primary orbit):\n";
-    for (const auto& b : boundary)
-      std::cout << (b.found ? fmt::format("  a/R = {:.4f}: Fr = {:.8f} ({}{})\n", b.second, b.lambda,
-                                          b.type, b.converged ? "" : ", not converged")
-                            : fmt::format("  a/R = {:.4f}: none ({})\n", b.second, b.note));
+    std::cout << "period-doubling boundary (two-parameter continuation; one-parameter check):\n";
+    for (size_t i = 0; i < boundary.size(); ++i) {
+      const auto& b = boundary[i];
+      const std::string two = i < curve.at.size() && curve.at[i].found
+                                  ? fmt::format("Fr = {:.8f}", curve.at[i].lambda)
+                                  : std::string("none");
+      std::cout << fmt::format("  a/R = {:.4f}: {}   ({})\n", b.second, two,
+                               b.found ? fmt::format("{:.8f}, {}{}", b.lambda, b.type,
+                                                     b.converged ? "" : ", not converged")
+                                       : "none: " + b.note);
+    }
   }
   std::cout << "-> " << out_dir << "\n";
   return 0;

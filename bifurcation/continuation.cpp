@@ -375,7 +375,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     const double dlambda_next = (*tn)[n];
     if (prev.signature != next.signature) {
       br.special.push_back(locate_signature_change(sys, prev, next));
-    } else {
+    } else if (o.detect_smooth) {
       if (sign_change(prev.test_pd, next.test_pd))
         br.special.push_back(locate_smooth(sys, prev, next, true, dlambda_prev, dlambda_next));
       if (sign_change(prev.test_fold, next.test_fold))

@@ -38,6 +38,7 @@ struct ContinuationOptions {
   int newton_max_iterations = 12;
   double locate_tol = 1e-10;  // bracket width in lambda of located special points
   double min_chord_cos = 0.5; // a step whose tangent turns more than this is retried smaller
+  bool detect_smooth = true;  // locate period doublings / folds (off for augmented systems)
 };
 
 struct BranchPoint {

@@ -126,10 +126,15 @@ def main(d):
     a2.axvspan(0.02, 0.04, ymin=0, ymax=1, alpha=0)
     a2.fill_between([0.02, 0.04], [2, 2], [5, 5], color="tab:green", alpha=0.2,
                     label="operating window (a/R 0.02-0.04, Fr 2-5)")
-    bx = [fnum(r["a_over_R"]) for r in boundary if r["found"] == "1"]
-    by = [fnum(r["Fr"]) for r in boundary if r["found"] == "1"]
+    curve = read_csv(os.path.join(d, "pd_curve.csv"))
+    cx = [fnum(r["a_over_R"]) for r in curve if r["found"] == "1"]
+    cy = [fnum(r["Fr"]) for r in curve if r["found"] == "1"]
+    if cx:
+        a2.plot(cx, cy, "-", color="tab:red", label=f"period doubling, two-parameter continuation ({model})")
+    bx = [fnum(r["a_over_R"]) for r in boundary if r.get("Fr_one_parameter", "nan") != "nan"]
+    by = [fnum(r["Fr_one_parameter"]) for r in boundary if r.get("Fr_one_parameter", "nan") != "nan"]
     if bx:
-        a2.plot(bx, by, "o-", color="tab:red", label=f"period doubling ({model} model)")
+        a2.plot(bx, by, "o", color="tab:red", mfc="none", label="one-parameter location at each a/R")
     a2.axhline(math.sqrt(4 + math.pi ** 2), color="tab:blue", ls="--",
                label="flat-wall limit sqrt(4 + pi^2) = 3.724")
     a2.axhline(5, color="0.4", ls=":", label="article: Fr about 5")

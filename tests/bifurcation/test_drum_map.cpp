@@ -146,3 +146,36 @@ TEST_CASE("drum frozen map: one stroboscopic record per forcing period, gap 0 at
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("drum frozen map: the two-parameter continuation of the period doubling in (a/R, Fr) "
+          "matches the independent one-parameter locations to 1e-8") {
+  const std::vector<double> a = {0.01, 0.02, 0.03, 0.04, 0.05};
+  const auto independent = boundary(a);
+  auto map = drum_family()(0.03);
+  const PeriodicOrbit start = settle_on_orbit(*map, Vec::Constant(1, 0.5), 2.0, 50);
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 8;
+  const Branch br = continue_branch(*map, start, o);
+  const SpecialPoint* pd = testing::first_of(br, "period_doubling");
+  REQUIRE(pd != nullptr);
+  ContinuationOptions c;
+  c.param_scale = 0.01;
+  const auto curve = continue_period_doubling(drum_family(), *pd, 0.03, 0.005, 0.06, c, a);
+  CHECK(curve.curve.size() > 20);
+  CHECK(curve.curve.front().second < 0.0051);
+  CHECK(curve.curve.back().second > 0.0599);
+  REQUIRE(curve.at.size() == a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    CAPTURE(a[i]);
+    REQUIRE(curve.at[i].converged);
+    CHECK(std::abs(curve.at[i].lambda - independent[i].lambda) < 1e-8);
+    CHECK(std::abs(curve.at[i].multiplier + 1) < 1e-7);
+  }
+  for (const auto& p : curve.curve)
+    if (p.found) CHECK(std::abs(p.multiplier + 1) < 1e-7);
+}
+
+}  // TEST_SUITE
