@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -37,8 +38,21 @@ SegmentResult EulerBackend::advance(const HybridSystem& sys, int mode, double t0
   SegmentResult out{t0, x0, -1};
   Vec& x = out.x;
   dxdt_.resize(dim);
+  // Zero-dimensional modes have guards that are functions of time: as in time_guard_locator,
+  // such a guard must pass zero by more than 16 ulps of its scale to fire (hybrid_system.hpp).
+  Vec shift = Vec::Zero(n);
+  if (dim == 0)
+    for (int i = 0; i < n; ++i) {
+      const double touch = 16 * std::numeric_limits<double>::epsilon() * specs[i].scale;
+      shift[i] = specs[i].direction == Crossing::Falling  ? touch
+                 : specs[i].direction == Crossing::Rising ? -touch
+                                                          : 0.0;
+    }
   Vec g_prev(n), g_now(n);
-  if (n) sys.guard_values(mode, t0, x.data(), p, g_prev.data());
+  if (n) {
+    sys.guard_values(mode, t0, x.data(), p, g_prev.data());
+    g_prev += shift;
+  }
   ++stats_.guard_evals;
   std::vector<char> armed(n);
   for (int i = 0; i < n; ++i) armed[i] = g_prev[i] != 0;
@@ -63,7 +77,10 @@ SegmentResult EulerBackend::advance(const HybridSystem& sys, int mode, double t0
       next_sample = grid.next_after(next_sample);
     }
     t = t_next;
-    if (n) sys.guard_values(mode, t, x.data(), p, g_now.data());
+    if (n) {
+      sys.guard_values(mode, t, x.data(), p, g_now.data());
+      g_now += shift;
+    }
     ++stats_.guard_evals;
     for (int i = 0; i < n && out.guard < 0; ++i) {
       if (!armed[i]) continue;

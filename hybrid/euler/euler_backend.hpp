@@ -16,7 +16,8 @@
 ///    it has crossed zero in its direction (armed as in hybrid_system.hpp: non-zero at the segment
 ///    start, or once it has left zero). The event time is that step end and the state is the
 ///    step's; several guards crossed in the same step go to the one listed first. Zero-dimensional
-///    modes (rest) are checked the same way, on the same dt grid.
+///    modes (rest) are checked the same way, on the same dt grid, with the locator's round-off
+///    rule (a guard must pass zero by more than 16 ulps of its `scale`).
 ///  - Dense samples between step ends are linear interpolations of the two step-end states.
 /// The error is first order in dt, from the integration and from the event delay (up to dt).
 #pragma once
