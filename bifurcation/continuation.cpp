@@ -244,6 +244,14 @@ SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const 
     sp.type = (tangent_dlambda_a * tangent_dlambda_b < 0) ? "fold" : "branch_point";
   }
   finish_point(sys, ua, ub, lo, hi, period_doubling ? -1.0 : 1.0, sp);
+  // A test function that changes sign by a jump, not through zero: the map is non-smooth there
+  // with an event sequence that the signature does not resolve (a flight touching the wall).
+  const double target = period_doubling ? -1.0 : 1.0;
+  if (!sp.converged && std::abs(sp.multiplier - target) > 1e-3) {
+    sp.note = std::string("the ") + (period_doubling ? "det(DP + I)" : "det(DP - I)") +
+              " test function jumps here: a non-smooth point the event signature does not show";
+    sp.type = "grazing";
+  }
   return sp;
 }
 
