@@ -52,7 +52,8 @@ double median(std::vector<double> v) {
   return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
 }
 
-// One untimed warm-up run, then enough repeats to fill the budget (at least 3).
+// One untimed warm-up run, then enough repeats to fill the budget (at least 3, at most
+// max_repeats).
 Timed time_runs(const wp::DrumTablet& model, hybrid::Backend& backend, const BenchArgs& args) {
   Timed t;
   std::vector<double> wall, cpu;
@@ -66,8 +67,8 @@ Timed time_runs(const wp::DrumTablet& model, hybrid::Backend& backend, const Ben
   };
   once();
   t.stats = backend.stats();
-  t.repeats = static_cast<int>(std::clamp(args.budget / std::max(wall.back(), 1e-9), 3.0,
-                                          static_cast<double>(args.max_repeats)));
+  const double most = args.max_repeats, least = std::min(3.0, most);
+  t.repeats = static_cast<int>(std::clamp(args.budget / std::max(wall.back(), 1e-9), least, most));
   wall.clear();
   cpu.clear();
   for (int i = 0; i < t.repeats; ++i) once();

@@ -2,8 +2,13 @@
 // event times, and convergence at each method's expected order.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -257,5 +262,42 @@ TEST_SUITE("hybrid.backends") {
     REQUIRE(tr.events.size() >= 2);
     CHECK(tr.events[1].name == "cross");
     CHECK(tr.events[1].t.seconds(0) == doctest::Approx(1.24).epsilon(1e-12));
+  }
+
+  TEST_CASE("vibrocoat bench work-precision writes work_precision.csv with the contract columns, "
+            "one row per scene and sweep point, none failed, and work_precision.png") {
+    const char* bin = std::getenv("VIBROCOAT_BIN");
+    if (!bin) {
+      MESSAGE("VIBROCOAT_BIN not set (run through ctest): CLI check skipped");
+      return;
+    }
+    const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_test_work_precision";
+    std::filesystem::remove_all(dir);
+    const std::string cmd = std::string(bin) + " bench work-precision --budget 0.001 " +
+                            "--max-repeats 1 --out '" + dir.string() + "' > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(dir / "work_precision.csv");
+    REQUIRE(in.good());
+    std::string header, line;
+    std::getline(in, header);
+    std::vector<std::string> columns;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
+    for (const char* needed : {"backend", "scene", "tolerance", "err_event_time", "err_psi",
+                               "err_omega_circ", "seconds_per_run"}) {
+      CAPTURE(needed);
+      CHECK(std::find(columns.begin(), columns.end(), needed) != columns.end());
+    }
+    long rows = 0, failed = 0;
+    while (std::getline(in, line)) {
+      ++rows;
+      failed += line.find(",failed") != std::string::npos ? 1 : 0;
+    }
+    const long points = static_cast<long>(wp::default_sweep().size()) + 1;  // + the reference
+    CHECK(rows == static_cast<long>(wp::reference_scenes().size()) * points);
+    CHECK(failed == 0);
+    CHECK(std::filesystem::file_size(dir / "work_precision.png") > 1000);
+    CHECK(std::filesystem::exists(dir / "work_precision_goals.json"));
+    std::filesystem::remove_all(dir);
   }
 }
