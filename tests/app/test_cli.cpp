@@ -113,3 +113,34 @@ TEST_SUITE("app.cli") {
       CHECK(ss.str().find(k) != std::string::npos);
   }
 }
+
+TEST_SUITE("app.crosscheck") {
+  TEST_CASE("crosscheck: the single tablet repeats every cycle at Fr 3, and only every two at Fr 5 (two impact phases) and Fr 6 (one impact per two cycles), as the article's Fig. 11") {
+    const fs::path out = scratch() / "cc";
+    const Result r = run("crosscheck --Fr-values 3,5,6 --particles 20 --dem-t-end 0.02 --settle 0.01 "
+                         "--skip 0.0 --threads 1 --no-plot --out " + out.string());
+    REQUIRE(r.status == 0);
+    std::ifstream in(out / "crosscheck.csv");
+    std::string header, fr3, fr5, fr6;
+    std::getline(in, header);
+    std::getline(in, fr3);
+    std::getline(in, fr5);
+    std::getline(in, fr6);
+    CHECK(header.find("omega_A_normalized,omega_B_normalized,map_period") != std::string::npos);
+    auto field = [](const std::string& line, int k) {
+      std::stringstream ss(line);
+      std::string f;
+      for (int i = 0; i <= k; ++i) std::getline(ss, f, ',');
+      return f;
+    };
+    CHECK(field(fr3, 4) == "1");
+    CHECK(std::stod(field(fr3, 5)) == doctest::Approx(1.0));
+    CHECK(field(fr5, 4) == "2");
+    CHECK(std::stod(field(fr5, 5)) == doctest::Approx(2.0));
+    CHECK(std::stod(field(fr6, 5)) == doctest::Approx(2.0));
+    CHECK(field(fr3, 13) == "false");
+    CHECK(field(fr5, 13) == "true");
+    CHECK(field(fr6, 13) == "true");
+    CHECK(std::stod(field(fr3, 2)) > 0.2);  // definition A, sqrt(g/R) units
+  }
+}

@@ -1,0 +1,218 @@
+// `vibrocoat crosscheck [flags] | SCENE.toml`: the single-tablet model (definitions A and B) and
+// the DEM at the same (a/R, Fr), side by side, with the period-doubling verdict of both.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/tablet_scene.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/orbit_diagram.hpp"
+#include "dem_lite/config.hpp"
+#include "dem_lite/simulation.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+std::vector<ParamSpec> crosscheck_schema() {
+  auto schema = tablet_schema();
+  const std::vector<ParamSpec> extra = {
+      {"a_over_R_values", ParamKind::Text, "", "list of a/R (default: a_over_R)"},
+      {"Fr_values", ParamKind::Text, "", "list of Fr (default: Fr)"},
+      {"psi_star", ParamKind::Real, "0", "wall position of the frozen-position map (definition B, rad)", -1.5, 1.5},
+      {"map_iterations", ParamKind::Integer, "200", "frozen-map iterations (half transient, half recorded)", 8, 100000},
+      {"particles", ParamKind::Integer, "800", "DEM tablets", 1, 100000},
+      {"mu_wall", ParamKind::Real, "0.9", "DEM tablet-wall friction", 0, 10},
+      {"dem_t_end", ParamKind::Real, "2", "DEM vibration time (s)", 0, 1e4, true},
+      {"settle", ParamKind::Real, "0.3", "DEM settling time (s)", 0, 100},
+      {"skip", ParamKind::Real, "0.5", "DEM start-up time left out of the statistics (s)", 0, 1e4},
+      {"dem_dt", ParamKind::Real, "2e-6", "DEM time step (s)", 0, 1e-3, true},
+      {"threads", ParamKind::Integer, "0", "DEM OpenMP threads (0: all cores)", 0, 1024},
+      {"seed", ParamKind::Integer, "1", "DEM insertion seed", 0, 1e15},
+      {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
+  };
+  schema.insert(schema.end(), extra.begin(), extra.end());
+  return schema;
+}
+
+std::vector<std::string> values_of(const ParamSet& p, const std::string& list_key,
+                                   const std::string& key) {
+  if (!p.has(list_key)) return {fmt::format("{}", p.real(key))};
+  std::vector<std::string> out;
+  std::stringstream ss(p.text(list_key));
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+struct DefinitionB {
+  double omega_circ = NAN;  // rad/s
+  int period = 0;           // of the frozen map's attractor (0: none found up to 16)
+  double cycles_per_orbit = 0;  // forcing periods per period of the attractor (the motion's period)
+  std::string note;
+};
+
+// Iterates the frozen-position map past its transient and averages the drift over the attractor.
+DefinitionB definition_b(const hybrid::models::DrumTabletParams& prm, double psi_star, long iterations) {
+  DefinitionB b;
+  if (!std::isinf(prm.mu) || prm.mu_inf_impact != hybrid::models::MuInfImpact::Stick) {
+    b.note = "frozen map needs mu = inf with the stick rule";
+    return b;
+  }
+  bifurcation::DrumMapOptions options;
+  options.psi_star = psi_star;
+  const bifurcation::DrumFrozenMap map(prm, bifurcation::DrumParameter::Fr, options);
+  try {
+    bifurcation::Vec x = bifurcation::Vec::Zero(1);
+    const long transient = iterations / 2;
+    std::vector<bifurcation::Vec> states;
+    double drift = 0, cycles = 0;
+    for (long i = 0; i < iterations; ++i) {
+      const auto step = map.step(x, prm.Fr, {});
+      x = step.x;
+      if (i >= transient) {
+        states.push_back(x);
+        drift += step.drift;
+        cycles += step.cycles;
+      }
+    }
+    b.period = bifurcation::detect_period(map, states, 1e-7, 16);
+    if (b.period > 0)
+      b.cycles_per_orbit = cycles * b.period / static_cast<double>(states.size());
+    const double T = 2 * std::numbers::pi / std::sqrt(prm.Fr * prm.g / (prm.a_over_R * prm.R));
+    b.omega_circ = cycles > 0 ? drift / (cycles * T) : 0.0;
+    b.note = map.description();
+  } catch (const bifurcation::MapError& e) {
+    b.note = std::string("frozen map failed: ") + e.what();
+  }
+  return b;
+}
+
+dem::DemConfig dem_config(const ParamSet& p, double a_over_R, double Fr) {
+  dem::DemConfig c;
+  c.particles = static_cast<int>(p.integer("particles"));
+  c.a_over_R = a_over_R;
+  c.Fr = Fr;
+  c.R = p.real("R");
+  c.g = p.real("g");
+  c.mu_wall = p.real("mu_wall");
+  c.t_end = p.real("dem_t_end");
+  c.settle = p.real("settle");
+  c.skip = p.real("skip");
+  c.dt = p.real("dem_dt");
+  c.threads = static_cast<int>(p.integer("threads"));
+  c.seed = static_cast<std::uint64_t>(p.integer("seed"));
+  try {
+    c.validate();
+  } catch (const dem::ConfigError& e) {
+    throw InputError(e.what());
+  }
+  return c;
+}
+
+int run_crosscheck(ParamSet& params, const std::filesystem::path& out) {
+  const double sqrt_g_R = std::sqrt(params.real("g") / params.real("R"));
+  std::string table =
+      "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
+      "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
+      "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled\n";
+  for (const auto& av : values_of(params, "a_over_R_values", "a_over_R")) {
+    for (const auto& fv : values_of(params, "Fr_values", "Fr")) {
+      ParamSet p = params;
+      p.set_text("a_over_R", av, params.has("a_over_R_values") ? params.origin("a_over_R_values") : "a_over_R");
+      p.set_text("Fr", fv, params.has("Fr_values") ? params.origin("Fr_values") : "Fr");
+      const auto prm = tablet_params(p);
+      const hybrid::models::DrumTablet model(prm);
+      auto backend = make_backend(p);
+      const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
+      const DefinitionB b = definition_b(prm, p.real("psi_star"), p.integer("map_iterations"));
+
+      dem::Simulation sim(dem_config(p, prm.a_over_R, prm.Fr));
+      sim.start();
+      const auto t0 = std::chrono::steady_clock::now();
+      while (!sim.done()) {
+        sim.advance(20000);
+        const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,
+                                 100 * frac, frac > 0 ? el * (1 - frac) / frac : 0.0) << std::flush;
+      }
+      std::cerr << "\n";
+      const dem::RunSummary d = sim.summarize();
+      // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
+      // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
+      const bool tablet_pd = b.cycles_per_orbit > 1.5;
+      const bool dem_pd = d.subharmonic.ratio > 0.5 || d.bimodality.bimodal;
+      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{}\n",
+                           av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
+                           b.cycles_per_orbit,
+                           d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
+                           d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
+                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd);
+      std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
+                               "DEM {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
+                               "subharmonic {:.3f})\n",
+                               av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
+                               b.period, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
+                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio);
+    }
+  }
+  write_file_atomic(out / "crosscheck.csv", table);
+  JsonObject j;
+  j.add("single_tablet_method", "definition A: " + make_backend(params)->description())
+      .add("definition_b_method", "frozen-position map at psi_star, drift over the attractor")
+      .add("period_doubling_verdict",
+           "single tablet: the frozen-map attractor spans more than 1.5 forcing periods; DEM: "
+           "subharmonic ratio > 0.5 or "
+           "bimodal omega_circ distribution")
+      .add("dem_dt", params.real("dem_dt"))
+      .add("dem_lag", "one vibration period");
+  write_file_atomic(out / "summary.json", j.str() + "\n");
+  if (!params.flag("no_plot"))
+    run_plot_script("plot_crosscheck.py", {(out / "crosscheck.csv").string(), (out / "crosscheck.png").string()});
+  return 0;
+}
+
+struct CrosscheckArgs {
+  std::map<std::string, std::string> raw;
+  std::string out, scene;
+  std::vector<std::string> sets;
+};
+
+}  // namespace
+
+void add_crosscheck_command(CLI::App& root) {
+  auto args = std::make_shared<CrosscheckArgs>();
+  CLI::App* cmd = root.add_subcommand("crosscheck", "Single-tablet model (definitions A, B) against the DEM at the same parameters");
+  add_schema_flags(*cmd, crosscheck_schema(), args->raw);
+  cmd->add_option("scene", args->scene, "optional TOML scene (kind = \"crosscheck\")");
+  cmd->add_option("--out", args->out, "output directory (default out/crosscheck)");
+  cmd->add_option("--set", args->sets, "override a scene key: --set KEY=VALUE");
+  cmd->callback([args] {
+    ParamSet params(crosscheck_schema());
+    if (!args->scene.empty()) {
+      if (!std::filesystem::exists(args->scene))
+        throw InputError(fmt::format("{}: scene file not found", args->scene));
+      load_scene(params, args->scene);
+    }
+    apply_overrides(params, args->sets);
+    apply_flags(params, args->raw);
+    const int rc = run_crosscheck(params, args->out.empty() ? default_out_dir(args->scene.empty() ? "crosscheck" : args->scene) : args->out);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+  register_scene_kind("crosscheck", [](const std::string& scene, const std::vector<std::string>& sets,
+                                       const std::string& out) {
+    ParamSet params(crosscheck_schema());
+    load_scene(params, scene);
+    apply_overrides(params, sets);
+    return run_crosscheck(params, out);
+  });
+}
+
+}  // namespace vibrocoat::app
