@@ -133,3 +133,33 @@ TEST_CASE("logistic orbit diagram: period 1 below r = 3, 2 up to 1 + sqrt(6), 4 
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("bifurcation") {
+
+TEST_CASE("logistic map: repeated branch switching follows the cascade to r = 3.5440903596 "
+          "(period 4) and 3.5644072661 (period 8), Feigenbaum ratio near 4.7") {
+  LogisticMap map;
+  ContinuationOptions o;
+  o.lambda_min = 2.0;
+  o.lambda_max = 3.57;
+  PeriodicOrbit orbit = find_periodic_orbit(map, Vec::Constant(1, 0.5), 2.5, 1);
+  std::vector<double> r;
+  for (int level = 0; level < 4; ++level) {
+    REQUIRE(orbit.converged);
+    const Branch br = continue_branch(map, orbit, o, level);
+    const SpecialPoint* pd = first_of(br, "period_doubling");
+    REQUIRE(pd != nullptr);
+    CHECK(pd->converged);
+    r.push_back(pd->lambda);
+    orbit = switch_at_period_doubling(map, *pd, 1e-5);
+    o.direction = orbit.lambda > pd->lambda ? 1 : -1;
+  }
+  CHECK(std::abs(r[0] - 3.0) < 1e-8);
+  CHECK(std::abs(r[1] - (1 + std::sqrt(6.0))) < 1e-8);
+  CHECK(std::abs(r[2] - 3.5440903596) < 1e-8);
+  CHECK(std::abs(r[3] - 3.5644072661) < 1e-8);
+  const double delta = (r[2] - r[1]) / (r[3] - r[2]);
+  CHECK(delta == doctest::Approx(4.6692).epsilon(0.02));
+}
+
+}  // TEST_SUITE
