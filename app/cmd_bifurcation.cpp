@@ -180,7 +180,8 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
   const auto map = s.factory();
   std::ostringstream out;
   out << "branch,param,period,stable,max_abs_multiplier,param_name,orbit_point,phase,"
-         "multiplier_re,multiplier_im,test_pd,test_fold,signature,cycles,drift,omega_B\n";
+         "multiplier_re,multiplier_im,test_pd,test_fold,signature,cycles,drift,omega_B,"
+         "unstable_multipliers\n";
   for (const auto& b : r.branches) {
     for (const auto& pt : b.points) {
       std::vector<bif::Vec> orbit;
@@ -192,11 +193,14 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
       const auto m = pt.multipliers.empty() ? std::complex<double>(0, 0) : pt.multipliers.front();
       const double omega_b =
           (s.model == "drum" && pt.cycles > 0) ? pt.drift / (pt.cycles * period_at(s, pt.lambda)) : 0.0;
+      int unstable = 0;  // cross-check of `stable` (STYLE.md): multipliers outside the circle
+      for (const auto& z : pt.multipliers) unstable += std::abs(z) > 1.0;
       for (size_t k = 0; k < orbit.size(); ++k)
-        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g}\n",
+        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{}\n",
                            b.id, pt.lambda, b.period, pt.stable ? 1 : 0, bif::max_abs(pt.multipliers),
                            s.param_name, k, bif::wrap_2pi(orbit[k][0]), m.real(), m.imag(),
-                           pt.test_pd, pt.test_fold, pt.signature, pt.cycles, pt.drift, omega_b);
+                           pt.test_pd, pt.test_fold, pt.signature, pt.cycles, pt.drift, omega_b,
+                           unstable);
     }
   }
   return out.str();
