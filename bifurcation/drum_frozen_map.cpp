@@ -82,26 +82,24 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   SimulatorOptions so;
   so.keep_states = true;
   Simulator sim(model, *backend_, so);
-  // Inside the lift-off window (N < 0) the tablet leaves at once: start the flight directly
-  // with the wall point's velocity. (The model's admission would apply the tau^3 test of a
-  // grazing lift-off, N = 0, to this N < 0 start as well and slide instead.)
+  // Inside the lift-off window (N < 0) the tablet leaves at once with the wall's velocity. The
+  // flight state is made by the model itself, through the lift-off reset of its slide mode at
+  // zero sliding speed (x = {psi, 0}, p = {s, free = 0}: launch with zero relative velocity);
+  // the rest mode's admission would instead apply the tau^3 test of a grazing lift-off (N = 0)
+  // to this N < 0 start and slide.
   const double psi_star = options_.psi_star;
   const bool immediate = kin.normal_rest(start.tau, psi_star) < 0;
   Trajectory tr;
   try {
     if (immediate) {
-      const double th = kin.theta(start.tau);
-      const Vec2 xw = models::rotate(kin.wall_point(psi_star), th);
-      const Vec2 v = kin.frame_velocity(start.tau, xw);
-      // Flight state as documented in drum_tablet.hpp: {zx, zy, wx, wy, s} (freely falling
-      // frame; at the launch z = 0, w = the inertial velocity, s = 0), p = {t, psi, theta}.
-      if (model.dimension(models::kFlight) != 5)
-        throw std::logic_error("DrumFrozenMap: unexpected flight state layout");
-      Vec x0 = Vec::Zero(5), p0(3);
-      x0[2] = v.x;
-      x0[3] = v.y;
-      p0 << start.tau, psi_star, th;
-      tr = sim.run(models::kFlight, x0, p0, start, t_end, stop);
+      Vec xs(2), ps(2);
+      xs << psi_star, 0.0;
+      ps << 1.0, 0.0;
+      const hybrid::Transition launch = model.reset(models::kSlide, 0, start.tau, xs, ps);
+      if (launch.mode != models::kFlight || launch.events.empty() ||
+          launch.events.back().name != "liftoff")
+        throw std::logic_error("DrumFrozenMap: the slide mode's lift-off reset did not launch");
+      tr = sim.run(models::kFlight, launch.x, launch.p, start, t_end, stop);
     } else {
       tr = sim.run(models::kRest, Vec(), DrumTablet::rest_constants(psi_star), start, t_end,
                    stop);
@@ -125,7 +123,8 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
                                "within {} cycles",
                                parameter_name(), lambda, phase0, options_.max_cycles));
   const bool relaunched = last->name == "relaunch";
-  const double psi1 = last->p_after[1];  // flight constants {t_launch, psi_launch, theta_launch}
+  const double psi1 =
+      model.position(last->mode_after, last->t.tau, last->x_after, last->p_after).psi;
   const double t0 = launch->t.seconds(T), t1 = impact->t.seconds(T), t2 = last->t.seconds(T);
   MapStep s;
   s.x = Vec::Constant(1, wrap_2pi(omega * last->t.tau));
