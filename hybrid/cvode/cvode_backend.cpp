@@ -52,6 +52,7 @@ struct CvodeBackend::Solver {
   cvode::NVectorHandle y;
   cvode::MatrixHandle A;
   cvode::LinearSolverHandle LS;
+  cvode::NonlinearSolverHandle NLS;
   cvode::CvodeMemHandle mem;
   CallbackData data;
   std::vector<int> root_dir, roots_found;
@@ -64,7 +65,9 @@ CvodeBackend::~CvodeBackend() = default;
 
 std::string CvodeBackend::description() const {
   return fmt::format("CVODE {} (SUNDIALS 6), rootfinding on guards, rtol={:g}, atol={:g}",
-                     options_.method == CvodeMethod::Adams ? "Adams" : "BDF", options_.rtol,
+                     options_.method == CvodeMethod::Adams ? "Adams, fixed-point iteration"
+                                                           : "BDF, Newton with dense LU",
+                     options_.rtol,
                      options_.atol);
 }
 
@@ -75,14 +78,23 @@ CvodeBackend::Solver& CvodeBackend::solver_for(int dim) {
   SUNContext ctx = context_.get();
   s->y.reset(N_VNew_Serial(dim, ctx));
   N_VConst(0.0, s->y.get());
-  s->A.reset(SUNDenseMatrix(dim, dim, ctx));
-  s->LS.reset(SUNLinSol_Dense(s->y.get(), s->A.get(), ctx));
-  s->mem.reset(CVodeCreate(options_.method == CvodeMethod::Adams ? CV_ADAMS : CV_BDF, ctx));
-  if (!s->y || !s->A || !s->LS || !s->mem) throw NumericalError("CVODE allocation failed", 0.0);
+  const bool adams = options_.method == CvodeMethod::Adams;
+  s->mem.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx));
+  if (!s->y || !s->mem) throw NumericalError("CVODE allocation failed", 0.0);
   void* mem = s->mem.get();
   cvode::check(CVodeInit(mem, rhs_trampoline, 0.0, s->y.get()), "CVodeInit", 0.0);
   cvode::check(CVodeSStolerances(mem, options_.rtol, options_.atol), "CVodeSStolerances", 0.0);
-  cvode::check(CVodeSetLinearSolver(mem, s->LS.get(), s->A.get()), "CVodeSetLinearSolver", 0.0);
+  if (adams) {
+    // Non-stiff: Adams with fixed-point iteration needs no Jacobian or linear solves.
+    s->NLS.reset(SUNNonlinSol_FixedPoint(s->y.get(), 0, ctx));
+    if (!s->NLS) throw NumericalError("SUNNonlinSol_FixedPoint allocation failed", 0.0);
+    cvode::check(CVodeSetNonlinearSolver(mem, s->NLS.get()), "CVodeSetNonlinearSolver", 0.0);
+  } else {
+    s->A.reset(SUNDenseMatrix(dim, dim, ctx));
+    s->LS.reset(SUNLinSol_Dense(s->y.get(), s->A.get(), ctx));
+    if (!s->A || !s->LS) throw NumericalError("SUNDIALS dense solver allocation failed", 0.0);
+    cvode::check(CVodeSetLinearSolver(mem, s->LS.get(), s->A.get()), "CVodeSetLinearSolver", 0.0);
+  }
   cvode::check(CVodeSetUserData(mem, &s->data), "CVodeSetUserData", 0.0);
   cvode::check(CVodeSetErrHandlerFn(mem, silent_error_handler, nullptr), "CVodeSetErrHandlerFn", 0.0);
   cvode::check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps", 0.0);

@@ -6,6 +6,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <memory>
@@ -20,6 +21,7 @@ struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c
 struct NVectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
 struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
 struct LinearSolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+struct NonlinearSolverDeleter { void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); } };
 struct CvodeMemDeleter { void operator()(void* m) const { CVodeFree(&m); } };
 
 using ContextHandle = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
@@ -27,6 +29,8 @@ using NVectorHandle = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDe
 using MatrixHandle = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using LinearSolverHandle =
     std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using NonlinearSolverHandle =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
 using CvodeMemHandle = std::unique_ptr<void, CvodeMemDeleter>;
 
 ContextHandle make_context();

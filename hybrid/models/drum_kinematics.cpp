@@ -18,28 +18,24 @@ Vec2 DrumKinematics::centre_change(double t0, double tau) const {
   return {-2 * R_ * std::sin(mid) * s, 2 * R_ * std::cos(mid) * s};
 }
 
-double DrumKinematics::normal_rest(double t, double psi) const {
-  const double w = theta_dot(t);
-  return R_ * theta_ddot(t) * std::cos(psi) + R_ * w * w * (1 + std::sin(psi)) +
-         g_ * std::cos(psi + theta(t));
+double DrumKinematics::normal_rest(const DrumMotion& m, double psi) const {
+  return R_ * m.accel * std::cos(psi) + R_ * m.rate * m.rate * (1 + std::sin(psi)) +
+         g_ * std::cos(psi + m.theta);
 }
 
-double DrumKinematics::tangential_rest(double t, double psi) const {
-  const double w = theta_dot(t);
-  return R_ * theta_ddot(t) * (1 + std::sin(psi)) - R_ * w * w * std::cos(psi) +
-         g_ * std::sin(psi + theta(t));
+double DrumKinematics::tangential_rest(const DrumMotion& m, double psi) const {
+  return R_ * m.accel * (1 + std::sin(psi)) - R_ * m.rate * m.rate * std::cos(psi) +
+         g_ * std::sin(psi + m.theta);
 }
 
-double DrumKinematics::normal_rest_rate(double t, double psi) const {
-  const double w = theta_dot(t), wd = theta_ddot(t);
-  return R_ * theta_dddot(t) * std::cos(psi) + 2 * R_ * w * wd * (1 + std::sin(psi)) -
-         g_ * w * std::sin(psi + theta(t));
+double DrumKinematics::normal_rest_rate(const DrumMotion& m, double psi) const {
+  return R_ * m.jerk * std::cos(psi) + 2 * R_ * m.rate * m.accel * (1 + std::sin(psi)) -
+         g_ * m.rate * std::sin(psi + m.theta);
 }
 
-double DrumKinematics::tangential_rest_rate(double t, double psi) const {
-  const double w = theta_dot(t), wd = theta_ddot(t);
-  return R_ * theta_dddot(t) * (1 + std::sin(psi)) - 2 * R_ * w * wd * std::cos(psi) +
-         g_ * w * std::cos(psi + theta(t));
+double DrumKinematics::tangential_rest_rate(const DrumMotion& m, double psi) const {
+  return R_ * m.jerk * (1 + std::sin(psi)) - 2 * R_ * m.rate * m.accel * std::cos(psi) +
+         g_ * m.rate * std::cos(psi + m.theta);
 }
 
 }  // namespace vibrocoat::hybrid::models

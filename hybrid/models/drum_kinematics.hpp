@@ -31,6 +31,11 @@ inline Vec2 rotate(Vec2 a, double th) {
 /// k x a (rotation by +90 degrees).
 inline Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
 
+/// theta and its first three time derivatives at one instant (one sin/cos pair).
+struct DrumMotion {
+  double theta = 0, rate = 0, accel = 0, jerk = 0;
+};
+
 class DrumKinematics {
  public:
   DrumKinematics(double R, double a_over_R, double Fr, double g);
@@ -67,13 +72,25 @@ class DrumKinematics {
   /// Polar angle about C of a drum-frame point (MODEL.md psi).
   double psi_of(Vec2 drum_point) const { return std::atan2(drum_point.x - R_, -drum_point.y); }
 
-  double normal_rest(double t, double psi) const;
-  double tangential_rest(double t, double psi) const;
-  double normal_rest_rate(double t, double psi) const;
-  double tangential_rest_rate(double t, double psi) const;
-  double normal_slide(double t, double psi, double w) const {
-    return normal_rest(t, psi) + 2 * R_ * theta_dot(t) * w + R_ * w * w;
+  DrumMotion motion(double t) const {
+    const double s = std::sin(omega_ * t), c = std::cos(omega_ * t), w = omega_;
+    return {eps_ * s, eps_ * w * c, -eps_ * w * w * s, -eps_ * w * w * w * c};
   }
+
+  double normal_rest(const DrumMotion& m, double psi) const;
+  double tangential_rest(const DrumMotion& m, double psi) const;
+  double normal_rest_rate(const DrumMotion& m, double psi) const;
+  double tangential_rest_rate(const DrumMotion& m, double psi) const;
+  double normal_rest(double t, double psi) const { return normal_rest(motion(t), psi); }
+  double tangential_rest(double t, double psi) const { return tangential_rest(motion(t), psi); }
+  double normal_rest_rate(double t, double psi) const { return normal_rest_rate(motion(t), psi); }
+  double tangential_rest_rate(double t, double psi) const {
+    return tangential_rest_rate(motion(t), psi);
+  }
+  double normal_slide(const DrumMotion& m, double psi, double w) const {
+    return normal_rest(m, psi) + 2 * R_ * m.rate * w + R_ * w * w;
+  }
+  double normal_slide(double t, double psi, double w) const { return normal_slide(motion(t), psi, w); }
 
  private:
   double R_, eps_, Fr_, g_, omega_, period_;

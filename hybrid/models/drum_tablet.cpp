@@ -8,8 +8,9 @@ namespace {
 
 // Slide-mode segment constants p = {s, free}.
 constexpr int kDir = 0, kFree = 1;
-// Flight-mode segment constants p = {t_launch, psi_launch, theta_launch}.
-constexpr int kTl = 0, kPsiL = 1, kThL = 2;
+// Flight-mode segment constants p = {t_launch, psi_launch, theta_launch, r0 (2), x0 (2)}: the
+// launch point relative to the centre and in the inertial frame, kept to save trig per guard.
+constexpr int kTl = 0, kPsiL = 1, kThL = 2, kR0 = 3, kX0 = 5;
 // Guards are sampled at least this many times per vibration period.
 constexpr double kSamplesPerPeriod = 32;
 // Flights younger than this fraction of a period are "inside" by definition (blanking window).
@@ -61,10 +62,11 @@ void DrumTablet::vector_field(int mode, double t, const double* x, const Vec& p,
                               double* dxdt) const {
   if (mode == kSlide) {
     const double psi = x[0], w = x[1];
+    const DrumMotion m = kin_.motion(t);
     const double friction =
-        p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(t, psi, w) * p[kDir];
+        p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(m, psi, w) * p[kDir];
     dxdt[0] = w;
-    dxdt[1] = (friction - kin_.tangential_rest(t, psi)) / kin_.R();
+    dxdt[1] = (friction - kin_.tangential_rest(m, psi)) / kin_.R();
   } else if (mode == kFlight) {
     dxdt[0] = x[2];
     dxdt[1] = x[3];
@@ -92,7 +94,7 @@ Vec2 DrumTablet::flight_velocity(const double* x) const {
 
 double DrumTablet::flight_gap(const double* x, const Vec& p) const {
   const double R = kin_.R();
-  const Vec2 r0 = rotate({R * std::sin(p[kPsiL]), -R * std::cos(p[kPsiL])}, p[kThL]);
+  const Vec2 r0{p[kR0], p[kR0 + 1]};
   // Displacement relative to the drum centre's own motion; small quantities only, so the
   // third-order gap of a grazing flight is not lost to cancellation against R.
   const Vec2 d = flight_displacement(x) - kin_.centre_change(p[kTl], x[kClock]);
@@ -104,16 +106,18 @@ double DrumTablet::flight_gap(const double* x, const Vec& p) const {
 void DrumTablet::guard_values(int mode, double t, const double* x, const Vec& p,
                               double* g) const {
   if (mode == kRest) {
-    const double N = kin_.normal_rest(t, p[0]);
+    const DrumMotion m = kin_.motion(t);
+    const double N = kin_.normal_rest(m, p[0]);
     g[0] = N;
     if (!infinite_friction()) {
-      const double F = kin_.tangential_rest(t, p[0]);
+      const double F = kin_.tangential_rest(m, p[0]);
       g[1] = params_.mu * N - F;
       g[2] = params_.mu * N + F;
     }
   } else if (mode == kSlide) {
-    g[0] = kin_.normal_slide(t, x[0], x[1]);
-    g[1] = p[kFree] != 0 ? p[kDir] * kin_.tangential_rest(t, x[0]) : p[kDir] * x[1];
+    const DrumMotion m = kin_.motion(t);
+    g[0] = kin_.normal_slide(m, x[0], x[1]);
+    g[1] = p[kFree] != 0 ? p[kDir] * kin_.tangential_rest(m, x[0]) : p[kDir] * x[1];
   } else {
     const double tau = x[kClock];
     if (tau <= kBlankingPeriods * kin_.period()) {
@@ -128,10 +132,11 @@ void DrumTablet::guard_values(int mode, double t, const double* x, const Vec& p,
 void DrumTablet::guard_rates(int mode, double t, const double* x, const Vec& p,
                              double* dg) const {
   if (mode == kRest) {
-    const double dN = kin_.normal_rest_rate(t, p[0]);
+    const DrumMotion m = kin_.motion(t);
+    const double dN = kin_.normal_rest_rate(m, p[0]);
     dg[0] = dN;
     if (!infinite_friction()) {
-      const double dF = kin_.tangential_rest_rate(t, p[0]);
+      const double dF = kin_.tangential_rest_rate(m, p[0]);
       dg[1] = params_.mu * dN - dF;
       dg[2] = params_.mu * dN + dF;
     }
@@ -142,8 +147,7 @@ void DrumTablet::guard_rates(int mode, double t, const double* x, const Vec& p,
       return;
     }
     const double R = kin_.R(), t_now = p[kTl] + tau;
-    const Vec2 x0 = rotate(kin_.wall_point(p[kPsiL]), p[kThL]);
-    const Vec2 r = x0 + flight_displacement(x) - kin_.centre(t_now);
+    const Vec2 r = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x) - kin_.centre(t_now);
     const Vec2 vrel = flight_velocity(x) - kin_.centre_velocity(t_now);
     const double gap_rate = -dot(r, vrel) / std::sqrt(dot(r, r));
     const double w = kin_.omega();
@@ -172,8 +176,9 @@ Transition DrumTablet::launch(double t, double psi, double w, double vn,
   tr.mode = kFlight;
   tr.x = Vec(5);
   tr.x << 0.0, 0.0, v.x, v.y, 0.0;
-  tr.p = Vec(3);
-  tr.p << t, psi, th;
+  const Vec2 r0 = x_wall - kin_.centre(t);
+  tr.p = Vec(7);
+  tr.p << t, psi, th, r0.x, r0.y, x_wall.x, x_wall.y;
   return tr;
 }
 
@@ -292,7 +297,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
   } else {
     // Impact: where the flight meets the wall, in the drum frame.
     const double th = kin_.theta(t);
-    const Vec2 xi = rotate(kin_.wall_point(p[kPsiL]), p[kThL]) + flight_displacement(x.data());
+    const Vec2 xi = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x.data());
     const double psi = kin_.psi_of(rotate(xi, -th));
     const Vec2 v_rel = rotate(flight_velocity(x.data()) - kin_.frame_velocity(t, xi), -th);
     const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
@@ -342,7 +347,7 @@ TabletPosition DrumTablet::position(int mode, double t, const Vec& x, const Vec&
   TabletPosition pos;
   const double th = kin_.theta(t);
   if (mode == kFlight) {
-    pos.inertial = rotate(kin_.wall_point(p[kPsiL]), p[kThL]) + flight_displacement(x.data());
+    pos.inertial = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x.data());
     pos.drum = rotate(pos.inertial, -th);
     pos.psi = kin_.psi_of(pos.drum);
   } else {

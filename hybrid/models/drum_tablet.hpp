@@ -7,7 +7,8 @@
 ///                                      displacement from the launch point is z - g s^2/2 e_y,
 ///                                      inertial velocity w - g s e_y, s = time since launch;
 ///                                      z' = w, w' = 0, s' = 1. p = {t_launch, psi_launch,
-///                                      theta_launch}. A parabola: exact flow available.
+///                                      theta_launch, launch point - centre (2), launch point (2)}.
+///                                      A parabola: exact flow available.
 /// Events: slip, liftoff, impact, stick, reverse, relaunch, capture (MODEL.md, INTERFACE.md).
 ///
 /// Rules taken here (MODEL.md):
