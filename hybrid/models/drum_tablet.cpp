@@ -336,8 +336,15 @@ Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) con
   const double psi = p[0];
   const double N = kin_.normal_rest(t, psi);
   Transition tr;
-  if (N < 0 || (N == 0 && kin_.normal_rest_rate(t, psi) < 0)) tr = lift_off_from_rest(t, psi, {});
-  else tr = contact(t, psi, 0.0, {});
+  if (N < 0) {
+    // Placed where the wall cannot push: it leaves at once, its gap opening at second order
+    // (-N tau^2 / 2), so the third-order singular test of a lift-off does not apply.
+    tr = launch(t, psi, 0.0, 0.0, {tag("liftoff")});
+  } else if (N == 0 && kin_.normal_rest_rate(t, psi) < 0) {
+    tr = lift_off_from_rest(t, psi, {});
+  } else {
+    tr = contact(t, psi, 0.0, {});
+  }
   for (auto& e : tr.events)
     if (e.mode_after == kUnset) e.mode_after = tr.mode;
   return tr;

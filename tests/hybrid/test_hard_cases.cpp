@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "hybrid/simulator.hpp"
 #include "hybrid/time_guard_locator.hpp"
@@ -243,4 +244,18 @@ TEST_CASE("simultaneous guards: the first listed wins") {
                                             {}, [](double, const hybrid::Vec&) {}, stats);
   CHECK(r.guard == 0);
   CHECK(r.t == doctest::Approx(1.0).epsilon(1e-15));
+}
+
+TEST_CASE("a start inside the lift-off window (N < 0) leaves at once in flight, not in the singular slide") {
+  const DrumTablet model(drum(0.03, 5.0));
+  TightCvode backend;
+  hybrid::Simulator sim(model, backend);
+  const double t0 = 0.5 * std::numbers::pi / model.kinematics().omega();  // omega t = pi/2
+  REQUIRE(model.kinematics().normal_rest(t0, 0.0) < 0);
+  const auto tr = sim.run(kRest, hybrid::Vec(), DrumTablet::rest_constants(0.0), {0, t0}, {0, t0 + model.period()});
+  REQUIRE(tr.events.size() >= 3);
+  CHECK(tr.events[1].name == "liftoff");
+  CHECK(tr.events[1].mode_after == kFlight);
+  CHECK(!tr.events[1].ambiguous);
+  CHECK(tr.events[2].name == "impact");
 }
