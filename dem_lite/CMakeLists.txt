@@ -11,3 +11,5 @@ add_library(vibrocoat_dem_lite
   vtk.cpp)
 target_include_directories(vibrocoat_dem_lite PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_dem_lite PUBLIC OpenMP::OpenMP_CXX PRIVATE vibrocoat_warnings)
+# sqrt without the errno branch (results are the same IEEE values; errno is never read).
+target_compile_options(vibrocoat_dem_lite PRIVATE -fno-math-errno)

@@ -25,10 +25,15 @@ struct ContactLaw {
 
   /// Normal force magnitude (>= 0) at overlap delta > 0 and overlap rate ddelta.
   double normal_force(double delta, double ddelta) const {
-    const double sd = __builtin_sqrt(delta);
-    const double f = sd * (kn * delta + cn * ddelta);
+    return normal_force_sqrt(delta, __builtin_sqrt(delta), ddelta);
+  }
+  /// The same with sqrt(delta) already at hand.
+  double normal_force_sqrt(double delta, double sqrt_delta, double ddelta) const {
+    const double f = sqrt_delta * (kn * delta + cn * ddelta);
     return f > 0 ? f : 0;
   }
+  /// Tangential damping coefficient eta_t = beta_t sqrt(k_t m*) = eta_coeff delta^(1/4).
+  double eta_coeff() const { return beta_t * __builtin_sqrt(kt_coeff * m_eff); }
 };
 
 /// Effective modulus E* of two bodies of the same material: E / (2 (1 - nu^2)).

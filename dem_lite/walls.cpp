@@ -33,42 +33,52 @@ double CylinderWall::distance(const Vec3& r, const DrumState& drum) const {
   return R_ - std::hypot(r.x - c.x, r.y - c.y);
 }
 
-namespace {
-
-/// Height of a drum-frame point above plate k's plane, and the plate's inward normal: the plane
-/// has normal (-sin psi_k, cos psi_k) and passes C + R (sin psi_k, -cos psi_k), C = (R, 0).
-double plate_height(const Vec3& d, double R, double psi, Vec3& normal) {
-  const double s = std::sin(psi), c = std::cos(psi);
-  normal = {-s, c, 0};
-  return -(d.x - R) * s + d.y * c + R;
+PlateWall::PlateWall(double R, int plates) : R_(R), n_(plates), sin_(plates), cos_(plates) {
+  for (int k = 0; k < n_; ++k) {
+    const double psi = 2.0 * std::numbers::pi * k / n_;
+    sin_[k] = std::sin(psi);
+    cos_[k] = std::cos(psi);
+  }
 }
 
-}  // namespace
+long PlateWall::nearest_plate(const Vec3& d) const {
+  return static_cast<long>(std::floor(polar_angle(d, R_) * n_ / (2.0 * std::numbers::pi) + 0.5));
+}
+
+// The plane of plate k has the inward normal (-sin psi_k, cos psi_k) and passes through
+// C + R (sin psi_k, -cos psi_k), C = (R, 0).
+double PlateWall::height(const Vec3& d, long k, Vec3& normal) const {
+  const long m = ((k % n_) + n_) % n_;
+  const double s = sin_[m], c = cos_[m];
+  normal = {-s, c, 0};
+  return -(d.x - R_) * s + d.y * c + R_;
+}
 
 int PlateWall::contacts(const Vec3& r, double radius, const DrumState& drum,
                         WallHit* hits) const {
+  // Every plate is at least R from the centre: a sphere inside the circle of radius R - radius
+  // touches none (most of the bed), which saves the angle computation.
+  const Vec3 c = drum.centre();
+  const double dx = r.x - c.x, dy = r.y - c.y, reach = R_ - radius;
+  if (reach > 0 && dx * dx + dy * dy <= reach * reach) return 0;
   const Vec3 d = drum.to_drum(r);
-  const double step = 2.0 * std::numbers::pi / n_;
-  const long k0 = std::lround(polar_angle(d, R_) / step);
+  const long k0 = nearest_plate(d);
   int count = 0;
   for (long k = k0 - 1; k <= k0 + 1; ++k) {
     Vec3 normal;
-    const double overlap = radius - plate_height(d, R_, k * step, normal);
+    const double overlap = radius - height(d, k, normal);
     if (overlap <= 0) continue;
-    const int id = static_cast<int>(((k % n_) + n_) % n_);
-    hits[count++] = {id, overlap, drum.from_drum(normal)};
+    hits[count++] = {static_cast<int>(((k % n_) + n_) % n_), overlap, drum.from_drum(normal)};
   }
   return count;
 }
 
 double PlateWall::distance(const Vec3& r, const DrumState& drum) const {
   const Vec3 d = drum.to_drum(r);
-  const double step = 2.0 * std::numbers::pi / n_;
-  const long k0 = std::lround(polar_angle(d, R_) / step);
+  const long k0 = nearest_plate(d);
   double best = 1e300;
   Vec3 normal;
-  for (long k = k0 - 1; k <= k0 + 1; ++k)
-    best = std::fmin(best, plate_height(d, R_, k * step, normal));
+  for (long k = k0 - 1; k <= k0 + 1; ++k) best = std::fmin(best, height(d, k, normal));
   return best;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "dem_lite/config.hpp"
 #include "dem_lite/vec3.hpp"
@@ -67,14 +68,19 @@ class CylinderWall final : public Wall {
 
 class PlateWall final : public Wall {
  public:
-  PlateWall(double R, int plates) : R_(R), n_(plates) {}
+  PlateWall(double R, int plates);
   int contacts(const Vec3& r, double radius, const DrumState& drum, WallHit* hits) const override;
   double distance(const Vec3& r, const DrumState& drum) const override;
   double contact_radius(double radius) const override { return radius; }
 
  private:
+  /// Height above plate k (any integer; taken mod N) of a drum-frame point; its inward normal.
+  double height(const Vec3& d, long k, Vec3& normal) const;
+  long nearest_plate(const Vec3& d) const;
+
   double R_;
   int n_;
+  std::vector<double> sin_, cos_;  // of psi_k = 2 pi k / N
 };
 
 std::unique_ptr<Wall> make_wall(const DemConfig& cfg);

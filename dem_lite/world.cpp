@@ -36,6 +36,9 @@ inline Vec3 project_spring(const Vec3& s, const Vec3& n) {
   return std::sqrt(len2 / plen2) * p;
 }
 
+// std::fmax is a library call without -ffast-math; the inputs here are never NaN.
+inline double faster_max(double a, double b) { return a > b ? a : b; }
+
 struct ContactOut {
   Vec3 force;   // on the first body, at the contact
   Vec3 torque;  // on the first body (the same torque acts on the second for pairs)
@@ -45,19 +48,20 @@ struct ContactOut {
 /// The contact law applied to one contact: geometry (normal n toward body 1, overlap, relative
 /// velocity of the contact points v_rel = v1 - v2 and relative spin) in, forces out; updates the
 /// spring. `lever` is the distance from body 1's centre to the contact point.
-inline ContactOut apply_law(const ContactLaw& law, const Vec3& n, double overlap,
-                            const Vec3& v_rel, const Vec3& w_rel, double lever, double dt,
-                            double inertia_eff, Vec3& spring) {
+inline ContactOut apply_law(const ContactLaw& law, double eta_coeff, const Vec3& n,
+                            double overlap, const Vec3& v_rel, const Vec3& w_rel, double lever,
+                            double dt, double inertia_eff, Vec3& spring) {
   ContactOut out;
   const double vn = dot(v_rel, n);
-  const double fn = law.normal_force(overlap, -vn);
+  const double sd = std::sqrt(overlap);
+  const double fn = law.normal_force_sqrt(overlap, sd, -vn);
   Vec3 ft{};
   if (law.mu > 0) {
     const Vec3 vt = v_rel - vn * n;
     spring = project_spring(spring, n);
     spring += dt * vt;
-    const double kt = law.kt_coeff * std::sqrt(overlap);
-    const double eta = law.beta_t * std::sqrt(kt * law.m_eff);
+    const double kt = law.kt_coeff * sd;
+    const double eta = eta_coeff * std::sqrt(sd);
     ft = -kt * spring - eta * vt;
     const double ft2 = dot(ft, ft), cap = law.mu * fn;
     if (ft2 > cap * cap) {
@@ -229,6 +233,7 @@ void World::forces_in_region() {
   const DrumState drum = this->drum();
   const ContactLaw& tl = tablet_law_;
   const ContactLaw& wl = wall_law_;
+  const double eta_t = tl.eta_coeff(), eta_w = wl.eta_coeff();
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   auto& hist = nbl_.history();
@@ -253,18 +258,19 @@ void World::forces_in_region() {
         const double dz = periodic_delta(xi.z - p.z[j], length);
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= touch2) {
-          hist[k].spring = {};
+          Vec3& sp = hist[k].spring;
+          if (sp.x != 0 || sp.y != 0 || sp.z != 0) sp = {};
           continue;
         }
-        const double d = std::sqrt(d2);
-        const Vec3 nrm{dx / d, dy / d, dz / d};
+        const double d = std::sqrt(d2), inv = 1.0 / d;
+        const Vec3 nrm{dx * inv, dy * inv, dz * inv};
         const double overlap = 2.0 * r - d, lever = r - 0.5 * overlap;
         const Vec3 wsum{wi.x + p.wx[j], wi.y + p.wy[j], wi.z + p.wz[j]};
         const Vec3 v_rel = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} - lever * cross(wsum, nrm);
         const Vec3 w_rel{wi.x - p.wx[j], wi.y - p.wy[j], wi.z - p.wz[j]};
-        vmax = std::fmax(vmax, -dot(v_rel, nrm));
+        vmax = faster_max(vmax, -dot(v_rel, nrm));
         const ContactOut c =
-            apply_law(tl, nrm, overlap, v_rel, w_rel, lever, dt, i_pair, hist[k].spring);
+            apply_law(tl, eta_t, nrm, overlap, v_rel, w_rel, lever, dt, i_pair, hist[k].spring);
         ++contacts;
         double* bj = buf + 6 * j;
         bi[0] += c.force.x; bi[1] += c.force.y; bi[2] += c.force.z;
@@ -302,9 +308,9 @@ void World::forces_in_region() {
         const Vec3 point = xi - lever * nrm;
         const Vec3 v_rel = vi - lever * cross(wi, nrm) - wall_->velocity(point, drum);
         const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
-        vmax = std::fmax(vmax, -dot(v_rel, nrm));
+        vmax = faster_max(vmax, -dot(v_rel, nrm));
         const ContactOut c =
-            apply_law(wl, nrm, hits[h].overlap, v_rel, w_rel, lever, dt, inertia_, spring);
+            apply_law(wl, eta_w, nrm, hits[h].overlap, v_rel, w_rel, lever, dt, inertia_, spring);
         ++contacts;
         f[0] += c.force.x; f[1] += c.force.y; f[2] += c.force.z;
         f[3] += c.torque.x + c.roll.x; f[4] += c.torque.y + c.roll.y;

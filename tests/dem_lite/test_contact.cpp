@@ -129,3 +129,48 @@ TEST_CASE("the KK damping calibration reproduces its target for every restitutio
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("dem_lite rolling") {
+
+// A sphere on the bottom plate (plate 0 of the polygon wall is the plane y = -R), moving along
+// the periodic axis z so that it never leaves the plate.
+World sphere_on_bottom_plate(DemConfig cfg, double vz) {
+  cfg.g = 9.81;
+  cfg.particles = 1;
+  cfg.wall = WallKind::Plates;
+  World w(cfg);
+  const double r = cfg.radius();
+  const double kn = 4.0 / 3.0 * cfg.young / (2 * (1 - cfg.poisson * cfg.poisson)) * std::sqrt(r);
+  const double overlap = std::pow(cfg.mass() * cfg.g / kn, 2.0 / 3.0);
+  w.set_particles({{cfg.R, -cfg.R + r - overlap, 0.01}});
+  w.particles().vz = {vz};
+  return w;
+}
+
+TEST_CASE("a sphere launched sliding without spin ends up rolling at 5/7 of its speed") {
+  DemConfig cfg = impact_config(2e-6);
+  cfg.mu_wall = 0.3;
+  World w = sphere_on_bottom_plate(cfg, 0.2);
+  w.prepare();
+  for (int k = 0; k < 50000; ++k) w.step();  // slip ends after 2 v0 / (7 mu g) = 19 ms
+  const auto& p = w.particles();
+  CHECK(p.vz[0] == doctest::Approx(5.0 / 7.0 * 0.2).epsilon(2e-3));
+  // Rolling without slip: the contact point v + omega x (-r e_y) is at rest, so v_z = omega_x r.
+  CHECK(p.vz[0] == doctest::Approx(p.wx[0] * cfg.radius()).epsilon(2e-3));
+}
+
+TEST_CASE("rolling resistance decelerates a rolling sphere at mu_r g / (1 + 2/5)") {
+  DemConfig cfg = impact_config(2e-6);
+  cfg.mu_wall = 0.5;
+  cfg.rolling_resistance = 0.05;
+  cfg.g = 9.81;
+  const double v0 = 0.2;
+  World w = sphere_on_bottom_plate(cfg, v0);
+  w.particles().wx = {v0 / cfg.radius()};  // already rolling
+  w.prepare();
+  for (int k = 0; k < 50000; ++k) w.step();  // 0.1 s
+  const double decel = cfg.rolling_resistance * cfg.g / 1.4;
+  CHECK(w.particles().vz[0] == doctest::Approx(v0 - decel * 0.1).epsilon(2e-3));
+}
+
+}  // TEST_SUITE
