@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_bifurcation_command(root);
   add_bench_command(root);
   add_dem_command(root);
+  add_crosscheck_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::Success& e) {
