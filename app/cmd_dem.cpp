@@ -297,6 +297,11 @@ void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig&
       .add("amplitude_vibration_frequency", s.subharmonic.amp_full)
       .add("strobe_alternation", s.subharmonic.strobe_alternation)
       .add("periods", s.subharmonic.periods);
+  JsonObject cyc;
+  cyc.add("even_cycle_mean", s.cycles.even_mean)
+      .add("odd_cycle_mean", s.cycles.odd_mean)
+      .add("alternation", s.cycles.alternation)
+      .add("cycles", s.cycles.cycles);
   JsonObject par;
   for (const auto& [k, v] : params.as_text()) par.add(k, v);
   par.add("diameter_used", cfg.diameter);
@@ -322,6 +327,7 @@ void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig&
       .add_raw("bimodality", bimodality.str(0))
       .add("subharmonic_ratio", s.subharmonic.ratio)
       .add_raw("subharmonic", sub.str(0))
+      .add_raw("omega_circ_cycle_alternation", cyc.str(0))
       .add_raw("dt_check", dt_check.str(0))
       .add_raw("restitution_vs_speed", restitution.str(0))
       .add("wall", cfg.wall == dem::WallKind::Plates ? fmt::format("{} plates", cfg.plates)

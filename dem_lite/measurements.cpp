@@ -249,3 +249,46 @@ Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period) {
 }
 
 }  // namespace vibrocoat::dem
+
+namespace vibrocoat::dem {
+
+CycleAlternation cycle_alternation(const std::vector<OmegaSample>& samples, double period) {
+  CycleAlternation a;
+  if (samples.empty()) return a;
+  double t0 = samples.front().t;
+  for (const auto& q : samples) t0 = std::min(t0, q.t);
+  std::vector<double> sum, count;
+  double even = 0, odd = 0;
+  long n_even = 0, n_odd = 0;
+  for (const auto& q : samples) {
+    const auto k = static_cast<size_t>(std::floor((q.t - t0) / period + 1e-9));
+    if (k >= sum.size()) {
+      sum.resize(k + 1, 0.0);
+      count.resize(k + 1, 0.0);
+    }
+    sum[k] += q.omega;
+    count[k] += 1;
+    (k % 2 ? odd : even) += q.omega;
+    ++(k % 2 ? n_odd : n_even);
+  }
+  a.even_mean = n_even ? even / n_even : 0;
+  a.odd_mean = n_odd ? odd / n_odd : 0;
+  std::vector<double> means;
+  std::vector<int> parity;
+  for (size_t k = 0; k < sum.size(); ++k)
+    if (count[k] > 0) {
+      means.push_back(sum[k] / count[k]);
+      parity.push_back(k % 2 ? -1 : 1);
+    }
+  a.cycles = static_cast<long>(means.size());
+  const Moments m = moments(means);
+  if (m.n < 2) return a;
+  double alt = 0;
+  for (size_t k = 0; k < means.size(); ++k) alt += parity[k] * (means[k] - m.mean);
+  alt /= static_cast<double>(means.size());
+  const double pop_std = m.std * std::sqrt((m.n - 1.0) / m.n);
+  a.alternation = pop_std > 0 ? std::fabs(alt) / pop_std : 0;
+  return a;
+}
+
+}  // namespace vibrocoat::dem

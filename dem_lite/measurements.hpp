@@ -97,4 +97,13 @@ struct Subharmonic {
 };
 Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period);
 
+/// Period-2 circulation: the omega_circ samples grouped by the vibration cycle they start in
+/// (k = floor((t - t_first) / period)); the cycle means m_k alternate for period-2 bed motion.
+struct CycleAlternation {
+  double even_mean = 0, odd_mean = 0;  // mean omega_circ of samples in even / odd cycles
+  double alternation = 0;  // |mean (-1)^k (m_k - mean)| / std(m_k): ~1 period 2, ~n^(-1/2) period 1
+  long cycles = 0;
+};
+CycleAlternation cycle_alternation(const std::vector<OmegaSample>& samples, double period);
+
 }  // namespace vibrocoat::dem

@@ -39,6 +39,7 @@ RunSummary Simulation::summarize() const {
   s.lag = meas_.lag();
   s.bimodality = bimodality(w);
   s.subharmonic = subharmonic(meas_.centroid(), cfg_.period());
+  s.cycles = cycle_alternation(meas_.omega_samples(), cfg_.period());
   s.max_impact_speed = world_.max_impact_speed();
   const ContactLaw& tl = world_.tablet_law();
   if (s.max_impact_speed > 0) {

@@ -19,6 +19,7 @@ struct RunSummary {
   long samples = 0;
   Bimodality bimodality;
   Subharmonic subharmonic;
+  CycleAlternation cycles;         // period-2 alternation of omega_circ between cycles
   double max_impact_speed = 0;     // m/s
   double contact_time_at_max = 0;  // elastic Hertz duration of a tablet pair at that speed (s)
   double steps_per_contact = 0;    // contact_time_at_max / dt

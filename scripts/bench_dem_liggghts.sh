@@ -19,6 +19,9 @@ STEPS=${2:-50000}
 THREADS=${3:-1}
 BIN=${VIBROCOAT_BIN:-build/release/vibrocoat}
 PY=/usr/bin/python3
+# Sleeping (not spinning) OpenMP waits: on a shared machine a spinning thread steals the core
+# the other thread needs at every barrier. Set OMP_WAIT_POLICY=active on a quiet machine.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 DT=2e-6
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
@@ -109,7 +112,7 @@ else
   /usr/bin/time -f "%U %S" -o liggghts.time liggghts -in in.drum -log liggghts.log >/dev/null
 fi
 $PY - "$STEPS" "$THREADS" <<'PYEOF'
-import json, re, sys
+import json, os, re, sys
 steps, threads = int(sys.argv[1]), int(sys.argv[2])
 s = json.load(open("dem_lite/summary.json"))
 n = s["particles"]
@@ -118,9 +121,10 @@ loop = float(re.search(r"Loop time of ([0-9.eE+-]+)", open("liggghts.log").read(
 rows = [("dem_lite", s["wall_seconds"], cpu("dem_lite.time")), ("liggghts", loop, cpu("liggghts.time"))]
 with open("bench.csv", "w") as f:
     f.write("engine,threads,particles,steps,loop_seconds,cpu_seconds,particle_steps_per_second,"
-            "particle_steps_per_cpu_second\n")
+            "particle_steps_per_cpu_second,omp_wait_policy\n")
     for name, wall, c in rows:
-        f.write(f"{name},{threads},{n},{steps},{wall:.4f},{c:.3f},{n * steps / wall:.4g},{n * steps / c:.4g}\n")
+        f.write(f"{name},{threads},{n},{steps},{wall:.4f},{c:.3f},{n * steps / wall:.4g},"
+                f"{n * steps / c:.4g},{os.environ.get('OMP_WAIT_POLICY', '')}\n")
 print(open("bench.csv").read(), end="")
 print(f"dem_lite / LIGGGHTS: {rows[1][1] / rows[0][1]:.2f} x (loop wall time), "
       f"{rows[1][2] / rows[0][2]:.2f} x (CPU time)")

@@ -54,6 +54,30 @@ TEST_CASE("the subharmonic ratio of y = sin(w t) + 0.4 sin(w t / 2 + 1) is 0.4; 
   CHECK(p1.ratio < 1e-3);
 }
 
+TEST_CASE("omega_circ alternating 1.2 / 0.6 rad/s between cycles has alternation 1; constant cycles give 0") {
+  const double T = 0.05;
+  std::vector<OmegaSample> s, flat;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.7);  // per-sample spread that hides the modes
+  for (int k = 0; k < 30; ++k)
+    for (int i = 0; i < 400; ++i) {
+      const double t = 0.5 + k * T + (i % 8) * T / 8;
+      s.push_back({t, i, (k % 2 ? 0.6 : 1.2) + noise(rng)});
+      flat.push_back({t, i, 0.9});
+    }
+  const CycleAlternation a = cycle_alternation(s, T);
+  CHECK(a.cycles == 30);
+  CHECK(a.even_mean == doctest::Approx(1.2).epsilon(0.02));
+  CHECK(a.odd_mean == doctest::Approx(0.6).epsilon(0.04));
+  CHECK(a.alternation > 0.95);
+  CHECK_FALSE(bimodality([&] {
+    std::vector<double> v;
+    for (const auto& q : s) v.push_back(q.omega);
+    return v;
+  }()).bimodal);  // the pooled samples are not bimodal: the alternation is what shows period 2
+  CHECK(cycle_alternation(flat, T).alternation == 0.0);
+}
+
 TEST_CASE("omega_circ samples a rigidly rotating bed at its rotation rate with the lag of one period") {
   // Tablets carried round the drum centre at 2 rad/s (no contact forces: gravity almost off,
   // tablets far apart): every near-wall sample must read 2 rad/s.

@@ -13,7 +13,7 @@ TEST_CASE("the 800-tablet bed at Fr 3, a/R 0.03 circulates toward increasing psi
   DemConfig cfg;  // Table II defaults
   cfg.t_end = 0.6;
   cfg.skip = 0.2;
-  cfg.threads = 2;
+  cfg.threads = 1;  // robust on a shared machine (2-thread determinism: the fast suite)
   Simulation sim(cfg);
   sim.start();
   double worst = 0;
@@ -38,7 +38,7 @@ TEST_CASE("below Fr 1 the bed does not circulate") {
   cfg.settle = 0.2;
   cfg.t_end = 0.6;
   cfg.skip = 0.2;
-  cfg.threads = 2;
+  cfg.threads = 1;  // robust on a shared machine (2-thread determinism: the fast suite)
   Simulation sim(cfg);
   sim.start();
   sim.advance(sim.total_steps());
