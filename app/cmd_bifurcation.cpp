@@ -375,44 +375,12 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   return 0;
 }
 
-struct BifurcationArgs {
-  std::map<std::string, std::string> raw;
-  std::string out, scene;
-  std::vector<std::string> overrides;
-};
-
 }  // namespace
 
 void add_bifurcation_command(CLI::App& root) {
-  auto args = std::make_shared<BifurcationArgs>();
-  CLI::App* cmd = root.add_subcommand(
-      "bifurcation", "Orbit diagram, continued periodic orbits, period doubling and other bifurcations");
-  cmd->add_option("scene", args->scene, "optional TOML scene (kind = \"bifurcation\"); flags override it");
-  add_schema_flags(*cmd, bifurcation_schema(), args->raw);
-  cmd->add_option("--out", args->out, "output directory (default out/bifurcation)");
-  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
-  cmd->callback([args] {
-    ParamSet params(bifurcation_schema());
-    if (!args->scene.empty()) {
-      if (!std::filesystem::exists(args->scene))
-        throw InputError(fmt::format("{}: scene file not found", args->scene));
-      load_scene(params, args->scene);
-    }
-    apply_overrides(params, args->overrides);
-    apply_flags(params, args->raw);
-    const std::string out = !args->out.empty() ? args->out
-                            : args->scene.empty() ? default_out_dir("bifurcation")
-                                                  : default_out_dir(args->scene);
-    const int rc = run_bifurcation(params, out);
-    if (rc) throw CLI::RuntimeError(rc);
-  });
-  register_scene_kind("bifurcation", [](const std::string& scene, const std::vector<std::string>& sets,
-                                        const std::string& out) {
-    ParamSet params(bifurcation_schema());
-    load_scene(params, scene);
-    apply_overrides(params, sets);
-    return run_bifurcation(params, out);
-  });
+  add_scene_command(root, "bifurcation",
+                    "Orbit diagram, continued periodic orbits, period doubling and other bifurcations",
+                    bifurcation_schema, run_bifurcation);
 }
 
 }  // namespace vibrocoat::app

@@ -116,7 +116,8 @@ dem::DemConfig dem_config(const ParamSet& p, double a_over_R, double Fr) {
   return c;
 }
 
-int run_crosscheck(ParamSet& params, const std::filesystem::path& out) {
+int run_crosscheck(ParamSet& params, const std::string& out_dir) {
+  const std::filesystem::path out(out_dir);
   const double sqrt_g_R = std::sqrt(params.real("g") / params.real("R"));
   std::string table =
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
@@ -179,40 +180,12 @@ int run_crosscheck(ParamSet& params, const std::filesystem::path& out) {
   return 0;
 }
 
-struct CrosscheckArgs {
-  std::map<std::string, std::string> raw;
-  std::string out, scene;
-  std::vector<std::string> sets;
-};
-
 }  // namespace
 
 void add_crosscheck_command(CLI::App& root) {
-  auto args = std::make_shared<CrosscheckArgs>();
-  CLI::App* cmd = root.add_subcommand("crosscheck", "Single-tablet model (definitions A, B) against the DEM at the same parameters");
-  add_schema_flags(*cmd, crosscheck_schema(), args->raw);
-  cmd->add_option("scene", args->scene, "optional TOML scene (kind = \"crosscheck\")");
-  cmd->add_option("--out", args->out, "output directory (default out/crosscheck)");
-  cmd->add_option("--set", args->sets, "override a scene key: --set KEY=VALUE");
-  cmd->callback([args] {
-    ParamSet params(crosscheck_schema());
-    if (!args->scene.empty()) {
-      if (!std::filesystem::exists(args->scene))
-        throw InputError(fmt::format("{}: scene file not found", args->scene));
-      load_scene(params, args->scene);
-    }
-    apply_overrides(params, args->sets);
-    apply_flags(params, args->raw);
-    const int rc = run_crosscheck(params, args->out.empty() ? default_out_dir(args->scene.empty() ? "crosscheck" : args->scene) : args->out);
-    if (rc) throw CLI::RuntimeError(rc);
-  });
-  register_scene_kind("crosscheck", [](const std::string& scene, const std::vector<std::string>& sets,
-                                       const std::string& out) {
-    ParamSet params(crosscheck_schema());
-    load_scene(params, scene);
-    apply_overrides(params, sets);
-    return run_crosscheck(params, out);
-  });
+  add_scene_command(root, "crosscheck",
+                    "Single-tablet model (definitions A, B) against the DEM at the same parameters",
+                    crosscheck_schema, run_crosscheck);
 }
 
 }  // namespace vibrocoat::app

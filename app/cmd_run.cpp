@@ -43,6 +43,54 @@ std::string default_out_dir(const std::string& name) {
   return (std::filesystem::path("out") / std::filesystem::path(name).stem()).string();
 }
 
+namespace {
+
+struct SceneCommandArgs {
+  std::map<std::string, std::string> raw;
+  std::string out, scene;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner runner) {
+  register_scene_kind(kind, [schema, runner](const std::string& scene,
+                                             const std::vector<std::string>& sets,
+                                             const std::string& out) {
+    ParamSet params(schema());
+    load_scene(params, scene);
+    apply_overrides(params, sets);
+    return runner(params, out);
+  });
+}
+
+void add_scene_command(CLI::App& root, const std::string& name, const std::string& help,
+                       SchemaFactory schema, ParamRunner runner) {
+  auto args = std::make_shared<SceneCommandArgs>();
+  CLI::App* cmd = root.add_subcommand(name, help);
+  cmd->add_option("scene", args->scene,
+                  fmt::format("optional TOML scene (kind = \"{}\"); flags override it", name));
+  add_schema_flags(*cmd, schema(), args->raw);
+  cmd->add_option("--out", args->out, fmt::format("output directory (default out/{})", name));
+  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
+  cmd->callback([args, schema, runner, name] {
+    ParamSet params(schema());
+    if (!args->scene.empty()) {
+      if (!std::filesystem::exists(args->scene))
+        throw InputError(fmt::format("{}: scene file not found", args->scene));
+      load_scene(params, args->scene);
+    }
+    apply_overrides(params, args->overrides);
+    apply_flags(params, args->raw);
+    const std::string out = !args->out.empty()    ? args->out
+                            : args->scene.empty() ? default_out_dir(name)
+                                                  : default_out_dir(args->scene);
+    const int rc = runner(params, out);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+  add_scene_kind(name, schema, runner);
+}
+
 void add_run_command(CLI::App& root) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = root.add_subcommand("run", "Run any scene file (its `kind` key names the command)");

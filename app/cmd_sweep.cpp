@@ -49,7 +49,8 @@ ParamSet with_value(const ParamSet& base, const std::string& key, const std::str
   return p;
 }
 
-int run_compare(const ParamSet& params, const std::filesystem::path& out) {
+int run_compare(ParamSet& params, const std::string& out_dir) {
+  const std::filesystem::path out(out_dir);
   const std::string key = params.text("series_param");
   std::vector<std::string> plot_args{(out / "compare.png").string(), fmt::format("{}", params.real("R"))};
   std::string table = fmt::format("{},omega_circ,omega_circ_normalized,events,dir\n", key);
@@ -72,7 +73,8 @@ int run_compare(const ParamSet& params, const std::filesystem::path& out) {
   return 0;
 }
 
-int run_sweep(const ParamSet& params, const std::filesystem::path& out) {
+int run_sweep(ParamSet& params, const std::string& out_dir) {
+  const std::filesystem::path out(out_dir);
   const std::string skey = params.text("series_param"), xkey = params.text("x_param");
   std::string table = fmt::format("series_param,series_value,x_param,x_value,omega_circ,"
                                   "omega_circ_normalized,psi_end,events,backend,rtol,atol,t_end\n");
@@ -96,23 +98,11 @@ int run_sweep(const ParamSet& params, const std::filesystem::path& out) {
   return 0;
 }
 
-template <class Schema, class Runner>
-void register_kind(const std::string& kind, Schema schema, Runner runner) {
-  register_scene_kind(kind, [schema, runner](const std::string& scene,
-                                             const std::vector<std::string>& sets,
-                                             const std::string& out) {
-    ParamSet params(schema());
-    load_scene(params, scene);
-    apply_overrides(params, sets);
-    return runner(params, out);
-  });
-}
-
 }  // namespace
 
 void add_sweep_command(CLI::App&) {
-  register_kind("compare", compare_schema, run_compare);
-  register_kind("sweep", sweep_schema, run_sweep);
+  add_scene_kind("compare", compare_schema, run_compare);
+  add_scene_kind("sweep", sweep_schema, run_sweep);
 }
 
 }  // namespace vibrocoat::app

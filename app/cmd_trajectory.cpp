@@ -32,31 +32,11 @@ int run_trajectory(ParamSet& params, const std::string& out_dir) {
   return 0;
 }
 
-struct TrajectoryArgs {
-  std::map<std::string, std::string> raw;
-  std::string out;
-};
-
 }  // namespace
 
 void add_trajectory_command(CLI::App& root) {
-  auto args = std::make_shared<TrajectoryArgs>();
-  CLI::App* cmd = root.add_subcommand("trajectory", "One tablet in the rocking drum, every event located exactly");
-  add_schema_flags(*cmd, trajectory_schema(), args->raw);
-  cmd->add_option("--out", args->out, "output directory (default out/trajectory)");
-  cmd->callback([args] {
-    ParamSet params(trajectory_schema());
-    apply_flags(params, args->raw);
-    const int rc = run_trajectory(params, args->out.empty() ? default_out_dir("trajectory") : args->out);
-    if (rc) throw CLI::RuntimeError(rc);
-  });
-  register_scene_kind("trajectory", [](const std::string& scene, const std::vector<std::string>& sets,
-                                       const std::string& out) {
-    ParamSet params(trajectory_schema());
-    load_scene(params, scene);
-    apply_overrides(params, sets);
-    return run_trajectory(params, out);
-  });
+  add_scene_command(root, "trajectory", "One tablet in the rocking drum, every event located exactly",
+                    trajectory_schema, run_trajectory);
 }
 
 }  // namespace vibrocoat::app

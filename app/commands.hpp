@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "app/parameters.hpp"
+
 namespace CLI { class App; }
 
 namespace vibrocoat::app {
@@ -17,6 +19,17 @@ using SceneRunner = std::function<int(const std::string& scene_path,
 void register_scene_kind(const std::string& kind, SceneRunner runner);
 const SceneRunner* find_scene_kind(const std::string& kind);
 std::string scene_kinds();
+
+/// A command's body: resolved parameters in, exit status out.
+using ParamRunner = std::function<int(ParamSet& params, const std::string& out_dir)>;
+using SchemaFactory = std::function<std::vector<ParamSpec>()>;
+
+/// Registers subcommand `name` (flags from the schema, an optional positional scene file, --out,
+/// --set; precedence default < scene < --set < flag) and the scene kind `name` for `run`.
+void add_scene_command(CLI::App& root, const std::string& name, const std::string& help,
+                       SchemaFactory schema, ParamRunner runner);
+/// Registers only the scene kind (for kinds that have no subcommand of their own).
+void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner runner);
 
 void add_run_command(CLI::App& root);
 void add_trajectory_command(CLI::App& root);
