@@ -80,6 +80,10 @@ class HybridSystem {
   virtual double period() const { return 0.0; }
   /// Longest step a backend may take in `mode` (guards are sampled at least this often).
   virtual double max_step(int /*mode*/) const { return std::numeric_limits<double>::infinity(); }
+  /// Sample spacing where guards are located as functions of time (time_guard_locator). Its dip
+  /// test (an extremum between samples, found from the guard's rate) lets this be coarser than
+  /// max_step, which protects ODE backends that only see signs at step ends.
+  virtual double sample_step(int mode) const { return max_step(mode); }
 
   /// Closed-form flow of a mode, where one exists (a parabola, a frozen state).
   virtual bool has_exact_flow(int /*mode*/) const { return false; }

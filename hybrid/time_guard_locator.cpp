@@ -52,7 +52,7 @@ SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p
                                  BackendStats& stats) {
   const auto& specs = sys.guards(mode, p);
   const int n = static_cast<int>(specs.size());
-  double h = std::min(sys.max_step(mode), t_stop - t0);
+  double h = std::min(sys.sample_step(mode), t_stop - t0);
   if (!(h > 0)) h = t_stop - t0;
   ++stats.segments;
 

@@ -11,8 +11,11 @@ constexpr int kDir = 0, kFree = 1;
 // Flight-mode segment constants p = {t_launch, psi_launch, theta_launch, r0 (2), x0 (2)}: the
 // launch point relative to the centre and in the inertial frame, kept to save trig per guard.
 constexpr int kTl = 0, kPsiL = 1, kThL = 2, kR0 = 3, kX0 = 5;
-// Guards are sampled at least this many times per vibration period.
+// ODE backends step at most T/32; time-located guards (with the dip test) are sampled every
+// T/16: N and F at rest have harmonics up to 2 omega, so their extrema are typically T/8 or
+// more apart (two within one sample need a near-degenerate inflection).
 constexpr double kSamplesPerPeriod = 32;
+constexpr double kLocatorSamplesPerPeriod = 16;
 // Flights younger than this fraction of a period are "inside" by definition (blanking window).
 constexpr double kBlankingPeriods = 1e-7;
 constexpr int kClock = 4;  // flight state: time since launch
@@ -55,6 +58,8 @@ std::string DrumTablet::mode_name(int mode) const {
 int DrumTablet::dimension(int mode) const { return mode == kRest ? 0 : mode == kSlide ? 2 : 5; }
 
 double DrumTablet::max_step(int) const { return kin_.period() / kSamplesPerPeriod; }
+
+double DrumTablet::sample_step(int) const { return kin_.period() / kLocatorSamplesPerPeriod; }
 
 Vec DrumTablet::rest_constants(double psi) { return Vec::Constant(1, psi); }
 

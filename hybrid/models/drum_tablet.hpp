@@ -88,6 +88,7 @@ class DrumTablet final : public HybridSystem {
   Transition admit(int mode, double t, const Vec& x, const Vec& p) const override;
   double period() const override { return kin_.period(); }
   double max_step(int mode) const override;
+  double sample_step(int mode) const override;
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                   Vec& x) const override;
