@@ -23,6 +23,14 @@ Measurements::Measurements(const DemConfig& cfg, int particles)
   near_wall_.assign(phi_.size(), 0);
 }
 
+std::int64_t Measurements::steps_to_next_sample(std::int64_t step) const {
+  const std::int64_t s = step + 1 - skip_steps_;  // the next step, counted from the first sample
+  if (s <= 0) return 1 - s;
+  const std::int64_t a = (sample_every_ - s % sample_every_) % sample_every_;
+  const std::int64_t b = (centroid_every_ - s % centroid_every_) % centroid_every_;
+  return 1 + std::min(a, b);
+}
+
 void Measurements::observe(const World& world) {
   const std::int64_t s = world.step_count() - skip_steps_;
   if (s < 0) return;

@@ -35,8 +35,10 @@ class Measurements {
   Measurements() = default;
   Measurements(const DemConfig& cfg, int particles);
 
-  /// Called after every step; samples when the step is due.
+  /// Called after every step (at least after every step that is due); samples when due.
   void observe(const World& world);
+  /// Steps from `step` to the next step at which observe() samples (>= 1).
+  std::int64_t steps_to_next_sample(std::int64_t step) const;
 
   const std::vector<OmegaSample>& omega_samples() const { return samples_; }
   const std::vector<CentroidSample>& centroid() const { return centroid_; }

@@ -1,5 +1,6 @@
 #include "dem_lite/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,9 +20,14 @@ void Simulation::start() { world_.insert(); }
 
 std::int64_t Simulation::advance(std::int64_t max_steps) {
   std::int64_t k = 0;
-  for (; k < max_steps && !done(); ++k) {
-    world_.step();
+  while (k < max_steps && !done()) {
+    // Run up to the next step the measurements sample (chunks do not change the result).
+    const std::int64_t now = world_.step_count();
+    const std::int64_t chunk =
+        std::min({max_steps - k, total_steps_ - now, meas_.steps_to_next_sample(now)});
+    world_.advance(chunk);
     meas_.observe(world_);
+    k += chunk;
   }
   return k;
 }

@@ -111,6 +111,7 @@ World::World(const DemConfig& cfg) : cfg_(cfg) {
   thread_buf_.resize(threads_);
   thread_vmax_.assign(threads_, 0.0);
   thread_contacts_.assign(threads_, 0);
+  thread_moved_.assign(threads_, 0);
 }
 
 void World::set_particles(const std::vector<Vec3>& positions) {
@@ -169,18 +170,27 @@ void World::prepare() {
   }
   nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
 #pragma omp parallel num_threads(threads_)
-  forces_in_region();
+  forces_in_region(step_);
 }
 
-// The whole step is one parallel region (one fork per step; the phases are separated by the
-// work-sharing loops' barriers), which matters when the work per step is tens of microseconds.
-void World::step() {
+void World::step() { advance(1); }
+
+// The steps run inside one parallel region with two barriers per step: after the drift (the
+// pair loop reads every position) and after the pair loop (the gather reads every thread's
+// buffer). The gather, the closing half kick and the next step's half kick + drift are loops with
+// the same static partition, so a thread only touches the particles it wrote itself in between.
+// The rebuild decision is the OR of per-thread flags read after the drift barrier; a thread
+// writes its flag again only in the next drift, after the pair-loop barrier, when every thread
+// has read it.
+void World::advance(std::int64_t steps) {
+  if (steps <= 0) return;
   const double dt = cfg_.dt, h = 0.5 * dt;
   const double im = 1.0 / mass_, ii = cfg_.rotation ? 1.0 / inertia_ : 0.0;
   const double length = cfg_.length;
   const double limit = 0.5 * cfg_.skin * cfg_.diameter, limit2 = limit * limit;
   auto& p = p_;
   const int n = n_;
+  const std::int64_t first = step_;
   auto half_kick = [&p, h, im, ii](int i) {
     p.vx[i] += h * im * p.fx[i];
     p.vy[i] += h * im * p.fy[i];
@@ -189,48 +199,55 @@ void World::step() {
     p.wy[i] += h * ii * p.ty[i];
     p.wz[i] += h * ii * p.tz[i];
   };
-  ++step_;
-  bool rebuild = false;
 #pragma omp parallel num_threads(threads_)
   {
-#pragma omp for schedule(static) reduction(|| : rebuild)
-    for (int i = 0; i < n; ++i) {
-      half_kick(i);
-      p.x[i] += dt * p.vx[i];
-      p.y[i] += dt * p.vy[i];
-      double z = p.z[i] + dt * p.vz[i];
-      if (z >= length) z -= length;
-      else if (z < 0) z += length;
-      p.z[i] = z;
-      // Neighbour update test: moved more than skin / 2 since the last build.
-      const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
-      const double dz = periodic_delta(z - p.z0[i], length);
-      rebuild = rebuild || (dx * dx + dy * dy + dz * dz > limit2);
-    }
-    if (rebuild) {
-#pragma omp for schedule(static)
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    for (std::int64_t s = 1; s <= steps; ++s) {
+      bool moved = false;
+#pragma omp for schedule(static) nowait
       for (int i = 0; i < n; ++i) {
-        p.x0[i] = p.x[i];
-        p.y0[i] = p.y[i];
-        p.z0[i] = p.z[i];
+        half_kick(i);
+        p.x[i] += dt * p.vx[i];
+        p.y[i] += dt * p.vy[i];
+        double z = p.z[i] + dt * p.vz[i];
+        if (z >= length) z -= length;
+        else if (z < 0) z += length;
+        p.z[i] = z;
+        // Neighbour update test: moved more than skin / 2 since the last build.
+        const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
+        const double dz = periodic_delta(z - p.z0[i], length);
+        moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
       }
+      thread_moved_[t] = moved ? 1 : 0;
+#pragma omp barrier
+      bool rebuild = false;
+      for (int q = 0; q < team; ++q) rebuild = rebuild || thread_moved_[q];
+      if (rebuild) {
 #pragma omp single
-      nbl_.build(p.x.data(), p.y.data(), p.z.data(), n);
-    }
-    forces_in_region();
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      half_kick(i);
+        {
+          for (int i = 0; i < n; ++i) {
+            p.x0[i] = p.x[i];
+            p.y0[i] = p.y[i];
+            p.z0[i] = p.z[i];
+          }
+          nbl_.build(p.x.data(), p.y.data(), p.z.data(), n);
+        }
+      }
+      forces_in_region(first + s);
+#pragma omp for schedule(static) nowait
+      for (int i = 0; i < n; ++i) half_kick(i);
     }
   }
+  step_ = first + steps;
 }
 
-// Called by every thread of a parallel region (orphaned work-sharing loops).
-void World::forces_in_region() {
+// Called by every thread of a parallel region (orphaned work-sharing loops), for the state at
+// step `step`.
+void World::forces_in_region(std::int64_t step) {
   const double dt = cfg_.dt, length = cfg_.length, r = radius_;
   const double touch2 = 4.0 * r * r;
   const double i_pair = 0.5 * inertia_;
-  const DrumState drum = this->drum();
+  const DrumState drum = drum_state(cfg_, static_cast<double>(step - settle_steps_) * cfg_.dt);
   const ContactLaw& tl = tablet_law_;
   const ContactLaw& wl = wall_law_;
   const double eta_t = tl.eta_coeff(), eta_w = wl.eta_coeff();

@@ -53,6 +53,8 @@ class World {
 
   /// One velocity-Verlet step: half kick, drift, boundaries, neighbour update, forces, half kick.
   void step();
+  /// `steps` steps in one parallel region (the same result as calling step() that often).
+  void advance(std::int64_t steps);
 
   const DemConfig& config() const { return cfg_; }
   const Wall& wall() const { return *wall_; }
@@ -82,7 +84,7 @@ class World {
   void load(const std::string& in, size_t& pos);
 
  private:
-  void forces_in_region();
+  void forces_in_region(std::int64_t step);
 
   DemConfig cfg_;
   std::unique_ptr<Wall> wall_;
@@ -95,6 +97,7 @@ class World {
   std::vector<std::vector<double>> thread_buf_;  // per thread: 6 doubles per particle
   std::vector<double> thread_vmax_;
   std::vector<long> thread_contacts_;
+  std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2
   std::int64_t step_ = 0, settle_steps_ = 0;
   int live_threads_ = 1;
 };
