@@ -149,8 +149,8 @@ class ProgressBar {
     const double elapsed = std::chrono::duration<double>(now - t0_).count();
     const double frac = static_cast<double>(step) / total_;
     const int decile = static_cast<int>(frac * 10);
-    if (!force && (tty_ ? std::chrono::duration<double>(now - last_).count() < 0.25
-                        : decile == last_decile_))
+    if (tty_ ? !force && std::chrono::duration<double>(now - last_).count() < 0.25
+             : decile == last_decile_)
       return;
     last_ = now;
     last_decile_ = decile;

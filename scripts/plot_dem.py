@@ -47,7 +47,8 @@ def omega_hist(out, summary):
     verdict = "bimodal" if summary["bimodality"]["bimodal"] else "unimodal"
     ax.set_title(f"DEM, Fr = {par['Fr']}, a/R = {par['a_over_R']}, mu_wall = {par['mu_wall']}: "
                  f"{verdict} (D = {summary['bimodality']['value']:.2f})", fontsize=9)
-    ax.legend(fontsize=8)
+    if omega.size:
+        ax.legend(fontsize=8)
     fig.tight_layout()
     save_atomic(fig, os.path.join(out, "omega_hist.png"))
 

@@ -31,20 +31,4 @@ TEST_CASE("the 800-tablet bed at Fr 3, a/R 0.03 circulates toward increasing psi
   CHECK_FALSE(s.dt_too_coarse);
 }
 
-TEST_CASE("below Fr 1 the bed does not circulate") {
-  DemConfig cfg;
-  cfg.particles = 300;
-  cfg.Fr = 0.8;
-  cfg.settle = 0.2;
-  cfg.t_end = 0.6;
-  cfg.skip = 0.2;
-  cfg.threads = 1;  // robust on a shared machine (2-thread determinism: the fast suite)
-  Simulation sim(cfg);
-  sim.start();
-  sim.advance(sim.total_steps());
-  const RunSummary s = sim.summarize();
-  CHECK(s.samples > 100);
-  CHECK(std::fabs(s.omega_mean) < 0.05);
-}
-
 }  // TEST_SUITE

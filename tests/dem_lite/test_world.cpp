@@ -75,6 +75,31 @@ TEST_CASE("no tablet leaves the drum in a vibrating run at Fr 5") {
   CHECK(sim.world().max_impact_speed() > 0.1);  // the bed did move
 }
 
+TEST_CASE("below Fr 1 a non-rotating tablet at the bottom sticks when mu_wall > Fr / (1 - Fr) and ratchets forward when it slips") {
+  // At the bottom the wall shakes along 45 degrees: tangential acceleration Fr g against the
+  // friction capacity mu g (1 - Fr) in the phase where the wall accelerates downward. At Fr 0.8
+  // no slip needs mu >= 4 (and no phase lifts off: Fr < 1).
+  auto run = [](double mu) {
+    DemConfig cfg;
+    cfg.particles = 1;
+    cfg.Fr = 0.8;
+    cfg.mu_wall = mu;
+    cfg.rotation = false;
+    cfg.settle = 0.2;
+    cfg.t_end = 0.6;
+    cfg.skip = 0.2;
+    cfg.threads = 1;
+    Simulation sim(cfg);
+    sim.start();
+    sim.advance(sim.total_steps());
+    const RunSummary s = sim.summarize();
+    REQUIRE(s.samples > 10);
+    return s.omega_mean;
+  };
+  CHECK(std::fabs(run(5.0)) < 1e-4);  // rad/s: it moves with the drum
+  CHECK(run(0.9) > 0.1);              // slips backward less than forward: drifts to psi > 0
+}
+
 TEST_CASE("a run is bit-identical for a fixed seed and thread count, and differs for another seed") {
   for (int threads : {1, 2}) {
     DemConfig cfg = small_config(120);
