@@ -27,7 +27,7 @@ const std::string& settled(WallKind wall) {
   std::string& s = wall == WallKind::Plates ? pl : cyl;
   if (s.empty()) {
     DemConfig c = scene(wall);
-    c.threads = 2;
+    c.threads = 1;
     Simulation sim(c);
     sim.start();
     sim.advance(sim.world().settle_steps() + 5000);  // settled, then vibrating for 0.01 s
