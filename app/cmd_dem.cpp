@@ -431,42 +431,11 @@ int run_dem(ParamSet& params, const std::string& out) {
   return 0;
 }
 
-struct DemArgs {
-  std::map<std::string, std::string> raw;
-  std::string scene, out;
-  std::vector<std::string> overrides;
-};
-
 }  // namespace
 
 void add_dem_command(CLI::App& root) {
-  auto args = std::make_shared<DemArgs>();
-  CLI::App* cmd = root.add_subcommand("dem", "DEM run of the coater (dem_lite: Hertz-KK spheres)");
-  add_schema_flags(*cmd, dem_schema(), args->raw);
-  cmd->add_option("scene", args->scene, "optional TOML scene file (kind = \"dem\")");
-  cmd->add_option("--out", args->out, "output directory (default out/dem or out/<scene name>)");
-  cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
-  cmd->callback([args] {
-    ParamSet params(dem_schema());
-    if (!args->scene.empty()) {
-      if (!fs::exists(args->scene))
-        throw InputError(fmt::format("{}: scene file not found", args->scene));
-      load_scene(params, args->scene);
-    }
-    apply_overrides(params, args->overrides);
-    apply_flags(params, args->raw);
-    const std::string out = !args->out.empty() ? args->out
-                            : args->scene.empty() ? default_out_dir("dem")
-                                                  : default_out_dir(args->scene);
-    run_dem(params, out);
-  });
-  register_scene_kind("dem", [](const std::string& scene, const std::vector<std::string>& sets,
-                                const std::string& out) {
-    ParamSet params(dem_schema());
-    load_scene(params, scene);
-    apply_overrides(params, sets);
-    return run_dem(params, out);
-  });
+  add_scene_command(root, "dem", "DEM run of the coater (dem_lite: Hertz-KK spheres)", dem_schema,
+                    run_dem);
 }
 
 }  // namespace vibrocoat::app
