@@ -16,6 +16,7 @@ add_executable(vibrocoat
   cmd_bench.cpp
   tablet_scene.cpp
   cmd_dem.cpp
+  dem_scene.cpp
   cmd_crosscheck.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)

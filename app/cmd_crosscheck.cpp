@@ -6,15 +6,16 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
 #include "app/tablet_scene.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/orbit_diagram.hpp"
-#include "dem_lite/config.hpp"
 #include "dem_lite/simulation.hpp"
 
 namespace vibrocoat::app {
@@ -94,26 +95,27 @@ DefinitionB definition_b(const hybrid::models::DrumTabletParams& prm, double psi
   return b;
 }
 
-dem::DemConfig dem_config(const ParamSet& p, double a_over_R, double Fr) {
-  dem::DemConfig c;
-  c.particles = static_cast<int>(p.integer("particles"));
-  c.a_over_R = a_over_R;
-  c.Fr = Fr;
-  c.R = p.real("R");
-  c.g = p.real("g");
-  c.mu_wall = p.real("mu_wall");
-  c.t_end = p.real("dem_t_end");
-  c.settle = p.real("settle");
-  c.skip = p.real("skip");
-  c.dt = p.real("dem_dt");
-  c.threads = static_cast<int>(p.integer("threads"));
-  c.seed = static_cast<std::uint64_t>(p.integer("seed"));
+// The DEM's own schema and defaults, with the keys crosscheck shares or renames (t_end and dt
+// belong to the single tablet here) carried over from `p`, at the given (a/R, Fr).
+dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr) {
+  ParamSet d(dem_schema());
+  const std::vector<std::pair<std::string, std::string>> keys = {
+      {"particles", "particles"}, {"mu_wall", "mu_wall"}, {"dem_t_end", "t_end"},
+      {"settle", "settle"},       {"skip", "skip"},       {"dem_dt", "dt"},
+      {"threads", "threads"},     {"seed", "seed"},       {"R", "R"},
+      {"g", "g"}};
+  std::map<std::string, std::string> text;
+  for (const auto& [k, v] : p.as_text()) text[k] = v;
+  for (const auto& [from, to] : keys) d.set_text(to, text.at(from), p.origin(from));
+  d.set_text("a_over_R", a_over_R, "a_over_R");
+  d.set_text("Fr", Fr, "Fr");
   try {
+    const dem::DemConfig c = dem_config(d);
     c.validate();
+    return c;
   } catch (const dem::ConfigError& e) {
-    throw InputError(e.what());
+    rethrow_config_error(d, e);
   }
-  return c;
 }
 
 int run_crosscheck(ParamSet& params, const std::string& out_dir) {
@@ -134,7 +136,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
       const DefinitionB b = definition_b(prm, p.real("psi_star"), p.integer("map_iterations"));
 
-      dem::Simulation sim(dem_config(p, prm.a_over_R, prm.Fr));
+      dem::Simulation sim(dem_config_for(p, av, fv));
       sim.start();
       const auto t0 = std::chrono::steady_clock::now();
       while (!sim.done()) {

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "app/commands.hpp"
+#include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
 #include "app/output.hpp"
 #include "app/parameters.hpp"
@@ -27,108 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using dem::DemConfig;
-
-/// A schema entry (all fields named, so no aggregate initialiser is left incomplete).
-ParamSpec spec(std::string key, ParamKind kind, std::string def, std::string help,
-               double lo = -1e300, double hi = 1e300, bool lo_open = false, bool hi_open = false,
-               std::vector<std::string> choices = {}) {
-  ParamSpec s;
-  s.key = std::move(key);
-  s.kind = kind;
-  s.default_text = std::move(def);
-  s.help = std::move(help);
-  s.lo = lo;
-  s.hi = hi;
-  s.lo_open = lo_open;
-  s.hi_open = hi_open;
-  s.choices = std::move(choices);
-  return s;
-}
-
-std::vector<ParamSpec> dem_schema() {
-  const double inf = 1e300;
-  using K = ParamKind;
-  return {
-      spec("particles", K::Integer, "800", "number of tablets (spheres of the tablet's volume)", 1, 1e7),
-      spec("a_over_R", K::Real, "0.03", "peak amplitude at the drum centre over drum radius", 0, 0.5, true, true),
-      spec("Fr", K::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false),
-      spec("R", K::Real, "0.1", "drum radius (m)", 0, inf, true),
-      spec("length", K::Real, "0.05", "axial length (m), periodic", 0, inf, true),
-      spec("g", K::Real, "9.81", "gravity (m/s^2)", 0, inf, true),
-      spec("density", K::Real, "1210", "tablet density (kg/m^3)", 0, inf, true),
-      spec("diameter", K::Real, "", "sphere diameter (m); default: the biconvex tablet's equal-volume sphere, 9.424 mm", 0, inf, true),
-      spec("mu_wall", K::Real, "0.9", "tablet-wall Coulomb friction", 0, 1e6),
-      spec("mu_tablet", K::Real, "0.2", "tablet-tablet Coulomb friction", 0, 1e6),
-      spec("e_wall", K::Real, "0.8", "tablet-wall restitution at e_ref_speed", 0, 1, true, false),
-      spec("e_tablet", K::Real, "0.575", "tablet-tablet restitution at e_ref_speed", 0, 1, true, false),
-      spec("e_ref_speed", K::Real, "0.2", "impact speed at which the restitution is calibrated (m/s)", 0, inf, true),
-      spec("young", K::Real, "1e9", "Young's modulus of tablets and wall (Pa)", 0, inf, true),
-      spec("poisson", K::Real, "0.3", "Poisson's ratio of tablets and wall", -1, 0.5, true, true),
-      spec("rolling_resistance", K::Real, "0", "rolling friction coefficient (0: free rolling)", 0, 1),
-      spec("no_rotation", K::Flag, "", "spheres translate only (do not roll)"),
-      spec("wall", K::Choice, "cylinder", "wall geometry", -1e300, 1e300, false, false, {"cylinder", "plates"}),
-      spec("plates", K::Integer, "96", "number of plates of the polygonal wall", 8, 100000),
-      spec("dt", K::Real, "2e-6", "time step (s)", 0, 1e-3, true, false),
-      spec("settle", K::Real, "0.3", "settling time before the vibration starts (s)", 0, inf),
-      spec("t_end", K::Real, "2", "vibration time simulated (s)", 0, inf, true),
-      spec("skip", K::Real, "0.5", "start-up vibration time left out of the statistics (s)", 0, inf),
-      spec("lag", K::Real, "", "the Delta t of Eq. 40 (s); default one vibration period", 0, inf, true),
-      spec("samples_per_lag", K::Integer, "8", "omega_circ sampling phases per lag", 1, 1e6),
-      spec("skin", K::Real, "0.1", "Verlet skin as a fraction of the diameter", 0, 1, true, false),
-      spec("threads", K::Integer, "0", "OpenMP threads (0: all cores)", 0, 1024),
-      spec("seed", K::Integer, "1", "insertion seed", 0, 9e15),
-      spec("snapshot_interval", K::Real, "0.1", "simulated time between VTK snapshots (s); 0: none", 0, inf),
-      spec("checkpoint_interval", K::Real, "0.25", "simulated time between checkpoints (s); 0: only at the end", 0, inf),
-      spec("resume", K::Flag, "", "continue from the newest checkpoint in the output directory"),
-      spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
-      spec("quiet", K::Flag, "", "no progress bar"),
-  };
-}
-
-DemConfig dem_config(const ParamSet& p) {
-  DemConfig c;
-  c.particles = static_cast<int>(p.integer("particles"));
-  c.a_over_R = p.real("a_over_R");
-  c.Fr = p.real("Fr");
-  c.R = p.real("R");
-  c.length = p.real("length");
-  c.g = p.real("g");
-  c.density = p.real("density");
-  if (p.has("diameter")) c.diameter = p.real("diameter");
-  c.mu_wall = p.real("mu_wall");
-  c.mu_tablet = p.real("mu_tablet");
-  c.e_wall = p.real("e_wall");
-  c.e_tablet = p.real("e_tablet");
-  c.e_ref_speed = p.real("e_ref_speed");
-  c.young = p.real("young");
-  c.poisson = p.real("poisson");
-  c.rolling_resistance = p.real("rolling_resistance");
-  c.rotation = !p.flag("no_rotation");
-  c.wall = p.text("wall") == "plates" ? dem::WallKind::Plates : dem::WallKind::Cylinder;
-  c.plates = static_cast<int>(p.integer("plates"));
-  c.dt = p.real("dt");
-  c.settle = p.real("settle");
-  c.t_end = p.real("t_end");
-  c.skip = p.real("skip");
-  c.lag = p.has("lag") ? p.real("lag") : 0.0;
-  c.samples_per_lag = static_cast<int>(p.integer("samples_per_lag"));
-  c.skin = p.real("skin");
-  c.threads = static_cast<int>(p.integer("threads"));
-  c.seed = static_cast<std::uint64_t>(p.integer("seed"));
-  return c;
-}
-
-/// Re-raises a library range error as an InputError at the source of the offending key.
-[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e) {
-  const std::string what = e.what();
-  const auto a = what.find("key '"), b = what.find('\'', a + 5);
-  std::string origin = "parameters";
-  if (a != std::string::npos && b != std::string::npos) {
-    const std::string key = what.substr(a + 5, b - a - 5);
-    if (p.has(key)) origin = p.origin(key);
-  }
-  throw InputError(origin + ": " + what);
-}
 
 std::string format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "--";
