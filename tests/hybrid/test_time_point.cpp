@@ -16,13 +16,16 @@ TEST_SUITE("hybrid.time_point") {
     CHECK(t.tau < T);
   }
 
-  TEST_CASE("a local time after 1e5 cycles carries the same phase as in the first cycle") {
+  TEST_CASE("1e5 cycles out, rebasing and re-expressing keep the local time to the ulp") {
     const double T = 0.0634, tau = 0.0123456789;
     const TimePoint late{100000, tau};
-    // The phase is taken from tau alone: bit-identical, while t = 1e5 T + tau as one double
-    // would lose about 1e-12 s.
     CHECK(late.rebased(T).tau == tau);
-    const double naive = std::fmod(1e5 * T + tau, T);
-    CHECK(std::fabs(naive - tau) > 0.0);
+    CHECK(late.rebased(T).cycles == 100000);
+    // Seen from one cycle earlier the same instant is tau + T, exact to the rounding of one sum.
+    CHECK(late.tau_from(99999, T) == doctest::Approx(tau + T).epsilon(1e-15));
+    // A local time that overflows its period is moved into the cycle count, not rounded away.
+    const TimePoint over = TimePoint{100000, tau + 3 * T}.rebased(T);
+    CHECK(over.cycles == 100003);
+    CHECK(std::fabs(over.tau - tau) < 4e-17);
   }
 }
