@@ -8,6 +8,7 @@
 /// meets the cylinder exactly at the band's edge (rho = r_b, z = +/- h_b): the rim.
 /// Mass properties live with the dynamics; this header is the shape every module shares.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
