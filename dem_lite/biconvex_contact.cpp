@@ -1,0 +1,416 @@
+// Fine contact detection for biconvex tablets. The tablet is axisymmetric and centrally
+// symmetric, so its support function in a unit direction n depends only on c = n . axis:
+//   phi(c) = R_c - d |c|                         (cap: |c| >= cos(alpha), sin(alpha) = r_b / R_c)
+//   phi(c) = r_b sqrt(1 - c^2) + h_b |c|         (rim; at c = 0 the whole band supports)
+// and for two tablets the penetration depth is min over unit n of
+//   f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A)
+// (minus the distance when separated). f is C1 except on the great circles n . a = 0 and
+// n . b = 0 (the bands), so its minimiser is a stationary point of one feature pair's formula:
+// cap-cap (two balls), cap-rim (ball and circle), cap-band (ball and line), band-band (two
+// lines) in closed form; rim-band (circle and line: a degree-2 trigonometric polynomial) and
+// rim-rim (two circles: a 1-D root in the angle on one circle) by bracketed roots. f evaluated
+// at any direction is an upper bound of the depth, so the minimum over a superset of the
+// stationary points is exact; the rim searches run only where a bound says they can win.
+#include "dem_lite/biconvex_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace vibrocoat::dem {
+
+std::string feature_name(Feature f) {
+  switch (f) {
+    case Feature::Cap: return "cap";
+    case Feature::Band: return "band";
+    case Feature::Rim: return "rim";
+    case Feature::Plane: return "plane";
+    case Feature::Cylinder: return "cylinder";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A direction within this of a band's great circle (|n . axis|) counts as band-supported, and
+// region tests accept candidates this far outside their region (they are upper bounds anyway).
+constexpr double kBandCos = 1e-12;
+constexpr double kSlack = 1e-9;
+
+struct Shape {
+  double rb, hb, rc, d, cos_alpha;
+  double rim_min;  // min of phi over the rim region: phi(cos(alpha)) = R_c - d cos(alpha)
+  explicit Shape(const BiconvexGeometry& g)
+      : rb(g.band_radius()), hb(g.band_half_thickness()), rc(g.cap_radius()),
+        d(g.cap_centre_offset()), cos_alpha(std::sqrt(1.0 - (rb / rc) * (rb / rc))),
+        rim_min(std::min(rb, rc - d * cos_alpha)) {}
+  double phi(double c) const {
+    const double ac = std::abs(c);
+    if (ac >= cos_alpha) return rc - d * ac;
+    return rb * std::sqrt(std::max(0.0, 1.0 - c * c)) + hb * ac;
+  }
+};
+
+Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
+double sgn(double v) { return v < 0 ? -1.0 : 1.0; }
+Vec3 perp_to(const Vec3& v, const Vec3& axis) { return v - dot(v, axis) * axis; }
+/// A unit vector perpendicular to unit `a`.
+Vec3 any_perp(const Vec3& a) {
+  const Vec3 t = std::abs(a.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  return unit(perp_to(t, a));
+}
+
+/// The tablet's feature supporting unit direction n (c = n . axis).
+Feature feature_at(const Shape& s, double c) {
+  const double ac = std::abs(c);
+  if (ac >= s.cos_alpha) return Feature::Cap;
+  return ac <= kBandCos ? Feature::Band : Feature::Rim;
+}
+double radius_of(const Shape& s, Feature f) { return f == Feature::Cap ? s.rc : s.rb; }
+
+/// Support point (relative to the centroid) of the tablet with axis a in unit direction n; on
+/// the band the point of the band's centre line (z = 0) is returned.
+Vec3 support_point(const Shape& s, const Vec3& a, const Vec3& n) {
+  const double c = dot(n, a);
+  const Feature f = feature_at(s, c);
+  if (f == Feature::Cap) return s.rc * n - (s.d * sgn(c)) * a;
+  const Vec3 radial = unit(perp_to(n, a));
+  if (f == Feature::Band) return s.rb * radial;
+  return s.rb * radial + (s.hb * sgn(c)) * a;
+}
+
+struct PairProblem {
+  const Shape& s;
+  Vec3 xa, xb, a, b, delta;
+  double best = kInf;
+  Vec3 best_n{0, 0, 1};
+  double f(const Vec3& n) const { return s.phi(dot(n, a)) + s.phi(dot(n, b)) - dot(n, delta); }
+  void consider(const Vec3& n_raw) {
+    const double len = norm(n_raw);
+    if (!(len > 1e-300)) return;
+    const Vec3 n = (1.0 / len) * n_raw;
+    const double v = f(n);
+    if (v < best) { best = v; best_n = n; }
+  }
+};
+
+/// Ball (centre c_a, the cap of A facing sa a) against ball c_b (the cap of B facing sb b).
+void cap_cap(PairProblem& p) {
+  for (double sa : {1.0, -1.0})
+    for (double sb : {1.0, -1.0}) {
+      const Vec3 ca = p.xa - (p.s.d * sa) * p.a, cb = p.xb - (p.s.d * sb) * p.b;
+      p.consider(cb - ca);
+    }
+}
+
+/// Ball of one tablet (centre c) against the rim circles of the other (centre x, axis ax):
+/// the stationary directions join c to the nearest and farthest points of each circle. `toward`
+/// is +1 when the ball belongs to A (n from ball to circle), -1 when it belongs to B.
+void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& xcirc,
+             const Vec3& acirc, double toward) {
+  for (double sc : {1.0, -1.0}) {
+    const Vec3 c = xball - (p.s.d * sc) * aball;
+    for (double sr : {1.0, -1.0}) {
+      const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
+      const Vec3 w = perp_to(c - m, acirc);
+      const double lw = norm(w);
+      const Vec3 e = lw > 1e-300 ? (1.0 / lw) * w : any_perp(acirc);
+      for (double side : {1.0, -1.0}) {
+        const Vec3 q = m + (side * p.s.rb) * e;
+        p.consider(toward * (q - c));
+        p.consider(toward * (c - q));
+      }
+    }
+  }
+}
+
+/// The band of one tablet (axis through xband along aband) against the balls of the other: the
+/// direction from the axis to the ball's centre. `toward` as in cap_rim (+1: band of A).
+void band_cap(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& xball,
+              const Vec3& aball, double toward) {
+  for (double sc : {1.0, -1.0}) {
+    const Vec3 c = xball - (p.s.d * sc) * aball;
+    p.consider(toward * perp_to(c - xband, aband));
+  }
+}
+
+/// Band against band: the common perpendicular of the axes, or (parallel axes) the offset.
+void band_band(PairProblem& p) {
+  const Vec3 ab = cross(p.a, p.b);
+  p.consider(dot(ab, p.delta) >= 0 ? ab : -ab);
+  p.consider(perp_to(p.delta, p.a));
+  p.consider(perp_to(p.delta, p.b));
+}
+
+/// Root of g on [t0, t1] with g(t0) g(t1) < 0 (Illinois regula falsi).
+template <class G>
+double bracketed_root(const G& g, double t0, double g0, double t1, double g1) {
+  int side = 0;
+  for (int it = 0; it < 60 && std::abs(t1 - t0) > 1e-15; ++it) {
+    const double t = (t0 * g1 - t1 * g0) / (g1 - g0);
+    const double gt = g(t);
+    if (gt == 0) return t;
+    if ((gt < 0) == (g1 < 0)) {
+      t1 = t; g1 = gt;
+      if (side == -1) g0 *= 0.5;
+      side = -1;
+    } else {
+      t0 = t; g0 = gt;
+      if (side == +1) g1 *= 0.5;
+      side = +1;
+    }
+  }
+  return 0.5 * (t0 + t1);
+}
+
+/// All sign changes of g over a periodic grid of n points on [0, 2 pi), each refined to a root
+/// and handed to `root`.
+template <class G, class R>
+void periodic_roots(const G& g, int n, const R& root) {
+  const double h = 2.0 * std::numbers::pi / n;
+  const double g_first = g(0.0);
+  double t0 = 0.0, g0 = g_first;
+  for (int i = 1; i <= n; ++i) {
+    const double t1 = i * h, g1 = i == n ? g_first : g(t1);
+    if (g0 == 0) root(t0);
+    else if ((g0 < 0) != (g1 < 0)) root(bracketed_root(g, t0, g0, t1, g1));
+    t0 = t1; g0 = g1;
+  }
+}
+
+/// The band of one tablet (axis line xband + z aband) against the rim circles of the other
+/// (centre m, axis acirc): critical points of the line-circle distance, where the circle's
+/// tangent is normal to the line's radial direction. With e1 along the circle-plane projection
+/// of aband (component s), the condition is the trigonometric polynomial
+///   g(t) = -p1 sin t + p2 cos t + (r_b s^2 / 2) sin 2t = 0.
+void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& xcirc,
+              const Vec3& acirc, double toward) {
+  const Vec3 pa = perp_to(aband, acirc);
+  const double s = norm(pa);
+  const Vec3 e1 = s > 1e-12 ? (1.0 / s) * pa : any_perp(acirc);
+  const Vec3 e2 = cross(acirc, e1);
+  const double a1 = dot(e1, aband);  // = s, or ~0 in the parallel case
+  for (double sr : {1.0, -1.0}) {
+    const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
+    const Vec3 pm = perp_to(m - xband, aband);
+    const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = 0.5 * p.s.rb * a1 * a1;
+    const auto g = [&](double t) {
+      return -p1 * std::sin(t) + p2 * std::cos(t) + k * std::sin(2.0 * t);
+    };
+    periodic_roots(g, 12, [&](double t) {
+      const Vec3 q = m + p.s.rb * (std::cos(t) * e1 + std::sin(t) * e2);
+      p.consider(toward * perp_to(q - xband, aband));
+    });
+  }
+}
+
+/// Rim circle of A against rim circle of B: for the point q_A(t) of A's circle, the nearest
+/// (and farthest) point q_B of B's circle is closed form; a critical point of the circle-circle
+/// distance has (q_A - q_B) normal to A's tangent at t.
+void rim_rim(PairProblem& p, double ta, double tb) {
+  const Shape& s = p.s;
+  const Vec3 ma = p.xa + (s.hb * ta) * p.a, mb = p.xb + (s.hb * tb) * p.b;
+  const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
+  for (double branch : {1.0, -1.0}) {
+    const auto points = [&](double t, Vec3& qa, Vec3& qb, Vec3& ua, Vec3& tan) {
+      const double c = std::cos(t), sn = std::sin(t);
+      ua = c * e1 + sn * e2;
+      tan = c * e2 - sn * e1;
+      qa = ma + s.rb * ua;
+      const Vec3 w = perp_to(qa - mb, p.b);
+      const double lw = norm(w);
+      const Vec3 eb = lw > 1e-300 ? (1.0 / lw) * w : any_perp(p.b);
+      qb = mb + (branch * s.rb) * eb;
+    };
+    const auto g = [&](double t) {
+      Vec3 qa, qb, ua, tan;
+      points(t, qa, qb, ua, tan);
+      return dot(qa - qb, tan);
+    };
+    periodic_roots(g, 16, [&](double t) {
+      Vec3 qa, qb, ua, tan;
+      points(t, qa, qb, ua, tan);
+      const Vec3 dq = qa - qb;
+      // A's rim supports n only where n points outward from A's circle.
+      p.consider(dot(dq, ua) >= 0 ? dq : -dq);
+    });
+  }
+}
+
+/// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
+/// rim searches that cannot beat the best candidate.
+bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
+  if (cos_beta <= -1.0) return true;
+  if (cos_beta > 1.0) return false;
+  const double gamma = std::acos(std::clamp(dot(dir_hat, v), -1.0, 1.0));
+  const double beta = std::acos(cos_beta);
+  return gamma - beta <= 0.5 * std::numbers::pi + kSlack;
+}
+
+/// Contact point and features at the minimising direction n of a tablet pair.
+ContactGeometry finish_pair(const PairProblem& p) {
+  const Shape& s = p.s;
+  const Vec3 n = p.best_n;
+  ContactGeometry cg;
+  cg.overlap = p.best;
+  cg.normal = n;
+  const double ca = dot(n, p.a), cb = dot(n, p.b);
+  cg.feature_a = feature_at(s, ca);
+  cg.feature_b = feature_at(s, cb);
+  cg.radius_a = radius_of(s, cg.feature_a);
+  cg.radius_b = radius_of(s, cg.feature_b);
+  Vec3 pa = p.xa + support_point(s, p.a, n), pb = p.xb + support_point(s, p.b, -n);
+  const bool band_a = cg.feature_a == Feature::Band, band_b = cg.feature_b == Feature::Band;
+  const auto slide = [&](const Vec3& on_line, const Vec3& axis, const Vec3& target) {
+    const double z = std::clamp(dot(target - on_line, axis), -s.hb, s.hb);
+    return on_line + z * axis;
+  };
+  if (band_a && band_b) {
+    const Vec3 ab = cross(p.a, p.b);
+    const double sin2 = dot(ab, ab);
+    if (sin2 > 1e-18) {  // crossed bands: closest points of the two contact lines
+      const Vec3 r = pb - pa;
+      const double ab_dot = dot(p.a, p.b);
+      const double za = (dot(r, p.a) - ab_dot * dot(r, p.b)) / sin2;
+      const double zb = (ab_dot * dot(r, p.a) - dot(r, p.b)) / sin2;
+      pa = pa + std::clamp(za, -s.hb, s.hb) * p.a;
+      pb = pb + std::clamp(zb, -s.hb, s.hb) * p.b;
+    } else {  // parallel bands touch along a segment: its midpoint
+      const double off = dot(pb - pa, p.a);
+      const double lo = std::max(-s.hb, off - s.hb), hi = std::min(s.hb, off + s.hb);
+      const double zm = 0.5 * (lo + hi);
+      pa = pa + zm * p.a;
+      pb = pb + (zm - off) * p.a;
+      cg.point_unique = false;
+    }
+  } else if (band_a) {
+    pa = slide(pa, p.a, pb);
+  } else if (band_b) {
+    pb = slide(pb, p.b, pa);
+  }
+  cg.point = 0.5 * (pa + pb);
+  return cg;
+}
+
+}  // namespace
+
+ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b) {
+  const Shape s(g);
+  PairProblem p{s, a.x, b.x, body_z(a.q), body_z(b.q), b.x - a.x};
+  p.a = unit(p.a);
+  p.b = unit(p.b);
+  cap_cap(p);
+  cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
+  cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+  band_cap(p, p.xa, p.a, p.xb, p.b, +1.0);
+  band_cap(p, p.xb, p.b, p.xa, p.a, -1.0);
+  band_band(p);
+  // Rim searches: a rim-supported direction has phi >= rim_min on that tablet and phi >= r_b
+  // on a band, so f(n) < best needs n . delta above the bound; skip where no such n exists.
+  const double dist = norm(p.delta);
+  if (dist > 0) {
+    const Vec3 dh = (1.0 / dist) * p.delta;
+    const double band_rim_need = s.rb + s.rim_min - p.best;
+    if (band_rim_need < dist + kSlack) {
+      if (norm(perp_to(p.delta, p.a)) > band_rim_need - kSlack) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
+      if (norm(perp_to(p.delta, p.b)) > band_rim_need - kSlack) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+    }
+    const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
+    for (double ta : {1.0, -1.0})
+      for (double tb : {1.0, -1.0})
+        // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
+        if (cone_meets_half_space(dh, cos_beta, ta * p.a) &&
+            cone_meets_half_space(dh, cos_beta, -tb * p.b))
+          rim_rim(p, ta, tb);
+  } else {
+    for (double ta : {1.0, -1.0})
+      for (double tb : {1.0, -1.0}) rim_rim(p, ta, tb);
+    band_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
+    band_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+  }
+  return finish_pair(p);
+}
+
+ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
+                               const Vec3& up) {
+  const Shape s(g);
+  const Vec3 ax = unit(body_z(a.q));
+  const Vec3 n = -up;  // tablet -> wall
+  ContactGeometry cg;
+  cg.overlap = s.phi(dot(n, ax)) - dot(up, a.x - origin);
+  cg.normal = n;
+  cg.feature_a = feature_at(s, dot(n, ax));
+  cg.feature_b = Feature::Plane;
+  cg.radius_a = radius_of(s, cg.feature_a);
+  cg.radius_b = kInf;
+  cg.point_unique = cg.feature_a != Feature::Band;  // a band lies along a line
+  const Vec3 deepest = a.x + support_point(s, ax, n);
+  cg.point = deepest + (0.5 * cg.overlap) * up;
+  return cg;
+}
+
+ContactGeometry biconvex_cylinder(const BiconvexGeometry& g, const Pose& a, const Vec3& centre,
+                                  const Vec3& axis, double radius) {
+  // overlap = max over the tablet of the distance rho from the axis, minus R:
+  //   max rho = max over unit u normal to the axis of G(u) = u . w + phi(u . a),
+  // w the centroid's radial offset: a 1-D maximisation in the angle of u.
+  const Shape s(g);
+  const Vec3 e = unit(axis);
+  const Vec3 ax = unit(body_z(a.q));
+  const Vec3 w = perp_to(a.x - centre, e);
+  const double lw = norm(w);
+  const Vec3 e1 = lw > 1e-300 ? (1.0 / lw) * w : any_perp(e);
+  const Vec3 e2 = cross(e, e1);
+  const auto u_at = [&](double t) { return std::cos(t) * e1 + std::sin(t) * e2; };
+  const auto big_g = [&](double t) {
+    const Vec3 u = u_at(t);
+    return dot(u, w) + s.phi(dot(u, ax));
+  };
+  double best_t = 0.0, best = big_g(0.0);
+  const auto consider = [&](double t) {
+    const double v = big_g(t);
+    if (v > best) { best = v; best_t = t; }
+  };
+  // Caps: the ball's centre's radial direction (a ball against the cylinder).
+  for (double sc : {1.0, -1.0}) {
+    const Vec3 wc = perp_to(a.x - (s.d * sc) * ax - centre, e);
+    if (norm(wc) > 1e-300) consider(std::atan2(dot(wc, e2), dot(wc, e1)));
+  }
+  // Rims: G_rim(t) = u . (w + sr h_b P a) + r_b sqrt(1 - (u . a)^2); safeguarded Newton from
+  // the best cap/centroid angle (G is dominated by |w| cos t, strongly concave near t = 0).
+  const double a1 = dot(ax, e1), a2 = dot(ax, e2);
+  for (double sr : {1.0, -1.0}) {
+    const Vec3 wr = w + (s.hb * sr) * perp_to(ax, e);
+    const double w1 = dot(wr, e1), w2 = dot(wr, e2);
+    double t = best_t;
+    for (int it = 0; it < 12; ++it) {
+      const double ct = std::cos(t), st = std::sin(t);
+      const double c = a1 * ct + a2 * st, dc = -a1 * st + a2 * ct, ddc = -c;
+      const double root = std::sqrt(std::max(1e-300, 1.0 - c * c));
+      const double g1 = -w1 * st + w2 * ct - s.rb * c * dc / root;
+      const double g2 = -w1 * ct - w2 * st -
+                        s.rb * ((dc * dc + c * ddc) / root + c * c * dc * dc / (root * root * root));
+      double step = g2 < 0 ? -g1 / g2 : (g1 > 0 ? 0.05 : -0.05);
+      step = std::clamp(step, -0.2, 0.2);
+      t += step;
+      if (std::abs(step) < 1e-15) break;
+    }
+    consider(t);
+  }
+  const Vec3 u = u_at(best_t);
+  ContactGeometry cg;
+  cg.overlap = best - radius;
+  cg.normal = u;
+  cg.feature_a = feature_at(s, dot(u, ax));
+  cg.feature_b = Feature::Cylinder;
+  cg.radius_a = radius_of(s, cg.feature_a);
+  cg.radius_b = -radius;  // concave
+  cg.point_unique = cg.feature_a != Feature::Band;
+  const Vec3 deepest = a.x + support_point(s, ax, u);
+  cg.point = deepest - (0.5 * cg.overlap) * u;
+  return cg;
+}
+
+}  // namespace vibrocoat::dem

@@ -1,0 +1,341 @@
+// Fine contact detection of biconvex tablets against an oracle that shares no code with it:
+// for convex bodies the penetration depth (minus the distance when separated) is
+//   min over unit n of h_A(n) + h_B(-n),
+// h the support function, closed form for the tablet (cap ball inside the cap's cone, else the
+// rim point). The oracle minimises it in long double by brute force: a dense Fibonacci grid and
+// a compass search in the smooth regions, a dense scan and golden-section search on the two band
+// great circles (where the support function has a kink), and the band-band direction.
+#include <doctest/doctest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "dem_lite/biconvex_contact.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::dem;
+
+namespace {
+
+using LD = long double;
+struct V {
+  LD x = 0, y = 0, z = 0;
+};
+V operator+(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V operator-(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V operator*(LD s, V a) { return {s * a.x, s * a.y, s * a.z}; }
+LD dotl(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V crossl(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V unitl(V a) { return (1.0L / std::sqrt(dotl(a, a))) * a; }
+V to_ld(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+/// The tablet's symmetry axis in the world frame, from the quaternion's rotation matrix.
+V axis_of(const Quat& q) {
+  const LD w = q.w, x = q.x, y = q.y, z = q.z;
+  return unitl({2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)});
+}
+
+/// Brute-force penetration depth of two tablets (long double).
+struct Oracle {
+  LD rb, hb, rc, d, cos_cone;
+  explicit Oracle(const BiconvexGeometry& g) {
+    rb = 0.5L * g.band_diameter;
+    hb = 0.5L * g.band_thickness;
+    const LD hc = g.cap_height;
+    rc = (rb * rb + hc * hc) / (2 * hc);
+    d = rc - hb - hc;
+    cos_cone = std::sqrt(1 - (rb / rc) * (rb / rc));
+  }
+  /// Support function of the tablet centred at the origin with unit axis a, unit direction n.
+  LD support(V a, V n) const {
+    const LD c = dotl(n, a), ac = std::fabs(c);
+    if (ac >= cos_cone) return rc - d * ac;  // the cap ball's support, centre at -/+ d a
+    const LD rho = std::sqrt(std::max(0.0L, 1 - c * c));
+    return rb * rho + hb * ac;               // the rim point
+  }
+  V a, b, delta;
+  LD f(V n) const { return support(a, n) + support(b, (LD)-1 * n) - dotl(n, delta); }
+
+  LD minimise_smooth(V n, LD h) const {
+    LD best = f(n);
+    while (h > 1e-13L) {
+      const V t1 = unitl(crossl(n, std::fabs(n.x) < 0.6L ? V{1, 0, 0} : V{0, 1, 0}));
+      const V t2 = crossl(n, t1);
+      bool moved = false;
+      V best_n = n;
+      for (int k = 0; k < 8; ++k) {
+        const LD ang = k * std::numbers::pi_v<LD> / 4;
+        const V trial = unitl(n + h * (std::cos(ang) * t1 + std::sin(ang) * t2));
+        const LD v = f(trial);
+        if (v < best) { best = v; best_n = trial; moved = true; }
+      }
+      if (moved) n = best_n;
+      else h *= 0.5L;
+    }
+    found(n, best);
+    return best;
+  }
+  /// Minimum over the great circle normal to unit axis ax.
+  LD minimise_circle(V ax) const {
+    const V e1 = unitl(crossl(ax, std::fabs(ax.x) < 0.6L ? V{1, 0, 0} : V{0, 1, 0}));
+    const V e2 = crossl(ax, e1);
+    const auto at = [&](LD t) { return std::cos(t) * e1 + std::sin(t) * e2; };
+    const int n = 720;
+    const LD h = 2 * std::numbers::pi_v<LD> / n;
+    LD best = f(at(0));
+    int best_i = 0;
+    for (int i = 1; i < n; ++i) {
+      const LD v = f(at(i * h));
+      if (v < best) { best = v; best_i = i; }
+    }
+    LD lo = (best_i - 1) * h, hi = (best_i + 1) * h;
+    const LD gr = (std::sqrt(5.0L) - 1) / 2;
+    LD x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1 = f(at(x1)), f2 = f(at(x2));
+    while (hi - lo > 1e-15L) {
+      if (f1 < f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); f1 = f(at(x1)); }
+      else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); f2 = f(at(x2)); }
+    }
+    const V nm = at(0.5L * (lo + hi));
+    const LD v = f(nm);
+    found(nm, v);
+    return v;
+  }
+  mutable LD best = 1e300L;
+  mutable V best_n;
+  void found(V n, LD v) const {
+    if (v < best) { best = v; best_n = n; }
+  }
+
+  /// Overlap and normal of tablets at poses pa, pb.
+  std::pair<double, Vec3> solve(const Pose& pa, const Pose& pb) {
+    a = axis_of(pa.q);
+    b = axis_of(pb.q);
+    delta = to_ld(pb.x) - to_ld(pa.x);
+    best = 1e300L;
+    // Fibonacci grid; keep the 8 best points as starts of the compass search.
+    const int n = 3000;
+    std::array<std::pair<LD, V>, 8> starts;
+    starts.fill({1e300L, V{}});
+    const LD golden = std::numbers::pi_v<LD> * (3 - std::sqrt(5.0L));
+    for (int i = 0; i < n; ++i) {
+      const LD z = 1 - (2 * i + 1) / (LD)n, r = std::sqrt(1 - z * z);
+      const V dir{r * std::cos(golden * i), r * std::sin(golden * i), z};
+      const LD v = f(dir);
+      if (v < starts.back().first) {
+        starts.back() = {v, dir};
+        std::sort(starts.begin(), starts.end(), [](auto& l, auto& r2) { return l.first < r2.first; });
+      }
+    }
+    for (const auto& s : starts) minimise_smooth(s.second, 0.05L);
+    minimise_circle(a);
+    minimise_circle(b);
+    const V ab = crossl(a, b);
+    if (dotl(ab, ab) > 1e-30L) {
+      found(unitl(ab), f(unitl(ab)));
+      found((LD)-1 * unitl(ab), f((LD)-1 * unitl(ab)));
+    }
+    return {(double)best, Vec3{(double)best_n.x, (double)best_n.y, (double)best_n.z}};
+  }
+};
+
+Quat random_quat(std::mt19937_64& rng) {
+  std::normal_distribution<double> nd;
+  return normalized(Quat{nd(rng), nd(rng), nd(rng), nd(rng)});
+}
+Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> nd;
+  const Vec3 v{nd(rng), nd(rng), nd(rng)};
+  return (1.0 / norm(v)) * v;
+}
+double angle_between(const Vec3& u, const Vec3& v) { return std::atan2(norm(cross(u, v)), dot(u, v)); }
+
+/// B placed along direction u from A so that biconvex_pair reports `target` overlap (bisection
+/// on the centre distance; the oracle then judges the pose).
+Pose place(const BiconvexGeometry& g, const Pose& a, const Quat& qb, const Vec3& u, double target) {
+  double lo = 0, hi = 2.0 * g.bounding_radius() + 1e-3;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const double ov = biconvex_pair(g, a, {a.x + mid * u, qb}).overlap;
+    (ov > target ? lo : hi) = mid;
+  }
+  return {a.x + 0.5 * (lo + hi) * u, qb};
+}
+
+const BiconvexGeometry kTableI{};
+const double kH = 2.735e-3, kRb = 5.58e-3;
+
+}  // namespace
+
+TEST_SUITE("dem_lite biconvex contact") {
+
+TEST_CASE("coaxial face to face: overlap = 5.47 mm minus the centre distance, normal along the axis") {
+  const Quat tilt = normalized(Quat{0.9, 0.2, -0.3, 0.1});
+  const Vec3 axis = body_z(tilt);
+  for (const double dist : {5.46e-3, 5.4699e-3, 5.47e-3 - 1e-8, 5.0e-3, 5.6e-3}) {
+    const ContactGeometry c = biconvex_pair(kTableI, {{0.01, 0.02, 0.03}, tilt},
+                                            {Vec3{0.01, 0.02, 0.03} + dist * axis, tilt});
+    // Closed forms in double: the error is rounding of mm-sized terms, ~1e-18 m.
+    CHECK_NEAR(c.overlap, 5.47e-3 - dist, 0.0, 1e-15);
+    CHECK(angle_between(c.normal, axis) < 1e-12);
+    CHECK(c.feature() == "cap-cap");
+  }
+}
+
+TEST_CASE("parallel side by side: overlap = 11.16 mm minus the distance, band-band") {
+  const Quat q = axis_angle({1, 0, 0}, 0.3);
+  const Vec3 axis = body_z(q), side = Vec3{0, std::cos(0.3), std::sin(0.3)};  // side . axis = 0
+  REQUIRE(std::abs(dot(axis, side)) < 1e-15);
+  for (const double dist : {11.159e-3, 11.16e-3 - 1e-8, 11.0e-3, 11.3e-3}) {
+    const ContactGeometry c = biconvex_pair(kTableI, {{0, 0, 0}, q}, {dist * side, q});
+    CHECK_NEAR(c.overlap, 11.16e-3 - dist, 0.0, 1e-15);
+    CHECK(angle_between(c.normal, side) < 1e-12);
+    CHECK(c.feature() == "band-band");
+    CHECK_FALSE(c.point_unique);
+    CHECK_NEAR(norm(c.point - 0.5 * dist * side), 0.0, 0.0, 1e-15);
+  }
+}
+
+TEST_CASE("tablet on a plate: flat (2.735 mm), on its band (5.58 mm), balanced on its rim, tilted within the cap") {
+  const Vec3 up{0, 0, 1};
+  SUBCASE("flat") {
+    const ContactGeometry c = biconvex_plane(kTableI, {{0.1, 0.2, 2.7e-3}, {}}, {0, 0, 0}, up);
+    CHECK_NEAR(c.overlap, kH - 2.7e-3, 0.0, 1e-16);
+    CHECK(c.feature() == "cap-plane");
+    CHECK_NEAR(c.point.z, -0.5 * c.overlap, 0.0, 1e-16);
+    CHECK(angle_between(c.normal, -up) < 1e-15);
+  }
+  SUBCASE("on its band") {
+    const ContactGeometry c = biconvex_plane(kTableI, {{0, 0, 5.5e-3}, axis_angle({0, 1, 0}, std::numbers::pi / 2)}, {0, 0, 0}, up);
+    CHECK_NEAR(c.overlap, kRb - 5.5e-3, 0.0, 1e-16);
+    CHECK(c.feature() == "band-plane");
+    CHECK_FALSE(c.point_unique);
+  }
+  SUBCASE("balanced on its rim and tilted within the cap cone") {
+    // Rim lowest at tilt theta > alpha: depth below the centroid r_b sin + h_b cos; a tilt inside
+    // the cap's cone (alpha = asin(r_b / R_c) = 20.3 deg): R_c - d cos.
+    const double rc = kTableI.cap_radius(), d = kTableI.cap_centre_offset();
+    for (const double theta : {0.5, 1.0, 1.4, 0.1, 0.3}) {
+      const ContactGeometry c = biconvex_plane(kTableI, {{0, 0, 3e-3}, axis_angle({1, 0, 0}, theta)}, {0, 0, 0}, up);
+      const bool cap = std::sin(theta) < kRb / rc;
+      const double depth = cap ? rc - d * std::cos(theta) : kRb * std::sin(theta) + 1.735e-3 * std::cos(theta);
+      CHECK_NEAR(c.overlap, depth - 3e-3, 0.0, 1e-16);
+      CHECK(c.feature() == (cap ? "cap-plane" : "rim-plane"));
+    }
+  }
+}
+
+TEST_CASE("tablet against a cylinder wall: band along the axis, huge radius equals the plane, brute force over the angle") {
+  const Vec3 e{0, 0, 1};
+  SUBCASE("axis along the drum axis: band contact, |w| + r_b - R") {
+    const ContactGeometry c = biconvex_cylinder(kTableI, {{0.09, 0.0, 0.02}, {}}, {0, 0, 0}, e, 0.1);
+    CHECK_NEAR(c.overlap, 0.09 + kRb - 0.1, 0.0, 1e-16);
+    CHECK(c.feature() == "band-cylinder");
+    CHECK(angle_between(c.normal, {1, 0, 0}) < 1e-12);
+  }
+  SUBCASE("radius 1e4 m matches the tangent plane to O(size^2 / R)") {
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < 200; ++i) {
+      const Quat q = random_quat(rng);
+      const double big = 1e4;
+      const Pose p{{big - 3e-3, 0.0, 0.0}, q};
+      const ContactGeometry cyl = biconvex_cylinder(kTableI, p, {0, 0, 0}, e, big);
+      const ContactGeometry pl = biconvex_plane(kTableI, p, {big, 0, 0}, {-1, 0, 0});
+      // Curvature correction <= (bounding radius)^2 / (2 R) = 1.7e-9 m.
+      CHECK_NEAR(cyl.overlap, pl.overlap, 0.0, 2e-9);
+      CHECK(cyl.feature_a == pl.feature_a);
+    }
+  }
+  SUBCASE("random poses near the drum wall against a dense angular scan of the support function") {
+    Oracle o(kTableI);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> ur(0.0, 1.0);
+    double worst = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Quat q = random_quat(rng);
+      const double rad = 0.1, phi0 = 2 * std::numbers::pi * ur(rng);
+      const double r = rad - 5.5e-3 + 5.6e-3 * ur(rng);
+      const Pose p{{r * std::cos(phi0), r * std::sin(phi0), 0.01}, q};
+      const ContactGeometry c = biconvex_cylinder(kTableI, p, {0, 0, 0}, e, rad);
+      // Oracle: max over the angle t of u(t) . w + h(u(t)) with 4000 samples and golden refinement.
+      const V ax = axis_of(q), w{p.x.x, p.x.y, 0};
+      const auto big_g = [&](LD t) { const V u{std::cos(t), std::sin(t), 0}; return dotl(u, w) + o.support(ax, u); };
+      const int n = 4000;
+      LD best = -1e300L; int bi = 0;
+      for (int k = 0; k < n; ++k) { const LD v = big_g(2 * std::numbers::pi_v<LD> * k / n); if (v > best) { best = v; bi = k; } }
+      LD lo = 2 * std::numbers::pi_v<LD> * (bi - 1) / n, hi = 2 * std::numbers::pi_v<LD> * (bi + 1) / n;
+      const LD gr = (std::sqrt(5.0L) - 1) / 2;
+      for (int it = 0; it < 200 && hi - lo > 1e-16L; ++it) {
+        const LD x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
+        if (big_g(x1) > big_g(x2)) hi = x2; else lo = x1;
+      }
+      const double ref = (double)(big_g(0.5L * (lo + hi)) - rad);
+      const LD tm = 0.5L * (lo + hi);
+      // Golden section resolves the maximum to ~1e-8 rad, i.e. ~1e-17 m in the overlap.
+      CHECK_NEAR(c.overlap, ref, 0.0, 1e-13);
+      CHECK(angle_between(c.normal, {(double)std::cos(tm), (double)std::sin(tm), 0}) < 1e-7);
+      worst = std::max(worst, std::abs(c.overlap - ref));
+    }
+    MESSAGE("cylinder: worst overlap error against the angular scan " << worst << " m");
+  }
+}
+
+TEST_CASE("random near-touching pairs (overlap 1e-8 to 1e-4 m) match the support-function oracle; every feature pair is hit") {
+  Oracle o(kTableI);
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> ur(0.0, 1.0);
+  std::map<std::string, int> count;
+  double worst_overlap = 0, worst_normal = 0;
+  const int n_random = 600;
+  for (int i = 0; i < n_random + 400; ++i) {
+    const Pose a{{0.001 * ur(rng), 0.002, -0.001}, random_quat(rng)};
+    Quat qb = random_quat(rng);
+    Vec3 u = random_unit(rng);
+    // A quarter of the extra poses put both axes normal to u (bands and rims face each other),
+    // the rest tilt the tablets edge-on toward u: random directions mostly meet caps.
+    if (i >= n_random) {
+      const Vec3 ax = body_z(a.q);
+      u = (1.0 / norm(u - dot(u, ax) * ax)) * (u - dot(u, ax) * ax);
+      if (i % 4 == 0) {
+        const Vec3 bz = random_unit(rng);
+        const Vec3 bperp = (1.0 / norm(bz - dot(bz, u) * u)) * (bz - dot(bz, u) * u);
+        // Rotation taking body z to bperp.
+        const Vec3 k = cross(Vec3{0, 0, 1}, bperp);
+        qb = axis_angle((1.0 / norm(k)) * k, std::acos(bperp.z));
+      } else {
+        const double tilt = 0.4 * (ur(rng) - 0.5);
+        const Vec3 k = cross(Vec3{0, 0, 1}, u);
+        const Vec3 target = std::cos(tilt) * u + std::sin(tilt) * random_unit(rng);
+        const Vec3 tz = (1.0 / norm(target)) * target;
+        const Vec3 kk = cross(Vec3{0, 0, 1}, tz);
+        (void)k;
+        qb = axis_angle((1.0 / norm(kk)) * kk, std::acos(tz.z) + 0.5 * std::numbers::pi * (ur(rng) < 0.5));
+      }
+    }
+    const double target = std::pow(10.0, -8.0 + 4.0 * ur(rng));
+    const Pose b = place(kTableI, a, qb, u, target);
+    const ContactGeometry c = biconvex_pair(kTableI, a, b);
+    const auto [ref, ref_n] = o.solve(a, b);
+    count[c.feature()]++;
+    // Oracle: long double compass search to 1e-13 rad, so its overlap is exact to ~1e-20 m and
+    // its normal to ~1e-9 rad (the depth is quadratic in the angle: sqrt(2 * 1e-21 m / 1e-3 m)).
+    CHECK_NEAR(c.overlap, ref, 0.0, 1e-12);
+    const double dn = angle_between(c.normal, ref_n);
+    CHECK_MESSAGE(dn < 1e-8, "normal off by " << dn << " rad, feature " << c.feature());
+    worst_overlap = std::max(worst_overlap, std::abs(c.overlap - ref));
+    worst_normal = std::max(worst_normal, dn);
+    CHECK(c.overlap > 0);
+  }
+  MESSAGE("pairs: worst overlap error " << worst_overlap << " m, worst normal error " << worst_normal << " rad");
+  for (const auto& [k, v] : count) MESSAGE(k << ": " << v);
+  for (const char* f : {"cap-cap", "cap-rim", "rim-rim", "cap-band", "rim-band", "band-band"}) {
+    const std::string name = f;
+    std::string swapped = name.substr(name.find('-') + 1) + "-" + name.substr(0, name.find('-'));
+    CHECK_MESSAGE(count[name] + (swapped == name ? 0 : count[swapped]) >= 10, name << " hit " << count[name] << " + " << count[swapped]);
+  }
+}
+
+}
