@@ -144,13 +144,16 @@ void band_band(PairProblem& p) {
   p.consider(perp_to(p.delta, p.b));
 }
 
-/// Root of g on [t0, t1] with g(t0) g(t1) < 0 (Illinois regula falsi).
+/// Root of g on [t0, t1] with g(t0) g(t1) < 0 (Illinois regula falsi); the iterate with the
+/// smallest |g|.
 template <class G>
 double bracketed_root(const G& g, double t0, double g0, double t1, double g1) {
   int side = 0;
+  double best_t = std::abs(g0) < std::abs(g1) ? t0 : t1, best_g = std::min(std::abs(g0), std::abs(g1));
   for (int it = 0; it < 60 && std::abs(t1 - t0) > 1e-15; ++it) {
     const double t = (t0 * g1 - t1 * g0) / (g1 - g0);
     const double gt = g(t);
+    if (std::abs(gt) < best_g) { best_g = std::abs(gt); best_t = t; }
     if (gt == 0) return t;
     if ((gt < 0) == (g1 < 0)) {
       t1 = t; g1 = gt;
@@ -162,7 +165,7 @@ double bracketed_root(const G& g, double t0, double g0, double t1, double g1) {
       side = +1;
     }
   }
-  return 0.5 * (t0 + t1);
+  return best_t;
 }
 
 /// All sign changes of g over a periodic grid of n points on [0, 2 pi), each refined to a root

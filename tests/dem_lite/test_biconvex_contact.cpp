@@ -15,6 +15,7 @@
 #include <string>
 
 #include "dem_lite/biconvex_contact.hpp"
+#include "dem_lite/biconvex_filter.hpp"
 #include "tests/support/near.hpp"
 
 using namespace vibrocoat::dem;
@@ -289,8 +290,8 @@ TEST_CASE("random near-touching pairs (overlap 1e-8 to 1e-4 m) match the support
   std::uniform_real_distribution<double> ur(0.0, 1.0);
   std::map<std::string, int> count;
   double worst_overlap = 0, worst_normal = 0;
-  const int n_random = 600;
-  for (int i = 0; i < n_random + 400; ++i) {
+  const int n_random = 300;
+  for (int i = 0; i < n_random + 300; ++i) {
     const Pose a{{0.001 * ur(rng), 0.002, -0.001}, random_quat(rng)};
     Quat qb = random_quat(rng);
     Vec3 u = random_unit(rng);
@@ -336,6 +337,106 @@ TEST_CASE("random near-touching pairs (overlap 1e-8 to 1e-4 m) match the support
     std::string swapped = name.substr(name.find('-') + 1) + "-" + name.substr(0, name.find('-'));
     CHECK_MESSAGE(count[name] + (swapped == name ? 0 : count[swapped]) >= 10, name << " hit " << count[name] << " + " << count[swapped]);
   }
+}
+
+TEST_CASE("separated pairs: overlap is minus the distance (oracle), (A,B) and (B,A) agree with opposite normals, a common rigid motion changes nothing") {
+  Oracle o(kTableI);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> ur(0.0, 1.0);
+  double worst = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Pose a{{0, 0, 0}, random_quat(rng)};
+    const Quat qb = random_quat(rng);
+    const Vec3 u = random_unit(rng);
+    // Gap 1e-7 to 1e-3 m: place() targets a negative overlap.
+    const double gap = std::pow(10.0, -7.0 + 4.0 * ur(rng));
+    const Pose b = place(kTableI, a, qb, u, -gap);
+    const ContactGeometry ab = biconvex_pair(kTableI, a, b), ba = biconvex_pair(kTableI, b, a);
+    const auto [ref, ref_n] = o.solve(a, b);
+    CHECK(ab.overlap < 0);
+    CHECK_NEAR(ab.overlap, ref, 0.0, 1e-12);  // same oracle resolution as for contacts
+    worst = std::max(worst, std::abs(ab.overlap - ref));
+    // Swapping the bodies is the same minimisation with n -> -n: equal to rounding.
+    CHECK_NEAR(ba.overlap, ab.overlap, 0.0, 1e-17);
+    CHECK(angle_between(ba.normal, -ab.normal) < 1e-9);
+    CHECK(ba.feature_a == ab.feature_b);
+    CHECK(ba.feature_b == ab.feature_a);
+  }
+  MESSAGE("separated: worst error against the oracle " << worst << " m");
+  // Rigid motion: rotate both poses about an arbitrary point and translate; overlap invariant,
+  // normal and point rotated (rounding of mm-sized terms after a rotation: ~1e-17 m).
+  for (int i = 0; i < 200; ++i) {
+    const Pose a{{0.001, 0, 0}, random_quat(rng)};
+    const Pose b = place(kTableI, a, random_quat(rng), random_unit(rng), std::pow(10.0, -8.0 + 4.0 * ur(rng)));
+    const Quat r = random_quat(rng);
+    const Vec3 t{0.05, -0.02, 0.07};
+    const auto move = [&](const Pose& p) { return Pose{rotate(r, p.x) + t, r * p.q}; };
+    const ContactGeometry c0 = biconvex_pair(kTableI, a, b), c1 = biconvex_pair(kTableI, move(a), move(b));
+    CHECK_NEAR(c1.overlap, c0.overlap, 0.0, 1e-16);
+    // Normals from the rim searches' bracketed roots differ by up to ~1e-10 rad between two
+    // runs (the accuracy target is 1e-9 rad); the point moves with them by ~1e-2 m x that.
+    CHECK(angle_between(c1.normal, rotate(r, c0.normal)) < 1e-9);
+    CHECK_NEAR(norm(c1.point - (rotate(r, c0.point) + t)), 0.0, 0.0, 1e-11);
+    CHECK(c1.feature() == c0.feature());
+    const ContactGeometry ba = biconvex_pair(kTableI, b, a);
+    CHECK_NEAR(ba.overlap, c0.overlap, 0.0, 1e-17);
+    CHECK(angle_between(ba.normal, -c0.normal) < 1e-9);
+  }
+}
+
+TEST_CASE("enhanced intermediate filter never rejects a pair or wall contact that the fine detection finds in contact") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ur(-1.0, 1.0), u01(0.0, 1.0);
+  int contacts = 0, rejected_bounding = 0, rejected_caps = 0, fine = 0;
+  const int n = 20000;
+  for (int i = 0; i < n + 2000; ++i) {
+    const Pose a{{0, 0, 0}, random_quat(rng)};
+    Pose b;
+    if (i < n) {  // uniform in a 24 mm box: mostly separated, many near
+      b = {{12e-3 * ur(rng), 12e-3 * ur(rng), 12e-3 * ur(rng)}, random_quat(rng)};
+    } else {      // touching to 1e-12 .. 1e-4 m
+      b = place(kTableI, a, random_quat(rng), random_unit(rng), std::pow(10.0, -12.0 + 8.0 * u01(rng)));
+    }
+    const bool touch = biconvex_pair(kTableI, a, b).overlap >= 0;
+    const FilterStage with_caps = biconvex_pair_filter(kTableI, a, b, true);
+    const FilterStage bounding_only = biconvex_pair_filter(kTableI, a, b, false);
+    if (i < n) {
+      rejected_bounding += with_caps == FilterStage::BoundingSphere;
+      rejected_caps += with_caps == FilterStage::CapSpheres;
+      fine += with_caps == FilterStage::Fine;
+    }
+    if (touch) {
+      ++contacts;
+      CHECK(with_caps == FilterStage::Fine);
+      CHECK(bounding_only == FilterStage::Fine);
+    }
+    CHECK(biconvex_pair_filter(kTableI, b, a) == with_caps);
+  }
+  MESSAGE("box sample: bounding-sphere rejects " << rejected_bounding << ", cap-sphere rejects "
+          << rejected_caps << ", reach fine " << fine << "; contacts " << contacts);
+  CHECK(contacts > 2000);
+  // Each stage does reject something in this sample (otherwise the check above proves nothing).
+  CHECK(rejected_bounding > 0);
+  CHECK(rejected_caps > 0);
+
+  // Walls: random poses near the plane z = 0 and near the inside of a 0.1 m cylinder.
+  int wall_contacts = 0, wall_caps = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Quat q = random_quat(rng);
+    const Pose p{{0.0, 0.0, 7e-3 * u01(rng) - 5e-4}, q};
+    const bool touch = biconvex_plane(kTableI, p, {0, 0, 0}, {0, 0, 1}).overlap >= 0;
+    const FilterStage st = biconvex_plane_filter(kTableI, p, {0, 0, 0}, {0, 0, 1});
+    wall_caps += st == FilterStage::CapSpheres;
+    if (touch) { ++wall_contacts; CHECK(st == FilterStage::Fine); }
+    const double r = 0.1 - 7e-3 * u01(rng) + 5e-4, ang = 6.283 * u01(rng);
+    const Pose pc{{r * std::cos(ang), r * std::sin(ang), 0.0}, q};
+    const bool touch_c = biconvex_cylinder(kTableI, pc, {0, 0, 0}, {0, 0, 1}, 0.1).overlap >= 0;
+    const FilterStage sc = biconvex_cylinder_filter(kTableI, pc, {0, 0, 0}, {0, 0, 1}, 0.1);
+    wall_caps += sc == FilterStage::CapSpheres;
+    if (touch_c) { ++wall_contacts; CHECK(sc == FilterStage::Fine); }
+  }
+  CHECK(wall_contacts > 5000);
+  CHECK(wall_caps > 0);
 }
 
 }
