@@ -94,6 +94,14 @@ struct PairProblem {
     const double v = f(n);
     if (v < best) { best = v; best_n = n; }
   }
+  /// Region tests of a candidate's features, c = n . a for A and -n . b for B. A candidate
+  /// outside its feature pair's region is not a stationary point of f and is skipped (the
+  /// region's boundary points are candidates of the neighbouring pair too: f is C1 there).
+  bool cap_ok(double c, double sign) const { return sign * c >= s.cos_alpha - kSlack; }
+  bool rim_ok(double c, double sign) const {
+    const double v = sign * c;
+    return v >= -kSlack && v <= s.cos_alpha + kSlack;
+  }
 };
 
 /// Ball (centre c_a, the cap of A facing sa a) against ball c_b (the cap of B facing sb b).
@@ -101,7 +109,9 @@ void cap_cap(PairProblem& p) {
   for (double sa : {1.0, -1.0})
     for (double sb : {1.0, -1.0}) {
       const Vec3 ca = p.xa - (p.s.d * sa) * p.a, cb = p.xb - (p.s.d * sb) * p.b;
-      p.consider(cb - ca);
+      const Vec3 n = cb - ca;
+      const double len = norm(n);
+      if (p.cap_ok(dot(n, p.a) / len, sa) && p.cap_ok(-dot(n, p.b) / len, sb)) p.consider(n);
     }
 }
 
@@ -119,8 +129,14 @@ void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& x
       const Vec3 e = lw > 1e-300 ? (1.0 / lw) * w : any_perp(acirc);
       for (double side : {1.0, -1.0}) {
         const Vec3 q = m + (side * p.s.rb) * e;
-        p.consider(toward * (q - c));
-        p.consider(toward * (c - q));
+        const Vec3 dq = q - c;
+        const double len = norm(dq);
+        if (!(len > 1e-300)) continue;
+        // n = +/- toward dq / len; the ball's tablet sees +/- dq / len along its own outward
+        // direction (toward n for A, -n for B), so one sign can fit the cap region.
+        const double cb = dot(dq, aball) / len, cc = dot(dq, acirc) / len;
+        for (double sgn_n : {1.0, -1.0})
+          if (p.cap_ok(sgn_n * cb, sc) && p.rim_ok(-sgn_n * cc, sr)) p.consider((toward * sgn_n) * dq);
       }
     }
   }
@@ -132,7 +148,9 @@ void band_cap(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
               const Vec3& aball, double toward) {
   for (double sc : {1.0, -1.0}) {
     const Vec3 c = xball - (p.s.d * sc) * aball;
-    p.consider(toward * perp_to(c - xband, aband));
+    const Vec3 n = perp_to(c - xband, aband);  // the ball's tablet sees -n along its outward side
+    const double len = norm(n);
+    if (len > 1e-300 && p.cap_ok(-dot(n, aball) / len, sc)) p.consider(toward * n);
   }
 }
 
@@ -168,28 +186,61 @@ double bracketed_root(const G& g, double t0, double g0, double t1, double g1) {
   return best_t;
 }
 
-/// All sign changes of g over a periodic grid of n points on [0, 2 pi), each refined to a root
-/// and handed to `root`.
+/// Sign changes of g on n equal steps over [lo, hi], each refined to a root handed to `root`.
 template <class G, class R>
-void periodic_roots(const G& g, int n, const R& root) {
-  const double h = 2.0 * std::numbers::pi / n;
-  const double g_first = g(0.0);
-  double t0 = 0.0, g0 = g_first;
+void interval_roots(const G& g, double lo, double hi, int n, const R& root) {
+  const double h = (hi - lo) / n;
+  double t0 = lo, g0 = g(lo);
   for (int i = 1; i <= n; ++i) {
-    const double t1 = i * h, g1 = i == n ? g_first : g(t1);
+    const double t1 = i == n ? hi : lo + i * h, g1 = g(t1);
     if (g0 == 0) root(t0);
     else if ((g0 < 0) != (g1 < 0)) root(bracketed_root(g, t0, g0, t1, g1));
     t0 = t1; g0 = g1;
   }
+  if (g0 == 0) root(t0);
+}
+
+/// An arc t in [mid - half, mid + half] of the circle m + r_b (cos t e1 + sin t e2).
+struct Arc {
+  double mid = 0, half = std::numbers::pi;
+};
+/// The arc of the circle within distance r of the point c (half < 0: empty).
+Arc arc_near(const Vec3& m, const Vec3& e1, const Vec3& e2, double rb, const Vec3& c, double r) {
+  const Vec3 mc = m - c;
+  const double p1 = dot(e1, mc), p2 = dot(e2, mc), rho = std::sqrt(p1 * p1 + p2 * p2);
+  // |m - c + r_b u|^2 <= r^2  <=>  rho cos(t - t_p) <= kappa rho.
+  const double num = r * r - dot(mc, mc) - rb * rb;
+  if (rho < 1e-300) return {0.0, num >= 0 ? std::numbers::pi : -1.0};
+  const double kappa = num / (2.0 * rb * rho);
+  if (kappa >= 1.0) return {0.0, std::numbers::pi};
+  if (kappa < -1.0) return {0.0, -1.0};
+  return {std::atan2(p2, p1) + std::numbers::pi, std::numbers::pi - std::acos(kappa)};
+}
+/// The narrowest of the arcs of the circle within `margin` of the other tablet's three spheres
+/// (bounding sphere and cap balls): the tablet lies in each, so a point of the circle within
+/// `margin` of it lies in all three arcs.
+Arc arc_near_tablet(const Shape& s, const Vec3& m, const Vec3& e1, const Vec3& e2,
+                    const Vec3& x_other, const Vec3& a_other, double r_bound, double margin) {
+  Arc best = arc_near(m, e1, e2, s.rb, x_other, r_bound + margin);
+  if (best.half < 0) return best;
+  for (double sc : {1.0, -1.0}) {
+    const Arc c = arc_near(m, e1, e2, s.rb, x_other - (s.d * sc) * a_other, s.rc + margin);
+    if (c.half < best.half) best = c;
+  }
+  return best;
+}
+int samples_for(const Arc& arc, int full) {
+  return std::max(2, static_cast<int>(std::ceil(full * arc.half / std::numbers::pi)));
 }
 
 /// The band of one tablet (axis line xband + z aband) against the rim circles of the other
 /// (centre m, axis acirc): critical points of the line-circle distance, where the circle's
 /// tangent is normal to the line's radial direction. With e1 along the circle-plane projection
 /// of aband (component s), the condition is the trigonometric polynomial
-///   g(t) = -p1 sin t + p2 cos t + (r_b s^2 / 2) sin 2t = 0.
+///   g(t) = -p1 sin t + p2 cos t + (r_b s^2 / 2) sin 2t = 0,
+/// searched on the arc of the circle within `margin` of the band's tablet.
 void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& xcirc,
-              const Vec3& acirc, double toward) {
+              const Vec3& acirc, double toward, double r_bound, double margin) {
   const Vec3 pa = perp_to(aband, acirc);
   const double s = norm(pa);
   const Vec3 e1 = s > 1e-12 ? (1.0 / s) * pa : any_perp(acirc);
@@ -197,12 +248,15 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
   const double a1 = dot(e1, aband);  // = s, or ~0 in the parallel case
   for (double sr : {1.0, -1.0}) {
     const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
+    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, margin);
+    if (arc.half < 0) continue;
     const Vec3 pm = perp_to(m - xband, aband);
-    const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = 0.5 * p.s.rb * a1 * a1;
+    const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = p.s.rb * a1 * a1;
     const auto g = [&](double t) {
-      return -p1 * std::sin(t) + p2 * std::cos(t) + k * std::sin(2.0 * t);
+      const double st = std::sin(t), ct = std::cos(t);
+      return -p1 * st + p2 * ct + k * st * ct;
     };
-    periodic_roots(g, 12, [&](double t) {
+    interval_roots(g, arc.mid - arc.half, arc.mid + arc.half, samples_for(arc, 12), [&](double t) {
       const Vec3 q = m + p.s.rb * (std::cos(t) * e1 + std::sin(t) * e2);
       p.consider(toward * perp_to(q - xband, aband));
     });
@@ -211,12 +265,16 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
 
 /// Rim circle of A against rim circle of B: for the point q_A(t) of A's circle, the nearest
 /// (and farthest) point q_B of B's circle is closed form; a critical point of the circle-circle
-/// distance has (q_A - q_B) normal to A's tangent at t.
-void rim_rim(PairProblem& p, double ta, double tb) {
+/// distance has (q_A - q_B) normal to A's tangent at t. Searched on the arc of A's circle within
+/// `margin` of B; the farthest branch only when `far` (it gives |f| >= r_b).
+void rim_rim(PairProblem& p, double ta, double tb, double r_bound, double margin, bool far) {
   const Shape& s = p.s;
   const Vec3 ma = p.xa + (s.hb * ta) * p.a, mb = p.xb + (s.hb * tb) * p.b;
   const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
+  const Arc arc = arc_near_tablet(s, ma, e1, e2, p.xb, p.b, r_bound, margin);
+  if (arc.half < 0) return;
   for (double branch : {1.0, -1.0}) {
+    if (branch < 0 && !far) break;
     const auto points = [&](double t, Vec3& qa, Vec3& qb, Vec3& ua, Vec3& tan) {
       const double c = std::cos(t), sn = std::sin(t);
       ua = c * e1 + sn * e2;
@@ -232,7 +290,7 @@ void rim_rim(PairProblem& p, double ta, double tb) {
       points(t, qa, qb, ua, tan);
       return dot(qa - qb, tan);
     };
-    periodic_roots(g, 16, [&](double t) {
+    interval_roots(g, arc.mid - arc.half, arc.mid + arc.half, samples_for(arc, 16), [&](double t) {
       Vec3 qa, qb, ua, tan;
       points(t, qa, qb, ua, tan);
       const Vec3 dq = qa - qb;
@@ -247,9 +305,11 @@ void rim_rim(PairProblem& p, double ta, double tb) {
 bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
   if (cos_beta <= -1.0) return true;
   if (cos_beta > 1.0) return false;
-  const double gamma = std::acos(std::clamp(dot(dir_hat, v), -1.0, 1.0));
-  const double beta = std::acos(cos_beta);
-  return gamma - beta <= 0.5 * std::numbers::pi + kSlack;
+  // gamma = angle(dir_hat, v); the cone reaches v's half-space iff gamma - beta <= pi / 2.
+  const double cg = std::clamp(dot(dir_hat, v), -1.0, 1.0);
+  if (cg >= cos_beta) return true;  // gamma <= beta
+  const double sg = std::sqrt(1.0 - cg * cg), sb = std::sqrt(1.0 - cos_beta * cos_beta);
+  return cg * cos_beta + sg * sb >= -kSlack;  // cos(gamma - beta) >= 0
 }
 
 /// Contact point and features at the minimising direction n of a tablet pair.
@@ -297,6 +357,36 @@ ContactGeometry finish_pair(const PairProblem& p) {
   return cg;
 }
 
+/// Is point x in the tablet at centroid c with axis a (cylinder and both cap balls)?
+bool inside(const Shape& s, const Vec3& c, const Vec3& a, const Vec3& x) {
+  const Vec3 r = x - c;
+  const double z = dot(r, a), rho2 = dot(r, r) - z * z;
+  return rho2 <= s.rb * s.rb && rho2 + (z + s.d) * (z + s.d) <= s.rc * s.rc &&
+         rho2 + (z - s.d) * (z - s.d) <= s.rc * s.rc;
+}
+
+/// The rim-band and rim-rim searches. A rim-supported direction has phi >= rim_min on that
+/// tablet and phi >= r_b on a band, so f(n) < best needs n . delta above a bound: skip where no
+/// such n exists. The rims' arcs within `margin` of the other tablet are searched.
+void rim_searches(PairProblem& p, double rbound, double margin) {
+  const Shape& s = p.s;
+  const double band_rim_need = s.rb + s.rim_min - p.best - kSlack;
+  if (norm(perp_to(p.delta, p.a)) > band_rim_need) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, margin);
+  if (norm(perp_to(p.delta, p.b)) > band_rim_need) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, margin);
+  const double dist = norm(p.delta);
+  if (!(dist > 0)) return;
+  const Vec3 dh = (1.0 / dist) * p.delta;
+  const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
+  // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a separated
+  // pair's closest points are nearest points).
+  const bool far = p.best >= s.rb;
+  for (double ta : {1.0, -1.0})
+    for (double tb : {1.0, -1.0})
+      // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
+      if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
+        rim_rim(p, ta, tb, rbound, margin, far);
+}
+
 }  // namespace
 
 ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b) {
@@ -310,30 +400,19 @@ ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Po
   band_cap(p, p.xa, p.a, p.xb, p.b, +1.0);
   band_cap(p, p.xb, p.b, p.xa, p.a, -1.0);
   band_band(p);
-  // Rim searches: a rim-supported direction has phi >= rim_min on that tablet and phi >= r_b
-  // on a band, so f(n) < best needs n . delta above the bound; skip where no such n exists.
-  const double dist = norm(p.delta);
-  if (dist > 0) {
-    const Vec3 dh = (1.0 / dist) * p.delta;
-    const double band_rim_need = s.rb + s.rim_min - p.best;
-    if (band_rim_need < dist + kSlack) {
-      if (norm(perp_to(p.delta, p.a)) > band_rim_need - kSlack) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
-      if (norm(perp_to(p.delta, p.b)) > band_rim_need - kSlack) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
-    }
-    const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
-    for (double ta : {1.0, -1.0})
-      for (double tb : {1.0, -1.0})
-        // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
-        if (cone_meets_half_space(dh, cos_beta, ta * p.a) &&
-            cone_meets_half_space(dh, cos_beta, -tb * p.b))
-          rim_rim(p, ta, tb);
-  } else {
-    for (double ta : {1.0, -1.0})
-      for (double tb : {1.0, -1.0}) rim_rim(p, ta, tb);
-    band_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
-    band_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+  // Separated: a closed-form direction already separates (overlap <= 0: the gap along it).
+  if (p.best <= 0) return finish_pair(p);
+  // Penetrating, the deepest point of a rim lies within the overlap (< best) of the other
+  // tablet: search only those arcs of the rims, then certify the penetration by the contact
+  // point lying in both tablets. Without the certificate (a separation only a rim search can
+  // see, or a marginal case) search the whole rims.
+  rim_searches(p, g.bounding_radius(), p.best + kSlack);
+  ContactGeometry cg = finish_pair(p);
+  if (cg.overlap > 0 && !(inside(s, p.xa, p.a, cg.point) && inside(s, p.xb, p.b, cg.point))) {
+    rim_searches(p, g.bounding_radius(), kInf);
+    cg = finish_pair(p);
   }
-  return finish_pair(p);
+  return cg;
 }
 
 ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
