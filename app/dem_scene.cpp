@@ -40,7 +40,12 @@ std::vector<ParamSpec> dem_schema() {
       spec("length", K::Real, "0.05", "axial length (m), periodic", 0, inf, true),
       spec("g", K::Real, "9.81", "gravity (m/s^2)", 0, inf, true),
       spec("density", K::Real, "1210", "tablet density (kg/m^3)", 0, inf, true),
-      spec("diameter", K::Real, "", "sphere diameter (m); default: the biconvex tablet's equal-volume sphere, 9.424 mm", 0, inf, true),
+      spec("shape", K::Choice, "sphere", "tablet model: equal-volume spheres (fast) or true biconvex tablets (Table I)", -1e300, 1e300, false, false, {"sphere", "biconvex"}),
+      spec("diameter", K::Real, "", "sphere diameter (m), shape sphere only; default: the biconvex tablet's equal-volume sphere (9.424 mm for Table I)", 0, inf, true),
+      spec("band_diameter", K::Real, "0.01116", "biconvex tablet: band diameter (m)", 0, inf, true),
+      spec("band_thickness", K::Real, "0.00347", "biconvex tablet: band thickness (m)", 0, inf, true),
+      spec("cap_height", K::Real, "0.001", "biconvex tablet: height of each spherical cap (m)", 0, inf, true),
+      spec("no_cap_filter", K::Flag, "", "biconvex: skip the cap-sphere stage of the contact detection (for comparison)"),
       spec("mu_wall", K::Real, "0.9", "tablet-wall Coulomb friction", 0, 1e6),
       spec("mu_tablet", K::Real, "0.2", "tablet-tablet Coulomb friction", 0, 1e6),
       spec("e_wall", K::Real, "0.8", "tablet-wall restitution at e_ref_speed", 0, 1, true, false),
@@ -78,7 +83,21 @@ DemConfig dem_config(const ParamSet& p) {
   c.length = p.real("length");
   c.g = p.real("g");
   c.density = p.real("density");
-  if (p.has("diameter")) c.diameter = p.real("diameter");
+  c.shape = p.text("shape") == "biconvex" ? dem::TabletShape::Biconvex : dem::TabletShape::Sphere;
+  c.tablet.band_diameter = p.real("band_diameter");
+  c.tablet.band_thickness = p.real("band_thickness");
+  c.tablet.cap_height = p.real("cap_height");
+  c.cap_filter = !p.flag("no_cap_filter");
+  if (p.has("diameter")) {
+    if (c.shape == dem::TabletShape::Biconvex)
+      throw InputError(p.origin("diameter") +
+                       ": key 'diameter' applies to shape 'sphere' only (a biconvex tablet's size "
+                       "is band_diameter, band_thickness, cap_height)");
+    c.diameter = p.real("diameter");
+  } else {
+    c.diameter = dem::biconvex_equivalent_diameter(c.tablet.band_diameter,
+                                                   c.tablet.band_thickness, c.tablet.cap_height);
+  }
   c.mu_wall = p.real("mu_wall");
   c.mu_tablet = p.real("mu_tablet");
   c.e_wall = p.real("e_wall");

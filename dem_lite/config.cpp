@@ -27,7 +27,11 @@ double biconvex_equivalent_diameter(double band_diameter, double band_thickness,
 double DemConfig::omega() const { return std::sqrt(Fr * g / amplitude()); }
 double DemConfig::period() const { return 2.0 * std::numbers::pi / omega(); }
 double DemConfig::mass() const {
+  if (shape == TabletShape::Biconvex) return density * tablet.volume();
   return density * std::numbers::pi * diameter * diameter * diameter / 6.0;
+}
+double DemConfig::contact_diameter() const {
+  return shape == TabletShape::Biconvex ? 2.0 * tablet.bounding_radius() : diameter;
 }
 
 void DemConfig::validate() const {
@@ -38,8 +42,17 @@ void DemConfig::validate() const {
   if (!(g > 0)) reject("g", g, "X > 0");
   if (!(density > 0)) reject("density", density, "X > 0");
   if (!(diameter > 0 && diameter < R)) reject("diameter", diameter, "0 < X < R");
-  if (!(length >= 2.0 * diameter * (1.0 + skin)))
-    reject("length", length, "X >= 2 (1 + skin) diameter (periodic images must not overlap)");
+  if (shape == TabletShape::Biconvex) {
+    const double bd = tablet.band_diameter, bt = tablet.band_thickness, hc = tablet.cap_height;
+    if (!(bd > 0 && bd < R)) reject("band_diameter", bd, "0 < X < R");
+    if (!(bt > 0 && bt < R)) reject("band_thickness", bt, "0 < X < R");
+    if (!(hc > 0 && hc <= 0.5 * bd)) reject("cap_height", hc, "0 < X <= band_diameter / 2");
+    if (!(contact_diameter() < R))
+      reject("band_diameter", bd, "a tablet whose bounding sphere fits in the drum");
+  }
+  if (!(length >= 2.0 * contact_diameter() * (1.0 + skin)))
+    reject("length", length,
+           "X >= 2 (1 + skin) bounding diameter (periodic images must not overlap)");
   if (!(mu_wall >= 0 && std::isfinite(mu_wall))) reject("mu_wall", mu_wall, "0 <= X (finite)");
   if (!(mu_tablet >= 0 && std::isfinite(mu_tablet)))
     reject("mu_tablet", mu_tablet, "0 <= X (finite)");
@@ -66,7 +79,7 @@ void DemConfig::validate() const {
 std::string DemConfig::physics_key() const {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "v1 N=%d aR=%.17g Fr=%.17g R=%.17g L=%.17g g=%.17g rho=%.17g d=%.17g mw=%.17g "
+                "v2 N=%d aR=%.17g Fr=%.17g R=%.17g L=%.17g g=%.17g rho=%.17g d=%.17g mw=%.17g "
                 "mt=%.17g ew=%.17g et=%.17g ev=%.17g E=%.17g nu=%.17g rr=%.17g rot=%d wall=%d "
                 "plates=%d dt=%.17g settle=%.17g skip=%.17g lag=%.17g skin=%.17g spl=%d cpp=%d "
                 "seed=%llu",
@@ -75,7 +88,14 @@ std::string DemConfig::physics_key() const {
                 rotation ? 1 : 0, static_cast<int>(wall), wall == WallKind::Plates ? plates : 0,
                 dt, settle, skip, lag, skin, samples_per_lag, centroid_per_period,
                 static_cast<unsigned long long>(seed));
-  return buf;
+  std::string key = buf;
+  if (shape == TabletShape::Biconvex) {
+    std::snprintf(buf, sizeof buf, " shape=biconvex bd=%.17g bt=%.17g hc=%.17g cf=%d",
+                  tablet.band_diameter, tablet.band_thickness, tablet.cap_height,
+                  cap_filter ? 1 : 0);
+    key += buf;
+  }
+  return key;
 }
 
 }  // namespace vibrocoat::dem

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem_lite/biconvex_geometry.hpp"
+
 namespace vibrocoat::dem {
 
 /// A parameter out of its allowed range (the app turns it into exit status 2).
@@ -14,6 +16,8 @@ class ConfigError : public std::invalid_argument {
 };
 
 enum class WallKind { Cylinder, Plates };
+/// The tablet model: equal-volume spheres (cheap) or the article's true biconvex tablets.
+enum class TabletShape { Sphere, Biconvex };
 
 /// Diameter (m) of the sphere with the volume of the article's biconvex tablet: a cylindrical
 /// band (diameter 11.16 mm, thickness 3.47 mm) plus two spherical caps of height 1 mm on the band's
@@ -31,7 +35,10 @@ struct DemConfig {
   double length = 0.05;     // axial length (m), periodic
   double g = 9.81;          // gravity (m/s^2)
   double density = 1210.0;  // kg/m^3
-  double diameter = biconvex_equivalent_diameter();  // sphere diameter (m)
+  double diameter = biconvex_equivalent_diameter();  // sphere diameter (m); spheres only
+  TabletShape shape = TabletShape::Sphere;
+  BiconvexGeometry tablet;  // Table I; the shape of biconvex tablets
+  bool cap_filter = true;   // biconvex: cap-sphere stage between bounding spheres and fine checks
   // Contact laws
   double mu_wall = 0.9, mu_tablet = 0.2;      // Coulomb friction
   double e_wall = 0.8, e_tablet = 0.575;      // restitution at e_ref_speed
@@ -59,7 +66,10 @@ struct DemConfig {
   double omega() const;          // vibration angular frequency sqrt(Fr g / a) (rad/s)
   double period() const;         // 2 pi / omega (s)
   double radius() const { return 0.5 * diameter; }
-  double mass() const;           // kg
+  /// Diameter of the body's bounding sphere: the neighbour list's and the insertion's size
+  /// (the sphere itself, or the biconvex tablet's rim circle through its centroid).
+  double contact_diameter() const;
+  double mass() const;           // kg (of the sphere, or of the biconvex tablet)
   double lag_seconds() const { return lag > 0 ? lag : period(); }
 
   /// Throws ConfigError naming the key, the value and the allowed range.

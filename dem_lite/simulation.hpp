@@ -12,7 +12,7 @@
 namespace vibrocoat::dem {
 
 /// Checkpoint format version; a checkpoint of another version is refused.
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: orientations, angular momenta, stage counts
 
 struct RunSummary {
   double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <tuple>
 
+#include "dem_lite/biconvex_contact.hpp"
+#include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/binary_io.hpp"
+#include "dem_lite/rigid_body.hpp"
 
 namespace vibrocoat::dem {
 namespace {
@@ -82,36 +86,77 @@ inline ContactOut apply_law(const ContactLaw& law, double eta_coeff, const Vec3&
   return out;
 }
 
+/// 1 / R* of two features' radii of curvature (inf: flat, negative: concave), guarded: a pair of
+/// (nearly) flat or conforming surfaces is given the curvature of `fallback`.
+inline double inverse_effective_radius(double ra, double rb, double fallback) {
+  const double inv = 1.0 / ra + 1.0 / rb;
+  return inv > 1.0 / (1e3 * fallback) ? inv : 1.0 / fallback;
+}
+
+/// Every per-particle array, in checkpoint order.
+template <class P>
+auto particle_fields(P& p) {
+  return std::array{&p.x,  &p.y,  &p.z,  &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz,
+                    &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz, &p.x0, &p.y0, &p.z0,
+                    &p.qw, &p.qx, &p.qy, &p.qz, &p.lx, &p.ly, &p.lz};
+}
+
 }  // namespace
 
 void ParticleArrays::resize(int n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &x0,
-                  &y0, &z0})
-    v->assign(n, 0.0);
+  for (auto* v : particle_fields(*this)) v->assign(n, 0.0);
+  qw.assign(n, 1.0);
 }
+
 
 World::World(const DemConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
   wall_ = make_wall(cfg_);
   threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
+  biconvex_ = cfg_.shape == TabletShape::Biconvex;
   radius_ = cfg_.radius();
   mass_ = cfg_.mass();
-  inertia_ = 0.4 * mass_ * radius_ * radius_;
-  tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * radius_, 0.5 * mass_,
-                                 cfg_.e_tablet, cfg_.e_ref_speed, cfg_.mu_tablet,
+  inertia_ = inertia_axial_ = 0.4 * mass_ * radius_ * radius_;
+  if (biconvex_) {
+    const BiconvexMass bm = biconvex_mass(cfg_.tablet, cfg_.density);
+    mass_ = bm.mass;
+    inertia_ = bm.i_transverse;
+    inertia_axial_ = bm.i_axial;
+    // Reference laws: face on face (cap-cap, R* = R_c / 2) and face on a plate (R* = R_c).
+    const double rc = cfg_.tablet.cap_radius();
+    tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * rc, 0.5 * mass_,
+                                   cfg_.e_tablet, cfg_.e_ref_speed, cfg_.mu_tablet,
+                                   cfg_.rolling_resistance);
+    wall_law_ = make_contact_law(cfg_.young, cfg_.poisson, rc, mass_, cfg_.e_wall,
+                                 cfg_.e_ref_speed, cfg_.mu_wall, cfg_.rolling_resistance);
+  } else {
+    tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * radius_, 0.5 * mass_,
+                                   cfg_.e_tablet, cfg_.e_ref_speed, cfg_.mu_tablet,
+                                   cfg_.rolling_resistance);
+    wall_law_ = make_contact_law(cfg_.young, cfg_.poisson, wall_->contact_radius(radius_), mass_,
+                                 cfg_.e_wall, cfg_.e_ref_speed, cfg_.mu_wall,
                                  cfg_.rolling_resistance);
-  wall_law_ = make_contact_law(cfg_.young, cfg_.poisson, wall_->contact_radius(radius_), mass_,
-                               cfg_.e_wall, cfg_.e_ref_speed, cfg_.mu_wall,
-                               cfg_.rolling_resistance);
+  }
+  touch_ = cfg_.contact_diameter();
   settle_steps_ = std::llround(cfg_.settle / cfg_.dt);
-  const double a = cfg_.amplitude(), margin = 2.0 * cfg_.diameter;
+  const double a = cfg_.amplitude(), margin = 2.0 * touch_;
   NeighborBox box{-a - margin, 2.0 * cfg_.R + a + margin, -cfg_.R - a - margin,
                   cfg_.R + a + margin, cfg_.length};
-  nbl_.configure(box, cfg_.diameter * (1.0 + cfg_.skin), threads_);
-  thread_buf_.resize(threads_);
+  nbl_.configure(box, touch_ * (1.0 + cfg_.skin), threads_);
   thread_vmax_.assign(threads_, 0.0);
   thread_contacts_.assign(threads_, 0);
   thread_moved_.assign(threads_, 0);
+  thread_stages_.assign(threads_, {});
+}
+
+ContactLaw World::law_at(const ContactLaw& ref, double r_star) const {
+  ContactLaw law = ref;
+  const double s = r_star / ref.r_eff, root = std::sqrt(s);
+  law.kn *= root;
+  law.kt_coeff *= root;
+  law.cn *= std::pow(s, 0.3);  // c_n ~ k_n^(3/5) at fixed m* keeps the restitution
+  law.r_eff = r_star;
+  return law;
 }
 
 void World::set_particles(const std::vector<Vec3>& positions) {
@@ -123,21 +168,59 @@ void World::set_particles(const std::vector<Vec3>& positions) {
     p_.y[i] = positions[i].y;
     p_.z[i] = positions[i].z - cfg_.length * std::floor(positions[i].z / cfg_.length);
   }
-  for (auto& b : thread_buf_) b.assign(6 * static_cast<size_t>(n_), 0.0);
+}
+
+void World::set_orientation(int i, const Quat& q) {
+  const Quat u = normalized(q);
+  p_.qw[i] = u.w;
+  p_.qx[i] = u.x;
+  p_.qy[i] = u.y;
+  p_.qz[i] = u.z;
+  update_spin(i);
+}
+
+void World::set_angular_velocity(int i, const Vec3& w) {
+  p_.wx[i] = w.x;
+  p_.wy[i] = w.y;
+  p_.wz[i] = w.z;
+  if (!biconvex_) return;
+  // L = q I q* omega.
+  const Quat q = orientation(i);
+  const Vec3 wb = rotate_inverse(q, w);
+  const Vec3 L = rotate(q, {inertia_ * wb.x, inertia_ * wb.y, inertia_axial_ * wb.z});
+  p_.lx[i] = L.x;
+  p_.ly[i] = L.y;
+  p_.lz[i] = L.z;
+}
+
+// omega from (q, L) for biconvex tablets (spheres carry omega directly).
+inline void World::update_spin(int i) {
+  if (!biconvex_) return;
+  const Vec3 w = top_angular_velocity(orientation(i), {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
+                                      inertia_axial_);
+  p_.wx[i] = w.x;
+  p_.wy[i] = w.y;
+  p_.wz[i] = w.z;
 }
 
 void World::insert() {
-  const double d = cfg_.diameter, r = radius_;
-  const double s = 1.08 * d;  // lattice spacing in the cross-section
+  // Spheres: a square lattice of spacing 1.08 d in the cross-section. Biconvex tablets: lying
+  // nearly flat (axis within 0.1 rad of vertical), so the lattice is 1.1 (thickness + 0.1 band
+  // diameter) high and 1.08 bounding diameters wide.
+  const double d = touch_, r = 0.5 * touch_;
+  const double s = 1.08 * d;
+  const double sy = biconvex_ ? 1.1 * (cfg_.tablet.total_thickness() +
+                                       0.1 * cfg_.tablet.band_diameter)
+                              : s;
   const int nz = std::max(1, static_cast<int>(cfg_.length / (1.02 * d)));
   const double sz = cfg_.length / nz;
   const double reach = cfg_.R - r - 0.1 * d;  // keep clear of the wall (and the plates' flats)
   std::vector<std::tuple<double, double, double>> sites;  // (y, x, z)
-  const int m = static_cast<int>(cfg_.R / s) + 2;
+  const int m = static_cast<int>(cfg_.R / std::min(s, sy)) + 2;
   for (int iz = 0; iz < nz; ++iz)
     for (int iy = -m; iy <= m; ++iy)
       for (int ix = -m; ix <= m; ++ix) {
-        const double px = cfg_.R + (ix + 0.5 * (iz % 2)) * s, py = (iy + 0.5 * (iz % 2)) * s;
+        const double px = cfg_.R + (ix + 0.5 * (iz % 2)) * s, py = (iy + 0.5 * (iz % 2)) * sy;
         if (std::hypot(px - cfg_.R, py) < reach - 0.05 * d)
           sites.emplace_back(py, px, (iz + 0.5) * sz);
       }
@@ -159,7 +242,34 @@ void World::insert() {
     p_.vy[i] = rng.uniform(-0.05, 0.05);
     p_.vz[i] = rng.uniform(-0.05, 0.05);
   }
+  if (biconvex_) {
+    // Body z -> world y, then a tilt below 0.1 rad about a random horizontal axis.
+    const Quat flat = axis_angle({1, 0, 0}, -0.5 * std::numbers::pi);
+    for (int i = 0; i < n_; ++i) {
+      const double phi = rng.uniform(0, 2 * std::numbers::pi), tilt = rng.uniform(0, 0.1);
+      set_orientation(i, axis_angle({std::cos(phi), 0, std::sin(phi)}, tilt) * flat);
+    }
+  }
   prepare();
+}
+
+void World::build_neighbors() {
+  nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
+  index_pairs();
+}
+
+void World::index_pairs() {
+  const auto& off = nbl_.offsets();
+  const auto& nbr = nbl_.partners();
+  const size_t pairs = nbr.size();
+  pair_out_.resize(9 * pairs);
+  rev_off_.assign(n_ + 1, 0);
+  for (size_t k = 0; k < pairs; ++k) ++rev_off_[nbr[k] + 1];
+  for (int i = 0; i < n_; ++i) rev_off_[i + 1] += rev_off_[i];
+  rev_pair_.resize(pairs);
+  std::vector<std::int32_t> fill(rev_off_.begin(), rev_off_.end() - 1);
+  for (int i = 0; i < n_; ++i)
+    for (int k = off[i]; k < off[i + 1]; ++k) rev_pair_[fill[nbr[k]]++] = k;
 }
 
 void World::prepare() {
@@ -167,8 +277,9 @@ void World::prepare() {
     p_.x0[i] = p_.x[i];
     p_.y0[i] = p_.y[i];
     p_.z0[i] = p_.z[i];
+    update_spin(i);
   }
-  nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
+  build_neighbors();
 #pragma omp parallel num_threads(threads_)
   forces_in_region(step_);
 }
@@ -176,8 +287,8 @@ void World::prepare() {
 void World::step() { advance(1); }
 
 // The steps run inside one parallel region with two barriers per step: after the drift (the
-// pair loop reads every position) and after the pair loop (the gather reads every thread's
-// buffer). The gather, the closing half kick and the next step's half kick + drift are loops with
+// pair loop reads every position) and after the pair loop (the gather reads every pair's
+// slot). The gather, the closing half kick and the next step's half kick + drift are loops with
 // the same static partition, so a thread only touches the particles it wrote itself in between.
 // The rebuild decision is the OR of per-thread flags read after the drift barrier; a thread
 // writes its flag again only in the next drift, after the pair-loop barrier, when every thread
@@ -187,17 +298,43 @@ void World::advance(std::int64_t steps) {
   const double dt = cfg_.dt, h = 0.5 * dt;
   const double im = 1.0 / mass_, ii = cfg_.rotation ? 1.0 / inertia_ : 0.0;
   const double length = cfg_.length;
-  const double limit = 0.5 * cfg_.skin * cfg_.diameter, limit2 = limit * limit;
+  const double limit = 0.5 * cfg_.skin * touch_, limit2 = limit * limit;
+  const bool top = biconvex_ && cfg_.rotation;
+  const double i1 = inertia_, i3 = inertia_axial_;
   auto& p = p_;
   const int n = n_;
   const std::int64_t first = step_;
-  auto half_kick = [&p, h, im, ii](int i) {
+  auto half_kick = [&p, h, im, ii, top, i1, i3](int i) {
     p.vx[i] += h * im * p.fx[i];
     p.vy[i] += h * im * p.fy[i];
     p.vz[i] += h * im * p.fz[i];
-    p.wx[i] += h * ii * p.tx[i];
-    p.wy[i] += h * ii * p.ty[i];
-    p.wz[i] += h * ii * p.tz[i];
+    if (top) {
+      p.lx[i] += h * p.tx[i];
+      p.ly[i] += h * p.ty[i];
+      p.lz[i] += h * p.tz[i];
+      const Vec3 w = top_angular_velocity({p.qw[i], p.qx[i], p.qy[i], p.qz[i]},
+                                          {p.lx[i], p.ly[i], p.lz[i]}, i1, i3);
+      p.wx[i] = w.x;
+      p.wy[i] = w.y;
+      p.wz[i] = w.z;
+    } else {
+      p.wx[i] += h * ii * p.tx[i];
+      p.wy[i] += h * ii * p.ty[i];
+      p.wz[i] += h * ii * p.tz[i];
+    }
+  };
+  // The exact free rotation over dt at constant L, then omega at the new orientation.
+  auto rotate_drift = [&p, dt, i1, i3](int i) {
+    const Vec3 L{p.lx[i], p.ly[i], p.lz[i]};
+    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, i1, i3);
+    p.qw[i] = q.w;
+    p.qx[i] = q.x;
+    p.qy[i] = q.y;
+    p.qz[i] = q.z;
+    const Vec3 w = top_angular_velocity(q, L, i1, i3);
+    p.wx[i] = w.x;
+    p.wy[i] = w.y;
+    p.wz[i] = w.z;
   };
 #pragma omp parallel num_threads(threads_)
   {
@@ -213,7 +350,9 @@ void World::advance(std::int64_t steps) {
         if (z >= length) z -= length;
         else if (z < 0) z += length;
         p.z[i] = z;
-        // Neighbour update test: moved more than skin / 2 since the last build.
+        if (top) rotate_drift(i);
+        // Neighbour update test: moved more than skin / 2 since the last build (the bounding
+        // sphere is centred on the centroid, so rotation never invalidates the list).
         const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
         const double dz = periodic_delta(z - p.z0[i], length);
         moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
@@ -230,7 +369,7 @@ void World::advance(std::int64_t steps) {
             p.y0[i] = p.y[i];
             p.z0[i] = p.z[i];
           }
-          nbl_.build(p.x.data(), p.y.data(), p.z.data(), n);
+          build_neighbors();
         }
       }
       forces_in_region(first + s);
@@ -245,103 +384,173 @@ void World::advance(std::int64_t steps) {
 // step `step`.
 void World::forces_in_region(std::int64_t step) {
   const double dt = cfg_.dt, length = cfg_.length, r = radius_;
-  const double touch2 = 4.0 * r * r;
+  const double touch2 = touch_ * touch_;
   const double i_pair = 0.5 * inertia_;
   const DrumState drum = drum_state(cfg_, static_cast<double>(step - settle_steps_) * cfg_.dt);
   const ContactLaw& tl = tablet_law_;
   const ContactLaw& wl = wall_law_;
   const double eta_t = tl.eta_coeff(), eta_w = wl.eta_coeff();
+  const BiconvexGeometry& geo = cfg_.tablet;
+  const double r_fallback = geo.cap_radius();
+  const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter;
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   auto& hist = nbl_.history();
   auto& p = p_;
-  // The team may be smaller than requested (OMP_THREAD_LIMIT): gather only the live buffers.
-  const int n = n_, nthreads = omp_get_num_threads();
+  double* out = pair_out_.data();
+  const int n = n_;
   const int t = omp_get_thread_num();
-  if (t == 0) live_threads_ = nthreads;
+  if (t == 0) live_threads_ = omp_get_num_threads();
   double vmax = thread_vmax_[t];
   long contacts = 0;
-  {
-    double* buf = thread_buf_[t].data();
-    std::fill(buf, buf + 6 * static_cast<size_t>(n), 0.0);
+  std::array<long long, 5> stages{};  // listed, bounding, cap, fine, contacts
 #pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
-      const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
-      double* bi = buf + 6 * i;
-      for (int k = off[i]; k < off[i + 1]; ++k) {
-        const int j = nbr[k];
-        const double dx = xi.x - p.x[j], dy = xi.y - p.y[j];
-        const double dz = periodic_delta(xi.z - p.z[j], length);
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 >= touch2) {
-          Vec3& sp = hist[k].spring;
-          if (sp.x != 0 || sp.y != 0 || sp.z != 0) sp = {};
-          continue;
-        }
+  for (int i = 0; i < n; ++i) {
+    const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
+    const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
+    const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]};
+    for (int k = off[i]; k < off[i + 1]; ++k) {
+      const int j = nbr[k];
+      double* o = out + 9 * static_cast<size_t>(k);
+      const double dx = xi.x - p.x[j], dy = xi.y - p.y[j];
+      const double dz = periodic_delta(xi.z - p.z[j], length);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      ++stages[0];
+      Vec3& sp = hist[k].spring;
+      auto no_contact = [&] {
+        if (sp.x != 0 || sp.y != 0 || sp.z != 0) sp = {};
+        std::fill(o, o + 9, 0.0);
+      };
+      if (d2 >= touch2) {
+        no_contact();
+        continue;
+      }
+      ++stages[1];
+      const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
+      if (!biconvex) {
         const double d = std::sqrt(d2), inv = 1.0 / d;
         const Vec3 nrm{dx * inv, dy * inv, dz * inv};
         const double overlap = 2.0 * r - d, lever = r - 0.5 * overlap;
-        const Vec3 wsum{wi.x + p.wx[j], wi.y + p.wy[j], wi.z + p.wz[j]};
-        const Vec3 v_rel = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} - lever * cross(wsum, nrm);
-        const Vec3 w_rel{wi.x - p.wx[j], wi.y - p.wy[j], wi.z - p.wz[j]};
+        const Vec3 v_rel = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} - lever * cross(wi + wj, nrm);
         vmax = faster_max(vmax, -dot(v_rel, nrm));
-        const ContactOut c =
-            apply_law(tl, eta_t, nrm, overlap, v_rel, w_rel, lever, dt, i_pair, hist[k].spring);
+        const ContactOut c = apply_law(tl, eta_t, nrm, overlap, v_rel, wi - wj, lever, dt,
+                                       i_pair, sp);
         ++contacts;
-        double* bj = buf + 6 * j;
-        bi[0] += c.force.x; bi[1] += c.force.y; bi[2] += c.force.z;
-        bj[0] -= c.force.x; bj[1] -= c.force.y; bj[2] -= c.force.z;
-        bi[3] += c.torque.x + c.roll.x; bi[4] += c.torque.y + c.roll.y;
-        bi[5] += c.torque.z + c.roll.z;
-        bj[3] += c.torque.x - c.roll.x; bj[4] += c.torque.y - c.roll.y;
-        bj[5] += c.torque.z - c.roll.z;
+        const Vec3 ti = c.torque + c.roll, tj = c.torque - c.roll;
+        o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
+        o[3] = ti.x; o[4] = ti.y; o[5] = ti.z;
+        o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
+        continue;
       }
+      const Pose a{xi, qi}, b{xi - Vec3{dx, dy, dz}, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
+      if (cap_stage && biconvex_pair_filter(geo, a, b, true) != FilterStage::Fine) {
+        no_contact();
+        continue;
+      }
+      ++stages[2];
+      ++stages[3];
+      const ContactGeometry cg = biconvex_pair(geo, a, b);
+      if (!(cg.overlap > 0)) {
+        no_contact();
+        continue;
+      }
+      ++stages[4];
+      const Vec3 nrm = -cg.normal;  // toward i
+      const Vec3 ri = cg.point - a.x, rj = cg.point - b.x;
+      const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
+      vmax = faster_max(vmax, -dot(v_rel, nrm));
+      const ContactLaw law =
+          law_at(tl, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
+      const ContactOut c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, wi - wj, 0.0,
+                                     dt, i_pair, sp);
+      ++contacts;
+      const Vec3 ti = cross(ri, c.force) + c.roll, tj = -cross(rj, c.force) - c.roll;
+      o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
+      o[3] = ti.x; o[4] = ti.y; o[5] = ti.z;
+      o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
     }
-    // Implicit barrier above: all thread buffers complete. Gather in thread order, add the
-    // wall and gravity (per particle: no sharing). No barrier after it: the next loop over
-    // particles (the closing half kick) has the same static partition, so each thread only
-    // reads forces it wrote itself.
+  }
+  // Implicit barrier above: every pair slot is written. Each particle sums its slots in the
+  // list's order and adds the wall and gravity (per particle: no sharing). No barrier after it:
+  // the next loop over particles (the closing half kick) has the same static partition, so each
+  // thread only reads forces it wrote itself.
 #pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
-      double f[6] = {0, 0, 0, 0, 0, 0};
-      for (int q = 0; q < nthreads; ++q) {
-        const double* b = thread_buf_[q].data() + 6 * i;
-        for (int c = 0; c < 6; ++c) f[c] += b[c];
-      }
-      f[1] -= mass_ * cfg_.g;
-      const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
-      const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
-      WallHit hits[Wall::kMaxHits];
-      const int nh = wall_->contacts(xi, r, drum, hits);
-      auto& slots = wall_slots_[i];
-      std::array<WallSlot, Wall::kMaxHits> next{};
-      for (int h = 0; h < nh; ++h) {
-        Vec3 spring{};
-        for (const auto& s : slots)
-          if (s.id == hits[h].id) spring = s.spring;
+  for (int i = 0; i < n; ++i) {
+    double f[6] = {0, 0, 0, 0, 0, 0};
+    for (int k = off[i]; k < off[i + 1]; ++k) {
+      const double* o = out + 9 * static_cast<size_t>(k);
+      for (int c = 0; c < 6; ++c) f[c] += o[c];
+    }
+    for (int m = rev_off_[i]; m < rev_off_[i + 1]; ++m) {
+      const double* o = out + 9 * static_cast<size_t>(rev_pair_[m]);
+      f[0] -= o[0]; f[1] -= o[1]; f[2] -= o[2];
+      f[3] += o[6]; f[4] += o[7]; f[5] += o[8];
+    }
+    f[1] -= mass_ * cfg_.g;
+    const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
+    const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
+    WallHit hits[Wall::kMaxHits];
+    // Biconvex: the bounding sphere's wall hits are the candidates (plates: their planes).
+    const int nh = wall_->contacts(xi, biconvex ? 0.5 * touch_ : r, drum, hits);
+    auto& slots = wall_slots_[i];
+    std::array<WallSlot, Wall::kMaxHits> next{};
+    int kept = 0;
+    for (int h = 0; h < nh; ++h) {
+      Vec3 spring{};
+      for (const auto& s : slots)
+        if (s.id == hits[h].id) spring = s.spring;
+      ContactOut c;
+      if (!biconvex) {
         const Vec3& nrm = hits[h].normal;
         const double lever = r - hits[h].overlap;
         const Vec3 point = xi - lever * nrm;
         const Vec3 v_rel = vi - lever * cross(wi, nrm) - wall_->velocity(point, drum);
         const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
         vmax = faster_max(vmax, -dot(v_rel, nrm));
-        const ContactOut c =
-            apply_law(wl, eta_w, nrm, hits[h].overlap, v_rel, w_rel, lever, dt, inertia_, spring);
-        ++contacts;
-        f[0] += c.force.x; f[1] += c.force.y; f[2] += c.force.z;
-        f[3] += c.torque.x + c.roll.x; f[4] += c.torque.y + c.roll.y;
-        f[5] += c.torque.z + c.roll.z;
-        next[h] = {hits[h].id, spring};
+        c = apply_law(wl, eta_w, nrm, hits[h].overlap, v_rel, w_rel, lever, dt, inertia_, spring);
+        c.torque += c.roll;
+      } else {
+        const Pose a{xi, {p.qw[i], p.qx[i], p.qy[i], p.qz[i]}};
+        ContactGeometry cg;
+        if (cfg_.wall == WallKind::Plates) {
+          const Vec3& up = hits[h].normal;  // the plate's plane, inward normal
+          const Vec3 origin = xi - (0.5 * touch_ - hits[h].overlap) * up;
+          if (cap_stage && biconvex_plane_filter(geo, a, origin, up, true) != FilterStage::Fine)
+            continue;
+          cg = biconvex_plane(geo, a, origin, up);
+        } else {
+          const Vec3 centre = drum.centre(), axis{0, 0, 1};
+          if (cap_stage && biconvex_cylinder_filter(geo, a, centre, axis, cfg_.R, true) !=
+                               FilterStage::Fine)
+            continue;
+          cg = biconvex_cylinder(geo, a, centre, axis, cfg_.R);
+        }
+        if (!(cg.overlap > 0)) continue;
+        const Vec3 nrm = -cg.normal;  // from the wall toward the tablet
+        const Vec3 ri = cg.point - xi;
+        const Vec3 v_rel = vi + cross(wi, ri) - wall_->velocity(cg.point, drum);
+        const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
+        vmax = faster_max(vmax, -dot(v_rel, nrm));
+        const ContactLaw law =
+            law_at(wl, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
+        c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, w_rel, 0.0, dt, inertia_,
+                      spring);
+        c.torque = cross(ri, c.force) + c.roll;
       }
-      slots = next;
-      p.fx[i] = f[0]; p.fy[i] = f[1]; p.fz[i] = f[2];
-      p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
+      ++contacts;
+      f[0] += c.force.x; f[1] += c.force.y; f[2] += c.force.z;
+      f[3] += c.torque.x; f[4] += c.torque.y; f[5] += c.torque.z;
+      next[kept++] = {hits[h].id, spring};
     }
+    slots = next;
+    p.fx[i] = f[0]; p.fy[i] = f[1]; p.fz[i] = f[2];
+    p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
   }
-  // Per-thread results, combined on demand (max and sum do not depend on the order).
+  // Per-thread results, combined on demand (max and sums do not depend on the order).
   thread_vmax_[t] = vmax;
   thread_contacts_[t] = contacts;
+  auto& acc = thread_stages_[t];  // cumulative per thread (a thread's pairs are fixed by i)
+  for (int c = 0; c < 5; ++c) acc[c] += stages[c];
 }
 
 double World::max_impact_speed() const {
@@ -356,27 +565,74 @@ long World::pair_contacts() const {
   return c;
 }
 
+StageCounts World::stage_counts() const {
+  StageCounts s;
+  for (const auto& a : thread_stages_) {
+    s.listed += a[0];
+    s.bounding += a[1];
+    s.cap += a[2];
+    s.fine += a[3];
+    s.contacts += a[4];
+  }
+  return s;
+}
+
 Energy World::energy() const {
   Energy e;
   const DrumState drum = this->drum();
+  const BiconvexGeometry& geo = cfg_.tablet;
+  const double rf = geo.cap_radius();
   for (int i = 0; i < n_; ++i) {
+    const Vec3 xi{p_.x[i], p_.y[i], p_.z[i]};
     e.kinetic += 0.5 * mass_ * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
-    e.rotational +=
-        0.5 * inertia_ * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
     e.potential += mass_ * cfg_.g * p_.y[i];
     WallHit hits[Wall::kMaxHits];
-    const int nh = wall_->contacts({p_.x[i], p_.y[i], p_.z[i]}, radius_, drum, hits);
-    for (int h = 0; h < nh; ++h) e.elastic += 0.4 * wall_law_.kn * std::pow(hits[h].overlap, 2.5);
+    if (!biconvex_) {
+      e.rotational +=
+          0.5 * inertia_ * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+      const int nh = wall_->contacts(xi, radius_, drum, hits);
+      for (int h = 0; h < nh; ++h)
+        e.elastic += 0.4 * wall_law_.kn * std::pow(hits[h].overlap, 2.5);
+      continue;
+    }
+    const Pose a{xi, orientation(i)};
+    e.rotational += top_kinetic_energy(a.q, {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
+                                       inertia_axial_);
+    const int nh = wall_->contacts(xi, 0.5 * touch_, drum, hits);
+    for (int h = 0; h < nh; ++h) {
+      const ContactGeometry cg =
+          cfg_.wall == WallKind::Plates
+              ? biconvex_plane(geo, a, xi - (0.5 * touch_ - hits[h].overlap) * hits[h].normal,
+                               hits[h].normal)
+              : biconvex_cylinder(geo, a, drum.centre(), {0, 0, 1}, cfg_.R);
+      if (cg.overlap > 0)
+        e.elastic += 0.4 *
+                     law_at(wall_law_, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, rf))
+                         .kn *
+                     std::pow(cg.overlap, 2.5);
+    }
   }
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   for (int i = 0; i < n_; ++i)
     for (int k = off[i]; k < off[i + 1]; ++k) {
       const int j = nbr[k];
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
       const double dz = periodic_delta(p_.z[i] - p_.z[j], cfg_.length);
-      const double d = std::sqrt((p_.x[i] - p_.x[j]) * (p_.x[i] - p_.x[j]) +
-                                 (p_.y[i] - p_.y[j]) * (p_.y[i] - p_.y[j]) + dz * dz);
-      if (d < 2.0 * radius_) e.elastic += 0.4 * tablet_law_.kn * std::pow(2.0 * radius_ - d, 2.5);
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (d >= touch_) continue;
+      if (!biconvex_) {
+        e.elastic += 0.4 * tablet_law_.kn * std::pow(2.0 * radius_ - d, 2.5);
+        continue;
+      }
+      const Pose a{{p_.x[i], p_.y[i], p_.z[i]}, orientation(i)};
+      const Pose b{a.x - Vec3{dx, dy, dz}, orientation(j)};
+      const ContactGeometry cg = biconvex_pair(geo, a, b);
+      if (cg.overlap > 0)
+        e.elastic +=
+            0.4 *
+            law_at(tablet_law_, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, rf)).kn *
+            std::pow(cg.overlap, 2.5);
     }
   return e;
 }
@@ -385,14 +641,14 @@ void World::save(std::string& out) const {
   bin::put(out, n_);
   bin::put(out, step_);
   bin::put(out, max_impact_speed());
-  for (const auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz,
-                        &p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.x0, &p_.y0, &p_.z0})
-    bin::put_vec(out, *v);
+  for (const auto* v : particle_fields(p_)) bin::put_vec(out, *v);
   bin::put_vec(out, wall_slots_);
   bin::put_vec(out, nbl_.offsets());
   bin::put_vec(out, nbl_.partners());
   bin::put_vec(out, nbl_.history());
   bin::put(out, nbl_.builds());
+  const StageCounts s = stage_counts();
+  for (long long c : {s.listed, s.bounding, s.cap, s.fine, s.contacts}) bin::put(out, c);
 }
 
 void World::load(const std::string& in, size_t& pos) {
@@ -400,8 +656,7 @@ void World::load(const std::string& in, size_t& pos) {
   step_ = bin::get<std::int64_t>(in, pos);
   thread_vmax_.assign(threads_, 0.0);
   thread_vmax_[0] = bin::get<double>(in, pos);
-  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
-                  &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz, &p_.x0, &p_.y0, &p_.z0}) {
+  for (auto* v : particle_fields(p_)) {
     *v = bin::get_vec<double>(in, pos);
     if (static_cast<int>(v->size()) != n_) throw std::runtime_error("checkpoint is inconsistent");
   }
@@ -411,7 +666,9 @@ void World::load(const std::string& in, size_t& pos) {
   auto hist = bin::get_vec<PairHistory>(in, pos);
   const long builds = bin::get<long>(in, pos);
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
-  for (auto& b : thread_buf_) b.assign(6 * static_cast<size_t>(n_), 0.0);
+  thread_stages_.assign(threads_, {});
+  for (int c = 0; c < 5; ++c) thread_stages_[0][c] = bin::get<long long>(in, pos);
+  index_pairs();  // the reverse index and pair slots follow from the restored list
 }
 
 }  // namespace vibrocoat::dem

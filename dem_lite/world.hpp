@@ -1,11 +1,25 @@
-/// The DEM world: tablets as equal spheres (structure-of-arrays), the rocking drum's wall, the
-/// contact laws, the neighbour list and the velocity-Verlet step. Time is kept as a step count
-/// (t = step dt) so that no round-off accumulates in t; the vibration starts after the settling
-/// steps (tau = t - settle).
+/// The DEM world: tablets as equal spheres or true biconvex tablets (structure-of-arrays), the
+/// rocking drum's wall, the contact laws, the neighbour list and the velocity-Verlet step. Time is
+/// kept as a step count (t = step dt) so that no round-off accumulates in t; the vibration starts
+/// after the settling steps (tau = t - settle).
 ///
-/// Determinism: pair forces come from a half neighbour list split statically over the threads;
-/// each thread accumulates into its own buffer and the buffers are summed per particle in thread
-/// order, so a run is bit-identical for a fixed seed and thread count.
+/// Biconvex tablets (cfg.shape): orientation q (qw, qx, qy, qz; body -> world) and world-frame
+/// angular momentum L (lx, ly, lz), integrated by the symmetric-top splitting of rigid_body.hpp;
+/// wx, wy, wz hold the angular velocity derived from them. Contacts: the neighbour list on the
+/// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then the fine
+/// detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
+/// 1 / R* = 1 / r_a + 1 / r_b from the features' radii of curvature (cap R_c, band and rim r_b,
+/// plane infinite, drum -R), with k_n = 4/3 E* sqrt(R*), k_t = 8 G* sqrt(R* delta) and the
+/// Kuwabara-Kono constant rescaled from the calibrated reference law, c_n ~ R*^(3/10): the
+/// Hertz-KK restitution depends only on c_n k_n^(-3/5) m*^(-2/5) v^(1/5), so this keeps the
+/// calibrated restitution for central impacts of any curvature (m* = m / 2 for pairs, m at the
+/// wall: the rotational compliance of eccentric impacts is not in m*). Forces act at the contact
+/// point; torques r x F on both bodies. Spheres keep their orientation at identity.
+///
+/// Determinism: the pair loop (a half neighbour list split statically over the threads) stores
+/// each pair's force and torques in its own slot; every particle then sums its pairs in the
+/// list's fixed order (own pairs by partner, then pairs where it is the partner, by first body),
+/// so a run is bit-identical for a fixed seed whatever the thread count.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -13,9 +27,11 @@
 #include <string>
 #include <vector>
 
+#include "dem_lite/biconvex_mass.hpp"
 #include "dem_lite/config.hpp"
 #include "dem_lite/contact_law.hpp"
 #include "dem_lite/neighbor_list.hpp"
+#include "dem_lite/quaternion.hpp"
 #include "dem_lite/walls.hpp"
 
 namespace vibrocoat::dem {
@@ -29,6 +45,8 @@ struct WallSlot {
 struct ParticleArrays {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
   std::vector<double> x0, y0, z0;  // positions at the last neighbour-list build
+  std::vector<double> qw, qx, qy, qz;  // orientation, body -> world (identity for spheres)
+  std::vector<double> lx, ly, lz;      // angular momentum, world frame (biconvex)
   void resize(int n);
 };
 
@@ -36,6 +54,16 @@ struct ParticleArrays {
 struct Energy {
   double kinetic = 0, rotational = 0, potential = 0, elastic = 0;
   double total() const { return kinetic + rotational + potential + elastic; }
+};
+
+/// Tablet-tablet pairs counted at each stage of the biconvex contact detection, summed over
+/// every force evaluation of the run (integers: independent of the thread count).
+struct StageCounts {
+  long long listed = 0;     // pairs in the neighbour list (checked against the bounding spheres)
+  long long bounding = 0;   // bounding spheres overlap
+  long long cap = 0;        // ... and the cap-sphere stage passes them (= bounding when off)
+  long long fine = 0;       // fine checks run (= cap)
+  long long contacts = 0;   // fine overlap > 0
 };
 
 class World {
@@ -46,8 +74,21 @@ class World {
   /// Seeded deterministic insertion: a jittered lattice filling the drum from the bottom, small
   /// random velocities. Throws ConfigError if the particles do not fit.
   void insert();
-  /// Sets particles explicitly (tests); velocities and spins zero unless given later.
+  /// Sets particles explicitly (tests); velocities and spins zero, orientation identity unless
+  /// given later (then call prepare()).
   void set_particles(const std::vector<Vec3>& positions);
+  void set_orientation(int i, const Quat& q);
+  Quat orientation(int i) const { return {p_.qw[i], p_.qx[i], p_.qy[i], p_.qz[i]}; }
+  /// Sets the world angular velocity (for a biconvex tablet through L = I omega).
+  void set_angular_velocity(int i, const Vec3& w);
+  bool biconvex() const { return biconvex_; }
+  const BiconvexGeometry& tablet() const { return cfg_.tablet; }
+  /// Principal moments (symmetric top; spheres: both 2/5 m r^2).
+  double inertia_transverse() const { return inertia_; }
+  double inertia_axial() const { return inertia_axial_; }
+  StageCounts stage_counts() const;
+  /// Reference laws for biconvex contacts (at r_eff, rescaled to each contact's R*).
+  ContactLaw law_at(const ContactLaw& ref, double r_star) const;
   /// Recomputes neighbour list and forces after positions/velocities were set by hand.
   void prepare();
 
@@ -85,16 +126,23 @@ class World {
 
  private:
   void forces_in_region(std::int64_t step);
+  void build_neighbors();
+  void index_pairs();
+  void update_spin(int i);
 
   DemConfig cfg_;
   std::unique_ptr<Wall> wall_;
   ContactLaw tablet_law_, wall_law_;
   int n_ = 0, threads_ = 1;
-  double mass_ = 0, radius_ = 0, inertia_ = 0;
+  double mass_ = 0, radius_ = 0, inertia_ = 0, inertia_axial_ = 0;
+  bool biconvex_ = false;
+  double touch_ = 0;  // centre distance below which bodies may touch (bounding diameter)
   ParticleArrays p_;
   std::vector<std::array<WallSlot, Wall::kMaxHits>> wall_slots_;
   NeighborList nbl_;
-  std::vector<std::vector<double>> thread_buf_;  // per thread: 6 doubles per particle
+  std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
+  std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
+  std::vector<std::array<long long, 5>> thread_stages_;  // cumulative StageCounts per thread
   std::vector<double> thread_vmax_;
   std::vector<long> thread_contacts_;
   std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2
