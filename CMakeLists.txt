@@ -22,6 +22,7 @@ find_package(Boost REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_library(vibrocoat_warnings INTERFACE)
 target_compile_options(vibrocoat_warnings INTERFACE -Wall -Wextra -Wpedantic

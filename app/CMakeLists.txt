@@ -1,11 +1,11 @@
 # The CLI's shared pieces (parameter schema, scene loading, output writers) as a library so that
 # tests can drive them; one cmd_*.cpp per subcommand.
-add_library(vibrocoat_app_core parameters.cpp output.cpp)
+add_library(vibrocoat_app_core parameters.cpp output.cpp interrupt.cpp)
 target_include_directories(vibrocoat_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vibrocoat_app_core PRIVATE
   VIBROCOAT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(vibrocoat_app_core PUBLIC CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
-  PRIVATE vibrocoat_warnings)
+  nlohmann_json::nlohmann_json PRIVATE vibrocoat_warnings)
 
 add_executable(vibrocoat
   main.cpp

@@ -134,7 +134,7 @@ int run_work_precision(const BenchArgs& args) {
   const std::filesystem::path dir = args.out.empty() ? default_out_dir("work_precision") : args.out;
   std::vector<Row> rows;
   JsonObject goals;
-  std::string reference_json = "[";
+  nlohmann::ordered_json reference_checks = nlohmann::ordered_json::array();
   for (const auto& scene : wp::reference_scenes()) {
     const wp::DrumTablet model(scene.params);
     const double T = model.period();
@@ -153,16 +153,18 @@ int run_work_precision(const BenchArgs& args) {
     // The analytic row's errors are its distance to odeint there (a bound on its own error).
     ref.err = vs_odeint;
     auto check_json = [](const wp::WpErrors& e) {
-      return fmt::format("{{\"same_sequence\": {}, \"max_event_time_difference\": {}, "
-                         "\"psi_difference\": {}}}",
-                         e.same_sequence ? "true" : "false", json_number(e.event_time),
-                         json_number(e.psi));
+      JsonObject o;
+      o.add("same_sequence", e.same_sequence)
+          .add("max_event_time_difference", e.event_time)
+          .add("psi_difference", e.psi);
+      return o.json();
     };
-    reference_json += fmt::format("{}{{\"scene\": \"{}\", \"events\": {}, \"cvode_adams_1e-12\": {}, "
-                                  "\"odeint_1e-12\": {}}}",
-                                  reference_json.size() > 1 ? ", " : "", scene.name,
-                                  vs_odeint.reference_events, check_json(vs_cvode),
-                                  check_json(vs_odeint));
+    JsonObject check;
+    check.add("scene", scene.name)
+        .add("events", static_cast<long>(vs_odeint.reference_events))
+        .add_json("cvode_adams_1e-12", check_json(vs_cvode))
+        .add_json("odeint_1e-12", check_json(vs_odeint));
+    reference_checks.push_back(check.json());
     const wp::TabletRun& reference = ref_timed.run;
     rows.push_back(ref);
     for (const wp::WpConfig& c : wp::default_sweep()) {
@@ -180,7 +182,6 @@ int run_work_precision(const BenchArgs& args) {
       rows.push_back(row);
     }
   }
-  reference_json += "]";
 
   std::string csv =
       "backend,method,scene,tolerance,err_event_time,err_psi,err_omega_circ,seconds_per_run,"
@@ -195,7 +196,7 @@ int run_work_precision(const BenchArgs& args) {
                        r.status);
 
   // The goals, per scene.
-  std::string goals_json = "[";
+  nlohmann::ordered_json goals_list = nlohmann::ordered_json::array();
   for (const auto& scene : wp::reference_scenes()) {
     auto pick = [&](const std::string& b, const std::string& m) {
       std::vector<const Row*> out;
@@ -223,31 +224,32 @@ int run_work_precision(const BenchArgs& args) {
     const double speedup = eu6.seconds / cv6.seconds;
     const double accuracy_gain = euler_1e4_err / std::max(cvode_err_at_cost, floor);
     const double analytic_s = analytic.empty() ? NAN : analytic[0]->cpu_seconds_per_run;
-    goals_json += fmt::format(
-        "{}\n  {{\"scene\": \"{}\", \"cvode_seconds_at_err_psi_1e-6\": {}, "
-        "\"euler_seconds_at_err_psi_1e-6\": {}, \"euler_extrapolated\": {}, "
-        "\"speedup_at_1e-6\": {}, \"speedup_goal_met\": {}, "
-        "\"euler_err_psi_at_dt_1e-4\": {}, \"euler_seconds_at_dt_1e-4\": {}, "
-        "\"cvode_err_psi_at_that_cost\": {}, \"accuracy_gain\": {}, \"accuracy_goal_met\": {}, "
-        "\"cvode_seconds_at_err_psi_1e-9\": {}, \"cvode_1e-9_under_200us\": {}, "
-        "\"analytic_seconds\": {}, \"analytic_under_20us\": {}, "
-        "\"cvode_min_err_psi\": {}, \"error_reaches_1e-10\": {}}}",
-        goals_json.size() > 1 ? "," : "", scene.name, json_number(cv6.seconds),
-        json_number(eu6.seconds), eu6.extrapolated ? "true" : "false", json_number(speedup),
-        speedup >= 100 ? "true" : "false", json_number(euler_1e4_err),
-        json_number(euler_1e4_cost), json_number(cvode_err_at_cost), json_number(accuracy_gain),
-        accuracy_gain >= 1e4 ? "true" : "false", json_number(cv9.seconds),
-        (!cv9.extrapolated && cv9.seconds < 200e-6) ? "true" : "false", json_number(analytic_s),
-        analytic_s < 20e-6 ? "true" : "false", json_number(cvode_min_err),
-        cvode_min_err <= 1e-10 ? "true" : "false");
+    JsonObject g;
+    g.add("scene", scene.name)
+        .add("cvode_seconds_at_err_psi_1e-6", cv6.seconds)
+        .add("euler_seconds_at_err_psi_1e-6", eu6.seconds)
+        .add("euler_extrapolated", eu6.extrapolated)
+        .add("speedup_at_1e-6", speedup)
+        .add("speedup_goal_met", speedup >= 100)
+        .add("euler_err_psi_at_dt_1e-4", euler_1e4_err)
+        .add("euler_seconds_at_dt_1e-4", euler_1e4_cost)
+        .add("cvode_err_psi_at_that_cost", cvode_err_at_cost)
+        .add("accuracy_gain", accuracy_gain)
+        .add("accuracy_goal_met", accuracy_gain >= 1e4)
+        .add("cvode_seconds_at_err_psi_1e-9", cv9.seconds)
+        .add("cvode_1e-9_under_200us", !cv9.extrapolated && cv9.seconds < 200e-6)
+        .add("analytic_seconds", analytic_s)
+        .add("analytic_under_20us", analytic_s < 20e-6)
+        .add("cvode_min_err_psi", cvode_min_err)
+        .add("error_reaches_1e-10", cvode_min_err <= 1e-10);
+    goals_list.push_back(g.json());
   }
-  goals_json += "\n]";
   goals.add("t_end", kTEnd)
       .add("error_measure", "err_psi: |psi(t_end) - psi_ref(t_end)| (rad)")
       .add("reference", "analytic backend (slides by CVODE Adams rtol 1e-13, atol 1e-15)")
       .add("time_measure", "goals use cpu_seconds_per_run (median thread CPU time)")
-      .add_raw("reference_checks", reference_json)
-      .add_raw("goals", goals_json);
+      .add_json("reference_checks", reference_checks)
+      .add_json("goals", goals_list);
 
   write_file_atomic(dir / "work_precision.csv", csv);
   write_file_atomic(dir / "work_precision_goals.json", goals.str() + "\n");

@@ -13,6 +13,8 @@
 #include "app/commands.hpp"
 #include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
+#include "app/interrupt.hpp"
+#include "app/output.hpp"
 #include "app/tablet_scene.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/orbit_diagram.hpp"
@@ -21,6 +23,17 @@
 namespace vibrocoat::app {
 namespace {
 
+/// The DEM's spec of `dem_key` (type, range, default: one source), under crosscheck's name.
+ParamSpec dem_spec(const std::string& key, const std::string& dem_key, const std::string& help) {
+  for (ParamSpec s : dem_schema())
+    if (s.key == dem_key) {
+      s.key = key;
+      s.help = help;
+      return s;
+    }
+  throw std::logic_error("crosscheck: no DEM key " + dem_key);
+}
+
 std::vector<ParamSpec> crosscheck_schema() {
   auto schema = tablet_schema();
   const std::vector<ParamSpec> extra = {
@@ -28,14 +41,14 @@ std::vector<ParamSpec> crosscheck_schema() {
       {"Fr_values", ParamKind::Text, "", "list of Fr (default: Fr)"},
       {"psi_star", ParamKind::Real, "0", "wall position of the frozen-position map (definition B, rad)", -1.5, 1.5},
       {"map_iterations", ParamKind::Integer, "200", "frozen-map iterations (half transient, half recorded)", 8, 100000},
-      {"particles", ParamKind::Integer, "800", "DEM tablets", 1, 100000},
-      {"mu_wall", ParamKind::Real, "0.9", "DEM tablet-wall friction", 0, 10},
-      {"dem_t_end", ParamKind::Real, "2", "DEM vibration time (s)", 0, 1e4, true},
-      {"settle", ParamKind::Real, "0.3", "DEM settling time (s)", 0, 100},
-      {"skip", ParamKind::Real, "0.5", "DEM start-up time left out of the statistics (s)", 0, 1e4},
-      {"dem_dt", ParamKind::Real, "2e-6", "DEM time step (s)", 0, 1e-3, true},
-      {"threads", ParamKind::Integer, "0", "DEM OpenMP threads (0: all cores)", 0, 1024},
-      {"seed", ParamKind::Integer, "1", "DEM insertion seed", 0, 1e15},
+      dem_spec("particles", "particles", "DEM tablets"),
+      dem_spec("mu_wall", "mu_wall", "DEM tablet-wall friction"),
+      dem_spec("dem_t_end", "t_end", "DEM vibration time (s)"),
+      dem_spec("settle", "settle", "DEM settling time (s)"),
+      dem_spec("skip", "skip", "DEM start-up time left out of the statistics (s)"),
+      dem_spec("dem_dt", "dt", "DEM time step (s)"),
+      dem_spec("threads", "threads", "DEM OpenMP threads (0: all cores)"),
+      dem_spec("seed", "seed", "DEM insertion seed"),
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
   };
   schema.insert(schema.end(), extra.begin(), extra.end());
@@ -125,6 +138,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
       "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
       "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled\n";
+  const InterruptScope interrupts;
   for (const auto& av : values_of(params, "a_over_R_values", "a_over_R")) {
     for (const auto& fv : values_of(params, "Fr_values", "Fr")) {
       ParamSet p = params;
@@ -141,6 +155,14 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const auto t0 = std::chrono::steady_clock::now();
       while (!sim.done()) {
         sim.advance(20000);
+        if (const int sig = interrupt_requested()) {
+          // No checkpoints here: keep the finished rows and say so.
+          write_file_atomic(out / "crosscheck_partial.csv", table);
+          throw Interrupted(sig, fmt::format(
+              "interrupted by {} during the DEM at a/R {} Fr {}; the finished rows are in {}; "
+              "crosscheck has no checkpoints: run it again (e.g. with the remaining values)",
+              signal_name(sig), av, fv, (out / "crosscheck_partial.csv").string()));
+        }
         const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,

@@ -18,10 +18,12 @@
 #include "app/commands.hpp"
 #include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
+#include "app/interrupt.hpp"
 #include "app/output.hpp"
 #include "app/parameters.hpp"
 #include "dem_lite/simulation.hpp"
 #include "dem_lite/vtk.hpp"
+#include "dem_lite/watchdog.hpp"
 
 namespace vibrocoat::app {
 namespace {
@@ -101,13 +103,16 @@ std::string read_file(const fs::path& path) {
   return ss.str();
 }
 
-void write_checkpoint(const fs::path& dir, const dem::Simulation& sim) {
-  write_file_atomic(checkpoint_path(dir, sim.world().step_count()), sim.checkpoint());
+/// Writes the checkpoint of the current step and returns its path.
+fs::path write_checkpoint(const fs::path& dir, const dem::Simulation& sim) {
+  const fs::path path = checkpoint_path(dir, sim.world().step_count());
+  write_file_atomic(path, sim.checkpoint());
   auto all = list_checkpoints(dir);
   while (all.size() > 2) {  // keep the newest two
     fs::remove(all.front());
     all.erase(all.begin());
   }
+  return path;
 }
 
 std::string snapshot_name(std::int64_t step) { return fmt::format("snapshot_{:012}.vtp", step); }
@@ -251,6 +256,7 @@ int run_dem(ParamSet& params, const std::string& out) {
   }
   const fs::path dir(out);
   std::vector<std::pair<double, std::string>> snapshots;
+  fs::path last_checkpoint;
   if (params.flag("resume")) {
     const auto cps = list_checkpoints(dir);
     if (cps.empty())
@@ -264,6 +270,7 @@ int run_dem(ParamSet& params, const std::string& out) {
     }
     std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", cps.back().string(),
                              sim->world().time());
+    last_checkpoint = cps.back();
   } else {
     try {
       sim->start();
@@ -283,6 +290,7 @@ int run_dem(ParamSet& params, const std::string& out) {
   const auto t0 = std::chrono::steady_clock::now();
   double io_seconds = 0;
   bool warned = false;
+  const InterruptScope interrupts;
   while (!sim->done()) {
     const std::int64_t now = sim->world().step_count();
     std::int64_t next = std::min(total, now + 2000);
@@ -290,9 +298,23 @@ int run_dem(ParamSet& params, const std::string& out) {
     if (ckpt_every) next = std::min(next, (now / ckpt_every + 1) * ckpt_every);
     sim->advance(next - now);
     const std::int64_t at = sim->world().step_count();
+    if (const auto bad = dem::first_non_finite(sim->world().particles()))
+      throw std::runtime_error(fmt::format(
+          "DEM state became non-finite: particle {} has {} = {} at t = {:.6f} s (step {}); last "
+          "good checkpoint: {}", bad->particle, bad->quantity, bad->value, sim->world().time(), at,
+          last_checkpoint.empty() ? std::string("none") : last_checkpoint.string()));
     const auto io0 = std::chrono::steady_clock::now();
     if (snap_every && at % snap_every == 0) write_snapshot(dir, *sim, snapshots);
-    if (ckpt_every && at % ckpt_every == 0 && !sim->done()) write_checkpoint(dir, *sim);
+    if (ckpt_every && at % ckpt_every == 0 && !sim->done())
+      last_checkpoint = write_checkpoint(dir, *sim);
+    if (const int sig = interrupt_requested(); sig && !sim->done()) {
+      bar.finish();
+      throw Interrupted(sig, fmt::format(
+          "interrupted by {} at t = {:.6f} s (step {} of {}); checkpoint {} written, snapshots "
+          "kept; continue with the same command plus --resume (output directory {})",
+          signal_name(sig), sim->world().time(), at, total,
+          write_checkpoint(dir, *sim).string(), dir.string()));
+    }
     io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io0).count();
     if (!warned && sim->world().max_impact_speed() > 0) {
       const auto& tl = sim->world().tablet_law();
@@ -308,9 +330,6 @@ int run_dem(ParamSet& params, const std::string& out) {
       }
     }
     bar.update(at, sim->world().time(), sim_end);
-    if (!std::isfinite(sim->world().particles().x[0]))
-      throw std::runtime_error(fmt::format("DEM state became non-finite at t = {:.6f} s (step {})",
-                                           sim->world().time(), at));
   }
   bar.update(total, sim->world().time(), sim_end, true);
   bar.finish();

@@ -41,8 +41,8 @@ std::vector<ParamSpec> dem_schema() {
       spec("g", K::Real, "9.81", "gravity (m/s^2)", 0, inf, true),
       spec("density", K::Real, "1210", "tablet density (kg/m^3)", 0, inf, true),
       spec("diameter", K::Real, "", "sphere diameter (m); default: the biconvex tablet's equal-volume sphere, 9.424 mm", 0, inf, true),
-      spec("mu_wall", K::Real, "0.9", "tablet-wall Coulomb friction", 0, 1e6),
-      spec("mu_tablet", K::Real, "0.2", "tablet-tablet Coulomb friction", 0, 1e6),
+      spec("mu_wall", K::Real, "0.9", "tablet-wall Coulomb friction", 0, dem::kMaxFriction),
+      spec("mu_tablet", K::Real, "0.2", "tablet-tablet Coulomb friction", 0, dem::kMaxFriction),
       spec("e_wall", K::Real, "0.8", "tablet-wall restitution at e_ref_speed", 0, 1, true, false),
       spec("e_tablet", K::Real, "0.575", "tablet-tablet restitution at e_ref_speed", 0, 1, true, false),
       spec("e_ref_speed", K::Real, "0.2", "impact speed at which the restitution is calibrated (m/s)", 0, inf, true),
@@ -104,14 +104,8 @@ DemConfig dem_config(const ParamSet& p) {
 
 /// Re-raises a library range error as an InputError at the source of the offending key.
 [[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e) {
-  const std::string what = e.what();
-  const auto a = what.find("key '"), b = what.find('\'', a + 5);
-  std::string origin = "parameters";
-  if (a != std::string::npos && b != std::string::npos) {
-    const std::string key = what.substr(a + 5, b - a - 5);
-    if (p.has(key)) origin = p.origin(key);
-  }
-  throw InputError(origin + ": " + what);
+  const std::string origin = p.has(e.key()) ? p.origin(e.key()) : "parameters";
+  throw InputError(origin + ": " + e.what());
 }
 
 }  // namespace vibrocoat::app

@@ -1,5 +1,5 @@
 // vibrocoat: the command-line front end. Exit status: 0 success, 2 bad input, 1 numerical or
-// internal failure (INTERFACE.md).
+// internal failure (INTERFACE.md), 128 + signal when SIGINT/SIGTERM stopped a long command.
 #include <CLI/CLI.hpp>
 
 #include <exception>
@@ -7,6 +7,7 @@
 
 #include "app/commands.hpp"
 #include "app/input_error.hpp"
+#include "app/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace vibrocoat::app;
@@ -25,8 +26,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return root.exit(e);
   } catch (const CLI::ParseError& e) {
+    std::cerr << "vibrocoat: error: ";  // CLI11's message names the flag or subcommand
     root.exit(e);
     return 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "\nvibrocoat: " << e.what() << "\n";
+    return e.exit_status();
   } catch (const InputError& e) {
     std::cerr << "vibrocoat: error: " << e.what() << "\n";
     return 2;

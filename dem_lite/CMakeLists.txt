@@ -8,6 +8,8 @@ add_library(vibrocoat_dem_lite
   world.cpp
   measurements.cpp
   simulation.cpp
+  checkpoint_container.cpp
+  watchdog.cpp
   vtk.cpp)
 target_include_directories(vibrocoat_dem_lite PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_dem_lite PUBLIC OpenMP::OpenMP_CXX PRIVATE vibrocoat_warnings)

@@ -11,7 +11,7 @@ namespace {
   char buf[256];
   std::snprintf(buf, sizeof buf, "key '%s': value '%g' is not allowed (allowed: %s)", key, value,
                 range);
-  throw ConfigError(buf);
+  throw ConfigError(key, buf);
 }
 
 }  // namespace
@@ -40,9 +40,9 @@ void DemConfig::validate() const {
   if (!(diameter > 0 && diameter < R)) reject("diameter", diameter, "0 < X < R");
   if (!(length >= 2.0 * diameter * (1.0 + skin)))
     reject("length", length, "X >= 2 (1 + skin) diameter (periodic images must not overlap)");
-  if (!(mu_wall >= 0 && std::isfinite(mu_wall))) reject("mu_wall", mu_wall, "0 <= X (finite)");
-  if (!(mu_tablet >= 0 && std::isfinite(mu_tablet)))
-    reject("mu_tablet", mu_tablet, "0 <= X (finite)");
+  if (!(mu_wall >= 0 && mu_wall <= kMaxFriction)) reject("mu_wall", mu_wall, "0 <= X <= 1e6");
+  if (!(mu_tablet >= 0 && mu_tablet <= kMaxFriction))
+    reject("mu_tablet", mu_tablet, "0 <= X <= 1e6");
   if (!(e_wall > 0 && e_wall <= 1)) reject("e_wall", e_wall, "0 < X <= 1");
   if (!(e_tablet > 0 && e_tablet <= 1)) reject("e_tablet", e_tablet, "0 < X <= 1");
   if (!(e_ref_speed > 0)) reject("e_ref_speed", e_ref_speed, "X > 0");

@@ -4,14 +4,25 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace vibrocoat::dem {
 
-/// A parameter out of its allowed range (the app turns it into exit status 2).
+/// A parameter out of its allowed range (the app turns it into exit status 2). `key()` names the
+/// offending DemConfig field (empty when no single key is to blame).
 class ConfigError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit ConfigError(const std::string& what) : std::invalid_argument(what) {}
+  ConfigError(std::string key, const std::string& what)
+      : std::invalid_argument(what), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
+
+/// Allowed friction coefficients (tablet-wall and tablet-tablet), shared by every front end.
+inline constexpr double kMaxFriction = 1e6;
 
 enum class WallKind { Cylinder, Plates };
 

@@ -5,11 +5,9 @@
 #include <stdexcept>
 
 #include "dem_lite/binary_io.hpp"
+#include "dem_lite/checkpoint_container.hpp"
 
 namespace vibrocoat::dem {
-namespace {
-constexpr char kMagic[8] = {'V', 'C', 'D', 'E', 'M', 'C', 'K', 'P'};
-}
 
 Simulation::Simulation(const DemConfig& cfg)
     : cfg_(cfg), world_(cfg), meas_(cfg, cfg.particles) {
@@ -61,28 +59,24 @@ RunSummary Simulation::summarize() const {
 }
 
 std::string Simulation::checkpoint() const {
-  std::string out(kMagic, sizeof kMagic);
-  bin::put(out, kCheckpointVersion);
+  std::string out;
   bin::put_str(out, cfg_.physics_key());
   world_.save(out);
   meas_.save(out);
-  return out;
+  return wrap_checkpoint(out, kCheckpointVersion);
 }
 
-void Simulation::restore(const std::string& data) {
-  if (data.size() < sizeof kMagic || data.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
-    throw std::runtime_error("not a dem_lite checkpoint");
-  size_t pos = sizeof kMagic;
-  const auto version = bin::get<std::uint32_t>(data, pos);
-  if (version != kCheckpointVersion)
-    throw std::runtime_error("checkpoint version " + std::to_string(version) +
-                             " is not the supported version " +
-                             std::to_string(kCheckpointVersion));
+void Simulation::restore(const std::string& file) {
+  const std::string data = unwrap_checkpoint(file, kCheckpointVersion);
+  size_t pos = 0;
   const std::string key = bin::get_str(data, pos);
   if (key != cfg_.physics_key())
     throw std::runtime_error("checkpoint was written with other parameters: " + key);
   world_.load(data, pos);
   meas_.load(data, pos);
+  if (pos != data.size())
+    throw std::runtime_error("checkpoint payload has " + std::to_string(data.size() - pos) +
+                             " unread bytes (written by another build?)");
 }
 
 }  // namespace vibrocoat::dem

@@ -11,8 +11,9 @@
 
 namespace vibrocoat::dem {
 
-/// Checkpoint format version; a checkpoint of another version is refused.
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+/// Checkpoint format version; a checkpoint of another version is refused. 2: the payload sits
+/// in a checksummed container (dem_lite/checkpoint_container.hpp).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct RunSummary {
   double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;
@@ -43,9 +44,10 @@ class Simulation {
   const Measurements& measurements() const { return meas_; }
   RunSummary summarize() const;
 
-  /// Versioned binary checkpoint of the whole run state.
+  /// Versioned, checksummed binary checkpoint of the whole run state.
   std::string checkpoint() const;
-  /// Restores a checkpoint; throws std::runtime_error if its version or physics differ.
+  /// Restores a checkpoint; throws std::runtime_error if it is damaged (truncated, checksum) or
+  /// its version or physics differ.
   void restore(const std::string& data);
 
  private:

@@ -142,7 +142,7 @@ void World::insert() {
           sites.emplace_back(py, px, (iz + 0.5) * sz);
       }
   if (static_cast<int>(sites.size()) < cfg_.particles)
-    throw ConfigError("key 'particles': value '" + std::to_string(cfg_.particles) +
+    throw ConfigError("particles", "key 'particles': value '" + std::to_string(cfg_.particles) +
                       "' is not allowed (allowed: at most " + std::to_string(sites.size()) +
                       " fit the insertion lattice of this drum)");
   std::sort(sites.begin(), sites.end());

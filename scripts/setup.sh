@@ -2,7 +2,7 @@
 # Installs exactly the Debian packages vibrocoat needs that are missing (run as root).
 set -euo pipefail
 packages=(build-essential cmake ccache libsundials-dev libeigen3-dev libboost-dev libfmt-dev
-          doctest-dev libcli11-dev libtomlplusplus-dev libbenchmark-dev libomp-dev
+          doctest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libbenchmark-dev libomp-dev
           python3 python3-matplotlib python3-numpy)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,26 +1,42 @@
-# One doctest executable per module (tests/<module>/), sharing tests/main.cpp; each registered
-# with ctest. Slow suites carry the ctest label "slow" and are left out of the sanitizer run.
+# One doctest executable per module (tests/<module>/), sharing tests/main.cpp. Each doctest case is
+# its own ctest test ("<executable>: <case name>", found by doctest_discover_tests after the
+# build), so a failure names its case. Slow suites carry the ctest label "slow" and are left out of
+# the sanitizer run.
+include(doctest)
 add_library(vibrocoat_test_main OBJECT main.cpp)
 target_link_libraries(vibrocoat_test_main PUBLIC doctest::doctest)
+target_link_libraries(vibrocoat_test_main PUBLIC nlohmann_json::nlohmann_json)
 
 function(vibrocoat_test name)
   cmake_parse_arguments(T "SLOW" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:vibrocoat_test_main>)
-  target_link_libraries(${name} PRIVATE doctest::doctest ${T_LIBS} vibrocoat_warnings)
+  target_link_libraries(${name} PRIVATE doctest::doctest nlohmann_json::nlohmann_json ${T_LIBS}
+                        vibrocoat_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT
-    "VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}")
+  # The discovered tests get their environment and label from a per-target include file run after
+  # the discovery script (doctest_discover_tests' PROPERTIES cannot carry a list-valued ENVIRONMENT).
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" TEST_LIST ${name}_TESTS)
+  set(label "")
   if(T_SLOW)
-    set_tests_properties(${name} PROPERTIES LABELS slow)
+    set(label "LABELS slow")
   endif()
+  file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake" CONTENT
+"if(${name}_TESTS)
+  set_tests_properties(\${${name}_TESTS} PROPERTIES ENVIRONMENT
+    \"VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}\" ${label})
+else()
+  add_test(${name}_NOT_DISCOVERED ${CMAKE_COMMAND} -E false)
+endif()
+")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake")
 endfunction()
 
 vibrocoat_test(test_hybrid
   SOURCES hybrid/test_time_point.cpp hybrid/test_bouncing_ball.cpp hybrid/test_drum_tablet.cpp
-          hybrid/test_hard_cases.cpp hybrid/test_backends.cpp
+          hybrid/test_hard_cases.cpp hybrid/test_backends.cpp hybrid/test_slide_oracle.cpp
   LIBS vibrocoat_hybrid SUNDIALS::cvode fmt::fmt)
-vibrocoat_test(test_app SOURCES app/test_cli.cpp LIBS vibrocoat_app_core fmt::fmt)
+vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_fuzz.cpp LIBS vibrocoat_app_core fmt::fmt)
 vibrocoat_test(test_bifurcation
   SOURCES bifurcation/test_machinery.cpp bifurcation/test_flat_wall.cpp
           bifurcation/test_drum_map.cpp bifurcation/test_cli_bifurcation.cpp
@@ -30,3 +46,5 @@ vibrocoat_test(test_dem_lite
           dem_lite/test_measurements.cpp
   LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
+vibrocoat_test(test_reference SOURCES reference/test_reference.cpp
+  LIBS vibrocoat_bifurcation vibrocoat_hybrid)

@@ -2,15 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+#include <memory>
+
 #include "hybrid/hybrid_system.hpp"
 
 namespace vibrocoat::hybrid::cvode {
 
 void check(int flag, const char* call, double t) {
   if (flag >= 0) return;
+  // CVodeGetReturnFlagName mallocs its result: the caller frees it.
+  const std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
   throw NumericalError(
       fmt::format("{} failed: {} ({}) at local time t = {:.17g} s", call,
-                  CVodeGetReturnFlagName(flag), flag, t),
+                  name ? name.get() : "?", flag, t),
       t);
 }
 

@@ -2,14 +2,25 @@
 // (file:line or flag), the key, the value and the allowed range, and writes no output.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <random>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
-#include <sys/wait.h>
+#include <sys/mount.h>
 #include <unistd.h>
+
+#include "tests/support/near.hpp"
+#include "tests/support/process.hpp"
 
 namespace {
 
@@ -26,16 +37,14 @@ fs::path scratch() {
   return d;
 }
 
+/// `vibrocoat` with the space-separated words of `args` (none of the paths here holds a space).
 Result run(const std::string& args) {
-  const char* bin = std::getenv("VIBROCOAT_BIN");
-  REQUIRE(bin != nullptr);
-  const fs::path err = scratch() / "stderr.txt";
-  const std::string cmd = std::string(bin) + " " + args + " >/dev/null 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WEXITSTATUS(raw), ss.str()};
+  std::vector<std::string> words;
+  std::istringstream ss(args);
+  for (std::string w; ss >> w;) words.push_back(w);
+  const auto r = vibrocoat::testing::run_vibrocoat(words);
+  REQUIRE_MESSAGE(r.signal == 0, "vibrocoat died of signal " << r.signal << ": " << r.err);
+  return {r.status, r.err};
 }
 
 fs::path scene(const std::string& name, const std::string& text) {
@@ -73,10 +82,13 @@ TEST_SUITE("app.cli") {
     CHECK(r.status == 2);
     CHECK(r.err.find("range.toml:2") != std::string::npos);
     CHECK(r.err.find("0 < X < 0.5") != std::string::npos);
-    const auto n = scene("nan.toml", "kind = \"trajectory\"\nFr = nan\n");
+    const auto n = scene("notanumber.toml", "kind = \"trajectory\"\nFr = nan\n");
     r = run("run " + n.string());
     CHECK(r.status == 2);
-    CHECK(r.err.find("nan") != std::string::npos);
+    // The value itself, quoted, with its key (the file name no longer contains "nan").
+    CHECK(r.err.find("notanumber.toml:2") != std::string::npos);
+    CHECK(r.err.find("'Fr'") != std::string::npos);
+    CHECK(r.err.find("'nan'") != std::string::npos);
   }
 
   TEST_CASE("a bad flag value exits 2 naming the flag") {
@@ -134,13 +146,246 @@ TEST_SUITE("app.crosscheck") {
       return f;
     };
     CHECK(field(fr3, 4) == "1");
-    CHECK(std::stod(field(fr3, 5)) == doctest::Approx(1.0));
+    // cycles_per_orbit is a ratio of event times printed with 4 digits ({:.4g}): half a unit in
+    // the 4th digit.
+    CHECK_NEAR(std::stod(field(fr3, 5)), 1.0, 5e-4, 0.0);
     CHECK(field(fr5, 4) == "2");
-    CHECK(std::stod(field(fr5, 5)) == doctest::Approx(2.0));
-    CHECK(std::stod(field(fr6, 5)) == doctest::Approx(2.0));
+    CHECK_NEAR(std::stod(field(fr5, 5)), 2.0, 5e-4, 0.0);
+    CHECK_NEAR(std::stod(field(fr6, 5)), 2.0, 5e-4, 0.0);
     CHECK(field(fr3, 13) == "false");
     CHECK(field(fr5, 13) == "true");
     CHECK(field(fr6, 13) == "true");
     CHECK(std::stod(field(fr3, 2)) > 0.2);  // definition A, sqrt(g/R) units
+  }
+}
+
+namespace {
+
+using vibrocoat::testing::Process;
+using vibrocoat::testing::ProcessResult;
+using vibrocoat::testing::run_vibrocoat;
+using vibrocoat::testing::slurp;
+
+/// Every regular file under `dir` with its content (to prove that nothing was overwritten).
+std::map<std::string, std::string> contents(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return m;
+}
+
+/// A small, fast DEM run (30 tablets, 10 ms settling) with checkpoints every `ckpt` seconds.
+std::vector<std::string> tiny_dem(const fs::path& out, double t_end, double ckpt) {
+  return {"dem", "--particles", "30", "--settle", "0.01", "--skip", "0", "--threads", "1",
+          "--no-plot", "--quiet", "--snapshot-interval", "0", "--checkpoint-interval",
+          std::to_string(ckpt), "--t-end", std::to_string(t_end), "--out", out.string()};
+}
+
+fs::path newest_checkpoint(const fs::path& dir) {
+  std::vector<fs::path> cps;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+    if (e.path().filename().string().rfind("checkpoint_v", 0) == 0) cps.push_back(e.path());
+  REQUIRE(!cps.empty());
+  std::sort(cps.begin(), cps.end());
+  return cps.back();
+}
+
+}  // namespace
+
+TEST_SUITE("app.hostile") {
+  TEST_CASE("an --out path with quotes, spaces, $(...), backticks and a leading dash runs no shell: "
+            "the outputs land in that directory, nothing else is created, the plot is drawn or "
+            "warned about") {
+    const fs::path cwd = scratch() / "hostile";
+    fs::remove_all(cwd);
+    fs::create_directories(cwd);
+    const std::string out = "-o 'q\" $(touch pwned1) `touch pwned2`; touch pwned3";
+    const auto r = run_vibrocoat({"trajectory", "--t-end", "0.2", "--out=" + out}, cwd);
+    CHECK(r.status == 0);
+    CHECK(fs::exists(cwd / out / "summary.json"));
+    CHECK((fs::exists(cwd / out / "trajectory.png") || r.err.find("warning: plot") != std::string::npos));
+    // Nothing but the one output directory appeared, and no "pwned" file anywhere below cwd.
+    long entries = 0;
+    for (const auto& e : fs::directory_iterator(cwd)) {
+      ++entries;
+      CHECK(e.path().filename().string() == out);
+    }
+    CHECK(entries == 1);
+    for (const auto& e : fs::recursive_directory_iterator(cwd))
+      for (const char* p : {"pwned1", "pwned2", "pwned3"}) CHECK(e.path().filename().string() != p);
+    fs::remove_all(cwd);
+  }
+
+  TEST_CASE("an --out below a regular file exits non-zero naming the path and writes nothing") {
+    const fs::path file = scratch() / "a_file";
+    std::ofstream(file) << "x";
+    const auto r = run_vibrocoat({"trajectory", "--t-end", "0.1", "--no-plot", "--out",
+                                  (file / "sub").string()});
+    CHECK(r.signal == 0);
+    CHECK(r.status == 1);
+    CHECK(r.err.find((file / "sub").string()) != std::string::npos);
+    CHECK(slurp(file) == "x");
+  }
+
+  TEST_CASE("a full disk (a 2 MB tmpfs when root, else a read-only directory): exit 1 naming the "
+            "file, the earlier outputs intact, no temporary file left") {
+    const fs::path mnt = scratch() / "small_fs";
+    fs::create_directories(mnt);
+    const bool tmpfs = ::geteuid() == 0 &&
+                       ::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=2m") == 0;
+    struct Unmount {
+      fs::path p;
+      bool on;
+      ~Unmount() {
+        if (on) ::umount(p.c_str());
+      }
+    } unmount{mnt, tmpfs};
+    const fs::path out = mnt / "out";
+    const std::vector<std::string> args{"trajectory", "--t-end", "0.2", "--no-plot", "--out",
+                                        out.string()};
+    REQUIRE(run_vibrocoat(args).status == 0);
+    const auto before = contents(out);
+    REQUIRE(before.count("summary.json") == 1);
+    if (tmpfs) {
+      std::ofstream fill(mnt / "filler", std::ios::binary);
+      const std::string block(4096, 'f');
+      while (fill.write(block.data(), block.size())) {
+      }
+    } else {
+      MESSAGE("not root or no tmpfs: the read-only-directory variant");
+      fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
+    }
+    const auto r = run_vibrocoat(args);
+    CHECK(r.signal == 0);
+    CHECK(r.status == 1);
+    CHECK(r.err.find(out.string()) != std::string::npos);
+    if (!tmpfs) fs::permissions(out, fs::perms::owner_all);
+    CHECK(contents(out) == before);
+  }
+}
+
+TEST_SUITE("app.checkpoints") {
+  TEST_CASE("a truncated, corrupted (8 bytes overwritten mid-file), wrong-version or foreign-scene "
+            "checkpoint: exit 2 naming the file and what is wrong, nothing overwritten") {
+    const fs::path base = scratch() / "ckpt_base";
+    fs::remove_all(base);
+    REQUIRE(run_vibrocoat(tiny_dem(base, 0.02, 0.01)).status == 0);
+    struct Damage {
+      const char* name;
+      std::function<void(std::string&)> apply;
+      const char* says;
+    };
+    const std::vector<Damage> damages{
+        {"truncated", [](std::string& b) { b.resize(b.size() * 2 / 3); }, "truncated"},
+        {"corrupted", [](std::string& b) { b.replace(b.size() / 2, 8, "\x55\xaa\x55\xaa\x55\xaa\x55\xaa"); },
+         "corrupted"},
+        {"version", [](std::string& b) { b[8] = static_cast<char>(b[8] + 7); }, "version"},
+        {"empty", [](std::string& b) { b.clear(); }, "not a dem_lite checkpoint"},
+    };
+    for (const auto& d : damages) {
+      CAPTURE(d.name);
+      const fs::path dir = scratch() / (std::string("ckpt_") + d.name);
+      fs::remove_all(dir);
+      fs::copy(base, dir, fs::copy_options::recursive);
+      const fs::path cp = newest_checkpoint(dir);
+      std::string bytes = slurp(cp);
+      d.apply(bytes);
+      std::ofstream(cp, std::ios::binary | std::ios::trunc) << bytes;
+      const auto before = contents(dir);
+      auto args = tiny_dem(dir, 0.04, 0.01);
+      args.push_back("--resume");
+      const auto r = run_vibrocoat(args);
+      CHECK(r.status == 2);
+      CHECK(r.err.find(cp.string()) != std::string::npos);
+      CHECK(r.err.find(d.says) != std::string::npos);
+      CHECK(contents(dir) == before);
+    }
+    // Foreign scene: the same files, another seed.
+    const fs::path dir = scratch() / "ckpt_foreign";
+    fs::remove_all(dir);
+    fs::copy(base, dir, fs::copy_options::recursive);
+    const auto before = contents(dir);
+    auto args = tiny_dem(dir, 0.04, 0.01);
+    args.insert(args.end(), {"--seed", "2", "--resume"});
+    const auto r = run_vibrocoat(args);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(newest_checkpoint(dir).string()) != std::string::npos);
+    CHECK(r.err.find("other parameters") != std::string::npos);
+    CHECK(contents(dir) == before);
+  }
+}
+
+TEST_SUITE("app.interrupt") {
+  TEST_CASE("SIGINT or SIGTERM at a random step: exit 128 + signal with a checkpoint and a resume "
+            "hint, and --resume then reproduces the uninterrupted outputs bit for bit") {
+    const fs::path full = scratch() / "int_full";
+    fs::remove_all(full);
+    const auto t0 = std::chrono::steady_clock::now();
+    REQUIRE(run_vibrocoat(tiny_dem(full, 0.3, 0.05)).status == 0);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::mt19937 rng(std::random_device{}());
+    bool interrupted = false;
+    for (int attempt = 0; attempt < 6 && !interrupted; ++attempt) {
+      const int sig = attempt % 2 ? SIGTERM : SIGINT;
+      const fs::path part = scratch() / ("int_part_" + std::to_string(attempt));
+      fs::remove_all(part);
+      auto args = tiny_dem(part, 0.3, 0.05);
+      args.insert(args.begin(), vibrocoat::testing::vibrocoat_bin());
+      Process p(args);
+      const double delay = std::uniform_real_distribution<double>(0.1, 0.8)(rng) * seconds;
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+      p.send(sig);
+      const ProcessResult r = p.wait();
+      CAPTURE(delay);
+      CAPTURE(r.err);
+      REQUIRE(r.signal == 0);
+      if (r.status == 0) continue;  // finished before the signal arrived: try an earlier moment
+      interrupted = true;
+      CHECK(r.status == 128 + sig);
+      CHECK(r.err.find(sig == SIGINT ? "SIGINT" : "SIGTERM") != std::string::npos);
+      CHECK(r.err.find("--resume") != std::string::npos);
+      CHECK(r.err.find("checkpoint") != std::string::npos);
+      auto resume = tiny_dem(part, 0.3, 0.05);
+      resume.push_back("--resume");
+      REQUIRE(run_vibrocoat(resume).status == 0);
+      CHECK(slurp(part / "omega_samples.csv") == slurp(full / "omega_samples.csv"));
+      CHECK(slurp(part / "centroid.csv") == slurp(full / "centroid.csv"));
+      CHECK(slurp(newest_checkpoint(part)) == slurp(newest_checkpoint(full)));
+    }
+    CHECK(interrupted);
+  }
+
+  TEST_CASE("SIGKILL after a periodic checkpoint: --resume from it reproduces the uninterrupted "
+            "outputs bit for bit") {
+    const fs::path full = scratch() / "kill_full";
+    fs::remove_all(full);
+    REQUIRE(run_vibrocoat(tiny_dem(full, 0.3, 0.05)).status == 0);
+    const fs::path part = scratch() / "kill_part";
+    fs::remove_all(part);
+    auto args = tiny_dem(part, 0.3, 0.05);
+    args.insert(args.begin(), vibrocoat::testing::vibrocoat_bin());
+    Process p(args);
+    // Wait for the first periodic checkpoint, then kill at a random moment soon after.
+    bool have = false;
+    while (!have && !p.finished()) {
+      std::error_code ec;
+      if (fs::is_directory(part / "checkpoints", ec))
+        for (const auto& e : fs::directory_iterator(part / "checkpoints", ec))
+          have = have || e.path().filename().string().rfind("checkpoint_v", 0) == 0;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::mt19937 rng(std::random_device{}());
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 50)(rng)));
+    p.send(SIGKILL);
+    const ProcessResult r = p.wait();
+    REQUIRE_MESSAGE(r.signal == SIGKILL, "the run ended before it could be killed: " << r.err);
+    CHECK(!fs::exists(part / "summary.json"));
+    auto resume = tiny_dem(part, 0.3, 0.05);
+    resume.push_back("--resume");
+    const auto rr = run_vibrocoat(resume);
+    CAPTURE(rr.err);
+    REQUIRE(rr.status == 0);
+    CHECK(slurp(part / "omega_samples.csv") == slurp(full / "omega_samples.csv"));
+    CHECK(slurp(part / "centroid.csv") == slurp(full / "centroid.csv"));
   }
 }

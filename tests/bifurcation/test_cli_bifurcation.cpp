@@ -36,16 +36,16 @@ bool have_binary() {
   return bin != nullptr && fs::exists(bin);
 }
 
+/// A missing binary fails the test (it used to skip silently).
+void require_binary() { REQUIRE_MESSAGE(have_binary(), "VIBROCOAT_BIN not set or missing"); }
+
 }  // namespace
 
 TEST_SUITE("bifurcation") {
 
 TEST_CASE("vibrocoat bifurcation --model flat writes the contract's files and finds the period "
           "doubling at sqrt(4 + pi^2)") {
-  if (!have_binary()) {
-    MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
-    return;
-  }
+  require_binary();
   const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_" + std::to_string(::getpid()));
   fs::remove_all(out);
   REQUIRE(run("bifurcation --model flat --from 2 --to 5 --grid-points 61 --boundary-points 0 "
@@ -68,10 +68,7 @@ TEST_CASE("vibrocoat bifurcation --model flat writes the contract's files and fi
 }
 
 TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
-  if (!have_binary()) {
-    MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
-    return;
-  }
+  require_binary();
   const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_bad_" + std::to_string(::getpid()));
   fs::remove_all(out);
   CHECK(run("bifurcation --psi-star 3 --out " + out.string()) == 2);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tests/support/near.hpp"
 #include "bifurcation/analysis.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/flat_wall.hpp"
@@ -142,7 +143,8 @@ TEST_CASE("drum frozen map: one stroboscopic record per forcing period, gap 0 at
   CHECK(gap > 0);
   // Flat units are g / omega^2 = a / Fr.
   const double a = p.a_over_R * p.R;
-  CHECK(gap == doctest::Approx(flat_gap_value * a / fr).epsilon(2e-2));
+  // The drum map differs from the flat wall by O(a/R) = 1e-4 (curvature): rel 1e-3.
+  CHECK_NEAR(gap, flat_gap_value * a / fr, 1e-3, 0.0);
 }
 
 }  // TEST_SUITE

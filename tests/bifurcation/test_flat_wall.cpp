@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tests/support/near.hpp"
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/flat_wall.hpp"
 #include "bifurcation/orbit_diagram.hpp"
@@ -116,12 +117,14 @@ TEST_CASE("flat wall: analytic multipliers and dP/dGamma agree with central diff
       if (!derivative_pair(map, phi0, g, d)) continue;
       CAPTURE(g);
       CAPTURE(phi0);
-      CHECK(d.analytic == doctest::Approx(d.difference).epsilon(1e-6).scale(1));
+      // Central differences (h = 1e-6) on a map with root-found impacts: truncation h^2 ~ 1e-12,
+      // round-off of the roots over h ~ 1e-8; 1e-6 rel + abs leaves margin for large slopes.
+      CHECK_NEAR(d.analytic, d.difference, 1e-6, 1e-6);
       const double h = 1e-6;
       const double fdg =
           wrap_pi(map.step(Vec::Constant(1, phi0), g + h, {}).x[0] -
                   map.step(Vec::Constant(1, phi0), g - h, {}).x[0]) / (2 * h);
-      CHECK(d.dparam == doctest::Approx(fdg).epsilon(1e-6).scale(1));
+      CHECK_NEAR(d.dparam, fdg, 1e-6, 1e-6);
       ++checked;
     }
   }
@@ -140,7 +143,8 @@ TEST_CASE("flat wall: continuation finds the border collision at sqrt(1 + pi^2) 
   REQUIRE(pd != nullptr);
   CHECK(pd->converged);
   CHECK(std::abs(pd->lambda - kGammaPd) < 1e-8);
-  CHECK(pd->multiplier.real() == doctest::Approx(-1).epsilon(1e-7));
+  // At the point located to 1e-8 in Gamma the multiplier is -1 to 1e-8 |dmu/dGamma|: 1e-7.
+  CHECK_NEAR(pd->multiplier.real(), -1.0, 0.0, 1e-7);
   // The orbit there is the one-period flight phi* = acos(pi / Gamma).
   CHECK(std::abs(wrap_pi(pd->x[0] - std::acos(kPi / pd->lambda))) < 1e-7);
   // The independent explicit map: multiplier -1 between, by bisection in Gamma.
@@ -192,10 +196,10 @@ TEST_CASE("flat wall: the period doubling and the end of the period-2 branch fro
       CHECK(c.period == 1);
     } else if (c.lambda > pd->lambda + margin && c.lambda < end - margin) {
       CHECK(c.period == 2);
-      CHECK(c.cycles == doctest::Approx(2));
+      CHECK_NEAR(c.cycles, 2.0, 0.0, 1e-9);  // a sum of impact phases over 2 pi: round-off
     } else if (c.lambda > end + margin) {
       CHECK(c.period == 1);  // the stable orbit of two-period flights (the paper's Fr = 6)
-      CHECK(c.cycles == doctest::Approx(2));
+      CHECK_NEAR(c.cycles, 2.0, 0.0, 1e-9);
     }
   }
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "tests/support/near.hpp"
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/orbit_diagram.hpp"
 #include "bifurcation/shooting.hpp"
@@ -20,8 +21,9 @@ TEST_CASE("Newton shooting finds the logistic fixed point 1 - 1/r with multiplie
   LogisticMap map;
   const PeriodicOrbit o = find_periodic_orbit(map, Vec::Constant(1, 0.5), 2.7, 1);
   REQUIRE(o.converged);
-  CHECK(o.x[0] == doctest::Approx(1 - 1 / 2.7).epsilon(1e-13));
-  CHECK(o.multipliers.front().real() == doctest::Approx(2 - 2.7).epsilon(1e-12));
+  // Newton converges quadratically to round-off.
+  CHECK_NEAR(o.x[0], 1 - 1 / 2.7, 0.0, 1e-13);
+  CHECK_NEAR(o.multipliers.front().real(), 2 - 2.7, 0.0, 1e-12);
   CHECK(o.iterations <= 8);
 }
 
@@ -39,7 +41,7 @@ TEST_CASE("logistic map: continuation locates the period doubling at r = 3 to 1e
   CHECK(pd->converged);
   CHECK(std::abs(pd->lambda - 3.0) < 1e-8);
   CHECK(pd->lambda_lo <= pd->lambda_hi);
-  CHECK(pd->multiplier.real() == doctest::Approx(-1).epsilon(1e-7));
+  CHECK_NEAR(pd->multiplier.real(), -1.0, 0.0, 1e-7);  // 2 - lambda with lambda to 1e-8
   CHECK(br.special.size() == 1);  // nothing else on this branch
 }
 
@@ -92,7 +94,7 @@ TEST_CASE("fold map: continuation passes the fold at lambda = 0 and the period d
   // Start on the lower branch x = -sqrt(0.5), heading to smaller lambda.
   const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, -0.7), 0.5, 1);
   REQUIRE(start.converged);
-  CHECK(start.x[0] == doctest::Approx(-std::sqrt(0.5)).epsilon(1e-12));
+  CHECK_NEAR(start.x[0], -std::sqrt(0.5), 0.0, 1e-12);  // Newton to round-off
   ContinuationOptions o;
   o.direction = -1;
   o.lambda_min = -0.5;
@@ -110,7 +112,7 @@ TEST_CASE("fold map: continuation passes the fold at lambda = 0 and the period d
   // The branch came back on x = +sqrt(lambda) and went on past the period doubling.
   const BranchPoint& end = br.points.back();
   CHECK(end.lambda > 1.5);
-  CHECK(end.x[0] == doctest::Approx(std::sqrt(end.lambda)).epsilon(1e-9));
+  CHECK_NEAR(end.x[0], std::sqrt(end.lambda), 0.0, 1e-9);  // the corrector's tolerance
   CHECK_FALSE(end.stable);
 }
 
@@ -129,7 +131,7 @@ TEST_CASE("logistic orbit diagram: period 1 below r = 3, 2 up to 1 + sqrt(6), 4 
   CHECK(cols[1].period == 2);
   CHECK(cols[2].period == 4);
   CHECK(cols[3].period == 0);
-  CHECK(cols[1].cycles == doctest::Approx(2));
+  CHECK_NEAR(cols[1].cycles, 2.0, 0.0, 1e-12);  // two iterations of a map with period 1
 }
 
 }  // TEST_SUITE
@@ -159,7 +161,9 @@ TEST_CASE("logistic map: repeated branch switching follows the cascade to r = 3.
   CHECK(std::abs(r[2] - 3.5440903596) < 1e-8);
   CHECK(std::abs(r[3] - 3.5644072661) < 1e-8);
   const double delta = (r[2] - r[1]) / (r[3] - r[2]);
-  CHECK(delta == doctest::Approx(4.6692).epsilon(0.02));
+  // From the 2nd and 3rd doubling intervals the ratio is 4.6563 (published r_n), 0.013 short of
+  // Feigenbaum's limit: abs 0.02.
+  CHECK_NEAR(delta, 4.6692, 0.0, 0.02);
 }
 
 }  // TEST_SUITE

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "tests/dem_lite/dem_test_util.hpp"
+#include "tests/support/near.hpp"
 
 using namespace vibrocoat::dem;
 using namespace vibrocoat::dem::testing;
@@ -15,25 +16,29 @@ TEST_SUITE("dem_lite contact law") {
 TEST_CASE("equal-volume sphere of the biconvex tablet is 9.424 mm (cylinder plus two caps)") {
   // V = pi 5.58^2 3.47 + 2 pi 1 (3 5.58^2 + 1) / 6 mm^3 = 438.29 mm^3 (hand calculation).
   const double v = std::numbers::pi * 5.58 * 5.58 * 3.47 + std::numbers::pi * (3 * 5.58 * 5.58 + 1) / 3;
-  CHECK(v == doctest::Approx(438.293).epsilon(1e-5));
-  CHECK(biconvex_equivalent_diameter() * 1e3 == doctest::Approx(9.42444).epsilon(1e-5));
+  // The references are rounded to 6 digits: half a unit in the last place.
+  CHECK_NEAR(v, 438.293, 2e-6, 0.0);
+  CHECK_NEAR(biconvex_equivalent_diameter() * 1e3, 9.42444, 1e-6, 0.0);
 }
 
 TEST_CASE("tablet-tablet restitution equals 0.575 at the 0.2 m/s reference speed (across the periodic boundary)") {
   SUBCASE("fine step 5e-8 s") {
-    CHECK(pair_impact(impact_config(5e-8), 0.2).restitution == doctest::Approx(0.575).epsilon(2e-3));
+    // Verlet with velocity-dependent damping: error ~ dt / t_contact = 4e-4; 5x margin.
+    CHECK_NEAR(pair_impact(impact_config(5e-8), 0.2).restitution, 0.575, 2e-3, 0.0);
   }
   SUBCASE("default step 2e-6 s") {
-    CHECK(pair_impact(impact_config(2e-6), 0.2).restitution == doctest::Approx(0.575).epsilon(1.5e-2));
+    // dt / t_contact = 1.5e-2 at the default step: first-order error of that size.
+    CHECK_NEAR(pair_impact(impact_config(2e-6), 0.2).restitution, 0.575, 1.5e-2, 0.0);
   }
 }
 
 TEST_CASE("sphere-wall restitution equals 0.8 at the 0.2 m/s reference speed") {
-  CHECK(wall_impact(impact_config(5e-8), 0.2).restitution == doctest::Approx(0.8).epsilon(2e-3));
-  CHECK(wall_impact(impact_config(2e-6), 0.2).restitution == doctest::Approx(0.8).epsilon(1e-2));
+  // As for the pair: ~ dt / t_contact (4e-4 at 5e-8 s, 1e-2 at 2e-6 s).
+  CHECK_NEAR(wall_impact(impact_config(5e-8), 0.2).restitution, 0.8, 2e-3, 0.0);
+  CHECK_NEAR(wall_impact(impact_config(2e-6), 0.2).restitution, 0.8, 1e-2, 0.0);
   DemConfig plates = impact_config(5e-8);
   plates.wall = WallKind::Plates;
-  CHECK(wall_impact(plates, 0.2).restitution == doctest::Approx(0.8).epsilon(2e-3));
+  CHECK_NEAR(wall_impact(plates, 0.2).restitution, 0.8, 2e-3, 0.0);
 }
 
 TEST_CASE("Kuwabara-Kono restitution falls monotonically with impact speed") {
@@ -60,12 +65,14 @@ TEST_CASE("elastic contact duration equals Hertz 2.87 (m*^2 / (R* E*^2 v))^(1/5)
     CAPTURE(v);
     const double t_pair = 2.87 * std::pow((m / 2) * (m / 2) / ((r / 2) * e_star * e_star * v), 0.2);
     const Impact pi = pair_impact(cfg, v);
-    CHECK(pi.duration == doctest::Approx(t_pair).epsilon(5e-3));
-    CHECK(pi.restitution == doctest::Approx(1.0).epsilon(1e-4));
+    // 2.87 is Hertz's 2.8683 rounded (6e-4) and the duration is resolved to one step (dt / t_c
+    // <= 1e-3): rel 2e-3. The elastic restitution errs by O((dt / t_c)^2): rel 1e-4.
+    CHECK_NEAR(pi.duration, t_pair, 2e-3, 0.0);
+    CHECK_NEAR(pi.restitution, 1.0, 1e-4, 0.0);
     // Concave cylinder: R* = r R / (R - r).
     const double rs = r * cfg.R / (cfg.R - r);
     const double t_wall = 2.87 * std::pow(m * m / (rs * e_star * e_star * v), 0.2);
-    CHECK(wall_impact(cfg, v).duration == doctest::Approx(t_wall).epsilon(5e-3));
+    CHECK_NEAR(wall_impact(cfg, v).duration, t_wall, 2e-3, 0.0);
   }
 }
 
@@ -83,7 +90,9 @@ TEST_CASE("a sphere resting on the drum bottom has the Hertz overlap (m g / k_n)
   const double expected = std::pow(cfg.mass() * cfg.g / kn, 2.0 / 3.0);
   const auto& p = w.particles();
   const double overlap = r - w.wall().distance({p.x[0], p.y[0], p.z[0]}, w.drum());
-  CHECK(overlap == doctest::Approx(expected).epsilon(1e-3));
+  // Static equilibrium (exact in Verlet); the residual bounce (|v_y| < 1e-5 m/s) moves the
+  // centre by less than 1e-3 of the 0.2 um overlap.
+  CHECK_NEAR(overlap, expected, 1e-3, 0.0);
   CHECK(std::fabs(p.vy[0]) < 1e-5);
 }
 
@@ -116,7 +125,8 @@ TEST_CASE("a non-rotating sphere on a tilted plate holds below atan(mu) and slid
     else {
       // Sliding: (g sin a - mu g cos a) t^2 / 2 = 1.4 mm in 0.1 s.
       const double acc = cfg.g * (std::sin(tilt) - cfg.mu_wall * std::cos(tilt));
-      CHECK(moved == doctest::Approx(0.5 * acc * 0.01).epsilon(0.05));
+      // The tangential spring loads within a few contact times (~1e-4 s of the 0.1 s): 1e-2.
+      CHECK_NEAR(moved, 0.5 * acc * 0.01, 1e-2, 0.0);
     }
   }
 }
@@ -124,7 +134,8 @@ TEST_CASE("a non-rotating sphere on a tilted plate holds below atan(mu) and slid
 TEST_CASE("the KK damping calibration reproduces its target for every restitution") {
   for (double e : {0.3, 0.575, 0.8, 0.95}) {
     const ContactLaw law = make_contact_law(1e9, 0.3, 2.4e-3, 2.6e-4, e, 0.2, 0, 0);
-    CHECK(integrate_collision(law, 0.2, 8000).restitution == doctest::Approx(e).epsilon(1e-4));
+    // The calibration root-finds with this same 8000-step integration: only its tolerance.
+    CHECK_NEAR(integrate_collision(law, 0.2, 8000).restitution, e, 1e-4, 0.0);
   }
 }
 
@@ -154,9 +165,10 @@ TEST_CASE("a sphere launched sliding without spin ends up rolling at 5/7 of its 
   w.prepare();
   for (int k = 0; k < 50000; ++k) w.step();  // slip ends after 2 v0 / (7 mu g) = 19 ms
   const auto& p = w.particles();
-  CHECK(p.vz[0] == doctest::Approx(5.0 / 7.0 * 0.2).epsilon(2e-3));
+  // Slip ends by the Mindlin spring, whose residual oscillation is of order mu g dt / v: 2e-3.
+  CHECK_NEAR(p.vz[0], 5.0 / 7.0 * 0.2, 2e-3, 0.0);
   // Rolling without slip: the contact point v + omega x (-r e_y) is at rest, so v_z = omega_x r.
-  CHECK(p.vz[0] == doctest::Approx(p.wx[0] * cfg.radius()).epsilon(2e-3));
+  CHECK_NEAR(p.vz[0], p.wx[0] * cfg.radius(), 2e-3, 0.0);
 }
 
 TEST_CASE("rolling resistance decelerates a rolling sphere at mu_r g / (1 + 2/5)") {
@@ -170,7 +182,8 @@ TEST_CASE("rolling resistance decelerates a rolling sphere at mu_r g / (1 + 2/5)
   w.prepare();
   for (int k = 0; k < 50000; ++k) w.step();  // 0.1 s
   const double decel = cfg.rolling_resistance * cfg.g / 1.4;
-  CHECK(w.particles().vz[0] == doctest::Approx(v0 - decel * 0.1).epsilon(2e-3));
+  // Constant resisting torque, integrated exactly by Verlet; the spring transient: 2e-3.
+  CHECK_NEAR(w.particles().vz[0], v0 - decel * 0.1, 2e-3, 0.0);
 }
 
 }  // TEST_SUITE

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "tests/support/near.hpp"
 #include "dem_lite/measurements.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
 
@@ -12,7 +13,7 @@ using namespace vibrocoat::dem;
 
 TEST_SUITE("dem_lite measurements") {
 
-TEST_CASE("a two-Gaussian mixture 4 sigma apart is bimodal; one Gaussian and a skewed gamma are not") {
+TEST_CASE("a two-Gaussian mixture 4 sigma apart is bimodal, one Gaussian and a skewed gamma are not") {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> a(0.0, 0.5), b(2.0, 0.5);
   std::gamma_distribution<double> gam(2.0, 1.0);
@@ -24,7 +25,8 @@ TEST_CASE("a two-Gaussian mixture 4 sigma apart is bimodal; one Gaussian and a s
   }
   const Bimodality bm = bimodality(mix);
   CHECK(bm.bimodal);
-  CHECK(bm.fit.ashman_d == doctest::Approx(4.0).epsilon(0.05));
+  // 2000 samples per mode: D has a sampling error of ~1.8% (means and stds); 3.3 sigma.
+  CHECK_NEAR(bm.fit.ashman_d, 4.0, 0.06, 0.0);
   CHECK(bm.sarle > 5.0 / 9.0);
   CHECK_FALSE(bimodality(one).bimodal);
   CHECK(bimodality(one).sarle < 5.0 / 9.0);
@@ -34,10 +36,11 @@ TEST_CASE("a two-Gaussian mixture 4 sigma apart is bimodal; one Gaussian and a s
 TEST_CASE("Sarle's coefficient of a uniform sample is 5/9") {
   std::vector<double> u;
   for (int i = 0; i < 20000; ++i) u.push_back((i + 0.5) / 20000);
-  CHECK(sarle_coefficient(u) == doctest::Approx(5.0 / 9.0).epsilon(1e-3));
+  // Deterministic midpoints: only the O(1/n) small-sample correction of the kurtosis remains.
+  CHECK_NEAR(sarle_coefficient(u), 5.0 / 9.0, 1e-3, 0.0);
 }
 
-TEST_CASE("the subharmonic ratio of y = sin(w t) + 0.4 sin(w t / 2 + 1) is 0.4; alternation is 1 for period 2") {
+TEST_CASE("the subharmonic ratio of y = sin(w t) + 0.4 sin(w t / 2 + 1) is 0.4, alternation is 1 for period 2") {
   const double T = 0.05;
   std::vector<CentroidSample> c;
   for (int k = 0; k < 32 * 40; ++k) {
@@ -46,15 +49,16 @@ TEST_CASE("the subharmonic ratio of y = sin(w t) + 0.4 sin(w t / 2 + 1) is 0.4; 
     c.push_back({t, y, y});
   }
   const Subharmonic s = subharmonic(c, T);
-  CHECK(s.ratio == doctest::Approx(0.4).epsilon(1e-3));
+  // Whole periods of both frequencies, sampled 32 per period: the DFT is exact to round-off.
+  CHECK_NEAR(s.ratio, 0.4, 1e-9, 0.0);
   CHECK(s.periods == 38);
-  CHECK(s.strobe_alternation == doctest::Approx(1.0).epsilon(1e-3));
+  CHECK_NEAR(s.strobe_alternation, 1.0, 1e-9, 0.0);
   for (auto& q : c) q.y = q.y_drum = 1e-3 * std::sin(2 * std::numbers::pi / T * q.t);
   const Subharmonic p1 = subharmonic(c, T);
   CHECK(p1.ratio < 1e-3);
 }
 
-TEST_CASE("omega_circ alternating 1.2 / 0.6 rad/s between cycles has alternation 1; constant cycles give 0") {
+TEST_CASE("omega_circ alternating 1.2 / 0.6 rad/s between cycles has alternation 1, constant cycles give 0") {
   const double T = 0.05;
   std::vector<OmegaSample> s, flat;
   std::mt19937_64 rng(5);
@@ -67,8 +71,9 @@ TEST_CASE("omega_circ alternating 1.2 / 0.6 rad/s between cycles has alternation
     }
   const CycleAlternation a = cycle_alternation(s, T);
   CHECK(a.cycles == 30);
-  CHECK(a.even_mean == doctest::Approx(1.2).epsilon(0.02));
-  CHECK(a.odd_mean == doctest::Approx(0.6).epsilon(0.04));
+  // 6000 samples of noise 0.7 per parity: standard error 0.009 rad/s; 4 sigma.
+  CHECK_NEAR(a.even_mean, 1.2, 0.0, 0.036);
+  CHECK_NEAR(a.odd_mean, 0.6, 0.0, 0.036);
   CHECK(a.alternation > 0.95);
   CHECK_FALSE(bimodality([&] {
     std::vector<double> v;
@@ -108,10 +113,12 @@ TEST_CASE("omega_circ samples a rigidly rotating bed at its rotation rate with t
   sim.advance(static_cast<long>(0.012 / cfg.dt));
   const auto& samples = sim.measurements().omega_samples();
   REQUIRE(samples.size() >= 3);
-  CHECK(sim.measurements().lag() == doctest::Approx(0.01).epsilon(1e-9));
+  CHECK_NEAR(sim.measurements().lag(), 0.01, 1e-12, 0.0);  // the configured lag, unchanged
   // Along the tangent line from the circle the polar angle advances by atan(v t / rho).
   const double expected = std::atan(2.0 * 0.01) / 0.01;
-  CHECK(samples.front().omega == doctest::Approx(expected).epsilon(1e-3));
+  // Straight free flight is exact in Verlet; the drum centre moves by a = 1e-7 m, which turns
+  // the 0.02 rad angle by ~1e-6 rad: rel 1e-4.
+  CHECK_NEAR(samples.front().omega, expected, 1e-4, 0.0);
 }
 
 }  // TEST_SUITE

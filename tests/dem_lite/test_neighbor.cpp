@@ -52,7 +52,7 @@ TEST_CASE("the cell-built Verlet list equals the brute-force pairs across the pe
   }
 }
 
-TEST_CASE("history of persisting pairs survives a rebuild; new pairs start empty") {
+TEST_CASE("history of persisting pairs survives a rebuild, new pairs start empty") {
   const int n = 3;
   std::vector<double> x{0.0, 0.009, 0.05}, y{0, 0, 0}, z{0.01, 0.01, 0.01};
   NeighborList nl;

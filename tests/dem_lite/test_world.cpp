@@ -15,12 +15,11 @@ using namespace vibrocoat::dem::testing;
 
 namespace {
 
-/// The vibrocoat executable under test (ctest sets VIBROCOAT_BIN), or "" when it is not built.
+/// The vibrocoat executable under test (ctest sets VIBROCOAT_BIN); a missing one fails the test.
 std::string cli_binary() {
   const char* bin = std::getenv("VIBROCOAT_BIN");
-  if (bin && std::filesystem::exists(bin)) return bin;
-  MESSAGE("VIBROCOAT_BIN not built; CLI check skipped");
-  return "";
+  REQUIRE_MESSAGE((bin && std::filesystem::exists(bin)), "VIBROCOAT_BIN not set or not built");
+  return bin;
 }
 
 }  // namespace
@@ -176,7 +175,6 @@ TEST_CASE("out-of-range parameters are rejected with the key and the allowed ran
 
 TEST_CASE("vibrocoat dem rejects bad values with exit status 2 naming the source") {
   const std::string bin = cli_binary();
-  if (bin.empty()) return;
   const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_badinput";
   std::filesystem::create_directories(dir);
   const auto scene = dir / "bad.toml";
@@ -208,7 +206,6 @@ TEST_SUITE("dem_lite cli") {
 
 TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an uninterrupted run") {
   const std::string bin = cli_binary();
-  if (bin.empty()) return;
   const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_resume";
   std::filesystem::remove_all(dir);
   const std::string common = bin +

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/near.hpp"
 #include "hybrid/euler/euler_backend.hpp"
 #include "hybrid/models/work_precision.hpp"
 #include "hybrid/odeint/odeint_backend.hpp"
@@ -158,8 +159,9 @@ TEST_SUITE("hybrid.backends") {
       const double slope_t = log_log_slope(dts, err_t), slope_psi = log_log_slope(dts, err_psi);
       CAPTURE(slope_t);
       CAPTURE(slope_psi);
-      CHECK(slope_t == doctest::Approx(1.0).epsilon(0.25));
-      CHECK(slope_psi == doctest::Approx(1.0).epsilon(0.25));
+      // First order: slope 1; +- 0.25 absorbs the event-grid noise of a 4-point fit.
+      CHECK_NEAR(slope_t, 1.0, 0.0, 0.25);
+      CHECK_NEAR(slope_psi, 1.0, 0.0, 0.25);
     }
   }
 
@@ -180,7 +182,8 @@ TEST_SUITE("hybrid.backends") {
       }
       const double slope = log_log_slope(rtols, err);
       CAPTURE(slope);
-      CHECK(slope == doctest::Approx(1.0).epsilon(0.4));
+      // Error proportional to rtol: slope 1; CVODE's step-size heuristics make it +- 0.4.
+      CHECK_NEAR(slope, 1.0, 0.0, 0.4);
       CHECK(err.back() < 1e-8);
     }
   }
@@ -229,7 +232,8 @@ TEST_SUITE("hybrid.backends") {
     const auto tr = run_clock(sys, backend);
     REQUIRE(tr.events.size() >= 2);
     CHECK(tr.events[1].name == "second_listed_first");
-    CHECK(tr.events[1].t.seconds(0) == doctest::Approx(1.3).epsilon(1e-15));
+    // The root is located to round-off of t ~ 1: a few ulps.
+    CHECK_NEAR(tr.events[1].t.seconds(0), 1.3, 0.0, 1e-15);
   }
 
   TEST_CASE("odeint: a guard starting at zero is armed once it leaves zero, then fires at its "
@@ -261,16 +265,15 @@ TEST_SUITE("hybrid.backends") {
     const auto tr = run_clock(sys, backend);
     REQUIRE(tr.events.size() >= 2);
     CHECK(tr.events[1].name == "cross");
-    CHECK(tr.events[1].t.seconds(0) == doctest::Approx(1.24).epsilon(1e-12));
+    // 124 steps of 0.01 s: the rounding of the step sum (1e-14) with margin.
+    CHECK_NEAR(tr.events[1].t.seconds(0), 1.24, 0.0, 1e-12);
   }
 
   TEST_CASE("vibrocoat bench work-precision writes work_precision.csv with the contract columns, "
             "one row per scene and sweep point, none failed, and work_precision.png") {
     const char* bin = std::getenv("VIBROCOAT_BIN");
-    if (!bin) {
-      MESSAGE("VIBROCOAT_BIN not set (run through ctest): CLI check skipped");
-      return;
-    }
+    REQUIRE_MESSAGE((bin != nullptr && std::filesystem::exists(bin)),
+                    "VIBROCOAT_BIN not set or not built (run through ctest)");
     const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_test_work_precision";
     std::filesystem::remove_all(dir);
     const std::string cmd = std::string(bin) + " bench work-precision --budget 0.001 " +

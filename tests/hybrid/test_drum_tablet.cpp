@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tests/support/near.hpp"
 #include "tests/hybrid/backends.hpp"
 #include "tests/hybrid/drum_helpers.hpp"
 
@@ -52,7 +53,7 @@ TEST_SUITE("hybrid.drum_tablet") {
     }
   }
 
-  TEST_CASE("Eq. 29 (sin(omega t) = 1/Fr) is early by less than 0.1 rad of phase; the curvature term delays lift-off") {
+  TEST_CASE("Eq. 29 (sin(omega t) = 1/Fr) is early by less than 0.1 rad of phase, the curvature term delays lift-off") {
     for (double Fr : {1.5, 2.0, 3.0, 5.0}) {
       const auto prm = drum(0.05, Fr);
       const DrumTablet model(prm);
@@ -73,7 +74,8 @@ TEST_SUITE("hybrid.drum_tablet") {
     const double eq30 = 2 * a * w * std::cos(w * shot.t_liftoff) * std::cos(theta0);
     const auto v = model.flight_velocity(shot.launch_state.data());
     const double speed = std::hypot(v.x, v.y);
-    CHECK(speed == doctest::Approx(eq30).epsilon(1e-12));
+    // Eq. 30 evaluated at the located lift-off: the same closed form, round-off only.
+    CHECK_NEAR(speed, eq30, 0.0, 1e-12);
   }
 
   TEST_CASE_TEMPLATE("impact time equals the parabola-circle intersection to 1e-10 s", B,
@@ -112,7 +114,8 @@ TEST_SUITE("hybrid.drum_tablet") {
     const double dt = shot.t_impact - shot.t_liftoff;
     const auto v0 = model.flight_velocity(shot.launch_state.data());
     const auto v1 = model.flight_velocity(shot.impact_state.data());
-    CHECK(v1.x == doctest::Approx(v0.x).epsilon(1e-12));
+    // Ballistic flight is integrated in closed form: round-off only (|v| ~ 0.1 m/s).
+    CHECK_NEAR(v1.x, v0.x, 0.0, 1e-13);
     CHECK(std::fabs(v1.y - (v0.y - prm.g * dt)) < 1e-11);
   }
 
@@ -129,8 +132,9 @@ TEST_SUITE("hybrid.drum_tablet") {
       REQUIRE(seg.mode == kRest);
       const auto pos = model.position(seg.mode, s.t.tau, s.x, seg.p);
       const auto c = model.kinematics().centre(s.t.tau);
-      CHECK(std::hypot(pos.inertial.x - c.x, pos.inertial.y - c.y) == doctest::Approx(prm.R).epsilon(1e-14));
-      CHECK(pos.psi == doctest::Approx(0.3).epsilon(1e-14));
+      // Rest is a closed-form position on the wall: round-off of R ~ 0.1 m and psi ~ 0.3 rad.
+      CHECK_NEAR(std::hypot(pos.inertial.x - c.x, pos.inertial.y - c.y), prm.R, 1e-14, 0.0);
+      CHECK_NEAR(pos.psi, 0.3, 1e-14, 0.0);
     }
     CHECK(run.omega_circ == 0.0);
   }
@@ -161,7 +165,7 @@ TEST_SUITE("hybrid.drum_tablet") {
       CHECK(ra.trajectory.events[i].name == rc.trajectory.events[i].name);
     const double T = model.period();
     for (size_t i = 1; i < ra.trajectory.events.size(); ++i)
-      CHECK(ra.trajectory.events[i].t.seconds(T) >= ra.trajectory.events[i - 1].t.seconds(T));
+      CHECK(ra.trajectory.events[i].t.seconds(T) > ra.trajectory.events[i - 1].t.seconds(T));
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tests/support/near.hpp"
 #include "hybrid/simulator.hpp"
 #include "hybrid/time_guard_locator.hpp"
 #include "tests/hybrid/backends.hpp"
@@ -200,7 +201,7 @@ TEST_SUITE("hybrid.hard_cases") {
     }
   }
 
-  TEST_CASE("9. a start high on the wall slides at once, and lift-off wins over a simultaneous slip") {
+  TEST_CASE("9. a start high on the wall (psi 1.5 rad, mu 0.3) slips at t = 0 and slides back down") {
     const DrumTablet model(drum(0.03, 3.0, 0.3));
     TightCvode backend;
     const auto run = run_tablet(model, backend, 1.5, 0.2);
@@ -243,7 +244,7 @@ TEST_CASE("simultaneous guards: the first listed wins") {
   const auto r = hybrid::locate_first_guard(sys, 0, hybrid::Vec(), 0.0, 5.0, [](double, hybrid::Vec& x) { x.resize(0); },
                                             {}, [](double, const hybrid::Vec&) {}, stats);
   CHECK(r.guard == 0);
-  CHECK(r.t == doctest::Approx(1.0).epsilon(1e-15));
+  CHECK_NEAR(r.t, 1.0, 0.0, 1e-15);  // the guards' common root, to round-off
 }
 
 TEST_CASE("a start inside the lift-off window (N < 0) leaves at once in flight, not in the singular slide") {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tests/support/near.hpp"
 #include "hybrid/time_point.hpp"
 
 using vibrocoat::hybrid::TimePoint;
@@ -11,7 +12,7 @@ TEST_SUITE("hybrid.time_point") {
     const double T = 0.0634;
     const TimePoint t = TimePoint{7, 3.5 * T}.rebased(T);
     CHECK(t.cycles == 10);
-    CHECK(t.tau == doctest::Approx(0.5 * T).epsilon(1e-15));
+    CHECK_NEAR(t.tau, 0.5 * T, 0.0, 1e-16);  // 3.5 T - 3 T: the rounding of one subtraction
     CHECK(t.tau >= 0.0);
     CHECK(t.tau < T);
   }
@@ -22,7 +23,7 @@ TEST_SUITE("hybrid.time_point") {
     CHECK(late.rebased(T).tau == tau);
     CHECK(late.rebased(T).cycles == 100000);
     // Seen from one cycle earlier the same instant is tau + T, exact to the rounding of one sum.
-    CHECK(late.tau_from(99999, T) == doctest::Approx(tau + T).epsilon(1e-15));
+    CHECK_NEAR(late.tau_from(99999, T), tau + T, 0.0, 1e-16);
     // A local time that overflows its period is moved into the cycle count, not rounded away.
     const TimePoint over = TimePoint{100000, tau + 3 * T}.rebased(T);
     CHECK(over.cycles == 100003);
