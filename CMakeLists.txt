@@ -31,6 +31,7 @@ target_compile_options(vibrocoat_warnings INTERFACE -Wall -Wextra -Wpedantic
 add_subdirectory(hybrid)
 add_subdirectory(bifurcation)
 add_subdirectory(dem_lite)
+add_subdirectory(coating)
 add_subdirectory(app)
 
 enable_testing()

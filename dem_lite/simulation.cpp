@@ -23,10 +23,12 @@ std::int64_t Simulation::advance(std::int64_t max_steps) {
   while (k < max_steps && !done()) {
     // Run up to the next step the measurements sample (chunks do not change the result).
     const std::int64_t now = world_.step_count();
-    const std::int64_t chunk =
+    std::int64_t chunk =
         std::min({max_steps - k, total_steps_ - now, meas_.steps_to_next_sample(now)});
+    for (const Observer* o : observers_) chunk = std::min(chunk, o->steps_to_next_sample(now));
     world_.advance(chunk);
     meas_.observe(world_);
+    for (Observer* o : observers_) o->observe(world_);
     k += chunk;
   }
   return k;
@@ -66,6 +68,10 @@ std::string Simulation::checkpoint() const {
   bin::put_str(out, cfg_.physics_key());
   world_.save(out);
   meas_.save(out);
+  for (const Observer* o : observers_) {  // absent without observers: the plain format is unchanged
+    bin::put_str(out, o->key());
+    o->save(out);
+  }
   return out;
 }
 
@@ -83,6 +89,17 @@ void Simulation::restore(const std::string& data) {
     throw std::runtime_error("checkpoint was written with other parameters: " + key);
   world_.load(data, pos);
   meas_.load(data, pos);
+  for (Observer* o : observers_) {
+    if (pos == data.size())
+      throw std::runtime_error("checkpoint holds no state of the observer " + o->key());
+    const std::string okey = bin::get_str(data, pos);
+    if (okey != o->key())
+      throw std::runtime_error("checkpoint's observer was " + okey + ", not " + o->key());
+    o->load(data, pos);
+  }
+  if (pos != data.size())
+    throw std::runtime_error("checkpoint holds observer state (e.g. the coating spray) that this "
+                             "run does not have");
 }
 
 }  // namespace vibrocoat::dem

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dem_lite/measurements.hpp"
 #include "dem_lite/world.hpp"
@@ -28,6 +29,23 @@ struct RunSummary {
 };
 inline constexpr double kMinStepsPerContact = 25.0;
 
+/// Something that watches a run at steps of its own choosing and whose state belongs to the
+/// checkpoint (e.g. the coating spray, coating/). Observers only read the world, so attaching one
+/// never changes the trajectory; Simulation::advance stops at their sample steps as it does at the
+/// measurements'.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  /// Steps from `step` to the next step at which observe() samples (>= 1).
+  virtual std::int64_t steps_to_next_sample(std::int64_t step) const = 0;
+  /// Called after every chunk; samples only when world.step_count() is one of its steps.
+  virtual void observe(const World& world) = 0;
+  /// Text key of the observer's parameters: a checkpoint resumes only under the same key.
+  virtual std::string key() const = 0;
+  virtual void save(std::string& out) const = 0;
+  virtual void load(const std::string& in, size_t& pos) = 0;
+};
+
 class Simulation {
  public:
   explicit Simulation(const DemConfig& cfg);
@@ -43,6 +61,10 @@ class Simulation {
   const Measurements& measurements() const { return meas_; }
   RunSummary summarize() const;
 
+  /// Attaches an observer (not owned; it must outlive the run). Attach before start()/restore():
+  /// the checkpoint carries the attached observers' states after the world and measurements.
+  void attach(Observer* observer) { observers_.push_back(observer); }
+
   /// Versioned binary checkpoint of the whole run state.
   std::string checkpoint() const;
   /// Restores a checkpoint; throws std::runtime_error if its version or physics differ.
@@ -53,6 +75,7 @@ class Simulation {
   World world_;
   Measurements meas_;
   std::int64_t total_steps_ = 0;
+  std::vector<Observer*> observers_;
 };
 
 }  // namespace vibrocoat::dem
