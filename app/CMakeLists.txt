@@ -17,9 +17,11 @@ add_executable(vibrocoat
   tablet_scene.cpp
   cmd_dem.cpp
   dem_scene.cpp
+  coating_output.cpp
   cmd_crosscheck.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)
+target_link_libraries(vibrocoat PRIVATE vibrocoat_coating)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_bifurcation)
 set_target_properties(vibrocoat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/coating_output.hpp"
 #include "app/commands.hpp"
 #include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
@@ -249,6 +250,7 @@ int run_dem(ParamSet& params, const std::string& out) {
   } catch (const dem::ConfigError& e) {
     rethrow_config_error(params, e);
   }
+  const auto coat = attach_coating(params, *sim);  // --spray: the coating observer (coating/)
   const fs::path dir(out);
   std::vector<std::pair<double, std::string>> snapshots;
   if (params.flag("resume")) {
@@ -319,6 +321,7 @@ int run_dem(ParamSet& params, const std::string& out) {
   write_checkpoint(dir, *sim);
   if (snap_every) write_pvd(dir, cfg.dt);
   write_outputs(dir, params, cfg, *sim, wall_seconds, total - start, !params.flag("no_plot"));
+  if (coat) write_coating_outputs(dir, *coat, *sim, wall_seconds, !params.flag("no_plot"));
   const dem::RunSummary s = sim->summarize();
   std::cout << fmt::format(
       "omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples, lag {:.4g} s; "

@@ -66,6 +66,24 @@ std::vector<ParamSpec> dem_schema() {
       spec("resume", K::Flag, "", "continue from the newest checkpoint in the output directory"),
       spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
       spec("quiet", K::Flag, "", "no progress bar"),
+      // The coating spray (coating/, README "Coating variability"); drum frame, SI units.
+      spec("spray", K::Flag, "", "switch on the coating spray (writes coating.csv, passes.csv, coating_summary.json)"),
+      spec("spray_method", K::Choice, "rays", "exposure: ray casting from the nozzle or a spray zone", -1e300, 1e300, false, false, {"rays", "zone"}),
+      spec("spray_x", K::Real, "0.1", "nozzle x, drum frame (m; drum centre at x = R)", -inf, inf),
+      spec("spray_y", K::Real, "0.06", "nozzle y, drum frame (m; the settled bed surface is near -0.012)", -inf, inf),
+      spec("spray_z", K::Real, "", "nozzle z (m); default: the middle of the axial length", 0, inf),
+      spec("spray_dir_x", K::Real, "0", "spray axis x component (normalised)", -inf, inf),
+      spec("spray_dir_y", K::Real, "-1", "spray axis y component", -inf, inf),
+      spec("spray_dir_z", K::Real, "0", "spray axis z component", -inf, inf),
+      spec("spray_cone_angle", K::Real, "40", "full cone angle (degrees)", 0, 180, true, true),
+      spec("spray_rate", K::Real, "1e-5", "coating solids sprayed (kg/s)", 0, inf, true),
+      spec("spray_rays", K::Integer, "2000", "rays per evaluation interval", 1, 1e8),
+      spec("spray_interval", K::Real, "2e-3", "coating time between evaluations (s)", 0, inf, true),
+      spec("spray_start", K::Real, "0.5", "vibration time at which the spray opens (s)", 0, inf),
+      spec("spray_gap", K::Real, "0.1", "pass hysteresis: a pass ends after this long unexposed (s); longer than a vibration period", 0, inf),
+      spec("spray_zone_bottom", K::Real, "-0.03", "zone method: the zone's lower face y, drum frame (m)", -inf, inf),
+      spec("spray_seed", K::Integer, "1", "ray sampling seed", 0, 9e15),
+      spec("spray_production_time", K::Real, "3600", "coating time of the CoV extrapolation (s)", 0, inf, true),
   };
 }
 

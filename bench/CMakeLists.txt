@@ -6,3 +6,5 @@ target_link_libraries(bench_work_precision PRIVATE vibrocoat_hybrid benchmark::b
 add_executable(bench_orbit_diagram bench_orbit_diagram.cpp)
 target_link_libraries(bench_orbit_diagram PRIVATE vibrocoat_bifurcation benchmark::benchmark
   vibrocoat_warnings)
+add_executable(coating_convergence coating_convergence.cpp)
+target_link_libraries(coating_convergence PRIVATE vibrocoat_coating fmt::fmt vibrocoat_warnings)

@@ -12,10 +12,12 @@
 /// the cone and above the plane y = zone_bottom (drum frame); the interval's mass is split
 /// equally over the exposed tablets (exposure = time inside); missed only when the zone is empty.
 ///
-/// Defaults: for the article's 200 mm drum with 800 tablets the settled free surface is at
-/// y ~ -0.035 m in the drum frame (measured: README "Coating variability"); the nozzle sits 0.085
-/// m above it on the drum's vertical centre line, aimed straight down, 40 degree full cone, so the
-/// spray covers a spot of ~60 mm diameter on the bed (about a third of its width).
+/// Defaults: for the article's 200 mm drum with 800 tablets the settled bed's top tablets have
+/// their centres at y ~ -0.016 m in the drum frame (its free surface near -0.012 m; measured after
+/// the 0.3 s settling, README "Coating variability"); the nozzle sits at y = 0.06 m, ~72 mm above
+/// it on the drum's vertical centre line, aimed straight down with a 40 degree full cone, so the
+/// spray covers a spot of ~52 mm diameter (about a quarter of the bed's 190 mm width); the zone
+/// method's zone is the cone above y = -0.03 m (the top ~1.5 tablet layers).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -30,15 +32,15 @@ enum class SprayMethod { Rays, Zone };
 
 struct SprayConfig {
   SprayMethod method = SprayMethod::Rays;
-  Vec3 nozzle{0.1, 0.05, -1};      // drum frame (m); z < 0: the middle of the axial length
+  Vec3 nozzle{0.1, 0.06, -1};       // drum frame (m); z < 0: the middle of the axial length
   Vec3 direction{0, -1, 0};        // normalised on use
   double cone_angle = 40;          // full cone angle (degrees)
   double rate = 1e-5;              // coating solids (kg/s)
   int rays = 2000;                 // rays per interval
   double interval = 2e-3;          // s of coating time between evaluations
   double start = 0.5;              // vibration time at which the spray opens (s)
-  double gap = 0.05;               // hysteresis: a pass ends after this long unexposed (s)
-  double zone_bottom = -0.045;     // zone method: lower face of the zone (drum frame y, m)
+  double gap = 0.1;                // hysteresis (> a vibration period at Fr >= 2): a pass ends after this long unexposed (s)
+  double zone_bottom = -0.03;      // zone method: lower face of the zone (drum frame y, m)
   std::uint64_t seed = 1;          // ray sampling seed
   double production_time = 3600;   // coating time of the extrapolation (s)
 
