@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 
 #include "app/dem_scene.hpp"
@@ -190,6 +191,12 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
       .add("ray_cast_seconds", obs.cast_seconds())
       .add("ray_cast_share_of_wall_time", wall_seconds > 0 ? obs.cast_seconds() / wall_seconds : NAN);
   write_file_atomic(dir / "coating_summary.json", j.str() + "\n");
+  std::cout << fmt::format(
+      "coating: {:.3g} s, CoV_inter direct {:.3g} [{:.3g}, {:.3g}], renewal {:.3g} [{:.3g}, "
+      "{:.3g}]; at {:.0f} s: {:.3g} / {:.3g}; {:.3g} passes per tablet\n",
+      t, direct.value, direct.lo, direct.hi, renewal.value, renewal.lo, renewal.hi,
+      sp.production_time, direct.value * to_production, renewal.value * to_production,
+      n ? static_cast<double>(passes.size()) / n : 0.0);
   if (plot) run_plot_script("plot_coating.py", {dir.string()});
 }
 

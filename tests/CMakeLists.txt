@@ -32,5 +32,5 @@ vibrocoat_test(test_dem_lite
 vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_coating
   SOURCES coating/test_ray_cast.cpp coating/test_renewal.cpp coating/test_passes.cpp
-          coating/test_observer.cpp
+          coating/test_observer.cpp coating/test_cli_spray.cpp
   LIBS vibrocoat_coating)
