@@ -8,3 +8,5 @@ target_link_libraries(bench_orbit_diagram PRIVATE vibrocoat_bifurcation benchmar
   vibrocoat_warnings)
 add_executable(bench_contact bench_contact.cpp)
 target_link_libraries(bench_contact PRIVATE vibrocoat_dem_lite benchmark::benchmark vibrocoat_warnings)
+add_executable(coating_convergence coating_convergence.cpp)
+target_link_libraries(coating_convergence PRIVATE vibrocoat_coating fmt::fmt vibrocoat_warnings)
