@@ -31,3 +31,4 @@ vibrocoat_test(test_dem_lite
           dem_lite/test_biconvex_contact.cpp
   LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
+vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
