@@ -118,6 +118,9 @@ void write_snapshot(const fs::path& dir, const dem::Simulation& sim,
   write_file_atomic(dir / "snapshots" / snapshot_name(step), dem::snapshot_vtp(sim.world()));
   write_file_atomic(dir / "snapshots" / fmt::format("wall_{:012}.vtp", step),
                     dem::wall_vtp(sim.world()));
+  if (sim.world().biconvex())
+    write_file_atomic(dir / "snapshots" / fmt::format("tablets_{:012}.vtp", step),
+                      dem::tablets_vtp(sim.world()));
   index.emplace_back(sim.world().time(), snapshot_name(step));
 }
 
@@ -130,11 +133,11 @@ void write_pvd(const fs::path& dir, double dt) {
   std::sort(names.begin(), names.end());
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& n : names) {
-    const bool wall = n.rfind("wall_", 0) == 0;
-    const std::string digits = n.substr(wall ? 5 : 9, 12);
+    const bool wall = n.rfind("wall_", 0) == 0, mesh = n.rfind("tablets_", 0) == 0;
+    const std::string digits = n.substr(wall ? 5 : mesh ? 8 : 9, 12);
     const double t = static_cast<double>(std::stoll(digits)) * dt;
     s += fmt::format("<DataSet timestep=\"{:.9g}\" part=\"{}\" file=\"snapshots/{}\"/>\n", t,
-                     wall ? 1 : 0, n);
+                     wall ? 1 : mesh ? 2 : 0, n);
   }
   s += "</Collection>\n</VTKFile>\n";
   write_file_atomic(dir / "snapshots.pvd", s);
@@ -144,6 +147,42 @@ std::string json_array(const std::vector<double>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
   return s + "]";
+}
+
+/// summary.json entries of issue 8: the shape, the settled bed's packing and, for biconvex
+/// tablets, the detection stages and the orientation near the wall.
+void add_shape_outputs(JsonObject& j, const DemConfig& cfg, const dem::RunSummary& s) {
+  const bool bic = cfg.shape == dem::TabletShape::Biconvex;
+  j.add("shape", bic ? "biconvex" : "sphere")
+      .add("solid_fraction", s.bed.solid_fraction)
+      .add("fill_fraction", s.bed.fill_fraction)
+      .add("bed_packing", s.bed.bed_packing)
+      .add("fill_fraction_method",
+           "settled bed when the vibration starts: cross-section area below the free surface over "
+           "pi R^2; free surface = mean over bounding-diameter columns in |x - R| < R/2 of the "
+           "highest tablet top; solid_fraction = N V_tablet / (pi R^2 L)");
+  if (!bic) return;
+  const auto& st = s.stages;
+  const double fine_share = st.bounding > 0 ? double(st.fine) / double(st.bounding) : 0.0;
+  JsonObject stages;
+  stages.add("cap_stage", cfg.cap_filter)
+      .add("listed_pairs", static_cast<long>(st.listed))
+      .add("bounding_sphere_overlaps", static_cast<long>(st.bounding))
+      .add("cap_sphere_survivors", static_cast<long>(st.cap))
+      .add("fine_checks", static_cast<long>(st.fine))
+      .add("contacts", static_cast<long>(st.contacts))
+      .add("fine_fraction_of_bounding", fine_share);
+  j.add_raw("detection_stages", stages.str(0))
+      .add("face_share_near_wall", s.face_share)
+      .add("face_criterion",
+           fmt::format("near-wall tablet (centre within one equal-volume diameter of the wall) "
+                       "whose axis is within {:.0f} deg of the radial wall normal, sampled at the "
+                       "centroid samples", dem::kFaceAngle * 180 / 3.14159265358979323846))
+      .add("method_shape",
+           "biconvex tablets (Table I): exact fine contact detection behind bounding-sphere and "
+           "cap-sphere filters, Hertz with R* from the features' curvatures, KK damping rescaled "
+           "c_n ~ R*^0.3, torques at the contact point, symmetric-top splitting with exact free "
+           "rotation");
 }
 
 void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig& cfg,
@@ -236,6 +275,7 @@ void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig&
            "restitution at e_ref_speed), Mindlin spring-slider capped at mu F_n, velocity Verlet, "
            "linked cells + Verlet lists, axial periodic")
       .add_raw("parameters", par.str(0));
+  add_shape_outputs(j, cfg, s);
   write_file_atomic(dir / "summary.json", j.str() + "\n");
   if (plot) run_plot_script("plot_dem.py", {dir.string()});
 }

@@ -46,6 +46,19 @@ void Measurements::observe(const World& world) {
       yd += drum.to_drum({p.x[i], p.y[i], 0}).y;
     }
     centroid_.push_back({tau, y / n_, yd / n_});
+    if (world.biconvex()) {
+      const Vec3 c = drum.centre();
+      const double cos_face = std::cos(kFaceAngle);
+      for (int i = 0; i < n_; ++i) {
+        const Vec3 x{p.x[i], p.y[i], p.z[i]};
+        if (world.wall().distance(x, drum) > near_) continue;
+        const Vec3 radial{x.x - c.x, x.y - c.y, 0};
+        const double rho = norm(radial);
+        if (rho == 0) continue;
+        ++near_oriented_;
+        if (std::fabs(dot(body_z(world.orientation(i)), radial)) >= cos_face * rho) ++on_face_;
+      }
+    }
   }
   if (!omega_due) return;
   const int slots = lag_samples_ + 1;
@@ -79,6 +92,8 @@ void Measurements::save(std::string& out) const {
   bin::put_vec(out, near_wall_);
   bin::put_vec(out, samples_);
   bin::put_vec(out, centroid_);
+  bin::put(out, near_oriented_);
+  bin::put(out, on_face_);
 }
 
 void Measurements::load(const std::string& in, size_t& pos) {
@@ -91,6 +106,47 @@ void Measurements::load(const std::string& in, size_t& pos) {
   near_wall_ = std::move(near);
   samples_ = bin::get_vec<OmegaSample>(in, pos);
   centroid_ = bin::get_vec<CentroidSample>(in, pos);
+  near_oriented_ = bin::get<std::int64_t>(in, pos);
+  on_face_ = bin::get<std::int64_t>(in, pos);
+}
+
+BedPacking bed_packing(const World& world) {
+  const DemConfig& cfg = world.config();
+  const auto& p = world.particles();
+  const BiconvexGeometry& g = cfg.tablet;
+  const double w = cfg.contact_diameter(), R = cfg.R;
+  const int columns = std::max(1, static_cast<int>(R / w));  // over |x - R| < R / 2
+  std::vector<double> top(columns, -1e300);
+  for (int i = 0; i < world.size(); ++i) {
+    const double u = p.x[i] - (R - 0.5 * R);
+    if (u < 0 || u >= R) continue;
+    double up = world.radius();
+    if (world.biconvex()) {  // support height of the tablet in +y (biconvex_geometry.hpp)
+      const double c = std::fabs(body_z(world.orientation(i)).y);
+      const double rb = g.band_radius(), rc = g.cap_radius();
+      const double cos_alpha = std::sqrt(1.0 - (rb / rc) * (rb / rc));
+      up = c >= cos_alpha ? rc - g.cap_centre_offset() * c
+                          : rb * std::sqrt(1.0 - c * c) + g.band_half_thickness() * c;
+    }
+    const int k = std::min(columns - 1, static_cast<int>(u / R * columns));
+    top[k] = std::max(top[k], p.y[i] + up);
+  }
+  double sum = 0;
+  int used = 0;
+  for (double t : top)
+    if (t > -1e300) sum += t, ++used;
+  BedPacking b;
+  if (used == 0) return b;
+  const double pi = std::numbers::pi;
+  const double h = std::clamp(sum / used, -R, R);  // relative to the drum centre (y = 0)
+  const double above = R * R * std::acos(h / R) - h * std::sqrt(R * R - h * h);
+  b.measured = true;
+  b.surface_height = h;
+  b.fill_fraction = 1.0 - above / (pi * R * R);
+  const double volume = world.biconvex() ? g.volume() : pi * std::pow(cfg.diameter, 3) / 6.0;
+  b.solid_fraction = world.size() * volume / (pi * R * R * cfg.length);
+  b.bed_packing = b.solid_fraction / b.fill_fraction;
+  return b;
 }
 
 Moments moments(const std::vector<double>& v) {

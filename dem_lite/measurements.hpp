@@ -9,6 +9,10 @@
 /// Period-2 bed motion: the bed centroid's height (inertial frame, and in the drum frame) is
 /// sampled centroid_per_period times per vibration period; its Fourier amplitudes at f/2 and f give
 /// the subharmonic ratio, and its stroboscopic sequence (one value per period) an alternation index.
+///
+/// Orientation near the wall (biconvex): at every centroid sample, each tablet whose centre is
+/// within one equal-volume diameter of the wall counts as lying on a face when its symmetry axis is
+/// within kFaceAngle of the drum's radial direction through its centre (the wall normal there).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -30,6 +34,9 @@ struct CentroidSample {
   double y_drum;   // centroid height in the drum frame (m)
 };
 
+/// A biconvex tablet lies on a face when its axis is within this angle of the wall normal (rad).
+inline constexpr double kFaceAngle = 30.0 * 3.14159265358979323846 / 180.0;
+
 class Measurements {
  public:
   Measurements() = default;
@@ -45,6 +52,9 @@ class Measurements {
   std::int64_t sample_every() const { return sample_every_; }
   int lag_samples() const { return lag_samples_; }
   double lag() const { return lag_; }
+  /// Share of near-wall tablet samples lying on a face (biconvex; 0 when none were taken).
+  double face_share() const { return near_oriented_ > 0 ? double(on_face_) / near_oriented_ : 0; }
+  std::int64_t near_wall_orientation_samples() const { return near_oriented_; }
 
   void save(std::string& out) const;
   void load(const std::string& in, size_t& pos);
@@ -58,7 +68,19 @@ class Measurements {
   std::vector<std::uint8_t> near_wall_;  // same ring: within one diameter of the wall
   std::vector<OmegaSample> samples_;
   std::vector<CentroidSample> centroid_;
+  std::int64_t near_oriented_ = 0, on_face_ = 0;
 };
+
+/// The settled bed's packing: solid_fraction = N V_tablet / (pi R^2 L) (solid over drum volume);
+/// fill_fraction = area of the drum's cross-section below the free surface over pi R^2, the free
+/// surface height being the mean, over columns one bounding diameter wide in the central half of
+/// the drum (|x - R| < R / 2), of the highest tablet top in the column (the tablet's support
+/// height: centre + radius, or the biconvex support in +y); bed_packing = solid / fill.
+struct BedPacking {
+  bool measured = false;
+  double solid_fraction = 0, fill_fraction = 0, bed_packing = 0, surface_height = 0;
+};
+BedPacking bed_packing(const World& world);
 
 struct Moments {
   long n = 0;

@@ -23,10 +23,12 @@ std::int64_t Simulation::advance(std::int64_t max_steps) {
   while (k < max_steps && !done()) {
     // Run up to the next step the measurements sample (chunks do not change the result).
     const std::int64_t now = world_.step_count();
-    const std::int64_t chunk =
+    std::int64_t chunk =
         std::min({max_steps - k, total_steps_ - now, meas_.steps_to_next_sample(now)});
+    if (now < world_.settle_steps()) chunk = std::min(chunk, world_.settle_steps() - now);
     world_.advance(chunk);
     meas_.observe(world_);
+    if (world_.step_count() == world_.settle_steps() && !bed_.measured) bed_ = bed_packing(world_);
     k += chunk;
   }
   return k;
@@ -57,6 +59,9 @@ RunSummary Simulation::summarize() const {
   }
   s.restitution_check_tablet = integrate_collision(tl, cfg_.e_ref_speed).restitution;
   s.restitution_check_wall = integrate_collision(world_.wall_law(), cfg_.e_ref_speed).restitution;
+  s.bed = bed_;
+  s.face_share = meas_.face_share();
+  s.stages = world_.stage_counts();
   return s;
 }
 
@@ -66,6 +71,9 @@ std::string Simulation::checkpoint() const {
   bin::put_str(out, cfg_.physics_key());
   world_.save(out);
   meas_.save(out);
+  bin::put(out, static_cast<std::int32_t>(bed_.measured));
+  for (double v : {bed_.solid_fraction, bed_.fill_fraction, bed_.bed_packing, bed_.surface_height})
+    bin::put(out, v);
   return out;
 }
 
@@ -83,6 +91,10 @@ void Simulation::restore(const std::string& data) {
     throw std::runtime_error("checkpoint was written with other parameters: " + key);
   world_.load(data, pos);
   meas_.load(data, pos);
+  bed_.measured = bin::get<std::int32_t>(data, pos) != 0;
+  for (double* v : {&bed_.solid_fraction, &bed_.fill_fraction, &bed_.bed_packing,
+                    &bed_.surface_height})
+    *v = bin::get<double>(data, pos);
 }
 
 }  // namespace vibrocoat::dem

@@ -25,6 +25,9 @@ struct RunSummary {
   double steps_per_contact = 0;    // contact_time_at_max / dt
   bool dt_too_coarse = false;      // fewer than kMinStepsPerContact steps per contact
   double restitution_check_tablet = 0, restitution_check_wall = 0;  // calibration at v_ref
+  BedPacking bed;            // of the settled bed, when the vibration starts
+  double face_share = 0;     // biconvex: share of near-wall tablet samples lying on a face
+  StageCounts stages;        // biconvex: tablet-tablet pairs per detection stage
 };
 inline constexpr double kMinStepsPerContact = 25.0;
 
@@ -53,6 +56,7 @@ class Simulation {
   World world_;
   Measurements meas_;
   std::int64_t total_steps_ = 0;
+  BedPacking bed_;
 };
 
 }  // namespace vibrocoat::dem

@@ -6,8 +6,14 @@
 
 namespace vibrocoat::dem {
 
-/// Points = sphere centres (inertial frame, m) with point data radius, velocity, spin, id.
+/// Points = particle centres (inertial frame, m) with point data radius, velocity, spin, id and
+/// `orientation` (4 components: the unit quaternion w, x, y, z, body -> world; identity for
+/// spheres) and `axis` (the body z axis in the world frame).
 std::string snapshot_vtp(const World& world);
+/// Biconvex tablets as a surface mesh, one closed polyhedron per tablet (its surface of
+/// revolution: `segments` around the axis, two rings on each cap), cell data `id`: ParaView draws
+/// the tablets themselves. The vertices lie on the exact surface.
+std::string tablets_vtp(const World& world, int segments = 16);
 /// The wall's cross-section at the current drum pose as closed polylines at z = 0 and z = L.
 std::string wall_vtp(const World& world, int segments = 192);
 
