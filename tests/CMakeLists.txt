@@ -53,3 +53,4 @@ vibrocoat_test(test_coating
   SOURCES coating/test_ray_cast.cpp coating/test_renewal.cpp coating/test_passes.cpp
           coating/test_observer.cpp coating/test_cli_spray.cpp
   LIBS vibrocoat_coating)
+vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
