@@ -98,7 +98,14 @@ JsonObject& JsonObject::add_raw(const std::string& key, const std::string& json)
   return *this;
 }
 
-std::string JsonObject::str(int indent) const { return dump(json_, indent); }
+std::string JsonObject::str(int indent) const {
+  if (indent > 0) return dump(json_, indent);
+  // One line, keeping the `"key": value` spacing of the multi-line form (readers grep for it).
+  std::string out = "{";
+  for (const auto& [key, value] : json_.items())
+    out += (out.size() > 1 ? ", " : "") + json_escape(key) + ": " + dump(value, 0);
+  return out + "}";
+}
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   const char* env = std::getenv("VIBROCOAT_SCRIPTS");

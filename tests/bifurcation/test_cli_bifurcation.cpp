@@ -14,6 +14,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/near.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -54,16 +59,15 @@ TEST_CASE("vibrocoat bifurcation --model flat writes the contract's files and fi
   CHECK(diagram.rfind("param,value,section_phase", 0) == 0);
   const std::string branches = read(out / "branches.csv");
   CHECK(branches.rfind("branch,param,period,stable,max_abs_multiplier", 0) == 0);
-  const std::string json = read(out / "bifurcations.json");
-  CHECK(json.front() == '[');
-  const auto at = json.find("\"type\": \"period_doubling\"");
-  REQUIRE(at != std::string::npos);
-  const auto v = json.find("\"value\": ", at);
-  REQUIRE(v != std::string::npos);
-  const double value = std::strtod(json.c_str() + v + 9, nullptr);
-  CHECK(std::abs(value - std::sqrt(4 + std::numbers::pi * std::numbers::pi)) < 1e-8);
-  CHECK(json.find("\"converged\": true", at) != std::string::npos);
-  CHECK(json.find("\"method\": ", at) != std::string::npos);
+  const auto json = nlohmann::json::parse(read(out / "bifurcations.json"));
+  REQUIRE(json.is_array());
+  const auto pd = std::find_if(json.begin(), json.end(),
+                               [](const auto& p) { return p["type"] == "period_doubling"; });
+  REQUIRE(pd != json.end());
+  // The located Gamma against the closed form, to the locator's 1e-8.
+  CHECK_NEAR((*pd)["value"].get<double>(), std::sqrt(4 + std::numbers::pi * std::numbers::pi), 0.0, 1e-8);
+  CHECK((*pd)["converged"] == true);
+  CHECK(pd->contains("method"));
   fs::remove_all(out);
 }
 

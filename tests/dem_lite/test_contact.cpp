@@ -125,8 +125,14 @@ TEST_CASE("a non-rotating sphere on a tilted plate holds below atan(mu) and slid
     else {
       // Sliding: (g sin a - mu g cos a) t^2 / 2 = 1.4 mm in 0.1 s.
       const double acc = cfg.g * (std::sin(tilt) - cfg.mu_wall * std::cos(tilt));
-      // The tangential spring loads within a few contact times (~1e-4 s of the 0.1 s): 1e-2.
-      CHECK_NEAR(moved, 0.5 * acc * 0.01, 1e-2, 0.0);
+      // The Mindlin spring starts unloaded: until it reaches mu F_n the sphere oscillates on it
+      // (k_t = 8 G* sqrt(r delta), G* = G / (2 (2 - nu))) and keeps up to v* = F / sqrt(k_t m),
+      // F = m g sin(tilt), when it slips: at most v* 0.1 s of extra slide (~4e-5 m); 1e-2 rel
+      // for the rest.
+      const double shear = cfg.young / (2 * (1 + cfg.poisson)) / (2 * (2 - cfg.poisson));
+      const double kt = 8 * shear * std::sqrt(r * overlap);
+      const double v_star = cfg.mass() * cfg.g * std::sin(tilt) / std::sqrt(kt * cfg.mass());
+      CHECK_NEAR(moved, 0.5 * acc * 0.01, 1e-2, v_star * 0.1);
     }
   }
 }

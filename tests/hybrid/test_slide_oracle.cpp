@@ -97,7 +97,9 @@ TEST_SUITE("hybrid.slide_oracle") {
         const SlideEnd o = oracle_slide(prm, psi0, 2e-7L);
         CAPTURE(end.name);
         CAPTURE(o.how);
-        CHECK(end.name == (o.how == "stop" ? std::string("stop") : std::string("liftoff")));
+        // psi' = 0 is logged "stop" (rest holds) or "reverse" (it slides back): both end it.
+        if (o.how == "stop") CHECK((end.name == "stop" || end.name == "reverse"));
+        else CHECK(end.name == "liftoff");
         // The backends locate events to ~1e-12 s relative (rtol 1e-12): 1e-9 s and 1e-9 rad
         // leave room for the oracle's interpolation.
         CHECK_NEAR(end.t.seconds(T), static_cast<double>(o.t), 0.0, 1e-9);
