@@ -212,6 +212,23 @@ TEST_SUITE("hybrid.hard_cases") {
     CHECK(ev[1].mode_after == kSlide);
     CHECK(run.psi_end < 1.5);  // slides back down
   }
+
+  TEST_CASE("9. at a start where N < 0 at once (psi 1.8 rad, Fr 3, mu 0.3) slip and lift-off are "
+            "both due at t = 0: lift-off wins, the tablet leaves in flight without a slip") {
+    // N(0) = R theta'(0)^2 (1 + sin psi) + g cos psi = 0.883 (1 + 0.974) - 9.81 * 0.227 < 0.
+    const DrumTablet model(drum(0.03, 3.0, 0.3));
+    const auto& k = model.kinematics();
+    const double rate = k.eps() * k.omega();
+    REQUIRE(0.1 * rate * rate * (1 + std::sin(1.8)) + 9.81 * std::cos(1.8) < 0);
+    TightCvode backend;
+    const auto run = run_tablet(model, backend, 1.8, 0.05);
+    const auto& ev = run.trajectory.events;
+    REQUIRE(ev.size() >= 2);
+    CHECK(ev[1].t.seconds(model.period()) == 0.0);
+    CHECK(ev[1].mode_after == kFlight);
+    for (const auto& e : ev)
+      if (e.t.seconds(model.period()) == 0.0) CHECK(e.name != "slip");
+  }
 }
 
 namespace {
