@@ -20,8 +20,8 @@ constexpr std::uint64_t kBootstrapSeed = 20261215;
 
 coating::SprayConfig spray_config(const ParamSet& p) {
   coating::SprayConfig s;
-  s.method = p.text("spray_method") == "zone" ? coating::SprayMethod::Zone
-                                              : coating::SprayMethod::Rays;
+  s.method =
+      p.text("spray_method") == "zone" ? coating::SprayMethod::Zone : coating::SprayMethod::Rays;
   s.nozzle = {p.real("spray_x"), p.real("spray_y"), p.has("spray_z") ? p.real("spray_z") : -1.0};
   s.direction = {p.real("spray_dir_x"), p.real("spray_dir_y"), p.real("spray_dir_z")};
   s.cone_angle = p.real("spray_cone_angle");
@@ -185,11 +185,12 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
            "CoV = sqrt(mu_C / t) sqrt((sigma_T / mu_T)^2 + (sigma_C / mu_C)^2) (Mann; Eq. 2), "
            "and with the per-pass mass for T (Eq. 1); assumes i.i.d. passes independent of the "
            "cycle and many passes per tablet")
-      .add("ci_method", fmt::format("95 % percentile bootstrap over tablets, {} resamples",
-                                    kBootstrap))
+      .add("ci_method",
+           fmt::format("95 % percentile bootstrap over tablets, {} resamples", kBootstrap))
       .add_raw("extrapolation", prod.str(0))
       .add("ray_cast_seconds", obs.cast_seconds())
-      .add("ray_cast_share_of_wall_time", wall_seconds > 0 ? obs.cast_seconds() / wall_seconds : NAN);
+      .add("ray_cast_share_of_wall_time",
+           wall_seconds > 0 ? obs.cast_seconds() / wall_seconds : NAN);
   write_file_atomic(dir / "coating_summary.json", j.str() + "\n");
   std::cout << fmt::format(
       "coating: {:.3g} s, CoV_inter direct {:.3g} [{:.3g}, {:.3g}], renewal {:.3g} [{:.3g}, "

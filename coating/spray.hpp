@@ -39,7 +39,7 @@ struct SprayConfig {
   int rays = 2000;                 // rays per interval
   double interval = 2e-3;          // s of coating time between evaluations
   double start = 0.5;              // vibration time at which the spray opens (s)
-  double gap = 0.1;                // hysteresis (> a vibration period at Fr >= 2): a pass ends after this long unexposed (s)
+  double gap = 0.1;                // a pass ends after this long unexposed (s); > 1 period at Fr 2
   double zone_bottom = -0.03;      // zone method: lower face of the zone (drum frame y, m)
   std::uint64_t seed = 1;          // ray sampling seed
   double production_time = 3600;   // coating time of the extrapolation (s)

@@ -2,14 +2,14 @@
 // checkpoint writes the same coating.csv as an uninterrupted one, and bad spray keys exit 2 naming
 // the flag, the value and the range.
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace {
 
@@ -54,50 +54,52 @@ const std::string kSmall =
 }  // namespace
 
 TEST_SUITE("coating cli") {
-
-TEST_CASE("dem --spray writes the coating files; resuming from a checkpoint gives the same masses") {
-  if (!std::getenv("VIBROCOAT_BIN")) {
-    MESSAGE("VIBROCOAT_BIN not set; CLI check skipped");
-    return;
+  TEST_CASE(
+      "dem --spray writes the coating files; resuming from a checkpoint gives the same masses") {
+    if (!std::getenv("VIBROCOAT_BIN")) {
+      MESSAGE("VIBROCOAT_BIN not set; CLI check skipped");
+      return;
+    }
+    const fs::path a = scratch() / "full", b = scratch() / "split";
+    fs::remove_all(a);
+    fs::remove_all(b);
+    REQUIRE(run(kSmall + " --t-end 0.03 --out " + a.string()).status == 0);
+    for (const char* f : {"coating.csv", "passes.csv", "coating_summary.json", "cov_vs_time.csv"})
+      CHECK(fs::exists(a / f));
+    const std::string summary = slurp(a / "coating_summary.json");
+    for (const char* k :
+         {"\"sprayed_mass\"", "\"deposited_mass\"", "\"missed_mass\"", "\"cov_inter_direct\"",
+          "\"cov_inter_renewal\"", "\"interval\"", "\"ray_count\": 300"})
+      CHECK_MESSAGE(summary.find(k) != std::string::npos, k);
+    // Half the run, then --resume to the end: the final coating state is the same bit for bit.
+    REQUIRE(run(kSmall + " --t-end 0.015 --out " + b.string()).status == 0);
+    REQUIRE(run(kSmall + " --t-end 0.03 --resume --out " + b.string()).status == 0);
+    CHECK(slurp(b / "coating.csv") == slurp(a / "coating.csv"));
+    CHECK(slurp(b / "passes.csv") == slurp(a / "passes.csv"));
+    // A coating checkpoint does not resume without the spray.
+    const Result r =
+        run("dem --particles 60 --settle 0.02 --skip 0 --threads 1 --t-end 0.03 "
+            "--no-plot --quiet --resume --out " +
+            b.string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("cannot resume") != std::string::npos);
   }
-  const fs::path a = scratch() / "full", b = scratch() / "split";
-  fs::remove_all(a);
-  fs::remove_all(b);
-  REQUIRE(run(kSmall + " --t-end 0.03 --out " + a.string()).status == 0);
-  for (const char* f : {"coating.csv", "passes.csv", "coating_summary.json", "cov_vs_time.csv"})
-    CHECK(fs::exists(a / f));
-  const std::string summary = slurp(a / "coating_summary.json");
-  for (const char* k : {"\"sprayed_mass\"", "\"deposited_mass\"", "\"missed_mass\"",
-                        "\"cov_inter_direct\"", "\"cov_inter_renewal\"", "\"interval\"",
-                        "\"ray_count\": 300"})
-    CHECK_MESSAGE(summary.find(k) != std::string::npos, k);
-  // Half the run, then --resume to the end: the final coating state is the same bit for bit.
-  REQUIRE(run(kSmall + " --t-end 0.015 --out " + b.string()).status == 0);
-  REQUIRE(run(kSmall + " --t-end 0.03 --resume --out " + b.string()).status == 0);
-  CHECK(slurp(b / "coating.csv") == slurp(a / "coating.csv"));
-  CHECK(slurp(b / "passes.csv") == slurp(a / "passes.csv"));
-  // A coating checkpoint does not resume without the spray.
-  const Result r = run("dem --particles 60 --settle 0.02 --skip 0 --threads 1 --t-end 0.03 "
-                       "--no-plot --quiet --resume --out " + b.string());
-  CHECK(r.status == 2);
-  CHECK(r.err.find("cannot resume") != std::string::npos);
-}
 
-TEST_CASE("bad spray keys exit 2 naming the flag, the value and the allowed range") {
-  if (!std::getenv("VIBROCOAT_BIN")) return;
-  const fs::path out = scratch() / "bad";
-  const std::string base = "dem --spray --particles 60 --settle 0.02 --skip 0 --t-end 0.01 --quiet";
-  Result r = run(base + " --spray-rays 0 --out " + out.string());
-  CHECK(r.status == 2);
-  CHECK(r.err.find("spray_rays") != std::string::npos);
-  r = run(base + " --spray-y 0.2 --out " + out.string());  // outside the drum
-  CHECK(r.status == 2);
-  CHECK(r.err.find("--spray-y") != std::string::npos);
-  CHECK(r.err.find("inside the drum") != std::string::npos);
-  r = run(base + " --spray-cone-angle 180 --out " + out.string());
-  CHECK(r.status == 2);
-  CHECK(r.err.find("spray_cone_angle") != std::string::npos);
-  CHECK(!fs::exists(out / "coating.csv"));
-}
-
+  TEST_CASE("bad spray keys exit 2 naming the flag, the value and the allowed range") {
+    if (!std::getenv("VIBROCOAT_BIN")) return;
+    const fs::path out = scratch() / "bad";
+    const std::string base =
+        "dem --spray --particles 60 --settle 0.02 --skip 0 --t-end 0.01 --quiet";
+    Result r = run(base + " --spray-rays 0 --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("spray_rays") != std::string::npos);
+    r = run(base + " --spray-y 0.2 --out " + out.string());  // outside the drum
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--spray-y") != std::string::npos);
+    CHECK(r.err.find("inside the drum") != std::string::npos);
+    r = run(base + " --spray-cone-angle 180 --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("spray_cone_angle") != std::string::npos);
+    CHECK(!fs::exists(out / "coating.csv"));
+  }
 }

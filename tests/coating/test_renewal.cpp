@@ -40,60 +40,62 @@ Process simulate(int tablets, double t, C cycle, T residence, std::uint64_t seed
 }  // namespace
 
 TEST_SUITE("coating renewal") {
+  TEST_CASE("Eq. 1 predicts the Monte-Carlo CoV of a renewal-reward process (gamma, lognormal)") {
+    // 4000 tablets: the sampling error of a CoV estimate is ~CoV / sqrt(2 n) = 1.1 %; the
+    // asymptotic formula's own error is O(mu_C / t) = 0.5 %: 5 % covers both with margin.
+    const int n = 4000;
+    const double t = 400;
+    double mu_c, sd_c, mu_r, sd_r;
+    Process p;
+    SUBCASE("gamma cycles (k 4, scale 0.5), lognormal residence (0, 0.5)") {
+      mu_c = 2.0, sd_c = 1.0;
+      mu_r = std::exp(0.125), sd_r = mu_r * std::sqrt(std::exp(0.25) - 1);
+      std::gamma_distribution<double> c(4.0, 0.5);
+      std::lognormal_distribution<double> r(0.0, 0.5);
+      p = simulate(
+          n, t, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 1);
+    }
+    SUBCASE("lognormal cycles (0.5, 0.8), gamma residence (k 2, scale 0.1)") {
+      mu_c = std::exp(0.5 + 0.32), sd_c = mu_c * std::sqrt(std::exp(0.64) - 1);
+      mu_r = 0.2, sd_r = std::sqrt(2.0) * 0.1;
+      std::lognormal_distribution<double> c(0.5, 0.8);
+      std::gamma_distribution<double> r(2.0, 0.1);
+      p = simulate(
+          n, t, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 2);
+    }
+    const double predicted = renewal_cov(mu_c, sd_c, mu_r, sd_r, t);
+    CHECK_NEAR(cov(p.mass), predicted, 0.05, 0);
+    // The estimator from the passes recovers the moments: ~1e6 passes give sub-percent sampling
+    // errors, and dropping the cycle that straddles t (longer than average: the inspection paradox)
+    // biases sigma_C low by O(1 / cycles per tablet) ~ 1 %: 2 %. Its bootstrap interval brackets it
+    // and is a few percent wide (the sampling error alone, not that bias).
+    const Estimate e = cov_renewal(p.passes, n, t, false, 200, 5);
+    CHECK_NEAR(e.value, predicted, 0.02, 0);
+    CHECK(e.lo < e.value);
+    CHECK(e.hi > e.value);
+    CHECK(e.hi - e.lo < 0.1 * predicted);
+    const Estimate d = cov_direct(p.mass, 200, 6);
+    CHECK(d.lo < d.value);
+    CHECK(d.hi > d.value);
+  }
 
-TEST_CASE("Eq. 1 predicts the Monte-Carlo CoV of a renewal-reward process (gamma, lognormal)") {
-  // 4000 tablets: the sampling error of a CoV estimate is ~CoV / sqrt(2 n) = 1.1 %; the
-  // asymptotic formula's own error is O(mu_C / t) = 0.5 %: 5 % covers both with margin.
-  const int n = 4000;
-  const double t = 400;
-  double mu_c, sd_c, mu_r, sd_r;
-  Process p;
-  SUBCASE("gamma cycles (k 4, scale 0.5), lognormal residence (0, 0.5)") {
-    mu_c = 2.0, sd_c = 1.0;
-    mu_r = std::exp(0.125), sd_r = mu_r * std::sqrt(std::exp(0.25) - 1);
+  TEST_CASE("CoV falls as t^(-1/2): the Monte-Carlo CoV at 4 t is half that at t") {
+    // Same process at t = 100 and t = 400 (independent draws): the ratio's sampling error is ~1.6 %
+    // per CoV, the finite-t correction O(mu_C / t) ~ 2 % at t = 100: 6 %.
     std::gamma_distribution<double> c(4.0, 0.5);
     std::lognormal_distribution<double> r(0.0, 0.5);
-    p = simulate(n, t, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 1);
+    const Process a = simulate(
+        4000, 100, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 3);
+    const Process b = simulate(
+        4000, 400, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 4);
+    CHECK_NEAR(cov(b.mass) / cov(a.mass), 0.5, 0.06, 0);
   }
-  SUBCASE("lognormal cycles (0.5, 0.8), gamma residence (k 2, scale 0.1)") {
-    mu_c = std::exp(0.5 + 0.32), sd_c = mu_c * std::sqrt(std::exp(0.64) - 1);
-    mu_r = 0.2, sd_r = std::sqrt(2.0) * 0.1;
-    std::lognormal_distribution<double> c(0.5, 0.8);
-    std::gamma_distribution<double> r(2.0, 0.1);
-    p = simulate(n, t, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 2);
+
+  TEST_CASE("moments and the direct CoV of a hand-computed sample") {
+    // {1, 2, 3, 4}: mean 2.5, sample std sqrt(5/3), CoV sqrt(5/3)/2.5 (exact up to round-off).
+    const Moments m = moments({1, 2, 3, 4});
+    CHECK_NEAR(m.mean, 2.5, 1e-15, 0);
+    CHECK_NEAR(m.std, std::sqrt(5.0 / 3.0), 1e-15, 0);
+    CHECK_NEAR(cov({1, 2, 3, 4}), std::sqrt(5.0 / 3.0) / 2.5, 1e-15, 0);
   }
-  const double predicted = renewal_cov(mu_c, sd_c, mu_r, sd_r, t);
-  CHECK_NEAR(cov(p.mass), predicted, 0.05, 0);
-  // The estimator from the passes recovers the moments: ~1e6 passes give sub-percent sampling
-  // errors, and dropping the cycle that straddles t (longer than average: the inspection paradox)
-  // biases sigma_C low by O(1 / cycles per tablet) ~ 1 %: 2 %. Its bootstrap interval brackets it
-  // and is a few percent wide (the sampling error alone, not that bias).
-  const Estimate e = cov_renewal(p.passes, n, t, false, 200, 5);
-  CHECK_NEAR(e.value, predicted, 0.02, 0);
-  CHECK(e.lo < e.value);
-  CHECK(e.hi > e.value);
-  CHECK(e.hi - e.lo < 0.1 * predicted);
-  const Estimate d = cov_direct(p.mass, 200, 6);
-  CHECK(d.lo < d.value);
-  CHECK(d.hi > d.value);
-}
-
-TEST_CASE("CoV falls as t^(-1/2): the Monte-Carlo CoV at 4 t is half that at t") {
-  // Same process at t = 100 and t = 400 (independent draws): the ratio's sampling error is ~1.6 %
-  // per CoV, the finite-t correction O(mu_C / t) ~ 2 % at t = 100: 6 %.
-  std::gamma_distribution<double> c(4.0, 0.5);
-  std::lognormal_distribution<double> r(0.0, 0.5);
-  const Process a = simulate(4000, 100, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 3);
-  const Process b = simulate(4000, 400, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 4);
-  CHECK_NEAR(cov(b.mass) / cov(a.mass), 0.5, 0.06, 0);
-}
-
-TEST_CASE("moments and the direct CoV of a hand-computed sample") {
-  // {1, 2, 3, 4}: mean 2.5, sample std sqrt(5/3), CoV sqrt(5/3)/2.5 (exact up to round-off).
-  const Moments m = moments({1, 2, 3, 4});
-  CHECK_NEAR(m.mean, 2.5, 1e-15, 0);
-  CHECK_NEAR(m.std, std::sqrt(5.0 / 3.0), 1e-15, 0);
-  CHECK_NEAR(cov({1, 2, 3, 4}), std::sqrt(5.0 / 3.0) / 2.5, 1e-15, 0);
-}
-
 }
