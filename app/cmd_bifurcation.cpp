@@ -4,7 +4,8 @@
 //
 // Keys besides the single-tablet model's (flags alike, '_' -> '-'):
 //   model          drum | flat          the rocking drum, or its flat-wall limit (Gamma = Fr)
-//   param          Fr | a-over-R | mu   the parameter varied (mu: not implemented in this version)
+//   param          Fr | a-over-R | mu   the parameter varied (mu: drum only, from/to give its
+//                  range, default 0.1 to 2; the map is then the finite-mu one in (phase, dpsi/dt))
 //   from, to       range of param       default 1, 8 for Fr; 0.005, 0.08 for a-over-R
 //   section        strobe | liftoff | impact | frozen   (default frozen for drum, liftoff for
 //                  flat; flat: frozen = liftoff; drum: liftoff and impact are recorded along the
@@ -27,6 +28,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -86,38 +88,82 @@ struct Setup {
   std::string method;
 };
 
+bool differs_from_default(const ParamSet& p, const std::string& key) {
+  const ParamSpec& spec = p.spec(key);
+  switch (spec.kind) {
+    case ParamKind::Real:
+    case ParamKind::RealOrInf:
+      return p.real(key) != (spec.default_text == "inf" ? std::numeric_limits<double>::infinity()
+                                                        : std::stod(spec.default_text));
+    case ParamKind::Integer: return p.integer(key) != std::stol(spec.default_text);
+    case ParamKind::Flag: return p.flag(key);
+    default: return p.text(key) != spec.default_text;
+  }
+}
+
+/// A key the chosen model, section or rule does not use is an input error (exit 2), never
+/// silently ignored: its value would otherwise be recorded in summary.json beside results that
+/// did not use it.
+void reject_if_set(const ParamSet& p, const std::string& key, const std::string& why) {
+  if (!differs_from_default(p, key)) return;
+  std::string value;
+  for (const auto& [k, v] : p.as_text())
+    if (k == key) value = v;
+  throw InputError(fmt::format("{}: key '{}': value '{}' is not used {} (allowed: its default "
+                               "{})",
+                               p.origin(key), key, value, why, p.spec(key).default_text));
+}
+
+void check_used_keys(const ParamSet& p, const Setup& s) {
+  if (s.model == "flat") {
+    if (s.param != "Fr")
+      throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
+                                   "(allowed: Fr; the flat-wall limit has no a/R)",
+                                   p.origin("param"), s.param));
+    // The flat-wall map is the dimensionless inelastic ball on a plate (Gamma = Fr).
+    const std::string why = "by model flat (the dimensionless e = 0 ball on a plate, Gamma = Fr)";
+    for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "restitution", "R", "g",
+                            "capture_speed", "psi_star", "boundary_from", "boundary_to"})
+      reject_if_set(p, key, why);
+    if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");
+    return;
+  }
+  if (s.param == "mu") reject_if_set(p, "mu", "with param mu (from and to give its range)");
+  const std::string why = "by model drum in this version (its frozen-position map is the e = 0 "
+                          "lift-off map)";
+  if (s.tablet.restitution != 0)
+    throw InputError(fmt::format("{}: key 'restitution': value '{}' is not allowed with model "
+                                 "drum in this version (allowed: 0; the e > 0 impact section is "
+                                 "not implemented)",
+                                 p.origin("restitution"), s.tablet.restitution));
+  reject_if_set(p, "capture_speed", why);
+  if (!std::isinf(s.tablet.mu) || s.param == "mu")
+    reject_if_set(p, "mu_inf_impact", "with a finite mu (the rule is for mu = inf)");
+  if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");
+}
+
 Setup make_setup(const ParamSet& p) {
   Setup s;
   s.model = p.text("model");
   s.param = p.text("param");
   s.tablet = tablet_params(p);
   s.section = p.has("section") ? p.text("section") : (s.model == "drum" ? "frozen" : "liftoff");
-  if (s.param == "mu")
-    throw std::runtime_error(
-        "param mu: the finite-mu frozen-position map (state: phase and tangential velocity) is "
-        "not implemented in this version; use --param Fr or a-over-R");
-  if (s.model == "flat" && s.param != "Fr")
-    throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
-                                 "(allowed: Fr; the flat-wall limit has no a/R)",
-                                 p.origin("param"), s.param));
-  if (s.model == "drum" && (!std::isinf(s.tablet.mu) ||
-                            s.tablet.mu_inf_impact != hybrid::models::MuInfImpact::Stick ||
-                            s.tablet.restitution != 0))
-    throw std::runtime_error(
-        "the drum's frozen-position map is implemented for mu = inf, mu_inf_impact = stick and "
-        "restitution = 0 (a 1-D map of the lift-off phase); other settings are not implemented "
-        "in this version");
-  const bool fr = s.param == "Fr";
-  s.param_name = fr ? "Fr" : "a_over_R";
-  s.from = p.has("from") ? p.real("from") : (fr ? 1.0 : 0.005);
-  s.to = p.has("to") ? p.real("to") : (fr ? 8.0 : 0.08);
+  check_used_keys(p, s);
+  const bool fr = s.param == "Fr", mu = s.param == "mu";
+  s.param_name = fr ? "Fr" : mu ? "mu" : "a_over_R";
+  s.from = p.has("from") ? p.real("from") : (fr ? 1.0 : mu ? 0.1 : 0.005);
+  s.to = p.has("to") ? p.real("to") : (fr ? 8.0 : mu ? 2.0 : 0.08);
   const double lo = std::min(s.from, s.to), hi = std::max(s.from, s.to);
   if (fr && (lo <= 0 || hi > 100))
     throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
                                  "0 < X <= 100 for Fr)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
-  if (!fr && (lo <= 0 || hi >= 0.5))
+  if (mu && (lo <= 0 || hi > 1e3))
+    throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
+                                 "0 < X <= 1000 for mu)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
+  if (!fr && !mu && (lo <= 0 || hi >= 0.5))
     throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
                                  "0 < X < 0.5 for a-over-R)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
+  if (mu) s.tablet.mu = s.from;  // the map's base; each value of the range replaces it
   bif::DrumMapOptions dm;
   dm.psi_star = p.real("psi_star");
   const double strobe = p.real("strobe_phase");
@@ -129,7 +175,8 @@ Setup make_setup(const ParamSet& p) {
     };
   } else {
     const auto tablet = s.tablet;
-    const auto which = fr ? bif::DrumParameter::Fr : bif::DrumParameter::AOverR;
+    const auto which = fr ? bif::DrumParameter::Fr
+                          : mu ? bif::DrumParameter::Mu : bif::DrumParameter::AOverR;
     s.factory = [tablet, which, dm] {
       return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(tablet, which, dm));
     };
@@ -151,7 +198,7 @@ bif::SectionKind section_kind(const std::string& section) {
 
 /// Forcing period (s) at a parameter value, for omega_B = drift / (cycles T).
 double period_at(const Setup& s, double lambda) {
-  const double a_over_r = s.param_name == "Fr" ? s.tablet.a_over_R : lambda;
+  const double a_over_r = s.param_name == "a_over_R" ? lambda : s.tablet.a_over_R;
   const double fr = s.param_name == "Fr" ? lambda : s.tablet.Fr;
   return 2 * kPi / std::sqrt(fr * s.tablet.g / (a_over_r * s.tablet.R));
 }
@@ -181,7 +228,7 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
   std::ostringstream out;
   out << "branch,param,period,stable,max_abs_multiplier,param_name,orbit_point,phase,"
          "multiplier_re,multiplier_im,test_pd,test_fold,signature,cycles,drift,omega_B,"
-         "unstable_multipliers\n";
+         "unstable_multipliers,dpsi_dt\n";
   for (const auto& b : r.branches) {
     for (const auto& pt : b.points) {
       std::vector<bif::Vec> orbit;
@@ -196,11 +243,11 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
       int unstable = 0;  // cross-check of `stable` (STYLE.md): multipliers outside the circle
       for (const auto& z : pt.multipliers) unstable += std::abs(z) > 1.0;
       for (size_t k = 0; k < orbit.size(); ++k)
-        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{}\n",
+        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{:.12g}\n",
                            b.id, pt.lambda, b.period, pt.stable ? 1 : 0, bif::max_abs(pt.multipliers),
                            s.param_name, k, bif::wrap_2pi(orbit[k][0]), m.real(), m.imag(),
                            pt.test_pd, pt.test_fold, pt.signature, pt.cycles, pt.drift, omega_b,
-                           unstable);
+                           unstable, orbit[k].size() > 1 ? orbit[k][1] : 0.0);
     }
   }
   return out.str();
@@ -213,7 +260,7 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("value", sp.lambda);
   o.add("a_over_R", s.param_name == "a_over_R" ? sp.lambda : s.tablet.a_over_R);
   o.add("Fr", s.param_name == "Fr" ? sp.lambda : s.tablet.Fr);
-  o.add("mu", s.tablet.mu);
+  o.add("mu", s.param_name == "mu" ? sp.lambda : s.tablet.mu);
   o.add("multiplier", sp.multiplier.real());
   o.add("multiplier_imag", sp.multiplier.imag());
   o.add_raw("bracket", fmt::format("[{}, {}]", json_number(sp.lambda_lo), json_number(sp.lambda_hi)));
@@ -247,7 +294,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   o.max_period = static_cast<int>(params.integer("max_period"));
   o.max_switch_period = static_cast<int>(params.integer("max_switch_period"));
   o.threads = static_cast<int>(params.integer("threads"));
-  o.x0 = bif::Vec::Constant(1, 0.5);
+  o.x0 = bif::Vec::Zero(s.factory()->dimension());
+  o.x0[0] = 0.5;  // phase; a finite-mu start at u = 0 (relative rest)
   o.continuation.ds = params.real("ds");
   o.continuation.ds_max = params.real("ds_max");
   o.continuation.locate_tol = params.real("locate_tol");

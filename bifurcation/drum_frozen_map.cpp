@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <stdexcept>
 #include <numbers>
+#include <stdexcept>
 
 #include "bifurcation/shooting.hpp"
 #include "hybrid/analytic_backend.hpp"
 #include "hybrid/simulator.hpp"
+#include "hybrid/variational.hpp"
 
 namespace vibrocoat::bifurcation {
 
@@ -16,12 +17,34 @@ using hybrid::models::DrumTablet;
 using hybrid::models::DrumTabletParams;
 using hybrid::models::Vec2;
 
+namespace {
+
+bool keeps_tangential_speed(const DrumTabletParams& p) {
+  return !std::isinf(p.mu) || p.mu_inf_impact == hybrid::models::MuInfImpact::Limit;
+}
+
+char event_letter(const std::string& name) {
+  if (name == "impact") return 'I';
+  if (name == "slip") return 'P';
+  if (name == "reverse") return 'V';
+  if (name == "stick") return 'S';
+  if (name == "liftoff") return 'L';
+  if (name == "relaunch") return 'R';
+  return '?';
+}
+
+bool is_liftoff(const hybrid::EventRecord& e) { return e.name == "liftoff" || e.name == "relaunch"; }
+
+}  // namespace
+
 DrumFrozenMap::DrumFrozenMap(const DrumTabletParams& base, DrumParameter parameter,
                              const DrumMapOptions& options)
     : base_(base), parameter_(parameter), options_(options) {
-  if (!std::isinf(base.mu) || base.mu_inf_impact != hybrid::models::MuInfImpact::Stick)
-    throw std::invalid_argument(
-        "the frozen-position map is implemented for mu = inf with the stick rule (1-D state)");
+  if (base.restitution != 0)
+    throw std::invalid_argument("the frozen-position map is the e = 0 one (lift-off section)");
+  if (parameter == DrumParameter::Mu && std::isinf(base.mu))
+    throw std::invalid_argument("continuation in mu starts from a finite mu");
+  dimension_ = keeps_tangential_speed(base) ? 2 : 1;
   hybrid::CvodeOptions ode;
   ode.rtol = options.rtol;
   ode.atol = options.atol;
@@ -31,21 +54,34 @@ DrumFrozenMap::DrumFrozenMap(const DrumTabletParams& base, DrumParameter paramet
 DrumFrozenMap::~DrumFrozenMap() = default;
 
 std::string DrumFrozenMap::parameter_name() const {
-  return parameter_ == DrumParameter::Fr ? "Fr" : "a_over_R";
+  switch (parameter_) {
+    case DrumParameter::Fr: return "Fr";
+    case DrumParameter::AOverR: return "a_over_R";
+    case DrumParameter::Mu: return "mu";
+  }
+  return "";
 }
 
 std::string DrumFrozenMap::description() const {
+  const std::string rule =
+      std::isinf(base_.mu) ? (dimension_ == 1 ? "mu = inf, stick" : "mu = inf, limit")
+                           : (parameter_ == DrumParameter::Mu ? std::string("finite mu")
+                                                              : fmt::format("mu = {}", base_.mu));
   return fmt::format(
-      "drum frozen-position map at psi* = {} rad (mu = inf, stick), hybrid::Simulator with the "
-      "{} backend; dP/dphase analytic (implicit function theorem at the lift-off, impact and "
-      "lift-off events); dP/d{} central difference, relative step {}",
-      options_.psi_star, backend_->name(), parameter_name(), kParamDifferenceStep);
+      "drum frozen-position map at psi* = {} rad ({}, e = 0; state: {}), hybrid::Simulator with "
+      "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "
+      "model's Jacobians (hybrid/variational: variational equations rtol 1e-11, reset and "
+      "flight-guard Jacobians by fourth-order differences, relative step 2e-4); dP/d{} central "
+      "difference, relative step {}",
+      options_.psi_star, rule, dimension_ == 1 ? "lift-off phase" : "lift-off phase, dpsi/dt",
+      backend_->name(), options_.rtol, options_.atol, parameter_name(), kParamDifferenceStep);
 }
 
 DrumTabletParams DrumFrozenMap::params_at(double lambda) const {
   DrumTabletParams p = base_;
   if (parameter_ == DrumParameter::Fr) p.Fr = lambda;
-  else p.a_over_R = lambda;
+  else if (parameter_ == DrumParameter::AOverR) p.a_over_R = lambda;
+  else p.mu = lambda;
   return p;
 }
 
@@ -57,80 +93,99 @@ const DrumTablet& DrumFrozenMap::model_at(double lambda) const {
   return *model_;
 }
 
-namespace {
-
-double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-
-}  // namespace
-
 MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& request) const {
   using namespace hybrid;
   if (!(lambda > 0)) throw MapError(fmt::format("drum map: {} = {} <= 0", parameter_name(), lambda));
   const DrumTablet& model = model_at(lambda);
   const auto& kin = model.kinematics();
   const double T = kin.period(), omega = kin.omega();
-  const double phi = x[0];
-  const double phase0 = wrap_2pi(phi);
+  const double phase0 = wrap_2pi(x[0]);
+  const double u = dimension_ == 2 ? x[1] : 0.0;
   const TimePoint start{0, phase0 / omega};
   const TimePoint t_end{static_cast<std::int64_t>(options_.max_cycles) + 1, 0.0};
-  bool seen_impact = false;
+  const double psi_star = options_.psi_star;
+
+  // The start as the model admits it: placed sliding at u (an immediate relaunch where the wall
+  // cannot push), or at rest where it can.
+  const bool at_rest = u == 0 && kin.normal_rest(start.tau, psi_star) >= 0;
+  Vec xs, ps;
+  Mat d_start;  // d y0 / d (phi, u), y0 = (t, x, p)
+  if (at_rest) {
+    ps = DrumTablet::rest_constants(psi_star);
+    d_start = Mat::Zero(2, dimension_);
+  } else {
+    xs = Vec(2);
+    xs << psi_star, u;
+    ps = Vec(2);
+    ps << (u < 0 ? -1.0 : 1.0), 0.0;
+    d_start = Mat::Zero(5, dimension_);
+    if (dimension_ == 2) d_start(2, 1) = 1.0;
+  }
+  d_start(0, 0) = 1.0 / omega;
+
+  bool departed = false, seen_impact = false;
   StopPredicate stop = [&](const EventRecord& e) {
-    if (e.name == "impact") seen_impact = true;
-    else if (seen_impact && (e.name == "liftoff" || e.name == "relaunch")) return true;
+    if (!departed) departed = is_liftoff(e);
+    else if (e.name == "impact") seen_impact = true;
+    else if (seen_impact && is_liftoff(e)) return true;
     return false;
   };
   SimulatorOptions so;
   so.keep_states = true;
   Simulator sim(model, *backend_, so);
-  // Inside the lift-off window (N < 0) the tablet leaves at once with the wall's velocity. The
-  // flight state is made by the model itself, through the lift-off reset of its slide mode at
-  // zero sliding speed (x = {psi, 0}, p = {s, free = 0}: launch with zero relative velocity);
-  // the rest mode's admission would instead apply the tau^3 test of a grazing lift-off (N = 0)
-  // to this N < 0 start and slide.
-  const double psi_star = options_.psi_star;
-  const bool immediate = kin.normal_rest(start.tau, psi_star) < 0;
   Trajectory tr;
   try {
-    if (immediate) {
-      Vec xs(2), ps(2);
-      xs << psi_star, 0.0;
-      ps << 1.0, 0.0;
-      const hybrid::Transition launch = model.reset(models::kSlide, 0, start.tau, xs, ps);
-      if (launch.mode != models::kFlight || launch.events.empty() ||
-          launch.events.back().name != "liftoff")
-        throw std::logic_error("DrumFrozenMap: the slide mode's lift-off reset did not launch");
-      tr = sim.run(models::kFlight, launch.x, launch.p, start, t_end, stop);
-    } else {
-      tr = sim.run(models::kRest, Vec(), DrumTablet::rest_constants(psi_star), start, t_end,
-                   stop);
-    }
+    tr = sim.run(at_rest ? models::kRest : models::kSlide, xs, ps, start, t_end, stop);
   } catch (const NumericalError& e) {
     throw MapError(fmt::format("drum map at {} = {}, phase {}: {}", parameter_name(), lambda,
                                phase0, e.what()));
   }
-  const EventRecord* launch = immediate ? &tr.events.front() : nullptr;  // "start"
+  const EventRecord* launch = nullptr;
   const EventRecord* impact = nullptr;
-  const EventRecord* last = nullptr;
+  std::size_t last = 0;
   bool ambiguous = false;
-  for (const auto& e : tr.events) {
+  std::string letters;
+  for (std::size_t i = 0; i < tr.events.size(); ++i) {
+    const EventRecord& e = tr.events[i];
     ambiguous = ambiguous || e.ambiguous;
-    if (!launch && e.name == "liftoff") launch = &e;
-    else if (launch && !impact && e.name == "impact") impact = &e;
-    else if (impact && (e.name == "liftoff" || e.name == "relaunch")) last = &e;
+    if (!launch) {
+      if (is_liftoff(e)) launch = &e;
+      continue;
+    }
+    if (e.name != "end") letters += event_letter(e.name);
+    if (!impact && e.name == "impact") impact = &e;
+    else if (impact && is_liftoff(e)) {
+      last = i;
+      break;
+    }
   }
-  if (!launch || !impact || !last)
+  if (!launch || !impact || last == 0)
     throw MapError(fmt::format("drum map at {} = {}, phase {}: no lift-off, impact and lift-off "
                                "within {} cycles",
                                parameter_name(), lambda, phase0, options_.max_cycles));
-  const bool relaunched = last->name == "relaunch";
-  const double psi1 =
-      model.position(last->mode_after, last->t.tau, last->x_after, last->p_after).psi;
-  const double t0 = launch->t.seconds(T), t1 = impact->t.seconds(T), t2 = last->t.seconds(T);
+  const EventRecord& end = tr.events[last];
+  const double psi1 = model.position(end.mode_after, end.t.tau, end.x_after, end.p_after).psi;
+  const double t0 = launch->t.seconds(T), t1 = impact->t.seconds(T), t2 = end.t.seconds(T);
+  // The launched flight's relative tangential angular speed (the projection's second component).
+  auto launch_speed = [&](const Vec& y) {
+    const double t = y[0];
+    const Vec xf = y.segment(1, 5), pf = y.tail(7);
+    const Vec2 v = model.relative_velocity(models::kFlight, t, xf, pf);
+    const double psi = pf[1];
+    return dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
+  };
+  const Vec y_end = extended_state(end.t.tau, end.x_after, end.p_after);
   MapStep s;
-  s.x = Vec::Constant(1, wrap_2pi(omega * last->t.tau));
+  s.x = Vec(dimension_);
+  s.x[0] = wrap_2pi(omega * end.t.tau);
+  if (dimension_ == 2) s.x[1] = launch_speed(y_end);
   s.cycles = (t2 - start.seconds(T)) / T;
-  s.drift = psi1 - options_.psi_star;
-  s.signature = std::string("F") + (relaunched ? "R" : "S") + (ambiguous ? "A" : "");
+  s.drift = psi1 - psi_star;
+  if (dimension_ == 1) {
+    s.signature = std::string("F") + (end.name == "relaunch" ? "R" : "S") + (ambiguous ? "A" : "");
+  } else {
+    s.signature = letters + (ambiguous ? "A" : "");
+  }
   if (request.records) {
     s.records.push_back({SectionKind::Liftoff, wrap_2pi(omega * launch->t.tau), s.drift});
     s.records.push_back({SectionKind::Impact, wrap_2pi(omega * impact->t.tau), s.drift});
@@ -138,48 +193,41 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
     const double phase_s = wrap_2pi(options_.strobe_phase);
     double ts = (phase_s + 2 * std::numbers::pi * std::ceil((omega * ts0 - phase_s) /
                                                                (2 * std::numbers::pi))) / omega;
-    const double tau0 = launch->t.tau;
-    const Vec2 X0 = models::rotate(kin.wall_point(psi_star), kin.theta(tau0));
-    const Vec2 V0 = kin.theta_dot(tau0) * models::perp(X0);
+    Vec xf;
     for (; ts < t2; ts += T) {
       double gap = 0;
       if (ts > t0 && ts < t1) {
-        const double sf = ts - t0;
-        const Vec2 xi = X0 + sf * V0 + (0.5 * sf * sf) * Vec2{0.0, -kin.g()};
-        const Vec2 r = xi - kin.centre(ts);
-        gap = kin.R() - std::sqrt(dot(r, r));
+        model.exact_flow(models::kFlight, launch->t.tau, launch->x_after, launch->p_after,
+                         launch->t.tau + (ts - t0), xf);
+        gap = model.flight_gap(xf.data(), launch->p_after);
       }
       s.records.push_back({SectionKind::Strobe, phase_s, gap});
     }
   }
   if (request.jacobian) {
-    const double waited = t0 - start.seconds(T);
-    double dt0_dphi = waited > 1e-12 * T ? 0.0 : 1.0 / omega;
-    // Flight from rest at psi*: launch point, velocity and acceleration of the wall point.
-    const double tau0 = launch->t.tau, tau1 = impact->t.tau;
-    const Vec2 X0 = models::rotate(kin.wall_point(psi_star), kin.theta(tau0));
-    const Vec2 V0 = kin.theta_dot(tau0) * models::perp(X0);
-    const double w0 = kin.theta_dot(tau0);
-    const Vec2 A0 = kin.theta_ddot(tau0) * models::perp(X0) - (w0 * w0) * X0;
-    const Vec2 gvec{0.0, -kin.g()};
-    const double sf = t1 - t0;
-    const Vec2 xi = X0 + sf * V0 + (0.5 * sf * sf) * gvec;
-    const Vec2 v = V0 + sf * gvec;
-    const Vec2 r = xi - kin.centre(tau1);
-    const Vec2 vrel = v - kin.centre_velocity(tau1);
-    const Vec2 dx_dt0 = sf * (A0 - gvec);
-    const double dt1 = -dot(r, dx_dt0) / dot(r, vrel);
-    const Vec2 dr = dx_dt0 + dt1 * vrel;
-    const double dpsi1 = cross(r, dr) / dot(r, r) - kin.theta_dot(tau1) * dt1;
-    double dt2 = dt1;
-    if (!relaunched) {
-      const double tau2 = last->t.tau, R = kin.R();
-      const double th = kin.theta(tau2), w = kin.theta_dot(tau2), wd = kin.theta_ddot(tau2);
-      const double dN_dpsi = -R * wd * std::sin(psi1) + R * w * w * std::cos(psi1) -
-                             kin.g() * std::sin(psi1 + th);
-      dt2 = -dN_dpsi / kin.normal_rest_rate(tau2, psi1) * dpsi1;
+    EventSensitivity sens;
+    try {
+      sens = trajectory_sensitivity(model, tr, d_start, last);
+    } catch (const NumericalError& e) {
+      throw MapError(fmt::format("drum map Jacobian at {} = {}, phase {}: {}", parameter_name(),
+                                 lambda, phase0, e.what()));
     }
-    s.jacobian = Mat::Constant(1, 1, omega * dt2 * dt0_dphi);
+    s.jacobian = Mat(dimension_, dimension_);
+    s.jacobian.row(0) = omega * sens.after.row(0);
+    if (dimension_ == 2) {
+      // Projection onto u': the fourth-order stencil of hybrid's defaults on the launch state.
+      Vec grad(y_end.size());
+      for (int j = 0; j < y_end.size(); ++j) {
+        const double h = hybrid::difference_step(model, models::kFlight, y_end, j, 5);
+        auto at = [&](double k) {
+          Vec yy = y_end;
+          yy[j] += k * h;
+          return launch_speed(yy);
+        };
+        grad[j] = (8 * (at(1) - at(-1)) - (at(2) - at(-2))) / (12 * h);
+      }
+      s.jacobian.row(1) = grad.transpose() * sens.after;
+    }
   }
   return s;
 }

@@ -1,30 +1,34 @@
 /// The frozen-position map of the single tablet in the rocking drum at the wall position psi*
-/// (MODEL.md), for mu = inf with the `stick` impact rule, where the state is the lift-off phase
-/// alone (a 1-D map).
+/// (MODEL.md "Poincare maps"): a section (a lift-off from psi*) and a projection, with no physics
+/// of its own; the model (hybrid::models::DrumTablet) decides everything on the way.
 ///
-/// One return: start at relative rest at psi* at phase phi (waiting there until N = 0 if N > 0),
-/// run the hybrid model (hybrid::Simulator, analytic backend: exact parabolic flights) to the
-/// first impact and on to the next lift-off or relaunch (at the landing point psi1), and take
-/// that lift-off's phase; the drift Delta psi = psi1 - psi* is reported and then dropped.
+/// State: the lift-off phase phi (mu = inf with the `stick` rule: every lift-off is from
+/// relative rest, a 1-D map), or (phi, u) with u = dpsi/dt at lift-off (rad/s; finite mu, or
+/// mu = inf with `limit`, which keep the tangential velocity at impact). e = 0 only.
 ///
-/// Derivative (saltation at each event by the implicit function theorem; no differences):
-/// with the launch at t0 from rest at psi* (inertial X0 = rot(theta(t0)) X_wall(psi*), velocity
-/// V0 = theta'(t0) k x X0, acceleration A0 = theta'' k x X0 - theta'^2 X0), the flight is
-/// x(t) = X0 + V0 s + g s^2 / 2, s = t - t0, so dx/dt0 = s (A0 - g) at fixed t. Impact
-/// G(t0, t1) = R - |x(t1) - C(t1)| = 0 gives dt1/dt0 = -r.s(A0 - g) / r.(v - C'), r = x - C;
-/// the landing angle psi1 = angle of r about C minus theta(t1) gives dpsi1/dt0 =
-/// (r x dr/dt0) / |r|^2 - theta'(t1) dt1/dt0. A relaunch at the impact ends the return at t1;
-/// a rest ends it at the lift-off N_rest(t2, psi1) = 0, dt2/dt0 = -(dN/dpsi / dN/dt) dpsi1/dt0.
-/// The start contributes dt0/dphi = 1/omega inside the lift-off window at psi*, 0 if it waited.
-/// dP/dlambda (Fr, a/R) is a central difference (kParamDifferenceStep); the tests check dP/dphi
-/// against differences.
+/// One return: place the tablet on the wall at psi* with dpsi/dt = u at phase phi and let the
+/// model admit it (rest if u = 0 and it can rest, waiting there until it lifts off; a slide; or
+/// an immediate relaunch), run it (hybrid::Simulator, analytic backend: exact parabolic
+/// flights, CVODE on slides) through its first impact to the next lift-off or relaunch, and take
+/// that event's phase and tangential speed; the drift Delta psi = psi1 - psi* is reported and
+/// then dropped.
+///
+/// Jacobian dP/dx: the saltation chain of hybrid/variational.hpp along that run (the model's
+/// admission, flow, guard and reset Jacobians), projected on the section at the final event.
+/// At u = 0 where the wall can push (N >= 0) the start is at rest and dP/du is taken as 0:
+/// exact where friction holds (a slide started at |u| -> 0 stops within a time O(u) after a
+/// displacement O(u^2)); where the tablet slips at once the map is not differentiable in u
+/// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr, a/R, mu) is a central
+/// difference (kParamDifferenceStep); the tests check dP/dx against differences of the map.
 ///
 /// Records (orbit diagrams): the lift-off and impact phases with the drift, and at each
-/// crossing of omega t = strobe_phase the tablet's gap to the wall (m; 0 at rest), from the
-/// launch point and velocity of the flight (the parabola) and the drum's centre at that time.
+/// crossing of omega t = strobe_phase the tablet's gap to the wall (m; 0 on the wall), from the
+/// first flight's exact flow.
 ///
-/// Signature "F<R|S>[A]": relaunched at once (R) or rested (S); A marks a return with an event
-/// the model flags ambiguous (MODEL.md's singular lift-off high on the side wall).
+/// Signature: mu = inf with `stick`, "F<R|S>[A]" (relaunched at once at the landing, R, or
+/// rested, S; A marks a return with an event the model flags ambiguous: MODEL.md's singular
+/// lift-off high on the side wall). Otherwise one letter per event after the first lift-off
+/// (I impact, P slip, V reverse, S stick, L lift-off, R relaunch) plus A.
 #pragma once
 #include <memory>
 #include <string>
@@ -38,7 +42,7 @@ class Backend;
 
 namespace vibrocoat::bifurcation {
 
-enum class DrumParameter { Fr, AOverR };
+enum class DrumParameter { Fr, AOverR, Mu };
 
 struct DrumMapOptions {
   double psi_star = 0.0;
@@ -49,13 +53,14 @@ struct DrumMapOptions {
 
 class DrumFrozenMap final : public PoincareMap {
  public:
-  /// `base` fixes every model parameter except the one varied; mu must be inf with `stick`.
+  /// `base` fixes every model parameter except the one varied; restitution must be 0 and, with
+  /// the parameter mu, base.mu finite (its value is replaced by lambda).
   DrumFrozenMap(const hybrid::models::DrumTabletParams& base, DrumParameter parameter,
                 const DrumMapOptions& options = {});
   ~DrumFrozenMap() override;
 
-  int dimension() const override { return 1; }
-  bool is_angle(int) const override { return true; }
+  int dimension() const override { return dimension_; }
+  bool is_angle(int component) const override { return component == 0; }
   std::string parameter_name() const override;
   std::string description() const override;
   MapStep step(const Vec& x, double lambda, const MapRequest& request) const override;
@@ -68,6 +73,7 @@ class DrumFrozenMap final : public PoincareMap {
   hybrid::models::DrumTabletParams base_;
   DrumParameter parameter_;
   DrumMapOptions options_;
+  int dimension_ = 1;
   std::unique_ptr<hybrid::Backend> backend_;
   mutable std::unique_ptr<hybrid::models::DrumTablet> model_;
   mutable double model_lambda_ = 0;

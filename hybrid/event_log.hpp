@@ -16,6 +16,7 @@ struct EventRecord {
   int mode_before = 0, mode_after = 0;
   Vec x_before, p_before, x_after, p_after;
   bool ambiguous = false;
+  bool continues = false;  // a further event of the previous record's reset (same instant)
 };
 
 /// A maximal piece of the run in one mode with constant p.

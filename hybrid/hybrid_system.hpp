@@ -15,8 +15,15 @@
 ///  - `p` are segment constants: frozen along a segment, set by the reset that starts it (the
 ///    fixed wall position of a resting body, the launch point of a flight). Times stored in p are
 ///    local times of that segment.
+///  - Jacobians (for the monodromy of hybrid orbits, hybrid/variational.hpp) are taken with
+///    respect to the extended state y = (t, x, p) of a mode: time first, then x, then p (p is
+///    constant along the flow, t grows at rate 1). Time-dependent fields, guards and resets then
+///    need no separate terms, and a zero-dimensional mode is just y = (t, p). Constants that are
+///    labels (a direction sign, a flag: is_label) are never differenced; their derivative is 0.
 #pragma once
 #include <Eigen/Core>
+
+#include <functional>
 
 #include <limits>
 #include <stdexcept>
@@ -26,6 +33,7 @@
 namespace vibrocoat::hybrid {
 
 using Vec = Eigen::VectorXd;
+using Mat = Eigen::MatrixXd;
 
 enum class Crossing { Falling, Rising, Either };
 
@@ -89,7 +97,38 @@ class HybridSystem {
   virtual bool has_exact_flow(int /*mode*/) const { return false; }
   virtual void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                           Vec& x) const;
+
+  // Jacobians in the extended state y = (t, x, p). Defaults: fourth-order central differences
+  // (difference_step); a model overrides them where it has them cheaply.
+  /// d f / d y, dimension(mode) x (1 + n + np).
+  virtual Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const;
+  /// d h_guard / d y, length 1 + n + np.
+  virtual Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const;
+  /// d y+ / d y- of reset(mode, guard, ...) (first row: t+ = t). Where a difference would
+  /// change the reset's outcome (mode or event names) a far smaller central step is used, then
+  /// the one-sided difference that keeps it; if neither side keeps it the reset is not
+  /// differentiable there (NumericalError).
+  virtual Mat reset_jacobian(int mode, int guard, double t, const Vec& x, const Vec& p) const;
+  /// d y+ / d y of admit(mode, ...), the same way.
+  virtual Mat admit_jacobian(int mode, double t, const Vec& x, const Vec& p) const;
+  /// Whether segment constant p[index] of `mode` is a discrete label.
+  virtual bool is_label(int /*mode*/, int /*index*/) const { return false; }
 };
+
+/// y = (t, x, p) as one vector, and its size.
+Vec extended_state(double t, const Vec& x, const Vec& p);
+/// (1, f, 0): the extended vector field (f empty in a zero-dimensional mode).
+Vec extended_field(const HybridSystem& sys, int mode, double t, const Vec& x, const Vec& p);
+
+/// Difference step of component j of y = (t, x, p) of `mode` (x of size n): 2e-4 of
+/// max(|y_j|, 1e-2), of T for t; 0 for labels.
+double difference_step(const HybridSystem& sys, int mode, const Vec& y, int j, int n);
+
+/// Differenced Jacobian of an instantaneous transition y -> y+ (a reset or admission,
+/// evaluated by `apply` at (t, x, p)) with the outcome-keeping rule of reset_jacobian. Columns
+/// of label constants are 0. Used by the defaults above.
+Mat transition_jacobian(const HybridSystem& sys, int mode, double t, const Vec& x, const Vec& p,
+                        const std::function<Transition(double, const Vec&, const Vec&)>& apply);
 
 /// A numerical failure (solver error, Zeno without a policy): says what failed and when.
 class NumericalError : public std::runtime_error {

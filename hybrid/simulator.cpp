@@ -18,8 +18,9 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
   std::deque<double> recent;  // times of the last zeno_events events (s)
 
   auto record = [&](const std::string& name, int guard, int mode_before, int mode_after,
-                    const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous) {
-    EventRecord e{t, name, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous};
+                    const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous,
+                    bool continues = false) {
+    EventRecord e{t, name, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous, continues};
     if (options_.keep_states) {
       e.x_before = xb; e.p_before = pb; e.x_after = xa; e.p_after = pa;
     }
@@ -40,8 +41,11 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
   auto apply = [&](const Transition& tr, int guard, const Vec& xb) {
     bool end = tr.stop;
     int before = mode;
+    bool continues = false;
     for (const auto& tag : tr.events) {
-      end = record(tag.name, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous) || end;
+      end = record(tag.name, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous,
+                   continues) || end;
+      continues = true;
       before = tag.mode_after;
     }
     if (mode != tr.mode || !tr.events.empty()) traj.segments.push_back({tr.mode, tr.p, t});

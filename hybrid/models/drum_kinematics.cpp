@@ -38,4 +38,14 @@ double DrumKinematics::tangential_rest_rate(const DrumMotion& m, double psi) con
          g_ * m.rate * std::cos(psi + m.theta);
 }
 
+double DrumKinematics::normal_rest_slope(const DrumMotion& m, double psi) const {
+  return -R_ * m.accel * std::sin(psi) + R_ * m.rate * m.rate * std::cos(psi) -
+         g_ * std::sin(psi + m.theta);
+}
+
+double DrumKinematics::tangential_rest_slope(const DrumMotion& m, double psi) const {
+  return R_ * m.accel * std::cos(psi) + R_ * m.rate * m.rate * std::sin(psi) +
+         g_ * std::cos(psi + m.theta);
+}
+
 }  // namespace vibrocoat::hybrid::models

@@ -81,6 +81,9 @@ class DrumKinematics {
   double tangential_rest(const DrumMotion& m, double psi) const;
   double normal_rest_rate(const DrumMotion& m, double psi) const;
   double tangential_rest_rate(const DrumMotion& m, double psi) const;
+  /// d/dpsi of N_rest and F_rest at fixed t.
+  double normal_rest_slope(const DrumMotion& m, double psi) const;
+  double tangential_rest_slope(const DrumMotion& m, double psi) const;
   double normal_rest(double t, double psi) const { return normal_rest(motion(t), psi); }
   double tangential_rest(double t, double psi) const { return tangential_rest(motion(t), psi); }
   double normal_rest_rate(double t, double psi) const { return normal_rest_rate(motion(t), psi); }

@@ -170,6 +170,63 @@ void DrumTablet::exact_flow(int mode, double t0, const Vec& x0, const Vec&, doub
   x << x0[0] + x0[2] * tau, x0[1] + x0[3] * tau, x0[2], x0[3], x0[kClock] + tau;
 }
 
+Mat DrumTablet::vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const {
+  if (mode == kFlight) {
+    // z' = w, s' = 1: y = (t, z (2), w (2), s, p (7)).
+    Mat J = Mat::Zero(5, 1 + 5 + 7);
+    J(0, 1 + 2) = 1.0;
+    J(1, 1 + 3) = 1.0;
+    return J;
+  }
+  if (mode != kSlide) return HybridSystem::vector_field_jacobian(mode, t, x, p);
+  // y = (t, psi, w, s, free); R w' = -mu s N_slide - F_rest (free: friction 0).
+  const DrumMotion m = kin_.motion(t);
+  const double psi = x[0], w = x[1], R = kin_.R();
+  const double k = p[kFree] != 0 ? 0.0 : params_.mu * p[kDir];
+  const double dN_dt = kin_.normal_rest_rate(m, psi) + 2 * R * m.accel * w;
+  const double dN_dpsi = kin_.normal_rest_slope(m, psi);
+  const double dN_dw = 2 * R * m.rate + 2 * R * w;
+  Mat J = Mat::Zero(2, 5);
+  J(0, 2) = 1.0;
+  J(1, 0) = (-k * dN_dt - kin_.tangential_rest_rate(m, psi)) / R;
+  J(1, 1) = (-k * dN_dpsi - kin_.tangential_rest_slope(m, psi)) / R;
+  J(1, 2) = -k * dN_dw / R;
+  return J;
+}
+
+Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const {
+  const DrumMotion m = kin_.motion(t);
+  const double R = kin_.R();
+  if (mode == kRest) {
+    // y = (t, psi): N, mu N - F, mu N + F.
+    const double psi = p[0];
+    const Vec2 dN{kin_.normal_rest_rate(m, psi), kin_.normal_rest_slope(m, psi)};
+    const Vec2 dF{kin_.tangential_rest_rate(m, psi), kin_.tangential_rest_slope(m, psi)};
+    const double sF = guard == 0 ? 0.0 : guard == 1 ? -1.0 : 1.0;
+    const double sN = guard == 0 ? 1.0 : params_.mu;
+    Vec g(2);
+    g << sN * dN.x + sF * dF.x, sN * dN.y + sF * dF.y;
+    return g;
+  }
+  if (mode == kSlide) {
+    // y = (t, psi, w, s, free): N_slide, and s w (or s F_rest on the frictionless slide).
+    const double psi = x[0], w = x[1];
+    Vec g = Vec::Zero(5);
+    if (guard == 0) {
+      g[0] = kin_.normal_rest_rate(m, psi) + 2 * R * m.accel * w;
+      g[1] = kin_.normal_rest_slope(m, psi);
+      g[2] = 2 * R * m.rate + 2 * R * w;
+    } else if (p[kFree] != 0) {
+      g[0] = p[kDir] * kin_.tangential_rest_rate(m, psi);
+      g[1] = p[kDir] * kin_.tangential_rest_slope(m, psi);
+    } else {
+      g[2] = p[kDir];
+    }
+    return g;
+  }
+  return HybridSystem::guard_gradient(mode, guard, t, x, p);
+}
+
 Transition DrumTablet::launch(double t, double psi, double w, double vn,
                               std::vector<EventTag> events) const {
   const double th = kin_.theta(t);
@@ -337,6 +394,12 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
 }
 
 Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) const {
+  if (mode == kSlide && p[kFree] == 0) {
+    Transition tr = contact(t, x[0], x[1], {});
+    for (auto& e : tr.events)
+      if (e.mode_after == kUnset) e.mode_after = tr.mode;
+    return tr;
+  }
   if (mode != kRest) return HybridSystem::admit(mode, t, x, p);
   const double psi = p[0];
   const double N = kin_.normal_rest(t, psi);

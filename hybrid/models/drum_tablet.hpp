@@ -10,6 +10,10 @@
 ///                                      theta_launch, launch point - centre (2), launch point (2)}.
 ///                                      A parabola: exact flow available.
 /// Events: slip, liftoff, impact, stick, reverse, relaunch, capture (MODEL.md, INTERFACE.md).
+/// Admission: a tablet placed at rest is admitted as below (contact with zero sliding speed,
+/// or a lift-off where the wall cannot push); one placed sliding (finite mu, or mu = inf with
+/// `limit`) at dpsi/dt = w is put on the wall at that speed like a landing that keeps w: it
+/// leaves at once if N_slide < 0, else it slides (or rests, if w = 0 and friction holds).
 ///
 /// Rules taken here (MODEL.md):
 ///  - Impact: relative normal velocity -> -e times itself; tangential kept (finite mu, and
@@ -92,6 +96,12 @@ class DrumTablet final : public HybridSystem {
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                   Vec& x) const override;
+  /// Analytic for rest and slide (fields and guards); the flight's guard and every reset use
+  /// the differenced defaults.
+  Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const override;
+  Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
+  /// The slide's constants {s, free} are labels.
+  bool is_label(int mode, int) const override { return mode == kSlide; }
 
   /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
   static Vec rest_constants(double psi);

@@ -80,4 +80,22 @@ TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
   CHECK_FALSE(fs::exists(out / "bifurcations.json"));
 }
 
+// Proves: a key the chosen model/section does not use is rejected (exit 2), not silently ignored
+// (before, --model flat --restitution 0.5 computed e = 0 and recorded 0.5).
+TEST_CASE("vibrocoat bifurcation exits 2 on a key its model or section does not use") {
+  if (!have_binary()) {
+    MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
+    return;
+  }
+  const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_unused_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string flat = "bifurcation --model flat --boundary-points 0 --grid-points 2 --out " + out.string();
+  CHECK(run(flat + " --restitution 0.5") == 2);
+  CHECK(run(flat + " --mu 0.4") == 2);
+  CHECK(run(flat + " --a-over-R 0.02") == 2);
+  CHECK(run(flat + " --strobe-phase 1") == 2);
+  CHECK(run("bifurcation --section frozen --strobe-phase 1 --out " + out.string()) == 2);
+  CHECK_FALSE(fs::exists(out / "bifurcations.json"));
+}
+
 }  // TEST_SUITE

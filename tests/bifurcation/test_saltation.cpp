@@ -1,0 +1,203 @@
+// The generic layer: the drum model's analytic Jacobians against the differenced defaults of
+// HybridSystem, and the saltation-chained frozen-position maps (mu = inf and finite mu) against
+// central differences of the fully simulated map, event type by event type.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/pd_boundary.hpp"
+#include "hybrid/models/drum_tablet.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::bifurcation;
+using vibrocoat::hybrid::HybridSystem;
+using vibrocoat::hybrid::models::DrumTablet;
+using vibrocoat::hybrid::models::DrumTabletParams;
+using vibrocoat::hybrid::models::MuInfImpact;
+namespace models = vibrocoat::hybrid::models;
+
+namespace {
+
+/// Central differences of the map in component j (step h), or false if the event sequence
+/// changes within the step (the map is not smooth there).
+bool map_difference(const DrumFrozenMap& map, const Vec& x, double lambda, int j, double h,
+                    const std::string& signature, Vec& column) {
+  try {
+    Vec xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const MapStep up = map.step(xp, lambda, {}), dn = map.step(xm, lambda, {});
+    if (up.signature != signature || dn.signature != signature) return false;
+    column = angle_difference(map, up.x, dn.x) / (2 * h);
+    return true;
+  } catch (const MapError&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+TEST_SUITE("bifurcation") {
+
+// Proves: the drum's analytic field and guard Jacobians (rest, slide, flight) equal the generic
+// central differences of HybridSystem (independent code: only vector_field/guard_values).
+TEST_CASE("drum tablet: analytic vector-field and guard Jacobians agree with the differenced "
+          "defaults") {
+  DrumTabletParams p;
+  p.mu = 0.4;
+  p.Fr = 3.3;
+  const DrumTablet model(p);
+  const HybridSystem& base = model;
+  const double T = model.period();
+  int compared = 0;
+  for (double t : {0.1 * T, 0.37 * T, 0.8 * T}) {
+    for (double psi : {-0.4, 0.2, 1.1}) {
+      for (double w : {-1.5, 0.3}) {
+        Vec x(2), ps(2);
+        x << psi, w;
+        ps << (w < 0 ? -1.0 : 1.0), 0.0;
+        const Mat J = model.vector_field_jacobian(models::kSlide, t, x, ps);
+        const Mat Jd = base.HybridSystem::vector_field_jacobian(models::kSlide, t, x, ps);
+        // Central differences with h = 1e-6 relative: error ~1e-10 of the entry's scale.
+        for (int i = 0; i < J.rows(); ++i)
+          for (int j = 0; j < J.cols(); ++j) {
+            CHECK_NEAR(J(i, j), Jd(i, j), 1e-6, 1e-6 * (1 + Jd.cwiseAbs().maxCoeff()));
+            ++compared;
+          }
+        for (int g = 0; g < 2; ++g) {
+          const Vec dh = model.guard_gradient(models::kSlide, g, t, x, ps);
+          const Vec dhd = base.HybridSystem::guard_gradient(models::kSlide, g, t, x, ps);
+          for (int j = 0; j < dh.size(); ++j)
+            CHECK_NEAR(dh[j], dhd[j], 1e-6, 1e-6 * (1 + dhd.cwiseAbs().maxCoeff()));
+        }
+      }
+      const Vec pr = DrumTablet::rest_constants(psi);
+      for (int g = 0; g < 3; ++g) {
+        const Vec dh = model.guard_gradient(models::kRest, g, t, Vec(), pr);
+        const Vec dhd = base.HybridSystem::guard_gradient(models::kRest, g, t, Vec(), pr);
+        for (int j = 0; j < dh.size(); ++j)
+          CHECK_NEAR(dh[j], dhd[j], 1e-6, 1e-6 * (1 + dhd.cwiseAbs().maxCoeff()));
+      }
+    }
+  }
+  CHECK(compared > 100);
+}
+
+// Proves: the mu = inf, stick frozen map, now a section plus projection over the saltation
+// chain, still puts the period doublings where the hand-derived derivative put them (README
+// table, 10 digits, located to 1e-10 in Fr).
+TEST_CASE("drum frozen map: mu = inf period doublings unchanged at Fr 4.0572660 / 4.2416074 / "
+          "4.4387503 for a/R 0.02 / 0.03 / 0.04") {
+  const MapFamily family = [](double a_over_r) {
+    DrumTabletParams p;
+    p.a_over_R = a_over_r;
+    return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
+  };
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 8;
+  const auto b = period_doubling_boundary(family, {0.02, 0.03, 0.04}, Vec::Constant(1, 0.5), 2.0,
+                                          50, o);
+  REQUIRE(b.size() == 3);
+  const double ref[] = {4.0572660489, 4.2416074370, 4.4387502978};
+  for (int i = 0; i < 3; ++i) {
+    REQUIRE(b[i].found);
+    // The README values carry 10 decimals; the location bracket is 1e-10.
+    CHECK_NEAR(b[i].lambda, ref[i], 0.0, 2e-9);
+  }
+}
+
+// Proves: the finite-mu map's saltation-chained 2x2 Jacobian (admission, slide flows by the
+// variational equations, lift-off, impact, relaunch, slip, stick, reverse) equals central
+// differences of the fully simulated map; every event type is met on the way.
+TEST_CASE("drum frozen map, finite mu: the saltation-chain Jacobian agrees with differences of "
+          "the simulated map for every event type") {
+  std::set<char> seen;
+  int compared = 0;
+  for (double mu : {0.2, 0.4, 0.9}) {
+    DrumTabletParams p;
+    p.mu = mu;
+    DrumMapOptions tight;  // slides to 1e-12 so that the differences below resolve 1e-5
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    DrumFrozenMap map(p, DrumParameter::Fr, tight);
+    for (double fr : {2.5, 3.5, 5.0}) {
+      for (double phase : {0.3, 0.9, 2.0}) {
+        for (double u : {0.0, -2.0, 0.7, 3.0}) {
+          Vec x(2);
+          x << phase, u;
+          MapRequest jac;
+          jac.jacobian = true;
+          MapStep s;
+          try {
+            s = map.step(x, fr, jac);
+          } catch (const MapError&) {
+            continue;
+          }
+          for (int j = 0; j < (u == 0 ? 1 : 2); ++j) {
+            const double h = j == 0 ? 1e-5 : 1e-5 * std::max(1.0, std::abs(u));
+            Vec col;
+            if (!map_difference(map, x, fr, j, h, s.signature, col)) continue;
+            CAPTURE(mu);
+            CAPTURE(fr);
+            CAPTURE(phase);
+            CAPTURE(u);
+            CAPTURE(s.signature);
+            // Differences of a map computed to rtol 1e-12 with h = 1e-5: tolerance noise / h
+            // ~1e-7 and truncation h^2 ~1e-9 of the column's scale; 1e-5 leaves a margin and is
+            // far below any error of a missing or wrong saltation term (O(1)).
+            const double scale = 1 + col.cwiseAbs().maxCoeff();
+            for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), col[i], 0.0, 1e-5 * scale);
+            ++compared;
+            for (char c : s.signature) seen.insert(c);
+          }
+        }
+      }
+    }
+  }
+  CHECK(compared > 40);
+  for (char c : std::string("ILRPS")) {
+    CAPTURE(c);
+    CHECK(seen.count(c) == 1);
+  }
+}
+
+// Proves: as mu grows the finite-mu map tends to the mu = inf `limit` rule's map (MODEL.md:
+// `limit` is infinitely strong friction acting after an impact that keeps v_t).
+TEST_CASE("drum frozen map: mu -> large converges to the limit rule's map") {
+  DrumTabletParams lim;
+  lim.mu_inf_impact = MuInfImpact::Limit;
+  DrumFrozenMap limit_map(lim, DrumParameter::Fr);
+  int compared = 0;
+  for (double phase : {0.4, 1.0}) {
+    Vec x(2);
+    x << phase, 0.0;
+    const double fr = 3.0;
+    MapStep ref;
+    try {
+      ref = limit_map.step(x, fr, {});
+    } catch (const MapError&) {
+      continue;
+    }
+    double previous = 1e300;
+    for (double mu : {1e2, 1e3, 1e4}) {
+      DrumTabletParams p;
+      p.mu = mu;
+      DrumFrozenMap map(p, DrumParameter::Fr);
+      const MapStep s = map.step(x, fr, {});
+      const double d = angle_difference(map, s.x, ref.x).cwiseAbs().maxCoeff();
+      CAPTURE(mu);
+      CHECK(d < previous);
+      previous = d;
+    }
+    // A slide at speed u stops within R u / (mu g): the phase error is O(1/mu).
+    CHECK(previous < 1e-3);
+    ++compared;
+  }
+  CHECK(compared == 2);
+}
+
+}  // TEST_SUITE
