@@ -1,0 +1,93 @@
+// The finite-mu frozen-position map (MODEL.md): continuation in the friction and the flat-wall
+// limit, where the normal motion does not feel friction.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/pd_boundary.hpp"
+#include "bifurcation/shooting.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::bifurcation;
+using vibrocoat::hybrid::models::DrumTabletParams;
+
+namespace {
+
+Vec rest_start() {
+  Vec x(2);
+  x << 0.5, 0.0;
+  return x;
+}
+
+}  // namespace
+
+TEST_SUITE("bifurcation") {
+
+// Proves: the branch continued in mu passes through the orbits that Newton shooting finds on
+// its own at each mu from a perturbed guess (two solvers on the same map, no shared steps).
+TEST_CASE("drum frozen map: continuation in mu reproduces pointwise Newton solutions") {
+  for (double fr : {2.5, 3.5}) {
+    DrumTabletParams p;
+    p.Fr = fr;
+    p.mu = 0.3;
+    DrumFrozenMap map(p, DrumParameter::Mu);
+    const PeriodicOrbit start = settle_on_orbit(map, rest_start(), 0.3, 50);
+    REQUIRE(start.converged);
+    ContinuationOptions o;
+    o.lambda_min = 0.2;
+    o.lambda_max = 1.2;
+    o.ds_max = 0.05;
+    const Branch br = continue_branch(map, start, o);
+    CAPTURE(fr);
+    CAPTURE(br.end_reason);
+    REQUIRE(br.points.size() > 5);
+    CHECK(br.points.back().lambda > 0.6);
+    int checked = 0;
+    for (size_t i = 0; i < br.points.size(); i += std::max<size_t>(1, br.points.size() / 6)) {
+      const BranchPoint& b = br.points[i];
+      Vec guess = b.x;
+      guess[0] += 0.01;
+      const PeriodicOrbit o1 = find_periodic_orbit(map, guess, b.lambda, br.period);
+      CAPTURE(b.lambda);
+      REQUIRE(o1.converged);
+      // Both solve P(x) = x to 1e-11 (continuation) and 1e-12 (shooting); a multiplier below 1
+      // in modulus keeps the orbits within ~1e-10 of each other.
+      CHECK_NEAR(wrap_pi(o1.x[0] - b.x[0]), 0.0, 0.0, 1e-9);
+      CHECK_NEAR(o1.x[1], b.x[1], 0.0, 1e-9 * (1 + std::abs(b.x[1])));
+      ++checked;
+    }
+    CHECK(checked >= 4);
+  }
+}
+
+// Proves MODEL.md's claim: on the flat wall (a/R -> 0) the normal motion does not feel friction,
+// so the finite-mu period doubling is the mu-independent sqrt(4 + pi^2) of the inelastic ball.
+TEST_CASE("drum frozen map: near the flat wall the finite-mu period doubling does not move with "
+          "mu") {
+  const double flat = std::sqrt(4 + std::numbers::pi * std::numbers::pi);
+  std::vector<double> at;
+  for (double mu : {0.2, 0.9}) {
+    const MapFamily family = [mu](double a_over_r) {
+      DrumTabletParams p;
+      p.a_over_R = a_over_r;
+      p.mu = mu;
+      return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
+    };
+    ContinuationOptions o;
+    o.lambda_min = 1.5;
+    o.lambda_max = 6;
+    const auto b = period_doubling_boundary(family, {1e-3}, rest_start(), 2.0, 50, o);
+    REQUIRE(b.size() == 1);
+    REQUIRE(b[0].found);
+    at.push_back(b[0].lambda);
+    // The drum's curvature moves it by O(a/R) (1e-3 at a/R 0.01 for mu 0.4, measured).
+    CHECK_NEAR(b[0].lambda, flat, 0.0, 5e-4);
+  }
+  CHECK_NEAR(at[0], at[1], 0.0, 1e-4);
+}
+
+}  // TEST_SUITE
