@@ -18,8 +18,8 @@
 //   period_tol     period detection tolerance (rad);  max_period  longest period detected
 //   max_switch_period  branch switching at period doublings up to this period
 //   ds, ds_max, locate_tol  continuation step, largest step, special-point bracket in param
-//   boundary_from, boundary_to, boundary_points  the a/R values of the PD boundary
-//                  (boundary_points = 0: none)
+//   boundary_param a-over-R | mu        the second parameter of the PD boundary (with Fr)
+//   boundary_from, boundary_to, boundary_points  its values (boundary_points = 0: none)
 //   threads        OpenMP threads (0: all cores);  no_plot  skip the PNGs
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -71,9 +71,12 @@ std::vector<ParamSpec> bifurcation_schema() {
   s.push_back({"ds", ParamKind::Real, "0.01", "first continuation step", 0, 1, true});
   s.push_back({"ds_max", ParamKind::Real, "0.05", "largest continuation step", 0, 10, true});
   s.push_back({"locate_tol", ParamKind::Real, "1e-10", "bracket of located special points (param units)", 0, 1, true});
-  s.push_back({"boundary_from", ParamKind::Real, "0.01", "first a/R of the PD boundary", 0, 0.5, true, true});
-  s.push_back({"boundary_to", ParamKind::Real, "0.05", "last a/R of the PD boundary", 0, 0.5, true, true});
-  s.push_back({"boundary_points", ParamKind::Integer, "9", "a/R values of the PD boundary (0: none)", 0, 10000});
+  s.push_back({"boundary_param", ParamKind::Choice, "a-over-R",
+               "second parameter of the PD boundary (Fr is the first)", 0, 0, false, false,
+               {"a-over-R", "mu"}});
+  s.push_back({"boundary_from", ParamKind::Real, "0.01", "first value of the PD boundary's second parameter (a/R < 0.5, or mu)", 0, 1e3, true, false});
+  s.push_back({"boundary_to", ParamKind::Real, "0.05", "last value of the PD boundary's second parameter", 0, 1e3, true, false});
+  s.push_back({"boundary_points", ParamKind::Integer, "9", "values of the PD boundary's second parameter (0: none)", 0, 10000});
   s.push_back({"threads", ParamKind::Integer, "0", "OpenMP threads (0: all cores)", 0, 1024});
   s.push_back({"no_plot", ParamKind::Flag, "", "do not draw the PNGs"});
   return s;
@@ -84,7 +87,8 @@ struct Setup {
   double from = 1, to = 8;
   hybrid::models::DrumTabletParams tablet;
   bif::MapFactory factory;
-  bif::MapFamily boundary_family;  // maps in Fr at a given a/R
+  bif::MapFamily boundary_family;  // maps in Fr at a given a/R (or mu)
+  std::string boundary_param;      // "a_over_R" or "mu"
   std::string method;
 };
 
@@ -123,12 +127,19 @@ void check_used_keys(const ParamSet& p, const Setup& s) {
     // The flat-wall map is the dimensionless inelastic ball on a plate (Gamma = Fr).
     const std::string why = "by model flat (the dimensionless e = 0 ball on a plate, Gamma = Fr)";
     for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "restitution", "R", "g",
-                            "capture_speed", "psi_star", "boundary_from", "boundary_to"})
+                            "capture_speed", "psi_star", "boundary_from", "boundary_to",
+                            "boundary_param"})
       reject_if_set(p, key, why);
     if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");
     return;
   }
   if (s.param == "mu") reject_if_set(p, "mu", "with param mu (from and to give its range)");
+  if (s.boundary_param == "a_over_R")
+    for (const char* key : {"boundary_from", "boundary_to"})
+      if (p.real(key) >= 0.5)
+        throw InputError(fmt::format("{}: key '{}': value '{}' is not allowed with boundary_param "
+                                     "a-over-R (allowed: 0 < X < 0.5)",
+                                     p.origin(key), key, p.real(key)));
   const std::string why = "by model drum in this version (its frozen-position map is the e = 0 "
                           "lift-off map)";
   if (s.tablet.restitution != 0)
@@ -148,6 +159,7 @@ Setup make_setup(const ParamSet& p) {
   s.param = p.text("param");
   s.tablet = tablet_params(p);
   s.section = p.has("section") ? p.text("section") : (s.model == "drum" ? "frozen" : "liftoff");
+  s.boundary_param = p.text("boundary_param") == "mu" ? "mu" : "a_over_R";
   check_used_keys(p, s);
   const bool fr = s.param == "Fr", mu = s.param == "mu";
   s.param_name = fr ? "Fr" : mu ? "mu" : "a_over_R";
@@ -180,9 +192,10 @@ Setup make_setup(const ParamSet& p) {
     s.factory = [tablet, which, dm] {
       return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(tablet, which, dm));
     };
-    s.boundary_family = [tablet, dm](double a) {
+    const bool by_mu = s.boundary_param == "mu";
+    s.boundary_family = [tablet, dm, by_mu](double v) {
       auto t = tablet;
-      t.a_over_R = a;
+      (by_mu ? t.mu : t.a_over_R) = v;
       return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(t, bif::DrumParameter::Fr, dm));
     };
   }
@@ -315,22 +328,25 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     co.lambda_max = 20;
     const double b_from = params.real("boundary_from"), b_to = params.real("boundary_to");
     const auto values = bif::linear_grid(b_from, b_to, nb);
-    boundary = bif::period_doubling_boundary(s.boundary_family, values, o.x0, 2.0, 50, co,
-                                             o.threads);
     const double mid = 0.5 * (b_from + b_to);
     const auto map = s.boundary_family(mid);
-    const bif::PeriodicOrbit start = bif::settle_on_orbit(*map, o.x0, 2.0, 50);
+    bif::Vec x0 = bif::Vec::Zero(map->dimension());
+    x0[0] = o.x0[0];
+    boundary = bif::period_doubling_boundary(s.boundary_family, values, x0, 2.0, 50, co,
+                                             o.threads);
+    const bif::PeriodicOrbit start = bif::settle_on_orbit(*map, x0, 2.0, 50);
     if (start.converged) {
       const bif::Branch br = bif::continue_branch(*map, start, co);
       for (const auto& sp : br.special) {
         if (sp.type != "period_doubling") continue;
         bif::ContinuationOptions c2 = o.continuation;
-        c2.param_scale = 0.01;
+        const bool by_mu = s.boundary_param == "mu";
+        c2.param_scale = by_mu ? 0.1 : 0.01;
         const double pad = 0.02 * std::abs(b_to - b_from) + 1e-9;
         curve = bif::continue_period_doubling(s.boundary_family, sp, mid,
                                               std::max(1e-6, std::min(b_from, b_to) - pad),
-                                              std::min(0.5, std::max(b_from, b_to) + pad), c2,
-                                              values);
+                                              std::min(by_mu ? 1e3 : 0.5, std::max(b_from, b_to) + pad),
+                                              c2, values);
         break;
       }
     }
@@ -345,7 +361,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   json += "]\n";
   write_file_atomic(dir / "bifurcations.json", json);
   std::ostringstream bcsv;
-  bcsv << "a_over_R,Fr,found,converged,type,multiplier,Fr_one_parameter,converged_one_parameter,"
+  bcsv << s.boundary_param
+       << ",Fr,found,converged,type,multiplier,Fr_one_parameter,converged_one_parameter,"
           "type_one_parameter,model,psi_star,method\n";
   for (size_t i = 0; i < boundary.size(); ++i) {
     const auto& b = boundary[i];
@@ -361,7 +378,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   }
   write_file_atomic(dir / "pd_boundary.csv", bcsv.str());
   std::ostringstream ccsv;
-  ccsv << "a_over_R,Fr,multiplier,found,note\n";
+  ccsv << s.boundary_param << ",Fr,multiplier,found,note\n";
   for (const auto& c : curve.curve)
     ccsv << fmt::format("{:.9g},{:.12g},{:.9g},{},\"{}\"\n", c.second, c.lambda, c.multiplier,
                         c.found ? 1 : 0, c.note);
@@ -413,7 +430,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
       const std::string two = i < curve.at.size() && curve.at[i].found
                                   ? fmt::format("Fr = {:.8f}", curve.at[i].lambda)
                                   : std::string("none");
-      std::cout << fmt::format("  a/R = {:.4f}: {}   ({})\n", b.second, two,
+      std::cout << fmt::format("  {} = {:.4f}: {}   ({})\n", s.boundary_param, b.second, two,
                                b.found ? fmt::format("{:.8f}, {}{}", b.lambda, b.type,
                                                      b.converged ? "" : ", not converged")
                                        : "none: " + b.note);

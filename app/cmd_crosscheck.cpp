@@ -14,8 +14,7 @@
 #include "app/dem_scene.hpp"
 #include "app/input_error.hpp"
 #include "app/tablet_scene.hpp"
-#include "bifurcation/drum_frozen_map.hpp"
-#include "bifurcation/orbit_diagram.hpp"
+#include "bifurcation/local_circulation.hpp"
 #include "dem_lite/simulation.hpp"
 
 namespace vibrocoat::app {
@@ -52,49 +51,6 @@ std::vector<std::string> values_of(const ParamSet& p, const std::string& list_ke
   return out;
 }
 
-struct DefinitionB {
-  double omega_circ = NAN;  // rad/s
-  int period = 0;           // of the frozen map's attractor (0: none found up to 16)
-  double cycles_per_orbit = 0;  // forcing periods per period of the attractor (the motion's period)
-  std::string note;
-};
-
-// Iterates the frozen-position map past its transient and averages the drift over the attractor.
-DefinitionB definition_b(const hybrid::models::DrumTabletParams& prm, double psi_star, long iterations) {
-  DefinitionB b;
-  if (!std::isinf(prm.mu) || prm.mu_inf_impact != hybrid::models::MuInfImpact::Stick) {
-    b.note = "frozen map needs mu = inf with the stick rule";
-    return b;
-  }
-  bifurcation::DrumMapOptions options;
-  options.psi_star = psi_star;
-  const bifurcation::DrumFrozenMap map(prm, bifurcation::DrumParameter::Fr, options);
-  try {
-    bifurcation::Vec x = bifurcation::Vec::Zero(1);
-    const long transient = iterations / 2;
-    std::vector<bifurcation::Vec> states;
-    double drift = 0, cycles = 0;
-    for (long i = 0; i < iterations; ++i) {
-      const auto step = map.step(x, prm.Fr, {});
-      x = step.x;
-      if (i >= transient) {
-        states.push_back(x);
-        drift += step.drift;
-        cycles += step.cycles;
-      }
-    }
-    b.period = bifurcation::detect_period(map, states, 1e-7, 16);
-    if (b.period > 0)
-      b.cycles_per_orbit = cycles * b.period / static_cast<double>(states.size());
-    const double T = 2 * std::numbers::pi / std::sqrt(prm.Fr * prm.g / (prm.a_over_R * prm.R));
-    b.omega_circ = cycles > 0 ? drift / (cycles * T) : 0.0;
-    b.note = map.description();
-  } catch (const bifurcation::MapError& e) {
-    b.note = std::string("frozen map failed: ") + e.what();
-  }
-  return b;
-}
-
 // The DEM's own schema and defaults, with the keys crosscheck shares or renames (t_end and dt
 // belong to the single tablet here) carried over from `p`, at the given (a/R, Fr).
 dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr) {
@@ -120,6 +76,9 @@ dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, co
 
 int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   const std::filesystem::path out(out_dir);
+  // Like with like: unless mu is given, the single tablet has the DEM's wall friction.
+  const bool mu_from_dem = params.origin("mu") == "default";
+  if (mu_from_dem) params.set_text("mu", fmt::format("{}", params.real("mu_wall")), "mu_wall");
   const double sqrt_g_R = std::sqrt(params.real("g") / params.real("R"));
   std::string table =
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
@@ -134,7 +93,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const hybrid::models::DrumTablet model(prm);
       auto backend = make_backend(p);
       const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
-      const DefinitionB b = definition_b(prm, p.real("psi_star"), p.integer("map_iterations"));
+      const bifurcation::LocalCirculation b =
+          bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
 
       dem::Simulation sim(dem_config_for(p, av, fv));
       sim.start();
@@ -150,7 +110,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const dem::RunSummary d = sim.summarize();
       // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
       // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
-      const bool tablet_pd = b.cycles_per_orbit > 1.5;
+      const bool tablet_pd = b.period_doubled;
       const bool dem_pd = d.subharmonic.ratio > 0.5 || d.bimodality.bimodal;
       table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{}\n",
                            av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
@@ -174,6 +134,11 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
            "single tablet: the frozen-map attractor spans more than 1.5 forcing periods; DEM: "
            "subharmonic ratio > 0.5 or "
            "bimodal omega_circ distribution")
+      .add("single_tablet_mu", params.real("mu"))
+      .add("single_tablet_mu_source",
+           mu_from_dem ? "the DEM's tablet-wall friction mu_wall (default; --mu inf for the "
+                         "mu = inf model)"
+                       : "the mu key")
       .add("dem_dt", params.real("dem_dt"))
       .add("dem_lag", "one vibration period");
   write_file_atomic(out / "summary.json", j.str() + "\n");

@@ -14,7 +14,8 @@ target_link_libraries(vibrocoat_bifurcation_core
   PRIVATE Boost::headers fmt::fmt vibrocoat_warnings)
 
 add_library(vibrocoat_bifurcation
-  drum_frozen_map.cpp)
+  drum_frozen_map.cpp
+  local_circulation.cpp)
 target_link_libraries(vibrocoat_bifurcation
   PUBLIC vibrocoat_bifurcation_core vibrocoat_hybrid
   PRIVATE fmt::fmt vibrocoat_warnings)

@@ -115,9 +115,10 @@ TEST_SUITE("app.cli") {
 }
 
 TEST_SUITE("app.crosscheck") {
+  // mu = inf: the single-tablet model of the article (crosscheck defaults to the DEM's wall friction).
   TEST_CASE("crosscheck: the single tablet repeats every cycle at Fr 3, and only every two at Fr 5 (two impact phases) and Fr 6 (one impact per two cycles), as the article's Fig. 11") {
     const fs::path out = scratch() / "cc";
-    const Result r = run("crosscheck --Fr-values 3,5,6 --particles 20 --dem-t-end 0.02 --settle 0.01 "
+    const Result r = run("crosscheck --mu inf --Fr-values 3,5,6 --particles 20 --dem-t-end 0.02 --settle 0.01 "
                          "--skip 0.0 --threads 1 --no-plot --out " + out.string());
     REQUIRE(r.status == 0);
     std::ifstream in(out / "crosscheck.csv");
