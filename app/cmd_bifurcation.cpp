@@ -20,6 +20,7 @@
 //   ds, ds_max, locate_tol  continuation step, largest step, special-point bracket in param
 //   boundary_param a-over-R | mu        the second parameter of the PD boundary (with Fr)
 //   boundary_from, boundary_to, boundary_points  its values (boundary_points = 0: none)
+//   confirm_offset, confirm_transient  the simulation of each special point on both sides
 //   threads        OpenMP threads (0: all cores);  no_plot  skip the PNGs
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -77,6 +78,10 @@ std::vector<ParamSpec> bifurcation_schema() {
   s.push_back({"boundary_from", ParamKind::Real, "0.01", "first value of the PD boundary's second parameter (a/R < 0.5, or mu)", 0, 1e3, true, false});
   s.push_back({"boundary_to", ParamKind::Real, "0.05", "last value of the PD boundary's second parameter", 0, 1e3, true, false});
   s.push_back({"boundary_points", ParamKind::Integer, "9", "values of the PD boundary's second parameter (0: none)", 0, 10000});
+  s.push_back({"confirm_offset", ParamKind::Real, "5e-3",
+               "each special point is simulated at this relative distance below and above it", 0, 1, true});
+  s.push_back({"confirm_transient", ParamKind::Integer, "1000",
+               "map returns dropped before the simulated period is detected", 0, 1e8});
   s.push_back({"threads", ParamKind::Integer, "0", "OpenMP threads (0: all cores)", 0, 1024});
   s.push_back({"no_plot", ParamKind::Flag, "", "do not draw the PNGs"});
   return s;
@@ -266,7 +271,8 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
   return out.str();
 }
 
-std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPoint& sp) {
+std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPoint& sp,
+                         const bif::SimulatedSides& sim) {
   JsonObject o;
   o.add("type", sp.type);
   o.add("param", s.param_name);
@@ -285,6 +291,17 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("signature_after", sp.signature_after);
   o.add("smooth", sp.type == "period_doubling" || sp.type == "fold" || sp.type == "branch_point");
   o.add("note", sp.note);
+  JsonObject side;
+  side.add("param_below", sim.lambda_below);
+  side.add("period_below", sim.period_below);
+  side.add("param_above", sim.lambda_above);
+  side.add("period_above", sim.period_above);
+  side.add("confirmed", sim.confirmed);
+  side.add("method", fmt::format("map iterated from the point's orbit: {} returns dropped, {} "
+                                 "recorded, period tolerance {:g}",
+                                 p.integer("confirm_transient"), p.integer("record"),
+                                 std::max(p.real("period_tol"), 1e-6)));
+  o.add_raw("simulated", side.str(0));
   o.add("model", s.model);
   o.add("mu_inf_impact", p.text("mu_inf_impact"));
   o.add("psi_star", p.real("psi_star"));
@@ -307,6 +324,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   o.max_period = static_cast<int>(params.integer("max_period"));
   o.max_switch_period = static_cast<int>(params.integer("max_switch_period"));
   o.threads = static_cast<int>(params.integer("threads"));
+  o.confirm_offset = params.real("confirm_offset");
+  o.confirm_transient = static_cast<int>(params.integer("confirm_transient"));
   o.x0 = bif::Vec::Zero(s.factory()->dimension());
   o.x0[0] = 0.5;  // phase; a finite-mu start at u = 0 (relative rest)
   o.continuation.ds = params.real("ds");
@@ -357,7 +376,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   write_file_atomic(dir / "branches.csv", write_branches(s, r));
   std::string json = "[\n";
   for (size_t i = 0; i < r.special.size(); ++i)
-    json += "  " + special_json(s, params, r.special[i]) + (i + 1 < r.special.size() ? ",\n" : "\n");
+    json += "  " + special_json(s, params, r.special[i], r.simulated[i]) +
+            (i + 1 < r.special.size() ? ",\n" : "\n");
   json += "]\n";
   write_file_atomic(dir / "bifurcations.json", json);
   std::ostringstream bcsv;
@@ -403,6 +423,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   summary.add("bifurcations", static_cast<long>(r.special.size()));
   summary.add("diagram_seconds", r.diagram_seconds);
   summary.add("continuation_seconds", r.continuation_seconds);
+  summary.add("confirm_seconds", r.confirm_seconds);
   std::string params_json = "{";
   bool first = true;
   for (const auto& [k, v] : params.as_text()) {
@@ -418,11 +439,16 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
 
   std::cout << fmt::format("{} model, {} from {} to {}: {} branches, {} bifurcations\n", s.model,
                            s.param_name, s.from, s.to, r.branches.size(), r.special.size());
-  for (const auto& sp : r.special)
-    std::cout << fmt::format("  {:<16} {} = {:.10f}  period {}  branch {}  multiplier {:+.6f}  {}{}\n",
+  for (size_t i = 0; i < r.special.size(); ++i) {
+    const auto& sp = r.special[i];
+    const auto& sim = r.simulated[i];
+    std::cout << fmt::format("  {:<16} {} = {:.10f}  period {}  branch {}  multiplier {:+.6f}  {}"
+                             "  simulated {} | {}{}{}\n",
                              sp.type, s.param_name, sp.lambda, sp.period, sp.branch,
                              sp.multiplier.real(), sp.converged ? "converged" : "not converged",
+                             sim.period_below, sim.period_above, sim.confirmed ? " confirmed" : "",
                              sp.note.empty() ? "" : "  (" + sp.note + ")");
+  }
   if (!boundary.empty()) {
     std::cout << "period-doubling boundary (two-parameter continuation; one-parameter check):\n";
     for (size_t i = 0; i < boundary.size(); ++i) {

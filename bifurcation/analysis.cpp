@@ -5,6 +5,8 @@
 #include <cmath>
 #include <deque>
 
+#include <omp.h>
+
 namespace vibrocoat::bifurcation {
 namespace {
 
@@ -147,7 +149,48 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
   }
   res.special = std::move(unique);
   res.continuation_seconds = seconds_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  res.simulated.resize(res.special.size());
+#pragma omp parallel num_threads(o.threads > 0 ? o.threads : omp_get_max_threads())
+  {
+    const auto local = factory();
+#pragma omp for schedule(dynamic)
+    for (long i = 0; i < static_cast<long>(res.special.size()); ++i)
+      res.simulated[i] = simulate_both_sides(*local, res.special[i], o);
+  }
+  res.confirm_seconds = seconds_since(t1);
   return res;
+}
+
+SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& sp,
+                                   const AnalysisOptions& o) {
+  SimulatedSides s;
+  const double d = o.confirm_offset * std::max(1.0, std::abs(sp.lambda));
+  s.lambda_below = std::min(sp.lambda_lo, sp.lambda_hi) - d;
+  s.lambda_above = std::max(sp.lambda_lo, sp.lambda_hi) + d;
+  // Detection tolerance: near the point the attractor converges at a rate ~ d per return.
+  const double tol = std::max(o.period_tol, 1e-6);
+  auto period_at = [&](double lambda) {
+    if (sp.x.size() != map.dimension()) return 0;
+    Vec x = sp.x;
+    x[0] += 1e-6;  // off an unstable orbit
+    std::vector<Vec> states;
+    try {
+      for (int i = 0; i < o.confirm_transient + o.record; ++i) {
+        x = map.step(x, lambda, {}).x;
+        if (i >= o.confirm_transient) states.push_back(x);
+      }
+    } catch (const MapError&) {
+      return 0;
+    }
+    return detect_period(map, states, tol, o.max_period);
+  };
+  s.period_below = period_at(s.lambda_below);
+  s.period_above = period_at(s.lambda_above);
+  const int lo = std::min(s.period_below, s.period_above), hi = std::max(s.period_below, s.period_above);
+  if (sp.type == "period_doubling") s.confirmed = lo > 0 && hi == 2 * lo;
+  else s.confirmed = s.period_below == sp.period || s.period_above == sp.period;
+  return s;
 }
 
 }  // namespace vibrocoat::bifurcation

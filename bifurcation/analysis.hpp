@@ -24,17 +24,38 @@ struct AnalysisOptions {
   double switch_offset = 1e-4; // parameter offset of the doubled-branch seed (times the range)
   Vec x0;
   int threads = 0;
+  // Confirmation of every special point by simulation (iterating the map, i.e. running the
+  // model, from the orbit at the point) at lambda_lo - d and lambda_hi + d, d = confirm_offset
+  // max(1, |lambda|): confirm_transient returns dropped, then `record` returns for the period.
+  double confirm_offset = 5e-3;
+  int confirm_transient = 1000;
   ContinuationOptions continuation;  // lambda_min/max are set to [from, to]
+};
+
+/// The attractor simulated on both sides of a special point.
+struct SimulatedSides {
+  double lambda_below = 0, lambda_above = 0;
+  int period_below = 0, period_above = 0;  // 0: no period up to max_period (or the map failed)
+  /// period_doubling: the periods are k and 2k on the two sides (either order: super- or
+  /// subcritical); other types: the point's period k is seen on at least one side (an
+  /// unstable orbit is not seen by simulation, so false does not refute the point).
+  bool confirmed = false;
 };
 
 struct AnalysisResult {
   std::vector<OrbitColumn> diagram;
   std::vector<Branch> branches;
   std::vector<SpecialPoint> special;  // all branches, by parameter value
+  std::vector<SimulatedSides> simulated;  // one per special point
+  double confirm_seconds = 0;
   double diagram_seconds = 0, continuation_seconds = 0;
 };
 
 AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& options);
+
+/// Iterates the map on both sides of `sp` from its orbit point and detects the periods.
+SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& sp,
+                                   const AnalysisOptions& options);
 
 /// True if the orbit through x at lambda lies on branch b (b's period divides the orbit's, and
 /// the orbit passes within tol of the branch interpolated at lambda).

@@ -278,10 +278,13 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
     if (c.ok && sig == a.signature) lo = mid;
     else hi = mid;
   }
-  if (sign_change(a.test_pd, b.test_pd))
+  if (sign_change(a.test_pd, b.test_pd)) {
+    sp.jump = MultiplierJump::AcrossMinusOne;
     sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
-  else if (sign_change(a.test_fold, b.test_fold))
+  } else if (sign_change(a.test_fold, b.test_fold)) {
+    sp.jump = MultiplierJump::AcrossPlusOne;
     sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
+  }
   finish_point(sys, ua, ub, lo, hi, std::nan(""), sp);
   // The multiplier reported for a non-smooth point is the largest one on its far side.
   const auto m = b.multipliers;
@@ -369,6 +372,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           sp.converged = false;
           sp.signature_before = last.signature;
           sp.signature_after = it.signature;
+          sp.ends_branch = true;
           sp.note = "branch ends: the map is discontinuous here, no orbit beyond";
           if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
           br.special.push_back(sp);

@@ -51,6 +51,9 @@ struct BranchPoint {
   bool stable = false;
 };
 
+/// How the multipliers pass the unit circle at a non-smooth point (a jump, not a smooth passage).
+enum class MultiplierJump { None, AcrossMinusOne, AcrossPlusOne };
+
 struct SpecialPoint {
   std::string type;  // period_doubling, fold, branch_point, border_collision, grazing
   int branch = 0;
@@ -62,6 +65,8 @@ struct SpecialPoint {
   std::complex<double> multiplier;  // nearest -1 (PD), +1 (fold), largest modulus otherwise
   Mat monodromy;
   std::string signature_before, signature_after;
+  MultiplierJump jump = MultiplierJump::None;  // what `note` says in words, for decisions
+  bool ends_branch = false;  // no orbit continues the branch beyond this point
   std::string note;
 };
 

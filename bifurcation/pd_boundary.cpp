@@ -44,7 +44,7 @@ std::vector<BoundaryPoint> period_doubling_boundary(const MapFamily& family,
       const Branch br = continue_branch(*map, start, options);
       for (const auto& sp : br.special) {
         const bool smooth = sp.type == "period_doubling";
-        const bool flip = sp.note.find("-1") != std::string::npos;
+        const bool flip = sp.jump == MultiplierJump::AcrossMinusOne;
         if (!smooth && !flip) continue;
         b.found = true;
         b.type = sp.type;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "bifurcation/analysis.hpp"
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/pd_boundary.hpp"
@@ -88,6 +89,37 @@ TEST_CASE("drum frozen map: near the flat wall the finite-mu period doubling doe
     CHECK_NEAR(b[0].lambda, flat, 0.0, 5e-4);
   }
   CHECK_NEAR(at[0], at[1], 0.0, 1e-4);
+}
+
+}  // TEST_SUITE
+
+TEST_SUITE("bifurcation") {
+
+// Proves: the finite-mu period doubling is what direct simulation sees: the attractor has period
+// 1 just below it and period 2 just above (no continuation involved in the simulated periods).
+TEST_CASE("drum frozen map, mu 0.4: the period doubling is confirmed by simulation on both "
+          "sides") {
+  DrumTabletParams p;
+  p.mu = 0.4;
+  DrumFrozenMap map(p, DrumParameter::Fr);
+  const PeriodicOrbit start = settle_on_orbit(map, rest_start(), 3.5, 50);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 3.5;
+  o.lambda_max = 3.8;
+  const Branch br = continue_branch(map, start, o);
+  const SpecialPoint* pd = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == "period_doubling") pd = &sp;
+  REQUIRE(pd != nullptr);
+  // Measured with `vibrocoat bifurcation --mu 0.4` (a/R 0.03, psi* = 0); the orbit relaunches
+  // at its impact ("IR"), so friction never acts on it.
+  CHECK_NEAR(pd->lambda, 3.72826169, 0.0, 1e-7);
+  AnalysisOptions ao;
+  const SimulatedSides sim = simulate_both_sides(map, *pd, ao);
+  CHECK(sim.period_below == 1);
+  CHECK(sim.period_above == 2);
+  CHECK(sim.confirmed);
 }
 
 }  // TEST_SUITE
