@@ -145,14 +145,13 @@ void check_used_keys(const ParamSet& p, const Setup& s) {
         throw InputError(fmt::format("{}: key '{}': value '{}' is not allowed with boundary_param "
                                      "a-over-R (allowed: 0 < X < 0.5)",
                                      p.origin(key), key, p.real(key)));
-  const std::string why = "by model drum in this version (its frozen-position map is the e = 0 "
-                          "lift-off map)";
-  if (s.tablet.restitution != 0)
-    throw InputError(fmt::format("{}: key 'restitution': value '{}' is not allowed with model "
-                                 "drum in this version (allowed: 0; the e > 0 impact section is "
-                                 "not implemented)",
-                                 p.origin("restitution"), s.tablet.restitution));
-  reject_if_set(p, "capture_speed", why);
+  if (s.tablet.restitution > 0 && s.section == "strobe")
+    throw InputError(fmt::format("{}: key 'section': value 'strobe' is not allowed with "
+                                 "restitution > 0 (allowed: impact, liftoff, frozen; the impact "
+                                 "map records no strobe gaps)",
+                                 p.origin("section")));
+  if (s.tablet.restitution == 0)
+    reject_if_set(p, "capture_speed", "with restitution 0 (it is the Zeno policy of rebounds)");
   if (!std::isinf(s.tablet.mu) || s.param == "mu")
     reject_if_set(p, "mu_inf_impact", "with a finite mu (the rule is for mu = inf)");
   if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");

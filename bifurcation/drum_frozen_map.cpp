@@ -30,6 +30,7 @@ char event_letter(const std::string& name) {
   if (name == "stick") return 'S';
   if (name == "liftoff") return 'L';
   if (name == "relaunch") return 'R';
+  if (name == "capture") return 'C';
   return '?';
 }
 
@@ -40,11 +41,10 @@ bool is_liftoff(const hybrid::EventRecord& e) { return e.name == "liftoff" || e.
 DrumFrozenMap::DrumFrozenMap(const DrumTabletParams& base, DrumParameter parameter,
                              const DrumMapOptions& options)
     : base_(base), parameter_(parameter), options_(options) {
-  if (base.restitution != 0)
-    throw std::invalid_argument("the frozen-position map is the e = 0 one (lift-off section)");
   if (parameter == DrumParameter::Mu && std::isinf(base.mu))
     throw std::invalid_argument("continuation in mu starts from a finite mu");
-  dimension_ = keeps_tangential_speed(base) ? 2 : 1;
+  impact_section_ = base.restitution > 0;
+  dimension_ = (keeps_tangential_speed(base) ? 2 : 1) + (impact_section_ ? 1 : 0);
   hybrid::CvodeOptions ode;
   ode.rtol = options.rtol;
   ode.atol = options.atol;
@@ -68,12 +68,16 @@ std::string DrumFrozenMap::description() const {
                            : (parameter_ == DrumParameter::Mu ? std::string("finite mu")
                                                               : fmt::format("mu = {}", base_.mu));
   return fmt::format(
-      "drum frozen-position map at psi* = {} rad ({}, e = 0; state: {}), hybrid::Simulator with "
+      "drum frozen-position map at psi* = {} rad ({}, e = {}; state: {}), hybrid::Simulator with "
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "
       "model's Jacobians (hybrid/variational: variational equations rtol 1e-11, reset and "
       "flight-guard Jacobians by fourth-order differences, relative step 2e-4); dP/d{} central "
       "difference, relative step {}",
-      options_.psi_star, rule, dimension_ == 1 ? "lift-off phase" : "lift-off phase, dpsi/dt",
+      options_.psi_star, rule, base_.restitution,
+      impact_section_ ? (dimension_ == 2 ? "impact phase, rebound normal speed (impact section)"
+                                         : "impact phase, rebound normal speed, dpsi/dt (impact "
+                                           "section)")
+                      : (dimension_ == 1 ? "lift-off phase" : "lift-off phase, dpsi/dt"),
       backend_->name(), options_.rtol, options_.atol, parameter_name(), kParamDifferenceStep);
 }
 
@@ -96,6 +100,7 @@ const DrumTablet& DrumFrozenMap::model_at(double lambda) const {
 MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& request) const {
   using namespace hybrid;
   if (!(lambda > 0)) throw MapError(fmt::format("drum map: {} = {} <= 0", parameter_name(), lambda));
+  if (impact_section_) return step_impact(x, lambda, request);
   const DrumTablet& model = model_at(lambda);
   const auto& kin = model.kinematics();
   const double T = kin.period(), omega = kin.omega();
@@ -228,6 +233,151 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
       }
       s.jacobian.row(1) = grad.transpose() * sens.after;
     }
+  }
+  return s;
+}
+
+MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest& request) const {
+  using namespace hybrid;
+  const DrumTablet& model = model_at(lambda);
+  const auto& kin = model.kinematics();
+  const double T = kin.period(), omega = kin.omega(), R = kin.R();
+  const bool with_u = dimension_ == 3;
+  const double phase0 = wrap_2pi(x[0]);
+  const double vn = x[1], u = with_u ? x[2] : 0.0;
+  if (vn < 0) throw MapError(fmt::format("drum impact map: rebound speed {} < 0", vn));
+  const TimePoint start{0, phase0 / omega};
+  const TimePoint t_end{static_cast<std::int64_t>(options_.max_cycles) + 1, 0.0};
+  const double psi_star = options_.psi_star;
+
+  int mode0 = models::kFlight;
+  Vec xs, ps;
+  Mat d_start;  // d y0 / d (phi, vn[, u])
+  if (vn > 0) {
+    // Leaving the wall: d y0 by the fourth-order stencil of the launch (hybrid's steps).
+    auto flight_of = [&](double t, double v, double w) {
+      const Transition l = model.leave_wall(t, psi_star, w, v);
+      return extended_state(t, l.x, l.p);
+    };
+    const Transition l = model.leave_wall(start.tau, psi_star, u, vn);
+    xs = l.x;
+    ps = l.p;
+    d_start = Mat::Zero(13, dimension_);
+    const double in[3] = {start.tau, vn, u};
+    for (int j = 0; j < (with_u ? 3 : 2); ++j) {
+      const double h = j == 0 ? 2e-4 * T : 2e-4 * std::max(std::abs(in[j]), 1e-2);
+      auto at = [&](double k) {
+        double v[3] = {in[0], in[1], in[2]};
+        v[j] += k * h;
+        return flight_of(v[0], v[1], v[2]);
+      };
+      const Vec col = (8 * (at(1) - at(-1)) - (at(2) - at(-2))) / (12 * h);
+      d_start.col(j) = j == 0 ? Vec(col / omega) : col;
+    }
+  } else {
+    const bool at_rest = u == 0 && kin.normal_rest(start.tau, psi_star) >= 0;
+    if (at_rest) {
+      mode0 = models::kRest;
+      ps = DrumTablet::rest_constants(psi_star);
+      d_start = Mat::Zero(2, dimension_);
+    } else {
+      mode0 = models::kSlide;
+      xs = Vec(2);
+      xs << psi_star, u;
+      ps = Vec(2);
+      ps << (u < 0 ? -1.0 : 1.0), 0.0;
+      d_start = Mat::Zero(5, dimension_);
+      if (with_u) d_start(2, 2) = 1.0;
+    }
+    d_start(0, 0) = 1.0 / omega;
+  }
+  StopPredicate stop = [](const EventRecord& e) { return e.name == "impact"; };
+  SimulatorOptions so;
+  so.keep_states = true;
+  Simulator sim(model, *backend_, so);
+  Trajectory tr;
+  try {
+    tr = sim.run(mode0, xs, ps, start, t_end, stop);
+  } catch (const NumericalError& e) {
+    throw MapError(fmt::format("drum impact map at {} = {}, phase {}: {}", parameter_name(),
+                               lambda, phase0, e.what()));
+  }
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < tr.events.size(); ++i)
+    if (tr.events[i].name == "impact") last = i;
+  if (last == 0)
+    throw MapError(fmt::format("drum impact map at {} = {}, phase {}: no impact within {} cycles",
+                               parameter_name(), lambda, phase0, options_.max_cycles));
+  // Tags of the impact's reset follow it (capture, relaunch, ...), but the run stopped at it:
+  // the state after the reset is in the impact record itself.
+  const EventRecord& imp = tr.events[last];
+  int mode_after = imp.mode_after;
+  bool rebound = true;  // not captured, not relaunched with zero normal speed
+  for (std::size_t j = last + 1; j < tr.events.size() && tr.events[j].continues; ++j) {
+    mode_after = tr.events[j].mode_after;
+    rebound = false;
+  }
+  rebound = rebound && mode_after == models::kFlight;
+  // (vn, u) of the state just after the impact, in any mode.
+  auto speeds = [&](int mode, const Vec& y) {
+    const int n = model.dimension(mode);
+    const double t = y[0];
+    const Vec xx = y.segment(1, n), pp = y.tail(y.size() - 1 - n);
+    const Vec2 v = model.relative_velocity(mode, t, xx, pp);
+    const double psi = model.position(mode, t, xx, pp).psi;
+    Vec2 out{dot(v, Vec2{-std::sin(psi), std::cos(psi)}),
+             dot(v, Vec2{std::cos(psi), std::sin(psi)}) / R};
+    return out;
+  };
+  const Vec y_end = extended_state(imp.t.tau, imp.x_after, imp.p_after);
+  const Vec2 vu = speeds(mode_after, y_end);
+  MapStep s;
+  s.x = Vec(dimension_);
+  s.x[0] = wrap_2pi(omega * imp.t.tau);
+  s.x[1] = rebound ? vu.x : 0.0;
+  if (with_u) s.x[2] = vu.y;
+  const double psi1 = model.position(mode_after, imp.t.tau, imp.x_after, imp.p_after).psi;
+  s.drift = psi1 - psi_star;
+  s.cycles = (imp.t.seconds(T) - start.seconds(T)) / T;
+  bool ambiguous = false;
+  for (std::size_t i = 1; i < tr.events.size(); ++i) {
+    const auto& e = tr.events[i];
+    ambiguous = ambiguous || e.ambiguous;
+    if (e.name != "end" && e.name != "rebound") s.signature += event_letter(e.name);
+  }
+  if (ambiguous) s.signature += 'A';
+  if (request.records) {
+    s.records.push_back({SectionKind::Impact, s.x[0], s.drift});
+    for (const auto& e : tr.events)
+      if (is_liftoff(e)) s.records.push_back({SectionKind::Liftoff, wrap_2pi(omega * e.t.tau), s.drift});
+  }
+  if (request.jacobian) {
+    EventSensitivity sens;
+    try {
+      sens = trajectory_sensitivity(model, tr, d_start, last);
+    } catch (const NumericalError& e) {
+      throw MapError(fmt::format("drum impact map Jacobian at {} = {}, phase {}: {}",
+                                 parameter_name(), lambda, phase0, e.what()));
+    }
+    s.jacobian = Mat::Zero(dimension_, dimension_);
+    s.jacobian.row(0) = omega * sens.after.row(0);
+    const int n = model.dimension(mode_after);
+    Mat grad = Mat::Zero(2, y_end.size());
+    for (int j = 0; j < y_end.size(); ++j) {
+      const double h = hybrid::difference_step(model, mode_after, y_end, j, n);
+      if (h == 0) continue;
+      auto at = [&](double k) {
+        Vec yy = y_end;
+        yy[j] += k * h;
+        const Vec2 v = speeds(mode_after, yy);
+        Vec out(2);
+        out << v.x, v.y;
+        return out;
+      };
+      grad.col(j) = (8 * (at(1) - at(-1)) - (at(2) - at(-2))) / (12 * h);
+    }
+    if (rebound) s.jacobian.row(1) = grad.row(0) * sens.after;
+    if (with_u) s.jacobian.row(2) = grad.row(1) * sens.after;
   }
   return s;
 }

@@ -4,7 +4,7 @@
 ///
 /// State: the lift-off phase phi (mu = inf with the `stick` rule: every lift-off is from
 /// relative rest, a 1-D map), or (phi, u) with u = dpsi/dt at lift-off (rad/s; finite mu, or
-/// mu = inf with `limit`, which keep the tangential velocity at impact). e = 0 only.
+/// mu = inf with `limit`, which keep the tangential velocity at impact), for e = 0.
 ///
 /// One return: place the tablet on the wall at psi* with dpsi/dt = u at phase phi and let the
 /// model admit it (rest if u = 0 and it can rest, waiting there until it lifts off; a slide; or
@@ -20,6 +20,15 @@
 /// displacement O(u^2)); where the tablet slips at once the map is not differentiable in u
 /// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr, a/R, mu) is a central
 /// difference (kParamDifferenceStep); the tests check dP/dx against differences of the map.
+///
+/// Restitution e > 0: the impact section (MODEL.md), state (phi, vn[, u]) just after an impact:
+/// its phase, the relative normal speed of the rebound (0 if the impact ended in contact: a
+/// capture by the Zeno policy, or e vn below capture_speed) and u as above. One return: the
+/// tablet leaves psi* with (vn, u) at phase phi (DrumTablet::leave_wall; if vn = 0 it is
+/// placed on the wall as for the lift-off map), and runs to its next impact, whatever happens
+/// on the way (rests, slides, lift-offs); (vn', u') are read from the model's state just after
+/// that impact (relative velocity of the rebound flight, of the slide, or 0 at rest). dP/dvn at
+/// vn = 0 is taken as 0 (contact: the start does not depend on a rebound speed).
 ///
 /// Records (orbit diagrams): the lift-off and impact phases with the drift, and at each
 /// crossing of omega t = strobe_phase the tablet's gap to the wall (m; 0 on the wall), from the
@@ -53,8 +62,8 @@ struct DrumMapOptions {
 
 class DrumFrozenMap final : public PoincareMap {
  public:
-  /// `base` fixes every model parameter except the one varied; restitution must be 0 and, with
-  /// the parameter mu, base.mu finite (its value is replaced by lambda).
+  /// `base` fixes every model parameter except the one varied; with the parameter mu, base.mu
+  /// must be finite (its value is replaced by lambda).
   DrumFrozenMap(const hybrid::models::DrumTabletParams& base, DrumParameter parameter,
                 const DrumMapOptions& options = {});
   ~DrumFrozenMap() override;
@@ -74,6 +83,8 @@ class DrumFrozenMap final : public PoincareMap {
   DrumParameter parameter_;
   DrumMapOptions options_;
   int dimension_ = 1;
+  bool impact_section_ = false;  // e > 0
+  MapStep step_impact(const Vec& x, double lambda, const MapRequest& request) const;
   std::unique_ptr<hybrid::Backend> backend_;
   mutable std::unique_ptr<hybrid::models::DrumTablet> model_;
   mutable double model_lambda_ = 0;

@@ -244,6 +244,12 @@ Transition DrumTablet::launch(double t, double psi, double w, double vn,
   return tr;
 }
 
+Transition DrumTablet::leave_wall(double t, double psi, double w, double vn) const {
+  Transition tr = launch(t, psi, w, vn, {tag("rebound")});
+  for (auto& e : tr.events) e.mode_after = tr.mode;
+  return tr;
+}
+
 Transition DrumTablet::lift_off_from_rest(double t, double psi, std::vector<EventTag> events) const {
   if (infinite_friction()) {
     // Gap of the free parabola ~ C tau^3 with 6C = -dN/dt + 2 theta' F (the Coriolis push of the

@@ -105,6 +105,10 @@ class DrumTablet final : public HybridSystem {
 
   /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
   static Vec rest_constants(double psi);
+  /// The flight of a tablet leaving the wall point psi at t with relative tangential angular
+  /// speed w and relative normal speed vn >= 0 (inward), as a rebound starts it (event
+  /// `rebound`): the start of an impact-section return.
+  Transition leave_wall(double t, double psi, double w, double vn) const;
   TabletPosition position(int mode, double t, const Vec& x, const Vec& p) const;
   /// Relative (drum-frame) velocity of the tablet, m/s.
   Vec2 relative_velocity(int mode, double t, const Vec& x, const Vec& p) const;

@@ -1,0 +1,113 @@
+// e > 0: the drum's impact-section map (MODEL.md) against the flat-wall bouncing ball.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/shooting.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::bifurcation;
+using vibrocoat::hybrid::models::DrumKinematics;
+using vibrocoat::hybrid::models::DrumTabletParams;
+
+TEST_SUITE("bifurcation") {
+
+// Proves: near the flat wall (a/R 1e-4, psi* = 0) the impact map's period-1 bouncing orbit
+// doubles where the exact bouncing-ball formula says, Gamma = sqrt((pi (1-e)/(1+e))^2 +
+// (2 (1+e^2)/(1+e)^2)^2), for e = 0.2, 0.5, 0.8 (the continuation uses the saltation-chain
+// Jacobian through rebounds; the formula shares no code with it).
+TEST_CASE("drum impact map: the period-1 bouncing orbit doubles at the flat-wall formula for "
+          "e = 0.2, 0.5, 0.8") {
+  const double pi = std::numbers::pi;
+  for (double e : {0.2, 0.5, 0.8}) {
+    const double exists = pi * (1 - e) / (1 + e);
+    const double k = 2 * (1 + e * e) / ((1 + e) * (1 + e));
+    const double pd = std::sqrt(exists * exists + k * k);
+    DrumTabletParams p;
+    p.a_over_R = 1e-4;
+    p.restitution = e;
+    DrumFrozenMap map(p, DrumParameter::Fr);
+    // Start between existence and doubling: the flat ball's orbit has cos(phi) = exists / Gamma
+    // (sin > 0, the stable one) and rebound speed 2 pi e / (1 + e) g / omega.
+    const double gamma = 0.5 * (std::max(exists, 1e-3) + pd);
+    const DrumKinematics kin(p.R, p.a_over_R, gamma, p.g);
+    Vec guess(2);
+    guess << std::acos(exists / gamma), 2 * pi * e / (1 + e) * p.g / kin.omega();
+    const PeriodicOrbit start = find_periodic_orbit(map, guess, gamma, 1);
+    CAPTURE(e);
+    REQUIRE(start.converged);
+    ContinuationOptions o;
+    o.lambda_min = 0.5 * gamma;
+    o.lambda_max = pd + 0.3;
+    const Branch br = continue_branch(map, start, o);
+    const SpecialPoint* found = nullptr;
+    for (const auto& sp : br.special)
+      if (sp.type == "period_doubling") found = &sp;
+    REQUIRE(found != nullptr);
+    // The drum's curvature and the rotation of gravity move it by O(a/R) = 1e-4 (relative).
+    CHECK_NEAR(found->lambda, pd, 1e-3, 0.0);
+  }
+}
+
+// Proves: the impact map's saltation-chain Jacobian (rebound flights, lift-offs, captures)
+// equals central differences of the simulated map.
+TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences of the "
+          "simulated map") {
+  int compared = 0;
+  for (double e : {0.3, 0.6}) {
+    DrumTabletParams p;
+    p.restitution = e;
+    p.mu = 0.4;
+    DrumMapOptions tight;
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    DrumFrozenMap map(p, DrumParameter::Fr, tight);
+    for (double fr : {2.0, 3.0}) {
+      for (double phase : {0.5, 1.5, 4.0}) {
+        for (double vn : {0.02, 0.1}) {
+          Vec x(3);
+          x << phase, vn, 0.5;
+          MapRequest jac;
+          jac.jacobian = true;
+          MapStep s;
+          try {
+            s = map.step(x, fr, jac);
+          } catch (const MapError&) {
+            continue;
+          }
+          for (int j = 0; j < 3; ++j) {
+            const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+            Vec xp = x, xm = x;
+            xp[j] += h;
+            xm[j] -= h;
+            MapStep up, dn;
+            try {
+              up = map.step(xp, fr, {});
+              dn = map.step(xm, fr, {});
+            } catch (const MapError&) {
+              continue;
+            }
+            if (up.signature != s.signature || dn.signature != s.signature) continue;
+            const Vec col = angle_difference(map, up.x, dn.x) / (2 * h);
+            CAPTURE(e);
+            CAPTURE(fr);
+            CAPTURE(phase);
+            CAPTURE(vn);
+            CAPTURE(j);
+            CAPTURE(s.signature);
+            // As for the lift-off map: tolerance noise / h ~1e-7 of the column's scale.
+            const double scale = 1 + col.cwiseAbs().maxCoeff();
+            for (int i = 0; i < 3; ++i) CHECK_NEAR(s.jacobian(i, j), col[i], 0.0, 1e-5 * scale);
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  CHECK(compared > 20);
+}
+
+}  // TEST_SUITE
