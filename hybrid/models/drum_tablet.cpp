@@ -224,7 +224,32 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
     }
     return g;
   }
-  return HybridSystem::guard_gradient(mode, guard, t, x, p);
+  // Flight: g = gap / (R (omega s)^3), gap = -(2 r0.d + d.d) / (R + |r0 + d|) with
+  // d = z - g s^2/2 e_y - (C(tl + s) - C(tl)); y = (t, z (2), w (2), s, tl, psiL, thL, r0 (2),
+  // x0 (2)). Analytic, because a micro-second flight's gap (1e-12 m) is far below any
+  // difference step in the launch point.
+  const double tau = x[kClock];
+  Vec grad = Vec::Zero(1 + 5 + 7);
+  if (tau <= kBlankingPeriods * kin_.period()) return grad;
+  const Vec2 r0{p[kR0], p[kR0 + 1]};
+  const Vec2 d = flight_displacement(x.data()) - kin_.centre_change(p[kTl], tau);
+  const Vec2 r = r0 + d;
+  const double L = std::sqrt(dot(r, r));
+  const double gap = flight_gap(x.data(), p);
+  const Vec2 dgap_dd = (-2.0 / (R + L)) * r - (gap / (L * (R + L))) * r;
+  const Vec2 dgap_dr0 = (-2.0 / (R + L)) * d - (gap / (L * (R + L))) * r;
+  const Vec2 c_now = kin_.centre_velocity(p[kTl] + tau), c_launch = kin_.centre_velocity(p[kTl]);
+  const Vec2 dd_ds = Vec2{0.0, -kin_.g() * tau} - c_now;
+  const Vec2 dd_dtl = -1.0 * (c_now - c_launch);
+  const double w3 = kin_.omega() * kin_.omega() * kin_.omega();
+  const double scale = 1.0 / (R * w3 * tau * tau * tau);
+  grad[1] = dgap_dd.x * scale;
+  grad[2] = dgap_dd.y * scale;
+  grad[5] = dot(dgap_dd, dd_ds) * scale - 3 * gap * scale / tau;
+  grad[6] = dot(dgap_dd, dd_dtl) * scale;
+  grad[6 + kR0] = dgap_dr0.x * scale;
+  grad[6 + kR0 + 1] = dgap_dr0.y * scale;
+  return grad;
 }
 
 Transition DrumTablet::launch(double t, double psi, double w, double vn,

@@ -96,8 +96,7 @@ class DrumTablet final : public HybridSystem {
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                   Vec& x) const override;
-  /// Analytic for rest and slide (fields and guards); the flight's guard and every reset use
-  /// the differenced defaults.
+  /// Analytic for every mode (fields and guards); the resets use the differenced defaults.
   Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const override;
   Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   /// The slide's constants {s, free} are labels.

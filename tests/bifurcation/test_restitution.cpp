@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
@@ -53,10 +55,13 @@ TEST_CASE("drum impact map: the period-1 bouncing orbit doubles at the flat-wall
 }
 
 // Proves: the impact map's saltation-chain Jacobian (rebound flights, lift-offs, captures)
-// equals central differences of the simulated map.
+// equals central differences of the simulated map; a rebound slower than the capture speed
+// (1e-6 m/s) is met, so the capture event's saltation is among those checked, and so is a
+// lift-off (returns started at rest, vn = 0).
 TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences of the "
           "simulated map") {
   int compared = 0;
+  std::set<char> seen;
   for (double e : {0.3, 0.6}) {
     DrumTabletParams p;
     p.restitution = e;
@@ -67,7 +72,7 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
     DrumFrozenMap map(p, DrumParameter::Fr, tight);
     for (double fr : {2.0, 3.0}) {
       for (double phase : {0.5, 1.5, 4.0}) {
-        for (double vn : {0.02, 0.1}) {
+        for (double vn : {0.0, 3e-6, 0.02, 0.1}) {
           Vec x(3);
           x << phase, vn, 0.5;
           MapRequest jac;
@@ -79,7 +84,7 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
             continue;
           }
           for (int j = 0; j < 3; ++j) {
-            const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+            const double h = (j == 1 ? 1e-7 : 1e-5) * std::max(1.0, std::abs(x[j]));
             Vec xp = x, xm = x;
             xp[j] += h;
             xm[j] -= h;
@@ -102,12 +107,17 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
             const double scale = 1 + col.cwiseAbs().maxCoeff();
             for (int i = 0; i < 3; ++i) CHECK_NEAR(s.jacobian(i, j), col[i], 0.0, 1e-5 * scale);
             ++compared;
+            for (char c : s.signature) seen.insert(c);
           }
         }
       }
     }
   }
   CHECK(compared > 20);
+  for (char c : std::string("ICL")) {
+    CAPTURE(c);
+    CHECK(seen.count(c) == 1);
+  }
 }
 
 }  // TEST_SUITE

@@ -83,6 +83,21 @@ TEST_CASE("drum tablet: analytic vector-field and guard Jacobians agree with the
       }
     }
   }
+  // Flights launched from the wall, part-way to their impact.
+  for (double psi : {-0.3, 0.4}) {
+    for (double w : {0.0, 1.2}) {
+      const vibrocoat::hybrid::Transition l = model.leave_wall(0.2 * T, psi, w, 0.05);
+      Vec x;
+      model.exact_flow(models::kFlight, 0.2 * T, l.x, l.p, 0.35 * T, x);
+      const Vec dh = model.guard_gradient(models::kFlight, 0, 0.35 * T, x, l.p);
+      const Vec dhd = base.HybridSystem::guard_gradient(models::kFlight, 0, 0.35 * T, x, l.p);
+      for (int j = 0; j < dh.size(); ++j) {
+        CAPTURE(j);
+        CHECK_NEAR(dh[j], dhd[j], 1e-6, 1e-6 * (1 + dhd.cwiseAbs().maxCoeff()));
+        ++compared;
+      }
+    }
+  }
   CHECK(compared > 100);
 }
 
