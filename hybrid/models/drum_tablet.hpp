@@ -96,8 +96,7 @@ class DrumTablet final : public HybridSystem {
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                   Vec& x) const override;
-  /// Analytic for rest and slide (fields and guards); the flight's guard and every reset use
-  /// the differenced defaults.
+  /// Analytic for every mode (fields and guards); the resets use the differenced defaults.
   Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const override;
   Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   /// The slide's constants {s, free} are labels.
@@ -105,6 +104,10 @@ class DrumTablet final : public HybridSystem {
 
   /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
   static Vec rest_constants(double psi);
+  /// The flight of a tablet leaving the wall point psi at t with relative tangential angular
+  /// speed w and relative normal speed vn >= 0 (inward), as a rebound starts it (event
+  /// `rebound`): the start of an impact-section return.
+  Transition leave_wall(double t, double psi, double w, double vn) const;
   TabletPosition position(int mode, double t, const Vec& x, const Vec& p) const;
   /// Relative (drum-frame) velocity of the tablet, m/s.
   Vec2 relative_velocity(int mode, double t, const Vec& x, const Vec& p) const;
