@@ -17,7 +17,8 @@ add_executable(vibrocoat
   tablet_scene.cpp
   cmd_dem.cpp
   dem_scene.cpp
-  cmd_crosscheck.cpp)
+  cmd_crosscheck.cpp
+  cmd_contact.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)

@@ -38,6 +38,7 @@ void add_bifurcation_command(CLI::App& root);
 void add_dem_command(CLI::App& root);
 void add_crosscheck_command(CLI::App& root);
 void add_bench_command(CLI::App& root);
+void add_contact_command(CLI::App& root);
 
 /// Default output directory "out/<stem of scene or command name>".
 std::string default_out_dir(const std::string& name);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_bench_command(root);
   add_dem_command(root);
   add_crosscheck_command(root);
+  add_contact_command(root);
   try {
     root.parse(argc, argv);
   } catch (const CLI::Success& e) {

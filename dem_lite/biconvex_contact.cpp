@@ -27,6 +27,7 @@ std::string feature_name(Feature f) {
     case Feature::Rim: return "rim";
     case Feature::Plane: return "plane";
     case Feature::Cylinder: return "cylinder";
+    case Feature::Sphere: return "sphere";
   }
   return "unknown";
 }

@@ -30,8 +30,9 @@ struct Pose {
 };
 
 /// Surface features of a biconvex tablet: the two caps, the cylindrical band, the rim (the
-/// circle where a cap meets the band), and flat walls (plane, plate) or the concave cylinder.
-enum class Feature { Cap, Band, Rim, Plane, Cylinder };
+/// circle where a cap meets the band), flat walls (plane, plate) or the concave cylinder, and the
+/// sphere of the cheap shape (sphere_contact.hpp).
+enum class Feature { Cap, Band, Rim, Plane, Cylinder, Sphere };
 std::string feature_name(Feature f);
 
 struct ContactGeometry {

@@ -20,7 +20,7 @@ vibrocoat_test(test_hybrid
   SOURCES hybrid/test_time_point.cpp hybrid/test_bouncing_ball.cpp hybrid/test_drum_tablet.cpp
           hybrid/test_hard_cases.cpp hybrid/test_backends.cpp
   LIBS vibrocoat_hybrid SUNDIALS::cvode fmt::fmt)
-vibrocoat_test(test_app SOURCES app/test_cli.cpp LIBS vibrocoat_app_core fmt::fmt)
+vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_cli_contact.cpp LIBS vibrocoat_app_core fmt::fmt)
 vibrocoat_test(test_bifurcation
   SOURCES bifurcation/test_machinery.cpp bifurcation/test_flat_wall.cpp
           bifurcation/test_drum_map.cpp bifurcation/test_cli_bifurcation.cpp

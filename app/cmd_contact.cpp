@@ -1,0 +1,147 @@
+// `vibrocoat contact`: the fine contact geometry of two tablets, or of a tablet and a wall, as one
+// JSON object on stdout (INTERFACE.md, "contact (geometry diagnostic)").
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/output.hpp"
+#include "dem_lite/biconvex_contact.hpp"
+#include "dem_lite/sphere_contact.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+using dem::BiconvexGeometry;
+using dem::ContactGeometry;
+using dem::Pose;
+using dem::Vec3;
+
+struct ContactArgs {
+  std::string a, b, wall, shape = "biconvex";
+  double radius = 0.1;
+  BiconvexGeometry geometry;
+};
+
+/// POSE = x,y,z,qw,qx,qy,qz: seven finite numbers, the quaternion unit within 1e-9.
+Pose parse_pose(const std::string& flag, const std::string& text) {
+  const std::string rule = "POSE = x,y,z,qw,qx,qy,qz (centroid in m, unit quaternion body -> world, w first)";
+  std::vector<double> v;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0')
+      throw InputError(fmt::format("{}: value '{}': '{}' is not a number; {}", flag, text, item, rule));
+    if (!std::isfinite(x))
+      throw InputError(fmt::format("{}: value '{}': '{}' is not finite; {}", flag, text, item, rule));
+    v.push_back(x);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (v.size() != 7)
+    throw InputError(fmt::format("{}: value '{}': {} numbers, expected 7; {}", flag, text, v.size(), rule));
+  const dem::Quat q{v[3], v[4], v[5], v[6]};
+  const double n = dem::norm(q);
+  if (!(std::abs(n - 1.0) <= 1e-9))
+    throw InputError(fmt::format("{}: value '{}': quaternion norm {:.17g} is not 1 within 1e-9; {}",
+                                 flag, text, n, rule));
+  return {{v[0], v[1], v[2]}, dem::normalized(q)};
+}
+
+std::string json_vec(const Vec3& v) {  // + 0.0 prints -0 as 0
+  return fmt::format("[{}, {}, {}]", json_number(v.x + 0.0), json_number(v.y + 0.0), json_number(v.z + 0.0));
+}
+
+int run_contact(const ContactArgs& args) {
+  if (args.b.empty() == args.wall.empty())
+    throw InputError("contact: give exactly one of --b POSE (a second tablet) and --wall plane|cylinder");
+  const Pose a = parse_pose("--a", args.a);
+  const BiconvexGeometry& g = args.geometry;
+  const bool sphere = args.shape == "sphere";
+  const double r_sphere = 0.5 * g.equivalent_diameter();
+  const Vec3 origin{0, 0, 0}, z{0, 0, 1};
+  ContactGeometry c;
+  std::string against;
+  if (!args.b.empty()) {
+    const Pose b = parse_pose("--b", args.b);
+    c = sphere ? dem::sphere_pair(r_sphere, a.x, b.x) : dem::biconvex_pair(g, a, b);
+    against = "tablet";
+  } else if (args.wall == "plane") {
+    c = sphere ? dem::sphere_plane(r_sphere, a.x, origin, z) : dem::biconvex_plane(g, a, origin, z);
+    against = "plane z = 0, solid below";
+  } else {
+    c = sphere ? dem::sphere_cylinder(r_sphere, a.x, origin, z, args.radius)
+               : dem::biconvex_cylinder(g, a, origin, z, args.radius);
+    against = fmt::format("inside of the cylinder of radius {} m about the z axis", args.radius);
+  }
+  JsonObject geometry;
+  geometry.add("band_diameter", g.band_diameter)
+      .add("band_thickness", g.band_thickness)
+      .add("cap_height", g.cap_height)
+      .add("cap_radius", g.cap_radius())
+      .add("bounding_radius", g.bounding_radius())
+      .add("equivalent_diameter", g.equivalent_diameter());
+  const std::string method =
+      sphere ? "equal-volume sphere, closed form"
+             : "exact penetration depth: minimum over feature pairs of the support-function "
+               "stationary points (closed forms; rim-band and rim-rim by bracketed 1-D roots); "
+               "cylinder: 1-D maximisation of the radial support (closed form for caps, Newton "
+               "for rims)";
+  JsonObject out;
+  out.add("overlap", c.overlap)
+      .add_raw("normal", json_vec(c.normal))
+      .add_raw("point", c.point_unique ? json_vec(c.point) : "null")
+      .add("feature", c.feature())
+      .add_raw("contact_centre", json_vec(c.point))
+      .add("point_unique", c.point_unique)
+      .add("radius_a", c.radius_a)
+      .add("radius_b", c.radius_b)
+      .add("shape", args.shape)
+      .add("against", against)
+      .add("method", method)
+      .add("root_tolerance_rad", 1e-15)
+      .add_raw("geometry", geometry.str(0));
+  std::cout << out.str() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_contact_command(CLI::App& root) {
+  auto args = std::make_shared<ContactArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "contact", "Fine contact geometry of two tablets, or a tablet and a wall, as JSON on stdout");
+  cmd->add_option("--a", args->a, "POSE of tablet a: x,y,z,qw,qx,qy,qz (m; unit quaternion body -> world)")
+      ->required();
+  cmd->add_option("--b", args->b, "POSE of tablet b");
+  cmd->add_option("--wall", args->wall, "wall instead of tablet b: plane (z = 0, solid below) or cylinder")
+      ->check(CLI::IsMember({"plane", "cylinder"}));
+  CLI::Option* radius =
+      cmd->add_option("--radius", args->radius, "cylinder radius (m, default 0.1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--shape", args->shape, "biconvex (default) or sphere (the equal-volume sphere)")
+      ->check(CLI::IsMember({"biconvex", "sphere"}));
+  cmd->add_option("--band-diameter", args->geometry.band_diameter, "band diameter (m, default 11.16e-3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--band-thickness", args->geometry.band_thickness, "band thickness (m, default 3.47e-3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--cap-height", args->geometry.cap_height, "cap height on each face (m, default 1e-3)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args, radius] {
+    if (radius->count() > 0 && args->wall != "cylinder")
+      throw InputError("--radius: only with --wall cylinder");
+    const int rc = run_contact(*args);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vibrocoat::app
