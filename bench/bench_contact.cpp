@@ -2,6 +2,7 @@
 // enhanced intermediate filter check (biconvex_filter.hpp), on fixed-seed pose samples:
 //   touching: pairs in contact with overlap 1e-8 to 1e-4 m (what the force loop sees);
 //   filtered: pairs drawn uniformly in a 24 mm box that pass the filter (what reaches fine);
+//   filtered_dem: those of them with overlap below 0.1 mm (no deep overlaps, as in a DEM);
 //   box: all box pairs through the filter (cap stage on / off).
 // The reported time per iteration is the cost of one check.
 //   build/release/bench/bench_contact
@@ -43,6 +44,14 @@ PosePairs filtered_pairs() {
   return v;
 }
 
+/// Filtered pairs without the deep overlaps (> 0.1 mm) that a DEM never produces.
+PosePairs filtered_dem_pairs() {
+  PosePairs v;
+  for (const auto& p : filtered_pairs())
+    if (biconvex_pair(kG, p.first, p.second).overlap < 1e-4) v.push_back(p);
+  return v;
+}
+
 PosePairs touching_pairs() {
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -74,6 +83,10 @@ void run_fine(benchmark::State& state, const PosePairs& pairs) {
 
 void BM_fine_touching(benchmark::State& state) { static const PosePairs p = touching_pairs(); run_fine(state, p); }
 void BM_fine_filtered(benchmark::State& state) { static const PosePairs p = filtered_pairs(); run_fine(state, p); }
+void BM_fine_filtered_dem(benchmark::State& state) {
+  static const PosePairs p = filtered_dem_pairs();
+  run_fine(state, p);
+}
 
 void BM_filter_box(benchmark::State& state) {
   static const PosePairs pairs = box_pairs();
@@ -108,6 +121,7 @@ void BM_cylinder_touching(benchmark::State& state) {
 
 BENCHMARK(BM_fine_touching);
 BENCHMARK(BM_fine_filtered);
+BENCHMARK(BM_fine_filtered_dem);
 BENCHMARK(BM_filter_box)->Arg(1)->Arg(0);
 BENCHMARK(BM_plane_touching);
 BENCHMARK(BM_cylinder_touching);

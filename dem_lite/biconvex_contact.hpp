@@ -1,19 +1,48 @@
 /// Fine (exact) contact detection for biconvex tablets (biconvex_geometry.hpp): tablet-tablet,
-/// tablet-plane and tablet-cylinder (the inside of the drum wall).
+/// tablet-plane and tablet-cylinder (the inside of the drum wall, which the article's DEM
+/// approximated by 96 plates).
 ///
 /// Contract, the same for every feature pair:
 ///  - `overlap` is the penetration depth: the minimum translation distance that separates the
-///    two bodies; a separated pair has overlap <= 0 (minus the distance where the method
-///    computes it, e.g. for the plane and the cylinder).
+///    two bodies. A separated pair has overlap <= 0: exactly minus the distance for the plane
+///    and the cylinder, and for a tablet pair the gap along the first separating direction
+///    found (exactly minus the distance when caps or bands are closest; never below it).
 ///  - `normal` is the unit direction of that translation, from A toward B (tablet-tablet) or from
 ///    the tablet toward the wall; moving B by overlap * normal (or A by -overlap * normal)
 ///    separates them.
-///  - `point` is the contact point (midway between the two deepest points), `point_unique` false
-///    where it is not unique (face on face, band on band parallel: then the centre of the contact
-///    patch is given).
+///  - `point` is the contact point, midway between the two deepest points (each body's support
+///    point along the normal); `point_unique` false where the deepest points form a segment
+///    (band on band with parallel axes, band on a plane, band along the cylinder's axis): then
+///    `point` is the segment's midpoint.
 ///  - `feature` names the pair of surface features in contact, `radius_a` / `radius_b` the radii
-///    of curvature the Hertz law uses there (infinity for a flat face, 0 for an edge is never
-///    returned: the rim's curvature is taken as documented in the implementation).
+///    of curvature the Hertz law uses there.
+///
+/// Method (tablet pair). The tablet is axisymmetric and centrally symmetric, so its support
+/// function along a unit n is phi(n . axis) (cap ball R_c - d |c| inside the cap's cone
+/// |c| >= cos(alpha), sin(alpha) = r_b / R_c; else the rim, r_b sqrt(1 - c^2) + h_b |c|), and the
+/// overlap is min over unit n of f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A). f is C1 but
+/// for kinks on the bands' great circles, so its minimiser is a stationary point of one feature
+/// pair, each solved on its own: cap-cap (ball-ball), cap-rim (ball-circle), cap-band
+/// (ball-line), band-band (line-line) in closed form; rim-band (a degree-2 trigonometric
+/// polynomial) and rim-rim (circle-circle: a 1-D root in the angle on one rim) by bracketed
+/// roots on the arcs of the rims that can lie within the overlap of the other tablet. No heap
+/// allocation. Measured against a long-double brute-force minimisation of f on random poses
+/// with overlaps 1e-8 to 1e-4 m: overlap within 1e-17 m, normal within 1e-9 rad (the oracle's
+/// own resolution); cost in bench/bench_contact.cpp.
+///
+/// Contact point and Hertz radii per feature:
+///  - cap: the point of the cap ball along the normal; radius R_c (both principal directions).
+///  - band: the band's generator line along the normal, the point taken nearest the other
+///    body's deepest point (clamped to the band); radius r_b (around the axis; the band is flat
+///    along the axis: the Hertz law uses r_b as the effective radius of this line contact).
+///  - rim: the rim point along the normal; the rim is a sharp edge (the cap meets the band at
+///    70 deg), whose cross-section the model does not resolve: the radius returned is the rim
+///    circle's own radius r_b.
+///  - plane: radius infinity; cylinder (concave): radius -R; sphere (sphere_contact.hpp): r.
+/// Plane: overlap = phi(up . axis) - up . (x - origin), exact. Cylinder: overlap = max over the
+/// tablet of the distance from the axis minus R, a 1-D maximisation over the angle around the
+/// axis (caps closed form, rims by Newton); this is the minimum translation distance while the
+/// overlap is small against the tablet's curvature relative to the drum's (always so in a DEM).
 #pragma once
 #include <string>
 
