@@ -249,7 +249,7 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
   const double a1 = dot(e1, aband);  // = s, or ~0 in the parallel case
   for (double sr : {1.0, -1.0}) {
     const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
-    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, margin);
+    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, std::min(margin, p.best + kSlack));
     if (arc.half < 0) continue;
     const Vec3 pm = perp_to(m - xband, aband);
     const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = p.s.rb * a1 * a1;
@@ -371,21 +371,26 @@ bool inside(const Shape& s, const Vec3& c, const Vec3& a, const Vec3& x) {
 /// such n exists. The rims' arcs within `margin` of the other tablet are searched.
 void rim_searches(PairProblem& p, double rbound, double margin) {
   const Shape& s = p.s;
-  const double band_rim_need = s.rb + s.rim_min - p.best - kSlack;
-  if (norm(perp_to(p.delta, p.a)) > band_rim_need) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, margin);
-  if (norm(perp_to(p.delta, p.b)) > band_rim_need) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, margin);
+  // Margins shrink as the best overlap does (a rim point deeper than best cannot win).
+  const auto cur_margin = [&] { return std::min(margin, p.best + kSlack); };
+  const auto band_rim_need = [&] { return s.rb + s.rim_min - p.best - kSlack; };
+  if (norm(perp_to(p.delta, p.a)) > band_rim_need()) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, cur_margin());
+  if (norm(perp_to(p.delta, p.b)) > band_rim_need()) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, cur_margin());
   const double dist = norm(p.delta);
   if (!(dist > 0)) return;
   const Vec3 dh = (1.0 / dist) * p.delta;
-  const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
-  // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a separated
-  // pair's closest points are nearest points).
-  const bool far = p.best >= s.rb;
-  for (double ta : {1.0, -1.0})
-    for (double tb : {1.0, -1.0})
+  // The facing rims first: their result shrinks the others' arcs.
+  const double ta0 = sgn(dot(p.a, p.delta)), tb0 = -sgn(dot(p.b, p.delta));
+  for (double ta : {ta0, -ta0})
+    for (double tb : {tb0, -tb0}) {
+      const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
+      // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a
+      // separated pair's closest points are nearest points).
+      const bool far = p.best >= s.rb;
       // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
       if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
-        rim_rim(p, ta, tb, rbound, margin, far);
+        rim_rim(p, ta, tb, rbound, cur_margin(), far);
+    }
 }
 
 }  // namespace
