@@ -249,7 +249,8 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
   const double a1 = dot(e1, aband);  // = s, or ~0 in the parallel case
   for (double sr : {1.0, -1.0}) {
     const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
-    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, std::min(margin, p.best + kSlack));
+    const double mg = margin == kInf ? kInf : std::min(margin, p.best + kSlack);
+    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, mg);
     if (arc.half < 0) continue;
     const Vec3 pm = perp_to(m - xband, aband);
     const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = p.s.rb * a1 * a1;
@@ -371,8 +372,9 @@ bool inside(const Shape& s, const Vec3& c, const Vec3& a, const Vec3& x) {
 /// such n exists. The rims' arcs within `margin` of the other tablet are searched.
 void rim_searches(PairProblem& p, double rbound, double margin) {
   const Shape& s = p.s;
-  // Margins shrink as the best overlap does (a rim point deeper than best cannot win).
-  const auto cur_margin = [&] { return std::min(margin, p.best + kSlack); };
+  // In the restricted (penetrating) search the margins shrink as the best overlap does; the
+  // unrestricted one (margin infinite) looks for a separation, whose witness may lie farther.
+  const auto cur_margin = [&] { return margin == kInf ? kInf : std::min(margin, p.best + kSlack); };
   const auto band_rim_need = [&] { return s.rb + s.rim_min - p.best - kSlack; };
   if (norm(perp_to(p.delta, p.a)) > band_rim_need()) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, cur_margin());
   if (norm(perp_to(p.delta, p.b)) > band_rim_need()) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, cur_margin());
