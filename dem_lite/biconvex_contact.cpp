@@ -116,14 +116,46 @@ void cap_cap(PairProblem& p) {
     }
 }
 
+/// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
+/// rim searches that cannot beat the best candidate.
+bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
+  if (cos_beta <= -1.0) return true;
+  if (cos_beta > 1.0) return false;
+  // gamma = angle(dir_hat, v); the cone reaches v's half-space iff gamma - beta <= pi / 2.
+  const double cg = std::clamp(dot(dir_hat, v), -1.0, 1.0);
+  if (cg >= cos_beta) return true;  // gamma <= beta
+  const double sg = std::sqrt(1.0 - cg * cg), sb = std::sqrt(1.0 - cos_beta * cos_beta);
+  return cg * cos_beta + sg * sb >= -kSlack;  // cos(gamma - beta) >= 0
+}
+
+/// Can a direction n with n . dir_hat >= cos_beta lie within the cone n . v >= cos_alpha
+/// (v unit)? The cones meet iff angle(dir_hat, v) <= beta + alpha.
+bool cone_meets_cone(const Vec3& dir_hat, double cos_beta, const Vec3& v, double cos_alpha) {
+  if (cos_beta <= -1.0) return true;
+  if (cos_beta > 1.0) return false;
+  const double cg = dot(dir_hat, v);
+  if (cg >= cos_beta) return true;
+  const double sb = std::sqrt(1.0 - cos_beta * cos_beta), sa = std::sqrt(1.0 - cos_alpha * cos_alpha);
+  const double c_sum = cos_beta * cos_alpha - sb * sa;  // cos(beta + alpha)
+  const bool sum_past_pi = cos_beta <= -cos_alpha;  // beta >= pi - alpha
+  return sum_past_pi || cg >= c_sum - kSlack;
+}
+
 /// Ball of one tablet (centre c) against the rim circles of the other (centre x, axis ax):
 /// the stationary directions join c to the nearest and farthest points of each circle. `toward`
 /// is +1 when the ball belongs to A (n from ball to circle), -1 when it belongs to B.
 void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& xcirc,
              const Vec3& acirc, double toward) {
+  // f < best needs n . delta > phi_cap_min + rim_min - best (phi >= R_c - d on a cap): n in a
+  // cone about delta that must reach the cap's cone and the rim's half-space.
+  const double dist = norm(p.delta);
+  const Vec3 dh = dist > 0 ? (1.0 / dist) * p.delta : Vec3{0, 0, 1};
+  const double cos_beta = dist > 0 ? (p.s.rc - p.s.d + p.s.rim_min - p.best) / dist - kSlack : -2.0;
   for (double sc : {1.0, -1.0}) {
     const Vec3 c = xball - (p.s.d * sc) * aball;
+    if (!cone_meets_cone(dh, cos_beta, (toward * sc) * aball, p.s.cos_alpha)) continue;
     for (double sr : {1.0, -1.0}) {
+      if (!cone_meets_half_space(dh, cos_beta, (-toward * sr) * acirc)) continue;
       const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
       const Vec3 w = perp_to(c - m, acirc);
       const double lw = norm(w);
@@ -300,18 +332,6 @@ void rim_rim(PairProblem& p, double ta, double tb, double r_bound, double margin
       p.consider(dot(dq, ua) >= 0 ? dq : -dq);
     });
   }
-}
-
-/// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
-/// rim searches that cannot beat the best candidate.
-bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
-  if (cos_beta <= -1.0) return true;
-  if (cos_beta > 1.0) return false;
-  // gamma = angle(dir_hat, v); the cone reaches v's half-space iff gamma - beta <= pi / 2.
-  const double cg = std::clamp(dot(dir_hat, v), -1.0, 1.0);
-  if (cg >= cos_beta) return true;  // gamma <= beta
-  const double sg = std::sqrt(1.0 - cg * cg), sb = std::sqrt(1.0 - cos_beta * cos_beta);
-  return cg * cos_beta + sg * sb >= -kSlack;  // cos(gamma - beta) >= 0
 }
 
 /// Contact point and features at the minimising direction n of a tablet pair.
