@@ -299,14 +299,12 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
 
 /// Rim circle of A against rim circle of B: for the point q_A(t) of A's circle, the nearest
 /// (and farthest) point q_B of B's circle is closed form; a critical point of the circle-circle
-/// distance has (q_A - q_B) normal to A's tangent at t. Searched on the arc of A's circle within
-/// `margin` of B; the farthest branch only when `far` (it gives |f| >= r_b).
-void rim_rim(PairProblem& p, double ta, double tb, double r_bound, double margin, bool far) {
+/// distance has (q_A - q_B) normal to A's tangent at t. Searched on `arc` of A's circle (basis
+/// e1, e2); the farthest branch only when `far` (it gives |f| >= r_b).
+void rim_rim(PairProblem& p, double ta, double tb, const Vec3& e1, const Vec3& e2, const Arc& arc,
+             bool far) {
   const Shape& s = p.s;
   const Vec3 ma = p.xa + (s.hb * ta) * p.a, mb = p.xb + (s.hb * tb) * p.b;
-  const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
-  const Arc arc = arc_near_tablet(s, ma, e1, e2, p.xb, p.b, r_bound, margin);
-  if (arc.half < 0) return;
   for (double branch : {1.0, -1.0}) {
     if (branch < 0 && !far) break;
     const auto points = [&](double t, Vec3& qa, Vec3& qb, Vec3& ua, Vec3& tan) {
@@ -403,7 +401,11 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
   const Vec3 dh = (1.0 / dist) * p.delta;
   // The facing rims first: their result shrinks the others' arcs.
   const double ta0 = sgn(dot(p.a, p.delta)), tb0 = -sgn(dot(p.b, p.delta));
-  for (double ta : {ta0, -ta0})
+  const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
+  for (double ta : {ta0, -ta0}) {
+    // The arc of A's rim ta near B (reused for both rims of B: a wider arc is still valid).
+    const Arc arc = arc_near_tablet(s, p.xa + (s.hb * ta) * p.a, e1, e2, p.xb, p.b, rbound, cur_margin());
+    if (arc.half < 0) continue;
     for (double tb : {tb0, -tb0}) {
       const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
       // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a
@@ -411,8 +413,9 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
       const bool far = p.best >= s.rb;
       // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
       if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
-        rim_rim(p, ta, tb, rbound, cur_margin(), far);
+        rim_rim(p, ta, tb, e1, e2, arc, far);
     }
+  }
 }
 
 }  // namespace
