@@ -397,8 +397,8 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
   if (norm(perp_to(p.delta, p.a)) > band_rim_need()) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, cur_margin());
   if (norm(perp_to(p.delta, p.b)) > band_rim_need()) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, cur_margin());
   const double dist = norm(p.delta);
-  if (!(dist > 0)) return;
-  const Vec3 dh = (1.0 / dist) * p.delta;
+  // Coincident centroids: no cone bound (cos_beta = -2 below).
+  const Vec3 dh = dist > 0 ? (1.0 / dist) * p.delta : Vec3{0, 0, 1};
   // The facing rims first: their result shrinks the others' arcs.
   const double ta0 = sgn(dot(p.a, p.delta)), tb0 = -sgn(dot(p.b, p.delta));
   const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
@@ -407,7 +407,7 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
     const Arc arc = arc_near_tablet(s, p.xa + (s.hb * ta) * p.a, e1, e2, p.xb, p.b, rbound, cur_margin());
     if (arc.half < 0) continue;
     for (double tb : {tb0, -tb0}) {
-      const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
+      const double cos_beta = dist > 0 ? (2.0 * s.rim_min - p.best) / dist - kSlack : -2.0;
       // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a
       // separated pair's closest points are nearest points).
       const bool far = p.best >= s.rb;

@@ -442,4 +442,16 @@ TEST_CASE("enhanced intermediate filter never rejects a pair or wall contact tha
   CHECK(wall_caps > 0);
 }
 
+TEST_CASE("deep overlaps (coincident and 1 mm apart centroids) match the oracle") {
+  // Not a DEM state, but the contract holds for every pose: the rim searches run unpruned.
+  Oracle o(kTableI);
+  std::mt19937_64 rng(31);
+  for (int i = 0; i < 40; ++i) {
+    const Pose a{{0, 0, 0}, random_quat(rng)};
+    const Pose b{(i % 2 ? 1e-3 : 0.0) * random_unit(rng), random_quat(rng)};
+    const ContactGeometry c = biconvex_pair(kTableI, a, b);
+    CHECK_NEAR(c.overlap, o.solve(a, b).first, 0.0, 1e-12);  // the oracle's resolution
+  }
+}
+
 }
