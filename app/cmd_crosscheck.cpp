@@ -36,6 +36,7 @@ std::vector<ParamSpec> crosscheck_schema() {
       {"dem_dt", ParamKind::Real, "2e-6", "DEM time step (s)", 0, 1e-3, true},
       {"threads", ParamKind::Integer, "0", "DEM OpenMP threads (0: all cores)", 0, 1024},
       {"seed", ParamKind::Integer, "1", "DEM insertion seed", 0, 1e15},
+      {"dem_shapes", ParamKind::Text, "sphere", "DEM tablet models, comma-separated: sphere, biconvex (one row each)"},
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
   };
   schema.insert(schema.end(), extra.begin(), extra.end());
@@ -97,7 +98,8 @@ DefinitionB definition_b(const hybrid::models::DrumTabletParams& prm, double psi
 
 // The DEM's own schema and defaults, with the keys crosscheck shares or renames (t_end and dt
 // belong to the single tablet here) carried over from `p`, at the given (a/R, Fr).
-dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr) {
+dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr,
+                              const std::string& shape) {
   ParamSet d(dem_schema());
   const std::vector<std::pair<std::string, std::string>> keys = {
       {"particles", "particles"}, {"mu_wall", "mu_wall"}, {"dem_t_end", "t_end"},
@@ -109,6 +111,7 @@ dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, co
   for (const auto& [from, to] : keys) d.set_text(to, text.at(from), p.origin(from));
   d.set_text("a_over_R", a_over_R, "a_over_R");
   d.set_text("Fr", Fr, "Fr");
+  d.set_text("shape", shape, p.origin("dem_shapes"));
   try {
     const dem::DemConfig c = dem_config(d);
     c.validate();
@@ -124,7 +127,19 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   std::string table =
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
       "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
-      "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled\n";
+      "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled,"
+      "dem_period2_decided,dem_shape\n";
+  std::vector<std::string> shapes;
+  {
+    std::stringstream ss(params.text("dem_shapes"));
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item != "sphere" && item != "biconvex")
+        throw InputError(fmt::format("{}: key 'dem_shapes': value '{}' is not allowed (allowed: "
+                                     "sphere, biconvex, comma-separated)",
+                                     params.origin("dem_shapes"), item));
+      shapes.push_back(item);
+    }
+  }
   for (const auto& av : values_of(params, "a_over_R_values", "a_over_R")) {
     for (const auto& fv : values_of(params, "Fr_values", "Fr")) {
       ParamSet p = params;
@@ -136,7 +151,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
       const DefinitionB b = definition_b(prm, p.real("psi_star"), p.integer("map_iterations"));
 
-      dem::Simulation sim(dem_config_for(p, av, fv));
+      for (const auto& shape : shapes) {
+      dem::Simulation sim(dem_config_for(p, av, fv, shape));
       sim.start();
       const auto t0 = std::chrono::steady_clock::now();
       while (!sim.done()) {
@@ -151,19 +167,22 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
       // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
       const bool tablet_pd = b.cycles_per_orbit > 1.5;
-      const bool dem_pd = d.subharmonic.ratio > 0.5 || d.bimodality.bimodal;
-      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{}\n",
+      const dem::Period2Verdict dem_pd = dem::period2_verdict(d.subharmonic);
+      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{},{},{}\n",
                            av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
                            b.cycles_per_orbit,
                            d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
                            d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
-                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd);
+                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd.doubled,
+                           dem_pd.decided, shape);
       std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
-                               "DEM {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
-                               "subharmonic {:.3f})\n",
+                               "DEM {} {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
+                               "subharmonic {:.3f}, period 2: {})\n",
                                av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
-                               b.period, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
-                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio);
+                               b.period, shape, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
+                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio,
+                               dem_pd.decided ? (dem_pd.doubled ? "yes" : "no") : "undecided");
+      }
     }
   }
   write_file_atomic(out / "crosscheck.csv", table);
@@ -171,9 +190,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   j.add("single_tablet_method", "definition A: " + make_backend(params)->description())
       .add("definition_b_method", "frozen-position map at psi_star, drift over the attractor")
       .add("period_doubling_verdict",
-           "single tablet: the frozen-map attractor spans more than 1.5 forcing periods; DEM: "
-           "subharmonic ratio > 0.5 or "
-           "bimodal omega_circ distribution")
+           std::string("single tablet: the frozen-map attractor spans more than 1.5 forcing "
+                       "periods; DEM: ") + dem::kPeriod2Rule)
       .add("dem_dt", params.real("dem_dt"))
       .add("dem_lag", "one vibration period");
   write_file_atomic(out / "summary.json", j.str() + "\n");

@@ -110,6 +110,14 @@ void Measurements::load(const std::string& in, size_t& pos) {
   on_face_ = bin::get<std::int64_t>(in, pos);
 }
 
+Period2Verdict period2_verdict(const Subharmonic& s) {
+  Period2Verdict v;
+  v.decided = s.periods >= kMinPeriod2Periods;
+  const double noise = s.periods > 0 ? 2.0 / std::sqrt(static_cast<double>(s.periods)) : 1e300;
+  v.doubled = v.decided && s.ratio > 0.5 && s.strobe_alternation > std::max(0.6, noise);
+  return v;
+}
+
 BedPacking bed_packing(const World& world) {
   const DemConfig& cfg = world.config();
   const auto& p = world.particles();

@@ -121,6 +121,20 @@ struct Subharmonic {
 };
 Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period);
 
+/// The DEM's period-2 verdict, from the bed's motion only (the omega_circ histogram of a short run
+/// can read bimodal at period 1): the bed centroid's height has a subharmonic ratio above 0.5 and
+/// its once-per-period heights alternate (strobe alternation above max(0.6, 2 / sqrt(periods)),
+/// twice the level of period-1 noise ~ n^-1/2). Fewer than kMinPeriod2Periods whole periods give
+/// no verdict (decided = false, doubled = false).
+inline constexpr long kMinPeriod2Periods = 10;
+struct Period2Verdict {
+  bool decided = false, doubled = false;
+};
+Period2Verdict period2_verdict(const Subharmonic& s);
+inline constexpr const char* kPeriod2Rule =
+    "bed centroid: subharmonic ratio > 0.5 and strobe alternation > max(0.6, 2/sqrt(periods)); "
+    "no verdict below 10 whole periods";
+
 /// Period-2 circulation: the omega_circ samples grouped by the vibration cycle they start in
 /// (k = floor((t - t_first) / period)); the cycle means m_k alternate for period-2 bed motion.
 struct CycleAlternation {

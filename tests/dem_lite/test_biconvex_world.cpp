@@ -3,9 +3,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <sstream>
+#include <algorithm>
 #include <numbers>
 
 #include "dem_lite/rigid_body.hpp"
+#include "dem_lite/vtk.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
 #include "tests/support/near.hpp"
 
@@ -263,6 +266,80 @@ TEST_CASE("biconvex checkpoint then resume equals the uninterrupted run bit for 
   CHECK(resumed.checkpoint() == full.checkpoint());
   CHECK(resumed.world().particles().qx == full.world().particles().qx);
   CHECK(full.world().particles().qx != first.world().particles().qx);  // orientations moved
+}
+
+TEST_CASE("the period-2 verdict rests on the bed's motion: alternating heights yes, period 1 no, short runs undecided") {
+  const double T = 0.05;
+  auto series = [&](double half_amp, double noise, int periods) {
+    std::vector<CentroidSample> c;
+    std::uint64_t r = 12345;
+    for (int k = 0; k < periods * 32; ++k) {
+      const double t = k * T / 32;
+      r = r * 6364136223846793005ull + 1442695040888963407ull;
+      const double u = static_cast<double>(r >> 11) * 0x1.0p-53 - 0.5;
+      const double y = 1e-3 * std::sin(2 * std::numbers::pi * t / T) +
+                       half_amp * std::sin(std::numbers::pi * t / T + 0.3) + noise * u;
+      c.push_back({t, y, y});
+    }
+    return period2_verdict(subharmonic(c, T));
+  };
+  const Period2Verdict doubled = series(1e-3, 1e-5, 20);
+  CHECK(doubled.decided);
+  CHECK(doubled.doubled);
+  const Period2Verdict single = series(0.0, 2e-4, 20);  // period 1 with noise
+  CHECK(single.decided);
+  CHECK_FALSE(single.doubled);
+  const Period2Verdict short_run = series(1e-3, 1e-5, 6);
+  CHECK_FALSE(short_run.decided);
+  CHECK_FALSE(short_run.doubled);
+}
+
+TEST_CASE("the tablet mesh's vertices lie on the exact surface (band cylinder or a cap ball)") {
+  DemConfig cfg = biconvex(impact_config(2e-6));
+  World w(cfg);
+  w.set_particles({{0.1, 0.01, 0.02}});
+  const Quat q = axis_angle((1 / std::sqrt(3.0)) * Vec3{1, 1, 1}, 1.1);
+  w.set_orientation(0, q);
+  const std::string vtp = tablets_vtp(w, 12);
+  const auto a = vtp.find("<Points>"), b = vtp.find("</Points>");
+  std::istringstream in(vtp.substr(vtp.find("ascii\">", a) + 7, b - a));
+  const BiconvexGeometry g;
+  int count = 0;
+  double worst = 0;
+  for (Vec3 x; in >> x.x >> x.y >> x.z; ++count) {
+    const Vec3 body = rotate_inverse(q, x - Vec3{0.1, 0.01, 0.02});
+    const double rho = std::hypot(body.x, body.y), d = g.cap_centre_offset();
+    // Inside all three sets, on the boundary of one: max of the three signed distances is 0.
+    const double f = std::max({rho - g.band_radius(),
+                               norm(body - Vec3{0, 0, -d}) - g.cap_radius(),
+                               norm(body - Vec3{0, 0, d}) - g.cap_radius()});
+    worst = std::max(worst, std::fabs(f));
+  }
+  CHECK(count == 6 * 12 + 2);
+  CHECK(worst < 1e-9);  // %.9g of coordinates near 0.1 m rounds them by up to 5e-10 m
+}
+
+TEST_CASE("the fill fraction is the drum area below the surface of a flat layer of spheres") {
+  DemConfig cfg = small_config(1);
+  World w(cfg);
+  const double r = cfg.radius(), y_top = -0.03;
+  std::vector<Vec3> pos;
+  for (double x = 0.06; x < 0.14; x += 2.2 * r) pos.push_back({x, y_top - r, 0.01});
+  w.set_particles(pos);
+  const BedPacking b = bed_packing(w);
+  REQUIRE(b.measured);
+  CHECK_NEAR(b.surface_height, y_top, 0.0, 1e-12);
+  // Midpoint quadrature of the circle below y_top (200000 strips: error ~1e-10).
+  const double R = cfg.R;
+  const int m = 200000;
+  double area = 0;
+  for (int k = 0; k < m; ++k) {
+    const double y = -R + (y_top + R) * (k + 0.5) / m;
+    area += 2 * std::sqrt(R * R - y * y) * (y_top + R) / m;
+  }
+  CHECK_NEAR(b.fill_fraction, area / (std::numbers::pi * R * R), 1e-6, 0.0);
+  CHECK_NEAR(b.solid_fraction, pos.size() * std::pow(cfg.diameter, 3) / 6.0 / (R * R * cfg.length),
+             1e-12, 0.0);
 }
 
 }
