@@ -90,9 +90,9 @@ std::string DemConfig::physics_key() const {
                 static_cast<unsigned long long>(seed));
   std::string key = buf;
   if (shape == TabletShape::Biconvex) {
-    std::snprintf(buf, sizeof buf, " shape=biconvex bd=%.17g bt=%.17g hc=%.17g cf=%d",
-                  tablet.band_diameter, tablet.band_thickness, tablet.cap_height,
-                  cap_filter ? 1 : 0);
+    // Not cap_filter: the cap stage changes the work, never the trajectory.
+    std::snprintf(buf, sizeof buf, " shape=biconvex bd=%.17g bt=%.17g hc=%.17g",
+                  tablet.band_diameter, tablet.band_thickness, tablet.cap_height);
     key += buf;
   }
   return key;

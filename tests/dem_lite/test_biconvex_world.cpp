@@ -249,6 +249,27 @@ TEST_CASE("one and two threads give bit-identical runs, for spheres and biconvex
   }
 }
 
+TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with and without it, with fewer fine checks") {
+  DemConfig cfg = biconvex(small_config(40));
+  cfg.settle = 0.02;
+  cfg.t_end = 0.005;
+  Simulation with(cfg);
+  cfg.cap_filter = false;
+  Simulation without(cfg);
+  with.start();
+  without.start();
+  with.advance(with.total_steps());
+  without.advance(without.total_steps());
+  CHECK(with.world().particles().x == without.world().particles().x);
+  CHECK(with.world().particles().qw == without.world().particles().qw);
+  const StageCounts a = with.world().stage_counts(), b = without.world().stage_counts();
+  CHECK(a.contacts == b.contacts);
+  CHECK(a.contacts > 0);
+  CHECK(b.fine == b.bounding);
+  CHECK(a.fine < b.fine);
+  MESSAGE("fine checks with / without the cap stage: " << a.fine << " / " << b.fine);
+}
+
 TEST_CASE("biconvex checkpoint then resume equals the uninterrupted run bit for bit") {
   DemConfig cfg = biconvex(small_config(40));
   cfg.settle = 0.02;
