@@ -373,7 +373,7 @@ int run_dem(ParamSet& params, const std::string& out) {
 }  // namespace
 
 void add_dem_command(CLI::App& root) {
-  add_scene_command(root, "dem", "DEM run of the coater (dem_lite: Hertz-KK spheres)", dem_schema,
+  add_scene_command(root, "dem", "DEM run of the coater (dem_lite: Hertz-KK spheres or biconvex tablets)", dem_schema,
                     run_dem);
 }
 

@@ -263,6 +263,7 @@ void World::index_pairs() {
   const auto& nbr = nbl_.partners();
   const size_t pairs = nbr.size();
   pair_out_.resize(9 * pairs);
+  pair_touch_.assign(pairs, 0);
   rev_off_.assign(n_ + 1, 0);
   for (size_t k = 0; k < pairs; ++k) ++rev_off_[nbr[k] + 1];
   for (int i = 0; i < n_; ++i) rev_off_[i + 1] += rev_off_[i];
@@ -398,6 +399,7 @@ void World::forces_in_region(std::int64_t step) {
   auto& hist = nbl_.history();
   auto& p = p_;
   double* out = pair_out_.data();
+  std::uint8_t* touch = pair_touch_.data();
   const int n = n_;
   const int t = omp_get_thread_num();
   if (t == 0) live_threads_ = omp_get_num_threads();
@@ -419,7 +421,7 @@ void World::forces_in_region(std::int64_t step) {
       Vec3& sp = hist[k].spring;
       auto no_contact = [&] {
         if (sp.x != 0 || sp.y != 0 || sp.z != 0) sp = {};
-        std::fill(o, o + 9, 0.0);
+        touch[k] = 0;
       };
       if (d2 >= touch2) {
         no_contact();
@@ -437,6 +439,7 @@ void World::forces_in_region(std::int64_t step) {
                                        i_pair, sp);
         ++contacts;
         const Vec3 ti = c.torque + c.roll, tj = c.torque - c.roll;
+        touch[k] = 1;
         o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
         o[3] = ti.x; o[4] = ti.y; o[5] = ti.z;
         o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
@@ -465,6 +468,7 @@ void World::forces_in_region(std::int64_t step) {
                                      dt, i_pair, sp);
       ++contacts;
       const Vec3 ti = cross(ri, c.force) + c.roll, tj = -cross(rj, c.force) - c.roll;
+      touch[k] = 1;
       o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
       o[3] = ti.x; o[4] = ti.y; o[5] = ti.z;
       o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
@@ -478,10 +482,12 @@ void World::forces_in_region(std::int64_t step) {
   for (int i = 0; i < n; ++i) {
     double f[6] = {0, 0, 0, 0, 0, 0};
     for (int k = off[i]; k < off[i + 1]; ++k) {
+      if (!touch[k]) continue;
       const double* o = out + 9 * static_cast<size_t>(k);
       for (int c = 0; c < 6; ++c) f[c] += o[c];
     }
     for (int m = rev_off_[i]; m < rev_off_[i + 1]; ++m) {
+      if (!touch[rev_pair_[m]]) continue;
       const double* o = out + 9 * static_cast<size_t>(rev_pair_[m]);
       f[0] -= o[0]; f[1] -= o[1]; f[2] -= o[2];
       f[3] += o[6]; f[4] += o[7]; f[5] += o[8];

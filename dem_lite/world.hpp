@@ -141,6 +141,7 @@ class World {
   std::vector<std::array<WallSlot, Wall::kMaxHits>> wall_slots_;
   NeighborList nbl_;
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
+  std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
   std::vector<std::array<long long, 5>> thread_stages_;  // cumulative StageCounts per thread
   std::vector<double> thread_vmax_;
