@@ -27,6 +27,7 @@ std::string feature_name(Feature f) {
     case Feature::Rim: return "rim";
     case Feature::Plane: return "plane";
     case Feature::Cylinder: return "cylinder";
+    case Feature::Sphere: return "sphere";
   }
   return "unknown";
 }
@@ -115,14 +116,46 @@ void cap_cap(PairProblem& p) {
     }
 }
 
+/// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
+/// rim searches that cannot beat the best candidate.
+bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
+  if (cos_beta <= -1.0) return true;
+  if (cos_beta > 1.0) return false;
+  // gamma = angle(dir_hat, v); the cone reaches v's half-space iff gamma - beta <= pi / 2.
+  const double cg = std::clamp(dot(dir_hat, v), -1.0, 1.0);
+  if (cg >= cos_beta) return true;  // gamma <= beta
+  const double sg = std::sqrt(1.0 - cg * cg), sb = std::sqrt(1.0 - cos_beta * cos_beta);
+  return cg * cos_beta + sg * sb >= -kSlack;  // cos(gamma - beta) >= 0
+}
+
+/// Can a direction n with n . dir_hat >= cos_beta lie within the cone n . v >= cos_alpha
+/// (v unit)? The cones meet iff angle(dir_hat, v) <= beta + alpha.
+bool cone_meets_cone(const Vec3& dir_hat, double cos_beta, const Vec3& v, double cos_alpha) {
+  if (cos_beta <= -1.0) return true;
+  if (cos_beta > 1.0) return false;
+  const double cg = dot(dir_hat, v);
+  if (cg >= cos_beta) return true;
+  const double sb = std::sqrt(1.0 - cos_beta * cos_beta), sa = std::sqrt(1.0 - cos_alpha * cos_alpha);
+  const double c_sum = cos_beta * cos_alpha - sb * sa;  // cos(beta + alpha)
+  const bool sum_past_pi = cos_beta <= -cos_alpha;  // beta >= pi - alpha
+  return sum_past_pi || cg >= c_sum - kSlack;
+}
+
 /// Ball of one tablet (centre c) against the rim circles of the other (centre x, axis ax):
 /// the stationary directions join c to the nearest and farthest points of each circle. `toward`
 /// is +1 when the ball belongs to A (n from ball to circle), -1 when it belongs to B.
 void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& xcirc,
              const Vec3& acirc, double toward) {
+  // f < best needs n . delta > phi_cap_min + rim_min - best (phi >= R_c - d on a cap): n in a
+  // cone about delta that must reach the cap's cone and the rim's half-space.
+  const double dist = norm(p.delta);
+  const Vec3 dh = dist > 0 ? (1.0 / dist) * p.delta : Vec3{0, 0, 1};
+  const double cos_beta = dist > 0 ? (p.s.rc - p.s.d + p.s.rim_min - p.best) / dist - kSlack : -2.0;
   for (double sc : {1.0, -1.0}) {
     const Vec3 c = xball - (p.s.d * sc) * aball;
+    if (!cone_meets_cone(dh, cos_beta, (toward * sc) * aball, p.s.cos_alpha)) continue;
     for (double sr : {1.0, -1.0}) {
+      if (!cone_meets_half_space(dh, cos_beta, (-toward * sr) * acirc)) continue;
       const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
       const Vec3 w = perp_to(c - m, acirc);
       const double lw = norm(w);
@@ -248,7 +281,8 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
   const double a1 = dot(e1, aband);  // = s, or ~0 in the parallel case
   for (double sr : {1.0, -1.0}) {
     const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
-    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, margin);
+    const double mg = margin == kInf ? kInf : std::min(margin, p.best + kSlack);
+    const Arc arc = arc_near_tablet(p.s, m, e1, e2, xband, aband, r_bound, mg);
     if (arc.half < 0) continue;
     const Vec3 pm = perp_to(m - xband, aband);
     const double p1 = dot(e1, pm), p2 = dot(e2, pm), k = p.s.rb * a1 * a1;
@@ -265,14 +299,12 @@ void band_rim(PairProblem& p, const Vec3& xband, const Vec3& aband, const Vec3& 
 
 /// Rim circle of A against rim circle of B: for the point q_A(t) of A's circle, the nearest
 /// (and farthest) point q_B of B's circle is closed form; a critical point of the circle-circle
-/// distance has (q_A - q_B) normal to A's tangent at t. Searched on the arc of A's circle within
-/// `margin` of B; the farthest branch only when `far` (it gives |f| >= r_b).
-void rim_rim(PairProblem& p, double ta, double tb, double r_bound, double margin, bool far) {
+/// distance has (q_A - q_B) normal to A's tangent at t. Searched on `arc` of A's circle (basis
+/// e1, e2); the farthest branch only when `far` (it gives |f| >= r_b).
+void rim_rim(PairProblem& p, double ta, double tb, const Vec3& e1, const Vec3& e2, const Arc& arc,
+             bool far) {
   const Shape& s = p.s;
   const Vec3 ma = p.xa + (s.hb * ta) * p.a, mb = p.xb + (s.hb * tb) * p.b;
-  const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
-  const Arc arc = arc_near_tablet(s, ma, e1, e2, p.xb, p.b, r_bound, margin);
-  if (arc.half < 0) return;
   for (double branch : {1.0, -1.0}) {
     if (branch < 0 && !far) break;
     const auto points = [&](double t, Vec3& qa, Vec3& qb, Vec3& ua, Vec3& tan) {
@@ -298,18 +330,6 @@ void rim_rim(PairProblem& p, double ta, double tb, double r_bound, double margin
       p.consider(dot(dq, ua) >= 0 ? dq : -dq);
     });
   }
-}
-
-/// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
-/// rim searches that cannot beat the best candidate.
-bool cone_meets_half_space(const Vec3& dir_hat, double cos_beta, const Vec3& v) {
-  if (cos_beta <= -1.0) return true;
-  if (cos_beta > 1.0) return false;
-  // gamma = angle(dir_hat, v); the cone reaches v's half-space iff gamma - beta <= pi / 2.
-  const double cg = std::clamp(dot(dir_hat, v), -1.0, 1.0);
-  if (cg >= cos_beta) return true;  // gamma <= beta
-  const double sg = std::sqrt(1.0 - cg * cg), sb = std::sqrt(1.0 - cos_beta * cos_beta);
-  return cg * cos_beta + sg * sb >= -kSlack;  // cos(gamma - beta) >= 0
 }
 
 /// Contact point and features at the minimising direction n of a tablet pair.
@@ -370,21 +390,32 @@ bool inside(const Shape& s, const Vec3& c, const Vec3& a, const Vec3& x) {
 /// such n exists. The rims' arcs within `margin` of the other tablet are searched.
 void rim_searches(PairProblem& p, double rbound, double margin) {
   const Shape& s = p.s;
-  const double band_rim_need = s.rb + s.rim_min - p.best - kSlack;
-  if (norm(perp_to(p.delta, p.a)) > band_rim_need) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, margin);
-  if (norm(perp_to(p.delta, p.b)) > band_rim_need) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, margin);
+  // In the restricted (penetrating) search the margins shrink as the best overlap does; the
+  // unrestricted one (margin infinite) looks for a separation, whose witness may lie farther.
+  const auto cur_margin = [&] { return margin == kInf ? kInf : std::min(margin, p.best + kSlack); };
+  const auto band_rim_need = [&] { return s.rb + s.rim_min - p.best - kSlack; };
+  if (norm(perp_to(p.delta, p.a)) > band_rim_need()) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, cur_margin());
+  if (norm(perp_to(p.delta, p.b)) > band_rim_need()) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, cur_margin());
   const double dist = norm(p.delta);
-  if (!(dist > 0)) return;
-  const Vec3 dh = (1.0 / dist) * p.delta;
-  const double cos_beta = (2.0 * s.rim_min - p.best) / dist - kSlack;
-  // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a separated
-  // pair's closest points are nearest points).
-  const bool far = p.best >= s.rb;
-  for (double ta : {1.0, -1.0})
-    for (double tb : {1.0, -1.0})
+  // Coincident centroids: no cone bound (cos_beta = -2 below).
+  const Vec3 dh = dist > 0 ? (1.0 / dist) * p.delta : Vec3{0, 0, 1};
+  // The facing rims first: their result shrinks the others' arcs.
+  const double ta0 = sgn(dot(p.a, p.delta)), tb0 = -sgn(dot(p.b, p.delta));
+  const Vec3 e1 = any_perp(p.a), e2 = cross(p.a, e1);
+  for (double ta : {ta0, -ta0}) {
+    // The arc of A's rim ta near B (reused for both rims of B: a wider arc is still valid).
+    const Arc arc = arc_near_tablet(s, p.xa + (s.hb * ta) * p.a, e1, e2, p.xb, p.b, rbound, cur_margin());
+    if (arc.half < 0) continue;
+    for (double tb : {tb0, -tb0}) {
+      const double cos_beta = dist > 0 ? (2.0 * s.rim_min - p.best) / dist - kSlack : -2.0;
+      // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a
+      // separated pair's closest points are nearest points).
+      const bool far = p.best >= s.rb;
       // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
       if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
-        rim_rim(p, ta, tb, rbound, margin, far);
+        rim_rim(p, ta, tb, e1, e2, arc, far);
+    }
+  }
 }
 
 }  // namespace
