@@ -48,6 +48,7 @@ std::vector<ParamSpec> crosscheck_schema() {
       dem_spec("dem_dt", "dt", "DEM time step (s)"),
       dem_spec("threads", "threads", "DEM OpenMP threads (0: all cores)"),
       dem_spec("seed", "seed", "DEM insertion seed"),
+      {"dem_shapes", ParamKind::Text, "sphere", "DEM tablet models, comma-separated: sphere, biconvex (one row each)"},
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
   };
   schema.insert(schema.end(), extra.begin(), extra.end());
@@ -66,7 +67,8 @@ std::vector<std::string> values_of(const ParamSet& p, const std::string& list_ke
 
 // The DEM's own schema and defaults, with the keys crosscheck shares or renames (t_end and dt
 // belong to the single tablet here) carried over from `p`, at the given (a/R, Fr).
-dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr) {
+dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, const std::string& Fr,
+                              const std::string& shape) {
   ParamSet d(dem_schema());
   const std::vector<std::pair<std::string, std::string>> keys = {
       {"particles", "particles"}, {"mu_wall", "mu_wall"}, {"dem_t_end", "t_end"},
@@ -78,6 +80,7 @@ dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, co
   for (const auto& [from, to] : keys) d.set_text(to, text.at(from), p.origin(from));
   d.set_text("a_over_R", a_over_R, "a_over_R");
   d.set_text("Fr", Fr, "Fr");
+  d.set_text("shape", shape, p.origin("dem_shapes"));
   try {
     const dem::DemConfig c = dem_config(d);
     c.validate();
@@ -98,6 +101,19 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
       "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled\n";
   const InterruptScope interrupts;
+      "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled,"
+      "dem_period2_decided,dem_shape\n";
+  std::vector<std::string> shapes;
+  {
+    std::stringstream ss(params.text("dem_shapes"));
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item != "sphere" && item != "biconvex")
+        throw InputError(fmt::format("{}: key 'dem_shapes': value '{}' is not allowed (allowed: "
+                                     "sphere, biconvex, comma-separated)",
+                                     params.origin("dem_shapes"), item));
+      shapes.push_back(item);
+    }
+  }
   for (const auto& av : values_of(params, "a_over_R_values", "a_over_R")) {
     for (const auto& fv : values_of(params, "Fr_values", "Fr")) {
       ParamSet p = params;
@@ -110,7 +126,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       const bifurcation::LocalCirculation b =
           bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
 
-      dem::Simulation sim(dem_config_for(p, av, fv));
+      for (const auto& shape : shapes) {
+      dem::Simulation sim(dem_config_for(p, av, fv, shape));
       sim.start();
       const auto t0 = std::chrono::steady_clock::now();
       while (!sim.done()) {
@@ -133,19 +150,22 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
       // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
       const bool tablet_pd = b.period_doubled;
-      const bool dem_pd = d.subharmonic.ratio > 0.5 || d.bimodality.bimodal;
-      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{}\n",
+      const dem::Period2Verdict dem_pd = dem::period2_verdict(d.subharmonic);
+      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{},{},{}\n",
                            av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
                            b.cycles_per_orbit,
                            d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
                            d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
-                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd);
+                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd.doubled,
+                           dem_pd.decided, shape);
       std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
-                               "DEM {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
-                               "subharmonic {:.3f})\n",
+                               "DEM {} {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
+                               "subharmonic {:.3f}, period 2: {})\n",
                                av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
-                               b.period, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
-                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio);
+                               b.period, shape, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
+                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio,
+                               dem_pd.decided ? (dem_pd.doubled ? "yes" : "no") : "undecided");
+      }
     }
   }
   write_file_atomic(out / "crosscheck.csv", table);
@@ -153,9 +173,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   j.add("single_tablet_method", "definition A: " + make_backend(params)->description())
       .add("definition_b_method", "frozen-position map at psi_star, drift over the attractor")
       .add("period_doubling_verdict",
-           "single tablet: the frozen-map attractor spans more than 1.5 forcing periods; DEM: "
-           "subharmonic ratio > 0.5 or "
-           "bimodal omega_circ distribution")
+           std::string("single tablet: the frozen-map attractor spans more than 1.5 forcing "
+                       "periods; DEM: ") + dem::kPeriod2Rule)
       .add("single_tablet_mu", params.real("mu"))
       .add("single_tablet_mu_source",
            mu_from_dem ? "the DEM's tablet-wall friction mu_wall (default; --mu inf for the "
