@@ -101,4 +101,30 @@ TEST_SUITE("coating observer") {
     third.attach(&d);
     CHECK_THROWS_AS(third.restore(saved), std::runtime_error);
   }
+
+TEST_CASE("to_drum_frame turns orientations as DrumState::to_drum turns vectors") {
+  // A tablet whose axis points along world (0.6, 0, 0.8) in a drum turned by theta = 0.3: its
+  // drum-frame axis is to_drum of that vector (rotation matrix arithmetic: round-off only).
+  dem::DrumState drum;
+  drum.theta = 0.3;
+  drum.cos_t = std::cos(0.3);
+  drum.sin_t = std::sin(0.3);
+  drum.R = 0.1;
+  const dem::Vec3 axis{0.6, 0, 0.8};
+  const double ang = std::acos(0.8);  // about y: body z -> (sin ang, 0, cos ang)
+  const dem::Quat q = dem::axis_angle({0, 1, 0}, ang);
+  const std::vector<double> x{0.12}, y{-0.05}, z{0.01}, qw{q.w}, qx{q.x}, qy{q.y}, qz{q.z};
+  DrumFrameBed bed;
+  to_drum_frame(drum, 1, x.data(), y.data(), z.data(), qw.data(), qx.data(), qy.data(), qz.data(),
+                Shape::Biconvex, 0, dem::BiconvexGeometry{}, 0.05, bed);
+  const dem::Vec3 got = dem::body_z({bed.qw[0], bed.qx[0], bed.qy[0], bed.qz[0]});
+  const dem::Vec3 want = drum.to_drum(axis), pos = drum.to_drum({0.12, -0.05, 0.01});
+  CHECK_NEAR(got.x, want.x, 0, 1e-14);
+  CHECK_NEAR(got.y, want.y, 0, 1e-14);
+  CHECK_NEAR(got.z, want.z, 0, 1e-14);
+  CHECK_NEAR(bed.x[0], pos.x, 0, 1e-15);
+  CHECK_NEAR(bed.y[0], pos.y, 0, 1e-15);
+  CHECK(bed.view.shape == Shape::Biconvex);
+  CHECK(bed.view.qw == bed.qw.data());
+}
 }
