@@ -17,8 +17,8 @@ def main(figure, runs):
     fig, ax = plt.subplots(figsize=(7.5, 5))
     print("| run | coating time (s) | passes / tablet | residence mean, std (s) | "
           "cycle mean, std (s) | CoV direct [95 % CI] | CoV renewal Eq. 2 [95 % CI] | "
-          "Eq. 1 (pass mass) | 1 h direct | 1 h renewal | ray cast share |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "Eq. 1 (pass mass) | 1 h direct | 1 h renewal |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for k, run in enumerate(runs):
         label, out = run.split("=", 1)
         with open(os.path.join(out, "coating_summary.json")) as f:
@@ -44,8 +44,7 @@ def main(figure, runs):
               f"{f3(rt['std'])} | {f3(ct['mean'])}, {f3(ct['std'])} | {f3(d)} "
               f"[{f3(dc['ci_low'])}, {f3(dc['ci_high'])}] | {f3(r)} [{f3(rc['ci_low'])}, "
               f"{f3(rc['ci_high'])}] | {f3(s['cov_inter_renewal_pass_mass'])} | "
-              f"{f3(ex['cov_inter_direct']['value'])} | {f3(ex['cov_inter_renewal']['value'])} | "
-              f"{100 * s['ray_cast_share_of_wall_time']:.2g} % |")
+              f"{f3(ex['cov_inter_direct']['value'])} | {f3(ex['cov_inter_renewal']['value'])} |")
     tt = np.geomspace(0.1, 3600, 10)
     ax.loglog(tt, 1.0 * np.sqrt(1.0 / tt), ":", color="grey", label="t^(-1/2)")
     ax.axvline(3600, color="grey", lw=0.6)
