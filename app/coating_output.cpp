@@ -60,8 +60,8 @@ std::unique_ptr<coating::CoatingObserver> attach_coating(const ParamSet& params,
   const coating::SprayConfig spray = spray_config(params);
   try {
     spray.validate(sim.world().config().R);
-  } catch (const std::invalid_argument& e) {
-    rethrow_config_error(params, dem::ConfigError(e.what()));
+  } catch (const dem::ConfigError& e) {
+    rethrow_config_error(params, e);
   }
   auto obs = std::make_unique<coating::CoatingObserver>(spray, sim.world());
   sim.attach(obs.get());
@@ -156,7 +156,7 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
                            "zone_bottom share each interval's mass equally (exposure = time "
                            "inside)"))
       .add("exposure", rays ? "rays" : "zone")
-      .add("shape", "sphere")
+      .add("shape", sim.world().config().shape == dem::TabletShape::Biconvex ? "biconvex" : "sphere")
       .add("interval", obs.interval())
       .add("ray_count", static_cast<long>(rays ? sp.rays : 0))
       .add("dt", sim.world().config().dt)

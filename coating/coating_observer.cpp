@@ -87,10 +87,15 @@ void CoatingObserver::observe(const dem::World& world) {
   const std::int64_t s = world.step_count() - s0_;
   if (s < every_ || s % every_ != 0) return;
   const dem::ParticleArrays& p = world.particles();
-  // Spheres: no orientations. A DEM of biconvex tablets passes its qw..qz and Shape::Biconvex.
-  to_drum_frame(world.drum(), world.size(), p.x.data(), p.y.data(), p.z.data(), nullptr, nullptr,
-                nullptr, nullptr, Shape::Sphere, world.radius(), dem::BiconvexGeometry{},
-                length_, bed_);
+  const dem::DemConfig& cfg = world.config();
+  if (cfg.shape == dem::TabletShape::Biconvex)
+    to_drum_frame(world.drum(), world.size(), p.x.data(), p.y.data(), p.z.data(), p.qw.data(),
+                  p.qx.data(), p.qy.data(), p.qz.data(), Shape::Biconvex, world.radius(),
+                  cfg.tablet, length_, bed_);
+  else
+    to_drum_frame(world.drum(), world.size(), p.x.data(), p.y.data(), p.z.data(), nullptr,
+                  nullptr, nullptr, nullptr, Shape::Sphere, world.radius(), cfg.tablet, length_,
+                  bed_);
   evaluate(bed_.view, static_cast<double>(s) * dt_);
 }
 

@@ -1,5 +1,7 @@
 #include "coating/spray.hpp"
 
+#include "dem_lite/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,7 +16,7 @@ namespace {
   std::ostringstream s;
   s.precision(17);
   s << "key 'spray_" << key << "' = " << value << " is out of range: allowed " << range;
-  throw std::invalid_argument(s.str());
+  throw dem::ConfigError("spray_" + key, s.str());
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ struct SprayConfig {
   std::uint64_t seed = 1;          // ray sampling seed
   double production_time = 3600;   // coating time of the extrapolation (s)
 
-  /// Throws std::invalid_argument naming the key (spray_<field>), value and allowed range; the
+  /// Throws dem::ConfigError naming the key (spray_<field>), value and allowed range; the
   /// nozzle must lie inside the drum of radius R.
   void validate(double R) const;
   /// Every field that changes the coating result (for the checkpoint key).

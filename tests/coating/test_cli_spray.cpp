@@ -2,14 +2,15 @@
 // checkpoint writes the same coating.csv as an uninterrupted one, and bad spray keys exit 2 naming
 // the flag, the value and the range.
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "tests/support/process.hpp"
 
 namespace {
 
@@ -33,16 +34,16 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-/// Runs the CLI (arguments are fixed strings of this file, no user input).
+/// Runs the CLI with an argument vector (the words of `args`; fixed strings of this file and
+/// scratch paths without spaces); fails the test if the binary is missing.
 Result run(const std::string& args) {
-  const char* bin = std::getenv("VIBROCOAT_BIN");
+  std::vector<std::string> argv;
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  const vibrocoat::testing::ProcessResult p = vibrocoat::testing::run_vibrocoat(argv);
   Result r;
-  if (!bin || !fs::exists(bin)) return r;
-  const fs::path err = scratch() / "stderr.txt";
-  const std::string cmd = std::string(bin) + " " + args + " >/dev/null 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  r.status = WEXITSTATUS(raw);
-  r.err = slurp(err);
+  r.status = p.status;
+  r.err = p.err;
   return r;
 }
 
@@ -56,10 +57,6 @@ const std::string kSmall =
 TEST_SUITE("coating cli") {
   TEST_CASE(
       "dem --spray writes the coating files; resuming from a checkpoint gives the same masses") {
-    if (!std::getenv("VIBROCOAT_BIN")) {
-      MESSAGE("VIBROCOAT_BIN not set; CLI check skipped");
-      return;
-    }
     const fs::path a = scratch() / "full", b = scratch() / "split";
     fs::remove_all(a);
     fs::remove_all(b);
@@ -86,7 +83,6 @@ TEST_SUITE("coating cli") {
   }
 
   TEST_CASE("bad spray keys exit 2 naming the flag, the value and the allowed range") {
-    if (!std::getenv("VIBROCOAT_BIN")) return;
     const fs::path out = scratch() / "bad";
     const std::string base =
         "dem --spray --particles 60 --settle 0.02 --skip 0 --t-end 0.01 --quiet";
