@@ -66,7 +66,7 @@ std::vector<LD> flat_impact_phases(LD gamma, int impacts) {
     while (gap(b + h) > 0) b += h;
     a = b;
     b += h;
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < 80; ++i) {  // 0.01 / 2^80: below long double resolution
       const LD m = (a + b) / 2;
       (gap(m) > 0 ? a : b) = m;
     }
@@ -79,7 +79,7 @@ std::vector<LD> flat_impact_phases(LD gamma, int impacts) {
 
 /// The attractor's period (1 or 2) from the last impacts, 0 if neither.
 int flat_period(LD gamma) {
-  const auto p = flat_impact_phases(gamma, 20000);
+  const auto p = flat_impact_phases(gamma, 3000);  // converged by 1000 at +-0.005
   const size_t n = p.size();
   auto d = [&](size_t i, size_t j) {
     const LD two_pi = 2 * std::numbers::pi_v<LD>;
@@ -94,14 +94,14 @@ int flat_period(LD gamma) {
 }  // namespace
 
 TEST_SUITE("reference") {
-  TEST_CASE("flat wall: a direct impact-by-impact simulation is period 1 just below sqrt(4 + pi^2) "
-            "and period 2 just above it (the reference value)") {
+  TEST_CASE("flat wall: a direct impact-by-impact simulation is period 1 at sqrt(4 + pi^2) - 0.005 "
+            "and period 2 at + 0.005 (the reference value)") {
     const json ref = reference();
     const double pd = ref["period_doubling"][0]["Fr"].get<double>();
     // The reference is the closed form, to its 10 printed digits.
     CHECK_NEAR(pd, std::sqrt(4 + std::numbers::pi * std::numbers::pi), 0.0, 1e-10);
-    CHECK(flat_period(pd - 0.01L) == 1);
-    CHECK(flat_period(pd + 0.01L) == 2);
+    CHECK(flat_period(pd - 0.005L) == 1);
+    CHECK(flat_period(pd + 0.005L) == 2);
   }
 
   TEST_CASE("drum frozen map: the period-doubling Fr at a/R 0.02, 0.03, 0.04 is the README's, to the "
