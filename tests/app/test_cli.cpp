@@ -240,6 +240,12 @@ TEST_SUITE("app.hostile") {
         if (on) ::umount(p.c_str());
       }
     } unmount{mnt, tmpfs};
+    if (::geteuid() == 0 && !tmpfs) {
+      // Root ignores permissions, so only a full file system can refuse the write here.
+      MESSAGE("root without mount(2): the full-disk case cannot be staged; the unwritable-path "
+              "case is the test above");
+      return;
+    }
     const fs::path out = mnt / "out";
     const std::vector<std::string> args{"trajectory", "--t-end", "0.2", "--no-plot", "--out",
                                         out.string()};
