@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -19,6 +20,9 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "app/output.hpp"
 #include "tests/support/near.hpp"
 #include "tests/support/process.hpp"
 
@@ -393,5 +397,37 @@ TEST_SUITE("app.interrupt") {
     REQUIRE(rr.status == 0);
     CHECK(slurp(part / "omega_samples.csv") == slurp(full / "omega_samples.csv"));
     CHECK(slurp(part / "centroid.csv") == slurp(full / "centroid.csv"));
+  }
+}
+
+TEST_SUITE("app.json") {
+  TEST_CASE("JsonObject writes JSON that nlohmann reads back: keys in order, NaN -> null, inf -> "
+            "\"inf\", quotes, control characters and invalid UTF-8 survive as strings") {
+    using vibrocoat::app::JsonObject;
+    JsonObject inner;
+    inner.add("x", 1.5).add("n", 3);
+    JsonObject j;
+    j.add("z_first", 0.1)
+        .add("nan", std::nan(""))
+        .add("inf", HUGE_VAL)
+        .add("minus_inf", -HUGE_VAL)
+        .add("flag", true)
+        .add("text", std::string("a \"quoted\" \\ back\nslash\x01 \xff\xfe end"))
+        .add_raw("array", "[1, 2.5, \"three\"]")
+        .add_raw("inner", inner.str(0));
+    for (int indent : {0, 2}) {
+      const auto r = nlohmann::ordered_json::parse(j.str(indent));
+      CHECK(r.begin().key() == "z_first");
+      CHECK(r["z_first"].get<double>() == 0.1);  // 17 significant digits round-trip exactly
+      CHECK(r["nan"].is_null());
+      CHECK(r["inf"] == "inf");
+      CHECK(r["minus_inf"] == "-inf");
+      CHECK(r["flag"] == true);
+      CHECK(r["text"].get<std::string>().find("\"quoted\" \\ back\nslash\x01") == 2);
+      CHECK(r["array"][2] == "three");
+      CHECK(r["inner"]["n"] == 3);
+    }
+    CHECK(j.str(0).find('\n') == std::string::npos);
+    CHECK_THROWS_AS(JsonObject().add_raw("bad", "{not json"), std::invalid_argument);
   }
 }
