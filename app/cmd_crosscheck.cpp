@@ -99,10 +99,9 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   std::string table =
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
       "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
-      "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled\n";
-  const InterruptScope interrupts;
       "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled,"
       "dem_period2_decided,dem_shape\n";
+  const InterruptScope interrupts;
   std::vector<std::string> shapes;
   {
     std::stringstream ss(params.text("dem_shapes"));
@@ -127,44 +126,44 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
           bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
 
       for (const auto& shape : shapes) {
-      dem::Simulation sim(dem_config_for(p, av, fv, shape));
-      sim.start();
-      const auto t0 = std::chrono::steady_clock::now();
-      while (!sim.done()) {
-        sim.advance(20000);
-        if (const int sig = interrupt_requested()) {
-          // No checkpoints here: keep the finished rows and say so.
-          write_file_atomic(out / "crosscheck_partial.csv", table);
-          throw Interrupted(sig, fmt::format(
-              "interrupted by {} during the DEM at a/R {} Fr {}; the finished rows are in {}; "
-              "crosscheck has no checkpoints: run it again (e.g. with the remaining values)",
-              signal_name(sig), av, fv, (out / "crosscheck_partial.csv").string()));
+        dem::Simulation sim(dem_config_for(p, av, fv, shape));
+        sim.start();
+        const auto t0 = std::chrono::steady_clock::now();
+        while (!sim.done()) {
+          sim.advance(20000);
+          if (const int sig = interrupt_requested()) {
+            // No checkpoints here: keep the finished rows and say so.
+            write_file_atomic(out / "crosscheck_partial.csv", table);
+            throw Interrupted(sig, fmt::format(
+                "interrupted by {} during the DEM at a/R {} Fr {}; the finished rows are in {}; "
+                "crosscheck has no checkpoints: run it again (e.g. with the remaining values)",
+                signal_name(sig), av, fv, (out / "crosscheck_partial.csv").string()));
+          }
+          const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,
+                                   100 * frac, frac > 0 ? el * (1 - frac) / frac : 0.0) << std::flush;
         }
-        const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,
-                                 100 * frac, frac > 0 ? el * (1 - frac) / frac : 0.0) << std::flush;
-      }
-      std::cerr << "\n";
-      const dem::RunSummary d = sim.summarize();
-      // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
-      // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
-      const bool tablet_pd = b.period_doubled;
-      const dem::Period2Verdict dem_pd = dem::period2_verdict(d.subharmonic);
-      table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{},{},{}\n",
-                           av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
-                           b.cycles_per_orbit,
-                           d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
-                           d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
-                           d.subharmonic.strobe_alternation, tablet_pd, dem_pd.doubled,
-                           dem_pd.decided, shape);
-      std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
-                               "DEM {} {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
-                               "subharmonic {:.3f}, period 2: {})\n",
-                               av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
-                               b.period, shape, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
-                               d.samples, d.bimodality.bimodal, d.subharmonic.ratio,
-                               dem_pd.decided ? (dem_pd.doubled ? "yes" : "no") : "undecided");
+        std::cerr << "\n";
+        const dem::RunSummary d = sim.summarize();
+        // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
+        // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
+        const bool tablet_pd = b.period_doubled;
+        const dem::Period2Verdict dem_pd = dem::period2_verdict(d.subharmonic);
+        table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{},{},{}\n",
+                             av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
+                             b.cycles_per_orbit,
+                             d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
+                             d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
+                             d.subharmonic.strobe_alternation, tablet_pd, dem_pd.doubled,
+                             dem_pd.decided, shape);
+        std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
+                                 "DEM {} {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
+                                 "subharmonic {:.3f}, period 2: {})\n",
+                                 av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
+                                 b.period, shape, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
+                                 d.samples, d.bimodality.bimodal, d.subharmonic.ratio,
+                                 dem_pd.decided ? (dem_pd.doubled ? "yes" : "no") : "undecided");
       }
     }
   }

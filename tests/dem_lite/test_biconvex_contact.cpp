@@ -284,7 +284,7 @@ TEST_CASE("tablet against a cylinder wall: band along the axis, huge radius equa
   }
 }
 
-TEST_CASE("random near-touching pairs (overlap 1e-8 to 1e-4 m) match the support-function oracle; every feature pair is hit") {
+TEST_CASE("random near-touching pairs (overlap 1e-8 to 1e-4 m) match the support-function oracle, every feature pair is hit") {
   Oracle o(kTableI);
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> ur(0.0, 1.0);
