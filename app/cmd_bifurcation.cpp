@@ -35,6 +35,7 @@
 
 #include "app/commands.hpp"
 #include "app/input_error.hpp"
+#include "app/interrupt.hpp"
 #include "app/output.hpp"
 #include "app/tablet_scene.hpp"
 #include "bifurcation/analysis.hpp"
@@ -312,6 +313,9 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
 
 int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   const auto wall0 = std::chrono::steady_clock::now();
+  // Ctrl-C / SIGTERM: no checkpoints (a run of seconds to minutes); the analysis stops between
+  // its steps, the finished files are kept, and the message says what to run again.
+  const InterruptScope interrupts;
   Setup s = make_setup(params);
   bif::AnalysisOptions o;
   o.from = s.from;
@@ -331,7 +335,33 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   o.continuation.ds_max = params.real("ds_max");
   o.continuation.locate_tol = params.real("locate_tol");
   if (s.param_name == "a_over_R") o.continuation.param_scale = 0.01;
-  const bif::AnalysisResult r = bif::analyse(s.factory, o);
+  o.stop_requested = [] { return interrupt_requested() != 0; };
+  const std::filesystem::path dir(out_dir);
+  bif::AnalysisResult r;
+  try {
+    r = bif::analyse(s.factory, o);
+  } catch (const bif::Cancelled& e) {
+    const int sig = interrupt_requested();
+    throw Interrupted(sig, fmt::format("interrupted by {} ({}): nothing written to {}; bifurcation "
+                                       "has no checkpoints: run the same command again",
+                                       signal_name(sig), e.what(), dir.string()));
+  }
+  write_file_atomic(dir / "orbit_diagram.csv", write_orbit_diagram(s, r));
+  write_file_atomic(dir / "branches.csv", write_branches(s, r));
+  std::string json = "[\n";
+  for (size_t i = 0; i < r.special.size(); ++i)
+    json += "  " + special_json(s, params, r.special[i], r.simulated[i]) +
+            (i + 1 < r.special.size() ? ",\n" : "\n");
+  json += "]\n";
+  write_file_atomic(dir / "bifurcations.json", json);
+  const auto stop_after_analysis = [&](const char* phase) {
+    if (const int sig = interrupt_requested())
+      throw Interrupted(sig, fmt::format("interrupted by {} {}: orbit_diagram.csv, branches.csv and "
+                                         "bifurcations.json are written in {}; the period-doubling "
+                                         "boundary was not finished (bifurcation has no "
+                                         "checkpoints): run again, or with --boundary-points 0",
+                                         signal_name(sig), phase, dir.string()));
+  };
 
   // The PD boundary in (a/R, Fr): each a/R located on its own (one-parameter continuation
   // from the sticking orbit at Fr = 2), and the two-parameter continuation of the period
@@ -350,8 +380,10 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     const auto map = s.boundary_family(mid);
     bif::Vec x0 = bif::Vec::Zero(map->dimension());
     x0[0] = o.x0[0];
+    stop_after_analysis("before the period-doubling boundary");
     boundary = bif::period_doubling_boundary(s.boundary_family, values, x0, 2.0, 50, co,
                                              o.threads);
+    stop_after_analysis("during the period-doubling boundary");
     const bif::PeriodicOrbit start = bif::settle_on_orbit(*map, x0, 2.0, 50);
     if (start.converged) {
       const bif::Branch br = bif::continue_branch(*map, start, co);
@@ -370,15 +402,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     }
   }
 
-  const std::filesystem::path dir(out_dir);
-  write_file_atomic(dir / "orbit_diagram.csv", write_orbit_diagram(s, r));
-  write_file_atomic(dir / "branches.csv", write_branches(s, r));
-  std::string json = "[\n";
-  for (size_t i = 0; i < r.special.size(); ++i)
-    json += "  " + special_json(s, params, r.special[i], r.simulated[i]) +
-            (i + 1 < r.special.size() ? ",\n" : "\n");
-  json += "]\n";
-  write_file_atomic(dir / "bifurcations.json", json);
+  stop_after_analysis("during the period-doubling curve");
   std::ostringstream bcsv;
   bcsv << s.boundary_param
        << ",Fr,found,converged,type,multiplier,Fr_one_parameter,converged_one_parameter,"

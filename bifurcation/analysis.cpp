@@ -98,7 +98,12 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
     }
     i = j;
   }
+  const auto check_stop = [&o](const char* where) {
+    if (o.stop_requested && o.stop_requested()) throw Cancelled(std::string("stopped ") + where);
+  };
+  check_stop("after the orbit diagram");
   while (!queue.empty() && static_cast<int>(res.branches.size()) < o.max_branches) {
+    check_stop("between branches");
     const Seed seed = queue.front();
     queue.pop_front();
     bool covered = false;
@@ -149,6 +154,7 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
   }
   res.special = std::move(unique);
   res.continuation_seconds = seconds_since(t0);
+  check_stop("before the confirmation by simulation");
   const auto t1 = std::chrono::steady_clock::now();
   res.simulated.resize(res.special.size());
 #pragma omp parallel num_threads(o.threads > 0 ? o.threads : omp_get_max_threads())

@@ -3,6 +3,8 @@
 /// (seeded by Newton from the diagram's states), with branch switching at each period doubling
 /// onto the doubled branch (up to max_switch_period). What `vibrocoat bifurcation` runs.
 #pragma once
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,15 @@ struct AnalysisOptions {
   double confirm_offset = 5e-3;
   int confirm_transient = 1000;
   ContinuationOptions continuation;  // lambda_min/max are set to [from, to]
+  /// Polled between the study's steps (after the orbit diagram, before each branch, before the
+  /// confirmation): returning true ends analyse() with Cancelled. Empty: never.
+  std::function<bool()> stop_requested;
+};
+
+/// analyse() stopped because stop_requested() said so (e.g. Ctrl-C in the app).
+class Cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// The attractor simulated on both sides of a special point.

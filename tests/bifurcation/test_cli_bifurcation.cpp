@@ -17,7 +17,12 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
+#include <chrono>
+#include <thread>
+
 #include "tests/support/near.hpp"
+#include "tests/support/process.hpp"
 
 namespace {
 
@@ -97,6 +102,25 @@ TEST_CASE("vibrocoat bifurcation exits 2 on a key its model or section does not 
   CHECK(run(flat + " --strobe-phase 1") == 2);
   CHECK(run("bifurcation --section frozen --strobe-phase 1 --out " + out.string()) == 2);
   CHECK_FALSE(fs::exists(out / "bifurcations.json"));
+}
+
+TEST_CASE("SIGINT during vibrocoat bifurcation: exit 130, a message naming the signal and what to "
+          "run again, no summary.json") {
+  require_binary();
+  const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_int_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  // --mu 0.4 takes ~20 CPU-s: the signal arrives while it runs.
+  vibrocoat::testing::Process p({vibrocoat::testing::vibrocoat_bin(), "bifurcation", "--mu", "0.4",
+                                 "--threads", "1", "--no-plot", "--out", out.string()});
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  p.send(SIGINT);
+  const vibrocoat::testing::ProcessResult r = p.wait(300);
+  CHECK_FALSE(r.timed_out);
+  CHECK(r.status == 130);
+  CHECK(r.err.find("interrupted by SIGINT") != std::string::npos);
+  CHECK(r.err.find("run") != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
 }
 
 }  // TEST_SUITE

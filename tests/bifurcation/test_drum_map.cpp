@@ -86,6 +86,27 @@ TEST_CASE("drum frozen map: the period-doubling Fr rises with a/R over 0.01-0.05
   }
 }
 
+TEST_CASE("analyse stops with Cancelled at its first poll once stop_requested says so, after "
+          "the orbit diagram and before any branch") {
+  DrumTabletParams p;
+  AnalysisOptions o;
+  o.from = 2;
+  o.to = 5;
+  o.grid_points = 11;
+  o.transient = 50;
+  o.x0 = Vec::Constant(1, 0.5);
+  int polls = 0;
+  o.stop_requested = [&polls] { return ++polls >= 1; };
+  CHECK_THROWS_AS(analyse([p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); }, o),
+                  Cancelled);
+  CHECK(polls == 1);
+  int later = 0;  // a poll that says no lets the study go on to the next poll
+  o.stop_requested = [&later] { return ++later >= 2; };
+  CHECK_THROWS_AS(analyse([p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); }, o),
+                  Cancelled);
+  CHECK(later == 2);
+}
+
 TEST_CASE("drum frozen map: continued orbits are fixed points, P(x*) = x* to 1e-10, and the "
           "period-2 orbit found by branch switching is what the orbit diagram shows") {
   DrumTabletParams p;
