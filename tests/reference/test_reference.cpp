@@ -137,7 +137,8 @@ TEST_SUITE("reference") {
 
   TEST_CASE("definition A omega_circ / sqrt(g/R) at a/R 0.03 and Fr 2, 3, 4 (mu = inf) is the "
             "README's 0.210, 0.304, 0.318, recomputed with the closed-form backend") {
-    for (const auto& r : reference()["omega_circ_definition_a"]) {
+    const json ref = reference();  // a named value: the range must not refer into a temporary
+    for (const auto& r : ref["omega_circ_definition_a"]) {
       hybrid::models::DrumTabletParams p;
       p.a_over_R = r["a_over_R"].get<double>();
       p.Fr = r["Fr"].get<double>();
