@@ -1,6 +1,7 @@
 // Helpers shared by the dem_lite tests: small scenes and two-body impacts run through the World.
 #pragma once
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "dem_lite/simulation.hpp"
@@ -68,6 +69,24 @@ inline Impact wall_impact(const DemConfig& cfg, double v) {
     else if (in_contact > 0) break;
   }
   return {w.particles().vy[0] / v, static_cast<double>(in_contact) * cfg.dt, v};
+}
+
+/// Runs `sim` to its end in chunks of `chunk` steps and returns the smallest signed distance from
+/// any particle centre to the wall seen after a chunk (> 0 inside the drum; NaN if one was not
+/// finite).
+inline double closest_wall_approach(Simulation& sim, std::int64_t chunk) {
+  double closest = INFINITY;
+  while (!sim.done()) {
+    sim.advance(chunk);
+    const World& w = sim.world();
+    const auto& p = w.particles();
+    for (int i = 0; i < w.size(); ++i) {
+      const double d = w.wall().distance({p.x[i], p.y[i], p.z[i]}, w.drum());
+      closest = std::isfinite(d) ? std::fmin(closest, d) : NAN;
+      if (std::isnan(closest)) return closest;
+    }
+  }
+  return closest;
 }
 
 }  // namespace vibrocoat::dem::testing

@@ -216,14 +216,7 @@ TEST_CASE("no biconvex tablet leaves a vibrating drum at Fr 5") {
   cfg.t_end = 0.04;
   Simulation sim(cfg);
   sim.start();
-  double worst = 1;
-  while (!sim.done()) {
-    sim.advance(500);
-    const auto& w = sim.world();
-    const auto& p = w.particles();
-    for (int i = 0; i < w.size(); ++i)
-      worst = std::fmin(worst, w.wall().distance({p.x[i], p.y[i], p.z[i]}, w.drum()));
-  }
+  const double worst = closest_wall_approach(sim, 500);
   // The centroid stays at least the tablet's smallest half-extent (minus overlaps) from the wall.
   CHECK(worst > 0.9 * BiconvexGeometry{}.half_thickness());
   CHECK(sim.world().stage_counts().contacts > 0);

@@ -59,17 +59,9 @@ TEST_CASE("no tablet leaves the drum in a vibrating run at Fr 5") {
   cfg.t_end = 0.15;
   Simulation sim(cfg);
   sim.start();
-  double worst_overlap = 0;
-  while (!sim.done()) {
-    sim.advance(100);
-    const World& w = sim.world();
-    const auto& p = w.particles();
-    for (int i = 0; i < w.size(); ++i) {
-      const double dist = w.wall().distance({p.x[i], p.y[i], p.z[i]}, w.drum());
-      REQUIRE(std::isfinite(dist));
-      worst_overlap = std::fmax(worst_overlap, w.radius() - dist);
-    }
-  }
+  const double closest = closest_wall_approach(sim, 100);
+  REQUIRE(std::isfinite(closest));
+  const double worst_overlap = std::fmax(0.0, sim.world().radius() - closest);
   CHECK(worst_overlap < 0.02 * cfg.radius());  // the deepest wall overlap stays Hertzian-small
   CHECK(sim.world().max_impact_speed() > 0.1);  // the bed did move
 }
