@@ -2,7 +2,7 @@ add_library(vibrocoat_hybrid
   hybrid_system.cpp
   simulator.cpp
   variational.cpp
-  time_guard_locator.cpp
+  event_isolation.cpp
   cvode/cvode_handles.cpp
   cvode/cvode_backend.cpp
   analytic_backend.cpp

@@ -1,6 +1,6 @@
 #include "hybrid/analytic_backend.hpp"
 
-#include "hybrid/time_guard_locator.hpp"
+#include "hybrid/event_isolation.hpp"
 
 namespace vibrocoat::hybrid {
 

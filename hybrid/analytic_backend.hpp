@@ -1,5 +1,5 @@
 /// The analytic backend: modes with a closed-form flow (a parabola) and zero-dimensional modes
-/// are evaluated exactly and their guards located by scalar root finding (time_guard_locator);
+/// are evaluated exactly and their guards located by scalar root finding (hybrid/event_isolation.hpp);
 /// modes without one (the tablet's slide) are integrated by an owned CVODE instance, which the
 /// description says. It is the reference the other backends are checked against.
 #pragma once

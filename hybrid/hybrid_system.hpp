@@ -73,10 +73,18 @@ class HybridSystem {
   virtual const std::vector<GuardSpec>& guards(int mode, const Vec& p) const = 0;
   virtual void guard_values(int mode, double t, const double* x, const Vec& p,
                             double* g) const = 0;
-  /// d/dt of each guard along the mode's flow. Required where guards are located as functions of
-  /// time (zero-dimensional modes; exact-flow modes under the analytic backend), to find roots
-  /// that come in pairs between two samples.
+  /// d/dt of each guard along the mode's flow, where has_guard_rates(mode): the event-isolation
+  /// layer (hybrid/event_isolation.hpp) then finds roots that come in pairs between two samples
+  /// (a dip through zero and back) at the guard's extremum. Without rates only sign changes
+  /// between samples are seen.
   virtual void guard_rates(int mode, double t, const double* x, const Vec& p, double* dg) const;
+  virtual bool has_guard_rates(int /*mode*/) const { return false; }
+  /// Both at once (the isolation layer samples both); a model overrides it to share the work.
+  virtual void guard_values_and_rates(int mode, double t, const double* x, const Vec& p,
+                                      double* g, double* dg) const {
+    guard_values(mode, t, x, p, g);
+    guard_rates(mode, t, x, p, dg);
+  }
 
   virtual Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const = 0;
 
@@ -86,11 +94,11 @@ class HybridSystem {
 
   /// Forcing period T (> 0 if the system is T-periodic in t; 0 otherwise).
   virtual double period() const { return 0.0; }
-  /// Longest step a backend may take in `mode` (guards are sampled at least this often).
+  /// Longest step an ODE backend may take in `mode` (an accuracy cap; guards do not need it).
   virtual double max_step(int /*mode*/) const { return std::numeric_limits<double>::infinity(); }
-  /// Sample spacing where guards are located as functions of time (time_guard_locator). Its dip
-  /// test (an extremum between samples, found from the guard's rate) lets this be coarser than
-  /// max_step, which protects ODE backends that only see signs at step ends.
+  /// Guards are sampled at least this often on the flow or a backend's dense output, whatever
+  /// the step (hybrid/event_isolation.hpp); with the dip test two roots of one guard are missed
+  /// only if they fall between two samples with no extremum of the rate's sign change between.
   virtual double sample_step(int mode) const { return max_step(mode); }
 
   /// Closed-form flow of a mode, where one exists (a parabola, a frozen state).

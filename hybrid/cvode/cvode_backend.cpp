@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "hybrid/time_guard_locator.hpp"
+#include "hybrid/event_isolation.hpp"
 
 namespace vibrocoat::hybrid {
 namespace {
@@ -33,29 +33,17 @@ int rhs_trampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   }
 }
 
-int root_trampoline(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
-  auto* d = static_cast<CallbackData*>(user);
-  try {
-    d->sys->guard_values(d->mode, t, N_VGetArrayPointer(y), *d->p, g);
-    return 0;
-  } catch (...) {
-    d->error = std::current_exception();
-    return -1;
-  }
-}
-
 void silent_error_handler(int, const char*, const char*, char*, void*) {}
 
 }  // namespace
 
 struct CvodeBackend::Solver {
-  cvode::NVectorHandle y;
+  cvode::NVectorHandle y, dense;  // the state, and the dense output at a probed time
   cvode::MatrixHandle A;
   cvode::LinearSolverHandle LS;
   cvode::NonlinearSolverHandle NLS;
   cvode::CvodeMemHandle mem;
   CallbackData data;
-  std::vector<int> root_dir, roots_found;
 };
 
 CvodeBackend::CvodeBackend(CvodeOptions options)
@@ -64,7 +52,8 @@ CvodeBackend::CvodeBackend(CvodeOptions options)
 CvodeBackend::~CvodeBackend() = default;
 
 std::string CvodeBackend::description() const {
-  return fmt::format("CVODE {} (SUNDIALS 6), rootfinding on guards, rtol={:g}, atol={:g}",
+  return fmt::format("CVODE {} (SUNDIALS 6), one step at a time, guards sampled and refined by TOMS 748 on its "
+                     "dense output (CVodeGetDky), rtol={:g}, atol={:g}",
                      options_.method == CvodeMethod::Adams ? "Adams, fixed-point iteration"
                                                            : "BDF, Newton with dense LU",
                      options_.rtol,
@@ -77,10 +66,11 @@ CvodeBackend::Solver& CvodeBackend::solver_for(int dim) {
   auto s = std::make_unique<Solver>();
   SUNContext ctx = context_.get();
   s->y.reset(N_VNew_Serial(dim, ctx));
+  s->dense.reset(N_VNew_Serial(dim, ctx));
   N_VConst(0.0, s->y.get());
   const bool adams = options_.method == CvodeMethod::Adams;
   s->mem.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx));
-  if (!s->y || !s->mem) throw NumericalError("CVODE allocation failed", 0.0);
+  if (!s->y || !s->dense || !s->mem) throw NumericalError("CVODE allocation failed", 0.0);
   void* mem = s->mem.get();
   cvode::check(CVodeInit(mem, rhs_trampoline, 0.0, s->y.get()), "CVodeInit", 0.0);
   cvode::check(CVodeSStolerances(mem, options_.rtol, options_.atol), "CVodeSStolerances", 0.0);
@@ -98,7 +88,6 @@ CvodeBackend::Solver& CvodeBackend::solver_for(int dim) {
   cvode::check(CVodeSetUserData(mem, &s->data), "CVodeSetUserData", 0.0);
   cvode::check(CVodeSetErrHandlerFn(mem, silent_error_handler, nullptr), "CVodeSetErrHandlerFn", 0.0);
   cvode::check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps", 0.0);
-  cvode::check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn", 0.0);
   slot = std::move(s);
   return *slot;
 }
@@ -117,19 +106,7 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
   s.data = CallbackData{&sys, mode, &p, nullptr};
   std::copy(x0.data(), x0.data() + dim, N_VGetArrayPointer(s.y.get()));
 
-  const auto& specs = sys.guards(mode, p);
-  const int n = static_cast<int>(specs.size());
   cvode::check(CVodeReInit(mem, t0, s.y.get()), "CVodeReInit", t0);
-  cvode::check(CVodeRootInit(mem, n, n ? root_trampoline : nullptr), "CVodeRootInit", t0);
-  if (n) {
-    s.root_dir.resize(n);
-    s.roots_found.resize(n);
-    for (int i = 0; i < n; ++i)
-      s.root_dir[i] = specs[i].direction == Crossing::Falling  ? -1
-                      : specs[i].direction == Crossing::Rising ? 1
-                                                               : 0;
-    cvode::check(CVodeSetRootDirection(mem, s.root_dir.data()), "CVodeSetRootDirection", t0);
-  }
   const double hmax = sys.max_step(mode);
   cvode::check(CVodeSetMaxStep(mem, std::isfinite(hmax) ? hmax : 0.0), "CVodeSetMaxStep", t0);
   cvode::check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime", t0);
@@ -144,36 +121,37 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
     stats_.steps += v;
     CVodeGetNumRhsEvals(mem, &v);
     stats_.rhs_evals += v;
-    CVodeGetNumGEvals(mem, &v);
-    stats_.guard_evals += v;
+  };
+  // The dense output of the last step (valid on [t_previous, t_current]).
+  auto dense_at = [&](double t, Vec& x) {
+    cvode::check(CVodeGetDky(mem, t, 0, s.dense.get()), "CVodeGetDky", t);
+    const double* y = N_VGetArrayPointer(s.dense.get());
+    x.resize(dim);
+    std::copy(y, y + dim, x.data());
   };
 
+  GuardWatch watch(sys, mode, p, t0, x0, stats_);
   SegmentResult out;
-  out.x.resize(dim);
   double next_sample = grid.next_after(t0);
   for (;;) {
-    const double tout = std::min(next_sample, t_stop);
     sunrealtype tret = t0;
-    const int flag = CVode(mem, tout, s.y.get(), &tret, CV_NORMAL);
+    const int flag = CVode(mem, t_stop, s.y.get(), &tret, CV_ONE_STEP);
     rethrow();
     cvode::check(flag, "CVode", tret);
-    const double* y = N_VGetArrayPointer(s.y.get());
-    std::copy(y, y + dim, out.x.data());
-    if (flag == CV_ROOT_RETURN) {
-      cvode::check(CVodeGetRootInfo(mem, s.roots_found.data()), "CVodeGetRootInfo", tret);
-      // All guards found at this instant are reported; the first listed wins.
-      for (int i = 0; i < n && out.guard < 0; ++i)
-        if (s.roots_found[i] != 0) out.guard = i;
-      out.t = tret;
-      count();
-      return out;
+    const GuardHit hit = watch.watch(tret, dense_at);
+    const double end = hit.guard >= 0 ? hit.t : tret;
+    for (; next_sample <= end; next_sample = grid.next_after(next_sample)) {
+      dense_at(next_sample, out.x);
+      sink(next_sample, out.x);
     }
-    if (tret >= next_sample && tret <= t_stop) {
-      sink(tret, out.x);
-      next_sample = grid.next_after(tret);
-    }
-    if (tret >= t_stop) {
-      out.t = t_stop;
+    if (hit.guard >= 0 || tret >= t_stop) {
+      out.guard = hit.guard;
+      out.t = hit.guard >= 0 ? hit.t : t_stop;
+      if (hit.guard >= 0) dense_at(hit.t, out.x);
+      else {
+        const double* y = N_VGetArrayPointer(s.y.get());
+        out.x = Eigen::Map<const Vec>(y, dim);
+      }
       count();
       return out;
     }

@@ -1,7 +1,10 @@
-/// The CVODE backend: each mode of dimension > 0 is integrated by CVODE (SUNDIALS 6) with its
-/// rootfinding locating the mode's guards (CVodeRootInit + CVodeSetRootDirection, a fresh
-/// CVodeReInit at every segment start). Zero-dimensional modes integrate nothing: their guards
-/// are functions of time, located by time_guard_locator.
+/// The CVODE backend: each mode of dimension > 0 is integrated by CVODE (SUNDIALS 6) one step at
+/// a time (CV_ONE_STEP, a fresh CVodeReInit at every segment start); each step's interval is
+/// handed with CVODE's dense output (CVodeGetDky) to the event-isolation layer
+/// (hybrid/event_isolation.hpp), which samples the guards at the mode's sample_step and finds
+/// dips between samples, so the steps are as long as the tolerance allows (CVODE's own
+/// rootfinding sees guard signs at step ends only, which needed a step cap). Zero-dimensional
+/// modes integrate nothing: their guards are functions of time, located by the same layer.
 #pragma once
 #include <map>
 #include <memory>

@@ -38,7 +38,7 @@ SegmentResult EulerBackend::advance(const HybridSystem& sys, int mode, double t0
   SegmentResult out{t0, x0, -1};
   Vec& x = out.x;
   dxdt_.resize(dim);
-  // Zero-dimensional modes have guards that are functions of time: as in time_guard_locator,
+  // Zero-dimensional modes have guards that are functions of time: as in the event-isolation layer,
   // such a guard must pass zero by more than 16 ulps of its scale to fire (hybrid_system.hpp).
   Vec shift = Vec::Zero(n);
   if (dim == 0)

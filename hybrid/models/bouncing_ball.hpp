@@ -34,6 +34,7 @@ class BouncingBall final : public HybridSystem {
   void guard_values(int, double, const double* x, const Vec&, double* g) const override {
     g[0] = x[0];
   }
+  bool has_guard_rates(int) const override { return true; }
   void guard_rates(int, double, const double* x, const Vec&, double* dg) const override {
     dg[0] = x[1];
   }

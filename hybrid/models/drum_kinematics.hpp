@@ -36,6 +36,12 @@ struct DrumMotion {
   double theta = 0, rate = 0, accel = 0, jerk = 0;
 };
 
+/// The trigonometry of a wall point psi at one instant: cos and sin of psi and of psi + theta
+/// (one sincos each), shared by N, F, their rates and slopes.
+struct WallAngles {
+  double cos_psi = 1, sin_psi = 0, cos_abs = 1, sin_abs = 0;  // abs: psi + theta
+};
+
 class DrumKinematics {
  public:
   DrumKinematics(double R, double a_over_R, double Fr, double g);
@@ -60,11 +66,17 @@ class DrumKinematics {
   Vec2 wall_point(double psi) const { return {R_ + R_ * std::sin(psi), -R_ * std::cos(psi)}; }
   /// Inertial position of the drum centre at time t.
   Vec2 centre(double t) const { const double th = theta(t); return {R_ * std::cos(th), R_ * std::sin(th)}; }
-  /// C(t0 + tau) - C(t0) without cancellation.
-  Vec2 centre_change(double t0, double tau) const;
-  Vec2 centre_velocity(double t) const {
-    const double th = theta(t), w = theta_dot(t);
-    return {-R_ * w * std::sin(th), R_ * w * std::cos(th)};
+  /// C(t0 + tau) - C(t0) without cancellation, given theta0 = theta(t0), and the change of theta.
+  struct CentreChange {
+    Vec2 d;
+    double theta = 0;  // theta(t0 + tau) - theta(t0)
+  };
+  CentreChange centre_change(double t0, double theta0, double tau) const;
+  Vec2 centre_velocity(double t) const { return centre_velocity(t, theta(t)); }
+  /// The same where theta(t) is known.
+  Vec2 centre_velocity(double t, double theta_t) const {
+    const double w = theta_dot(t);
+    return {-R_ * w * std::sin(theta_t), R_ * w * std::cos(theta_t)};
   }
   /// Inertial velocity of the drum's material point at inertial position x.
   Vec2 frame_velocity(double t, Vec2 x) const { return theta_dot(t) * perp(x); }
@@ -77,21 +89,41 @@ class DrumKinematics {
     return {eps_ * s, eps_ * w * c, -eps_ * w * w * s, -eps_ * w * w * w * c};
   }
 
-  double normal_rest(const DrumMotion& m, double psi) const;
-  double tangential_rest(const DrumMotion& m, double psi) const;
-  double normal_rest_rate(const DrumMotion& m, double psi) const;
-  double tangential_rest_rate(const DrumMotion& m, double psi) const;
+  WallAngles angles(const DrumMotion& m, double psi) const;
+  double normal_rest(const DrumMotion& m, const WallAngles& a) const;
+  double tangential_rest(const DrumMotion& m, const WallAngles& a) const;
+  double normal_rest_rate(const DrumMotion& m, const WallAngles& a) const;
+  double tangential_rest_rate(const DrumMotion& m, const WallAngles& a) const;
   /// d/dpsi of N_rest and F_rest at fixed t.
-  double normal_rest_slope(const DrumMotion& m, double psi) const;
-  double tangential_rest_slope(const DrumMotion& m, double psi) const;
+  double normal_rest_slope(const DrumMotion& m, const WallAngles& a) const;
+  double tangential_rest_slope(const DrumMotion& m, const WallAngles& a) const;
+  double normal_rest(const DrumMotion& m, double psi) const { return normal_rest(m, angles(m, psi)); }
+  double tangential_rest(const DrumMotion& m, double psi) const {
+    return tangential_rest(m, angles(m, psi));
+  }
+  double normal_rest_rate(const DrumMotion& m, double psi) const {
+    return normal_rest_rate(m, angles(m, psi));
+  }
+  double tangential_rest_rate(const DrumMotion& m, double psi) const {
+    return tangential_rest_rate(m, angles(m, psi));
+  }
+  double normal_rest_slope(const DrumMotion& m, double psi) const {
+    return normal_rest_slope(m, angles(m, psi));
+  }
+  double tangential_rest_slope(const DrumMotion& m, double psi) const {
+    return tangential_rest_slope(m, angles(m, psi));
+  }
   double normal_rest(double t, double psi) const { return normal_rest(motion(t), psi); }
   double tangential_rest(double t, double psi) const { return tangential_rest(motion(t), psi); }
   double normal_rest_rate(double t, double psi) const { return normal_rest_rate(motion(t), psi); }
   double tangential_rest_rate(double t, double psi) const {
     return tangential_rest_rate(motion(t), psi);
   }
+  double normal_slide(const DrumMotion& m, const WallAngles& a, double w) const {
+    return normal_rest(m, a) + 2 * R_ * m.rate * w + R_ * w * w;
+  }
   double normal_slide(const DrumMotion& m, double psi, double w) const {
-    return normal_rest(m, psi) + 2 * R_ * m.rate * w + R_ * w * w;
+    return normal_slide(m, angles(m, psi), w);
   }
   double normal_slide(double t, double psi, double w) const { return normal_slide(motion(t), psi, w); }
 

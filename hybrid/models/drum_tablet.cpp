@@ -11,11 +11,10 @@ constexpr int kDir = 0, kFree = 1;
 // Flight-mode segment constants p = {t_launch, psi_launch, theta_launch, r0 (2), x0 (2)}: the
 // launch point relative to the centre and in the inertial frame, kept to save trig per guard.
 constexpr int kTl = 0, kPsiL = 1, kThL = 2, kR0 = 3, kX0 = 5;
-// ODE backends step at most T/32; time-located guards (with the dip test) are sampled every
-// T/16: N and F at rest have harmonics up to 2 omega, so their extrema are typically T/8 or
-// more apart (two within one sample need a near-degenerate inflection).
-constexpr double kSamplesPerPeriod = 32;
-constexpr double kLocatorSamplesPerPeriod = 16;
+// Guards (with the dip test) are sampled every T/16 whatever the backend's step: N and F have
+// harmonics up to 2 omega, so their extrema are typically T/8 or more apart (two within one
+// sample need a near-degenerate inflection).
+constexpr double kSamplesPerPeriod = 16;
 // Flights younger than this fraction of a period are "inside" by definition (blanking window).
 constexpr double kBlankingPeriods = 1e-7;
 constexpr int kClock = 4;  // flight state: time since launch
@@ -57,21 +56,23 @@ std::string DrumTablet::mode_name(int mode) const {
 
 int DrumTablet::dimension(int mode) const { return mode == kRest ? 0 : mode == kSlide ? 2 : 5; }
 
-double DrumTablet::max_step(int) const { return kin_.period() / kSamplesPerPeriod; }
-
-double DrumTablet::sample_step(int) const { return kin_.period() / kLocatorSamplesPerPeriod; }
+double DrumTablet::sample_step(int) const { return kin_.period() / kSamplesPerPeriod; }
 
 Vec DrumTablet::rest_constants(double psi) { return Vec::Constant(1, psi); }
+
+double DrumTablet::slide_acceleration(const DrumMotion& m, const WallAngles& a, double w,
+                                      const Vec& p) const {
+  const double friction =
+      p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(m, a, w) * p[kDir];
+  return (friction - kin_.tangential_rest(m, a)) / kin_.R();
+}
 
 void DrumTablet::vector_field(int mode, double t, const double* x, const Vec& p,
                               double* dxdt) const {
   if (mode == kSlide) {
-    const double psi = x[0], w = x[1];
     const DrumMotion m = kin_.motion(t);
-    const double friction =
-        p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(m, psi, w) * p[kDir];
-    dxdt[0] = w;
-    dxdt[1] = (friction - kin_.tangential_rest(m, psi)) / kin_.R();
+    dxdt[0] = x[1];
+    dxdt[1] = slide_acceleration(m, kin_.angles(m, x[0]), x[1], p);
   } else if (mode == kFlight) {
     dxdt[0] = x[2];
     dxdt[1] = x[3];
@@ -97,69 +98,96 @@ Vec2 DrumTablet::flight_velocity(const double* x) const {
   return {x[2], x[3] - kin_.g() * x[kClock]};
 }
 
-double DrumTablet::flight_gap(const double* x, const Vec& p) const {
-  const double R = kin_.R();
-  const Vec2 r0{p[kR0], p[kR0 + 1]};
+DrumTablet::FlightGeometry DrumTablet::flight_geometry(const double* x, const Vec& p) const {
   // Displacement relative to the drum centre's own motion; small quantities only, so the
   // third-order gap of a grazing flight is not lost to cancellation against R.
-  const Vec2 d = flight_displacement(x) - kin_.centre_change(p[kTl], x[kClock]);
-  const Vec2 r = r0 + d;
-  const double r_len = std::sqrt(dot(r, r));
-  return -(2 * dot(r0, d) + dot(d, d)) / (R + r_len);
+  FlightGeometry f;
+  const Vec2 r0{p[kR0], p[kR0 + 1]};
+  const auto change = kin_.centre_change(p[kTl], p[kThL], x[kClock]);
+  f.d = flight_displacement(x) - change.d;
+  f.r = r0 + f.d;
+  f.r_len = std::sqrt(dot(f.r, f.r));
+  f.gap = -(2 * dot(r0, f.d) + dot(f.d, f.d)) / (kin_.R() + f.r_len);
+  f.theta = p[kThL] + change.theta;
+  return f;
+}
+
+double DrumTablet::flight_gap(const double* x, const Vec& p) const {
+  return flight_geometry(x, p).gap;
 }
 
 void DrumTablet::guard_values(int mode, double t, const double* x, const Vec& p,
                               double* g) const {
-  if (mode == kRest) {
-    const DrumMotion m = kin_.motion(t);
-    const double N = kin_.normal_rest(m, p[0]);
-    g[0] = N;
-    if (!infinite_friction()) {
-      const double F = kin_.tangential_rest(m, p[0]);
-      g[1] = params_.mu * N - F;
-      g[2] = params_.mu * N + F;
-    }
-  } else if (mode == kSlide) {
-    const DrumMotion m = kin_.motion(t);
-    g[0] = kin_.normal_slide(m, x[0], x[1]);
-    g[1] = p[kFree] != 0 ? p[kDir] * kin_.tangential_rest(m, x[0]) : p[kDir] * x[1];
-  } else {
-    const double tau = x[kClock];
-    if (tau <= kBlankingPeriods * kin_.period()) {
-      g[0] = 1.0;  // the flight has just left the wall: inside by construction
-      return;
-    }
-    const double wt = kin_.omega() * tau;
-    g[0] = flight_gap(x, p) / (kin_.R() * wt * wt * wt);
-  }
+  guards_at(mode, t, x, p, g, nullptr);
 }
 
 void DrumTablet::guard_rates(int mode, double t, const double* x, const Vec& p,
                              double* dg) const {
+  double g[3];
+  guards_at(mode, t, x, p, g, dg);
+}
+
+void DrumTablet::guard_values_and_rates(int mode, double t, const double* x, const Vec& p,
+                                        double* g, double* dg) const {
+  guards_at(mode, t, x, p, g, dg);
+}
+
+void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, double* g,
+                           double* dg) const {
+  if (mode == kFlight) {
+    g[0] = flight_guard(x, p, dg);
+    return;
+  }
+  const DrumMotion m = kin_.motion(t);
   if (mode == kRest) {
-    const DrumMotion m = kin_.motion(t);
-    const double dN = kin_.normal_rest_rate(m, p[0]);
+    const WallAngles a = kin_.angles(m, p[0]);
+    const double N = kin_.normal_rest(m, a);
+    g[0] = N;
+    if (!infinite_friction()) {
+      const double F = kin_.tangential_rest(m, a);
+      g[1] = params_.mu * N - F;
+      g[2] = params_.mu * N + F;
+    }
+    if (!dg) return;
+    const double dN = kin_.normal_rest_rate(m, a);
     dg[0] = dN;
     if (!infinite_friction()) {
-      const double dF = kin_.tangential_rest_rate(m, p[0]);
+      const double dF = kin_.tangential_rest_rate(m, a);
       dg[1] = params_.mu * dN - dF;
       dg[2] = params_.mu * dN + dF;
     }
-  } else if (mode == kFlight) {
-    const double tau = x[kClock];
-    if (tau <= kBlankingPeriods * kin_.period()) {
-      dg[0] = 0.0;
-      return;
-    }
-    const double R = kin_.R(), t_now = p[kTl] + tau;
-    const Vec2 r = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x) - kin_.centre(t_now);
-    const Vec2 vrel = flight_velocity(x) - kin_.centre_velocity(t_now);
-    const double gap_rate = -dot(r, vrel) / std::sqrt(dot(r, r));
-    const double w = kin_.omega();
-    dg[0] = (gap_rate * tau - 3 * flight_gap(x, p)) / (R * w * w * w * tau * tau * tau * tau);
-  } else {
-    throw std::logic_error("DrumTablet: slide guards are located by an ODE backend");
+    return;
   }
+  // Slide: N_slide, and s w (or s F_rest on the frictionless slide); rates from the gradients
+  // in (t, psi, w) along (1, w, w').
+  const double psi = x[0], w = x[1], R = kin_.R();
+  const bool free = p[kFree] != 0;
+  const WallAngles a = kin_.angles(m, psi);
+  g[0] = kin_.normal_slide(m, a, w);
+  g[1] = free ? p[kDir] * kin_.tangential_rest(m, a) : p[kDir] * w;
+  if (!dg) return;
+  const double accel = slide_acceleration(m, a, w, p);
+  dg[0] = kin_.normal_rest_rate(m, a) + 2 * R * m.accel * w + kin_.normal_rest_slope(m, a) * w +
+          (2 * R * m.rate + 2 * R * w) * accel;
+  dg[1] = free ? p[kDir] * (kin_.tangential_rest_rate(m, a) + kin_.tangential_rest_slope(m, a) * w)
+               : p[kDir] * accel;
+}
+
+double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate) const {
+  const double tau = x[kClock];
+  if (tau <= kBlankingPeriods * kin_.period()) {
+    if (rate) *rate = 0.0;
+    return 1.0;  // the flight has just left the wall: inside by construction
+  }
+  const double w = kin_.omega();
+  const FlightGeometry f = flight_geometry(x, p);
+  const double R = kin_.R(), wt = w * tau;
+  if (rate) {
+    const Vec2 vrel = flight_velocity(x) - kin_.centre_velocity(p[kTl] + tau, f.theta);
+    const double gap_rate = -dot(f.r, vrel) / f.r_len;
+    *rate = (gap_rate * tau - 3 * f.gap) / (R * w * w * w * tau * tau * tau * tau);
+  }
+  return f.gap / (R * wt * wt * wt);
 }
 
 void DrumTablet::exact_flow(int mode, double t0, const Vec& x0, const Vec&, double t,
@@ -231,11 +259,9 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
   const double tau = x[kClock];
   Vec grad = Vec::Zero(1 + 5 + 7);
   if (tau <= kBlankingPeriods * kin_.period()) return grad;
-  const Vec2 r0{p[kR0], p[kR0 + 1]};
-  const Vec2 d = flight_displacement(x.data()) - kin_.centre_change(p[kTl], tau);
-  const Vec2 r = r0 + d;
-  const double L = std::sqrt(dot(r, r));
-  const double gap = flight_gap(x.data(), p);
+  const FlightGeometry f = flight_geometry(x.data(), p);
+  const Vec2 d = f.d, r = f.r;
+  const double L = f.r_len, gap = f.gap;
   const Vec2 dgap_dd = (-2.0 / (R + L)) * r - (gap / (L * (R + L))) * r;
   const Vec2 dgap_dr0 = (-2.0 / (R + L)) * d - (gap / (L * (R + L))) * r;
   const Vec2 c_now = kin_.centre_velocity(p[kTl] + tau), c_launch = kin_.centre_velocity(p[kTl]);

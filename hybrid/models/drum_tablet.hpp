@@ -88,10 +88,12 @@ class DrumTablet final : public HybridSystem {
   const std::vector<GuardSpec>& guards(int mode, const Vec& p) const override;
   void guard_values(int mode, double t, const double* x, const Vec& p, double* g) const override;
   void guard_rates(int mode, double t, const double* x, const Vec& p, double* dg) const override;
+  void guard_values_and_rates(int mode, double t, const double* x, const Vec& p, double* g,
+                              double* dg) const override;
   Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   Transition admit(int mode, double t, const Vec& x, const Vec& p) const override;
   double period() const override { return kin_.period(); }
-  double max_step(int mode) const override;
+  bool has_guard_rates(int) const override { return true; }
   double sample_step(int mode) const override;
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
@@ -118,6 +120,19 @@ class DrumTablet final : public HybridSystem {
   Vec2 flight_velocity(const double* x) const;
 
  private:
+  /// Guard values and (if dg) rates of a mode, sharing the trigonometry.
+  void guards_at(int mode, double t, const double* x, const Vec& p, double* g, double* dg) const;
+  /// d(psi')/dt on a slide.
+  double slide_acceleration(const DrumMotion& m, const WallAngles& a, double w, const Vec& p) const;
+  /// A flight's geometry: displacement from the launch point relative to the centre's own
+  /// motion d, tablet - centre r = r0 + d and its length, the gap, theta now.
+  struct FlightGeometry {
+    Vec2 d, r;
+    double r_len = 0, gap = 0, theta = 0;
+  };
+  FlightGeometry flight_geometry(const double* x, const Vec& p) const;
+  /// The impact guard gap / (R (omega tau)^3) and (if rate) its time rate.
+  double flight_guard(const double* x, const Vec& p, double* rate) const;
   /// Puts the tablet on the wall at psi with tangential relative speed w = dpsi/dt and decides
   /// what follows (rest, slide, or an immediate relaunch). `events` gets what happened.
   Transition contact(double t, double psi, double w, std::vector<EventTag> events) const;

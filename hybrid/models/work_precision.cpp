@@ -24,7 +24,8 @@ std::vector<WorkPrecisionScene> reference_scenes() {
     return WorkPrecisionScene{fmt::format("aR{:g}_Fr{:g}_mu{}", a_over_R, Fr, mu_text), p};
   };
   const double inf = std::numeric_limits<double>::infinity();
-  return {scene(0.03, 2, inf), scene(0.03, 3, inf), scene(0.03, 5, inf), scene(0.02, 2, 0.4)};
+  return {scene(0.03, 2, inf), scene(0.03, 3, inf), scene(0.03, 5, inf), scene(0.03, 3, 0.4),
+          scene(0.02, 2, 0.4)};
 }
 
 std::string method_label(WpMethod method) {

@@ -16,7 +16,8 @@ struct WorkPrecisionScene {
   DrumTabletParams params;
 };
 
-/// a/R 0.03 with Fr 2, 3, 5 and mu = inf (stick rule); a/R 0.02, Fr 2, mu 0.4.
+/// a/R 0.03 with Fr 2, 3, 5 and mu = inf (stick rule); the realistic sliding scene a/R 0.03,
+/// Fr 3, mu 0.4; a/R 0.02, Fr 2, mu 0.4 (last).
 std::vector<WorkPrecisionScene> reference_scenes();
 
 enum class WpMethod { CvodeAdams, CvodeBdf, Odeint, Euler, Analytic };

@@ -1,6 +1,5 @@
 #include "hybrid/odeint/odeint_backend.hpp"
 
-#include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <fmt/format.h>
@@ -11,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "hybrid/time_guard_locator.hpp"
+#include "hybrid/event_isolation.hpp"
 
 namespace vibrocoat::hybrid {
 namespace {
@@ -19,29 +18,6 @@ namespace {
 namespace ode = boost::numeric::odeint;
 using Dopri5 = ode::runge_kutta_dopri5<Vec, double, Vec, double, ode::vector_space_algebra>;
 using DenseStepper = decltype(ode::make_dense_output(1.0, 1.0, 1.0, Dopri5()));
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-// Has guard value `before` -> `after` crossed zero in direction `dir`? Reaching zero counts.
-bool crossed(Crossing dir, double before, double after) {
-  const bool down = before > 0 && after <= 0, up = before < 0 && after >= 0;
-  return dir == Crossing::Falling ? down : dir == Crossing::Rising ? up : (down || up);
-}
-
-// TOMS 748 on [lo, hi] (g(lo) before the crossing, g(hi) at or past it) down to a bracket of a
-// few ulps; the result is the bracket end that is past the crossing.
-template <class G>
-double root_past_crossing(G&& g, double lo, double hi, double g_lo, double g_hi) {
-  if (g_hi == 0) return hi;
-  std::uintmax_t max_iter = 200;
-  const auto close = [](double l, double h) {
-    return h - l <= 4 * kEps * std::max(std::fabs(h), std::numeric_limits<double>::min());
-  };
-  const auto bracket = boost::math::tools::toms748_solve(g, lo, hi, g_lo, g_hi, close, max_iter);
-  const double g_first = g(bracket.first);
-  const bool first_is_past = g_first == 0 || std::signbit(g_first) != std::signbit(g_lo);
-  return first_is_past ? bracket.first : bracket.second;
-}
 
 }  // namespace
 
@@ -57,8 +33,8 @@ OdeintBackend::OdeintBackend(OdeintOptions options) : options_(options) {}
 OdeintBackend::~OdeintBackend() = default;
 
 std::string OdeintBackend::description() const {
-  return fmt::format("Boost.Odeint dense-output Dormand-Prince 5(4), guards bracketed on the "
-                     "dense output by TOMS 748, rtol={:g}, atol={:g}",
+  return fmt::format("Boost.Odeint dense-output Dormand-Prince 5(4), guards sampled and refined by "
+                     "TOMS 748 on the dense output, rtol={:g}, atol={:g}",
                      options_.rtol, options_.atol);
 }
 
@@ -88,27 +64,14 @@ SegmentResult OdeintBackend::advance(const HybridSystem& sys, int mode, double t
     ++stats_.rhs_evals;
     sys.vector_field(mode, t, x.data(), p, dxdt.data());
   };
-  // First trial step: a fraction of the step cap that shrinks with the tolerance like the
-  // method's error (h ~ rtol^(1/5)); rejected steps correct it at once.
+  // First trial step: a fraction of the guard sample spacing (or of the segment) that shrinks
+  // with the tolerance like the method's error (h ~ rtol^(1/5)); rejected steps correct it.
   const double span = t_stop - t0;
-  const double h_scale = std::isfinite(hmax) ? std::min(hmax, span) : span;
+  const double h_scale = std::min({hmax, sys.sample_step(mode), span});
   dense.initialize(x0, t0, h_scale * std::min(1.0, 0.1 * std::pow(options_.rtol, 0.2)));
 
-  const auto& specs = sys.guards(mode, p);
-  const int n = static_cast<int>(specs.size());
-  Vec g_start(n), g_end(n), g_probe(n);
-  if (n) sys.guard_values(mode, t0, x0.data(), p, g_start.data());
-  ++stats_.guard_evals;
-  std::vector<char> armed(n);
-  for (int i = 0; i < n; ++i) armed[i] = g_start[i] != 0;
-
-  auto guard_on_dense = [&](int i, double t) {
-    dense.calc_state(t, s.x_probe);
-    sys.guard_values(mode, t, s.x_probe.data(), p, g_probe.data());
-    ++stats_.guard_evals;
-    return g_probe[i];
-  };
-
+  auto dense_at = [&](double t, Vec& x) { dense.calc_state(t, x); };
+  GuardWatch watch(sys, mode, p, t0, x0, stats_);
   double a = t0;
   double next_sample = grid.next_after(t0);
   for (long k = 0;; ++k) {
@@ -124,40 +87,22 @@ SegmentResult OdeintBackend::advance(const HybridSystem& sys, int mode, double t
     }
     ++stats_.steps;
     const double b = std::min(tb, t_stop);
-    if (b == tb) s.x_end = dense.current_state();
-    else dense.calc_state(b, s.x_end);
-    if (n) sys.guard_values(mode, b, s.x_end.data(), p, g_end.data());
-    ++stats_.guard_evals;
-
-    double best_t = std::numeric_limits<double>::infinity();
-    int best = -1;
-    const double tie = 8 * kEps * std::max(std::fabs(b), b - a);
-    for (int i = 0; i < n; ++i) {
-      if (!armed[i]) {
-        armed[i] = g_end[i] != 0;  // armed once it has left zero; it cannot fire on this step
-        continue;
-      }
-      if (!crossed(specs[i].direction, g_start[i], g_end[i])) continue;
-      const double root = root_past_crossing([&](double t) { return guard_on_dense(i, t); }, a, b,
-                                             g_start[i], g_end[i]);
-      if (root < best_t - tie) {  // listed first wins a tie
-        best_t = root;
-        best = i;
-      }
-    }
-    const double end = best >= 0 ? best_t : b;
-    while (next_sample <= end) {
+    const GuardHit hit = watch.watch(b, dense_at);
+    const double end = hit.guard >= 0 ? hit.t : b;
+    for (; next_sample <= end; next_sample = grid.next_after(next_sample)) {
       dense.calc_state(next_sample, s.x_probe);
       sink(next_sample, s.x_probe);
-      next_sample = grid.next_after(next_sample);
     }
-    if (best >= 0) {
-      dense.calc_state(best_t, s.x_probe);
-      return {best_t, s.x_probe, best};
+    if (hit.guard >= 0) {
+      dense.calc_state(hit.t, s.x_probe);
+      return {hit.t, s.x_probe, hit.guard};
     }
-    if (b >= t_stop) return {t_stop, s.x_end, -1};
+    if (b >= t_stop) {
+      if (b == tb) s.x_end = dense.current_state();
+      else dense.calc_state(b, s.x_end);
+      return {t_stop, s.x_end, -1};
+    }
     a = b;
-    std::swap(g_start, g_end);
   }
 }
 

@@ -1,17 +1,11 @@
 /// The Boost.Odeint backend: Dormand-Prince 5(4) with dense output (odeint's
 /// `make_dense_output(atol, rtol, max_step, runge_kutta_dopri5<Eigen::VectorXd>)`), stepped one
-/// accepted step at a time. Odeint has no events: after each step the mode's guards are
-/// evaluated at the step end; a guard that crossed zero in its direction (and was armed: non-zero
-/// at the segment start, or armed once it has left zero, hybrid_system.hpp) is bracketed on the
-/// step's dense output (`calc_state`, the 4th-order continuous extension) and refined with
-/// Boost.Math's TOMS 748 to a bracket of a few ulps. The earliest root wins; roots within a few
-/// ulps of each other go to the guard listed first (the priority rule). As cvode and the time
-/// locator, the returned time is the bracket end past the crossing.
-///
-/// Steps are capped at the mode's `max_step` (the guards are sampled at least that often, so a
-/// guard that dips through zero and back needs a dip longer than that to be seen, as with CVODE).
-/// Zero-dimensional modes integrate nothing: their guards are located by time_guard_locator,
-/// exactly as the cvode backend does.
+/// accepted step at a time. Odeint has no events: each accepted step's interval is handed with its
+/// dense output (`calc_state`, the 4th-order continuous extension) to the event-isolation layer
+/// (hybrid/event_isolation.hpp), which samples, arms, dip-tests, prioritises and refines the
+/// guards. Steps are as long as the tolerance allows (capped only by the mode's max_step).
+/// Zero-dimensional modes integrate nothing: their guards are located as functions of time by
+/// the same layer, exactly as the cvode backend does.
 #pragma once
 #include <map>
 #include <memory>

@@ -161,7 +161,17 @@ TEST_SUITE("hybrid.backends") {
       CAPTURE(slope_psi);
       // First order: slope 1; +- 0.25 absorbs the event-grid noise of a 4-point fit.
       CHECK_NEAR(slope_t, 1.0, 0.0, 0.25);
-      CHECK_NEAR(slope_psi, 1.0, 0.0, 0.25);
+      if (scene.name != "aR0.03_Fr3_mu0.4") {
+        CHECK_NEAR(slope_psi, 1.0, 0.0, 0.25);
+        continue;
+      }
+      // There the final psi sums the signed errors of eight slides, and they nearly cancel at
+      // dt = 3e-5 s (2e-5 rad, below the 4e-5 at 1e-5 s), so a fit is meaningless; first order
+      // still bounds every point: error <= 2 (dt / 1e-4 s) err(1e-4 s).
+      for (size_t k = 1; k < dts.size(); ++k) {
+        CAPTURE(dts[k]);
+        CHECK(err_psi[k] <= 2 * err_psi[0] * dts[k] / dts[0]);
+      }
     }
   }
 

@@ -7,7 +7,7 @@
 
 #include "tests/support/near.hpp"
 #include "hybrid/simulator.hpp"
-#include "hybrid/time_guard_locator.hpp"
+#include "hybrid/event_isolation.hpp"
 #include "tests/hybrid/backends.hpp"
 #include "tests/hybrid/drum_helpers.hpp"
 
@@ -250,6 +250,7 @@ struct TwoGuards final : hybrid::HybridSystem {
     dg[1] = -2;
   }
   hybrid::Transition reset(int, int, double, const hybrid::Vec&, const hybrid::Vec&) const override { return {}; }
+  bool has_guard_rates(int) const override { return true; }
   double max_step(int) const override { return 0.3; }
 };
 

@@ -1,0 +1,177 @@
+#include "hybrid/event_isolation.hpp"
+
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vibrocoat::hybrid {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+bool fires(Crossing dir, double left, double right) {
+  switch (dir) {
+    case Crossing::Falling: return left > 0 && right <= 0;
+    case Crossing::Rising: return left < 0 && right >= 0;
+    case Crossing::Either: return (left > 0 && right <= 0) || (left < 0 && right >= 0);
+  }
+  return false;
+}
+
+// Root of f on [a, b] (f(a), f(b) of opposite sign or zero at b) to a bracket of a few ulps;
+// returns the end of the final bracket on b's side, i.e. past the crossing.
+template <class F>
+double refine(F&& f, double a, double b, double fa, double fb) {
+  if (fb == 0) return b;  // the exact zero may extend left of b; still a valid crossing point
+  std::uintmax_t iters = 200;
+  auto tol = [](double lo, double hi) {
+    return hi - lo <= 4 * kEps * std::max(std::fabs(hi), 1e-300);
+  };
+  const auto r = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, iters);
+  const double flo = f(r.first);
+  return (flo == 0 || std::signbit(flo) != std::signbit(fa)) ? r.first : r.second;
+}
+
+}  // namespace
+
+double SampleGrid::next_after(double t) const {
+  if (dt <= 0) return std::numeric_limits<double>::infinity();
+  double k = std::floor(t / dt) + 1;
+  double s = k * dt;
+  if (s <= t) s = (k + 1) * dt;
+  return s;
+}
+
+GuardWatch::GuardWatch(const HybridSystem& sys, int mode, const Vec& p, double t0, const Vec& x0,
+                       BackendStats& stats)
+    : sys_(sys), mode_(mode), p_(p), specs_(sys.guards(mode, p)), stats_(stats),
+      n_(static_cast<int>(specs_.size())), rates_(sys.has_guard_rates(mode)),
+      h_(sys.sample_step(mode)), a_(t0), shift_(n_), ga_(n_), gb_(n_), ra_(n_), rb_(n_),
+      gtmp_(n_), rtmp_(n_), x_(x0), armed_(n_), from_zero_(n_) {
+  if (!(h_ > 0)) h_ = std::numeric_limits<double>::infinity();
+  // A guard must pass zero by more than its round-off level to fire: shifted by 16 ulps of its
+  // scale toward the side it fires from, it never fires on noise when it only touches zero.
+  for (int i = 0; i < n_; ++i) {
+    const double touch = 16 * kEps * specs_[i].scale;
+    shift_[i] = specs_[i].direction == Crossing::Falling ? touch
+                : specs_[i].direction == Crossing::Rising ? -touch
+                                                           : 0.0;
+  }
+  if (n_ == 0) return;
+  if (rates_) sys_.guard_values_and_rates(mode_, t0, x_.data(), p_, ga_.data(), ra_.data());
+  else {
+    sys_.guard_values(mode_, t0, x_.data(), p_, ga_.data());
+    ra_.setZero();
+  }
+  ga_ += shift_;
+  ++stats_.guard_evals;
+  for (int i = 0; i < n_; ++i) {
+    from_zero_[i] = ga_[i] == 0 && ra_[i] != 0;
+    armed_[i] = ga_[i] != 0 || from_zero_[i];
+  }
+}
+
+void GuardWatch::evaluate(double t, const StateOfTime& state_at, Vec& g, Vec& r) {
+  state_at(t, x_);
+  if (rates_) sys_.guard_values_and_rates(mode_, t, x_.data(), p_, g.data(), r.data());
+  else sys_.guard_values(mode_, t, x_.data(), p_, g.data());
+  g += shift_;
+  ++stats_.guard_evals;
+}
+
+GuardHit GuardWatch::watch(double b, const StateOfTime& state_at) {
+  while (a_ < b) {
+    const GuardHit hit = piece(std::min(a_ + h_, b), state_at);
+    if (hit.guard >= 0) return hit;
+  }
+  return {};
+}
+
+// One sample interval (a_, b]: brackets and refines every armed guard, keeps the earliest.
+GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
+  const double a = a_;
+  if (n_ == 0) {
+    a_ = b;
+    return {};
+  }
+  evaluate(b, state_at, gb_, rb_);
+  auto guard_at = [&](int i, double t) {
+    state_at(t, x_);
+    sys_.guard_values(mode_, t, x_.data(), p_, gtmp_.data());
+    ++stats_.guard_evals;
+    return gtmp_[i] + shift_[i];
+  };
+  auto rate_at = [&](int i, double t) {
+    state_at(t, x_);
+    sys_.guard_rates(mode_, t, x_.data(), p_, rtmp_.data());
+    ++stats_.guard_evals;
+    return rtmp_[i];
+  };
+  GuardHit best{-1, std::numeric_limits<double>::infinity()};
+  const double tie = 8 * kEps * std::max(std::fabs(b), b - a);
+  for (int i = 0; i < n_; ++i) {
+    if (!armed_[i]) {
+      armed_[i] = gb_[i] != 0;  // armed once it has left zero; it cannot fire on this interval
+      continue;
+    }
+    const Crossing dir = specs_[i].direction;
+    double lo = a, hi = b, flo = ga_[i], fhi = gb_[i];
+    bool bracketed = fires(dir, flo, fhi);
+    if (from_zero_[i]) {
+      // Started at zero: the first bracket starts at the guard's extremum, never at t0.
+      from_zero_[i] = false;
+      bracketed = false;
+      if (fires(dir, ra_[i], fhi) && std::signbit(ra_[i]) != std::signbit(rb_[i])) {
+        lo = refine([&](double t) { return rate_at(i, t); }, a, b, ra_[i], rb_[i]);
+        flo = guard_at(i, lo);
+        bracketed = fires(dir, flo, fhi);
+      }
+      if (!bracketed) continue;
+    }
+    if (!bracketed && rates_ && flo != 0 && fhi != 0 && std::signbit(flo) == std::signbit(fhi)) {
+      // Same sign at both ends: look for a dip through zero at an extremum of the guard.
+      const bool can_dip = (flo > 0 && dir != Crossing::Rising && ra_[i] < 0 && rb_[i] > 0) ||
+                           (flo < 0 && dir != Crossing::Falling && ra_[i] > 0 && rb_[i] < 0);
+      if (can_dip) {
+        const double tm = refine([&](double t) { return rate_at(i, t); }, a, b, ra_[i], rb_[i]);
+        const double gm = guard_at(i, tm);
+        if (fires(dir, flo, gm) && gm != 0) {
+          hi = tm;
+          fhi = gm;
+          bracketed = true;
+        }
+      }
+    }
+    if (!bracketed) continue;
+    const double root = refine([&](double t) { return guard_at(i, t); }, lo, hi, flo, fhi);
+    if (root < best.t - tie) best = {i, root};  // listed first wins a tie
+  }
+  if (best.guard >= 0) return best;
+  a_ = b;
+  std::swap(ga_, gb_);
+  std::swap(ra_, rb_);
+  return {};
+}
+
+SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p, double t0,
+                                 double t_stop, const StateOfTime& state_at,
+                                 const SampleGrid& grid, const SampleSink& sink,
+                                 BackendStats& stats) {
+  ++stats.segments;
+  Vec x;
+  state_at(t0, x);
+  GuardWatch watch(sys, mode, p, t0, x, stats);
+  const GuardHit hit = watch.watch(t_stop, state_at);
+  const double end = hit.guard >= 0 ? hit.t : t_stop;
+  for (double s = grid.next_after(t0); s <= end; s = grid.next_after(s)) {
+    state_at(s, x);
+    sink(s, x);
+  }
+  state_at(end, x);
+  ++stats.steps;
+  return {end, x, hit.guard};
+}
+
+}  // namespace vibrocoat::hybrid

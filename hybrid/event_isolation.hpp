@@ -1,0 +1,67 @@
+/// The one event-isolation layer every backend with a continuous state uses (the role of Drake's
+/// witness functions and SciML's callbacks): a guard's arming, its dip test, the priority rule
+/// and root refinement live here, and a backend only supplies the state as a function of time on
+/// the interval it has just covered (an exact flow, CVODE's dense output CVodeGetDky, odeint's
+/// calc_state).
+///
+/// Guards are sampled at most the mode's `sample_step` apart, independently of the backend's
+/// step; between two samples a root is bracketed either by a sign change or, when the guard
+/// dips to the other side and back (a grazing lift-off), by the extremum found as a root of the
+/// guard's rate (where the system has guard_rates). Roots are refined with TOMS 748 to a bracket
+/// of a few ulps; the reported time is the bracket end past the crossing. A guard shifts by 16
+/// ulps of its `scale` toward the side it fires from (hybrid_system.hpp's touching rule).
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "hybrid/backend.hpp"
+
+namespace vibrocoat::hybrid {
+
+/// State of the mode at time t (empty for zero-dimensional modes), valid on the watched interval.
+using StateOfTime = std::function<void(double t, Vec& x)>;
+
+struct GuardHit {
+  int guard = -1;  // -1: no guard fired on the interval
+  double t = 0.0;  // local time just past the crossing
+};
+
+/// Watches the guards of one segment, interval by interval.
+class GuardWatch {
+ public:
+  /// Arms the guards at the segment start (t0, x0): a guard non-zero there is armed; one that
+  /// starts at zero is armed on the side its rate leaves to (its first bracket starts at its
+  /// extremum), or, without rates, once it has left zero.
+  GuardWatch(const HybridSystem& sys, int mode, const Vec& p, double t0, const Vec& x0,
+             BackendStats& stats);
+
+  /// The first guard firing on (a, b], a the previous call's b (or t0), with the state on
+  /// [a, b] given by `state_at`; the earliest root wins, roots within a few ulps of each other go
+  /// to the guard listed first.
+  GuardHit watch(double b, const StateOfTime& state_at);
+
+ private:
+  void evaluate(double t, const StateOfTime& state_at, Vec& g, Vec& r);
+  GuardHit piece(double b, const StateOfTime& state_at);
+
+  const HybridSystem& sys_;
+  int mode_;
+  const Vec& p_;
+  const std::vector<GuardSpec>& specs_;
+  BackendStats& stats_;
+  int n_;
+  bool rates_;
+  double h_;       // sample spacing
+  double a_;       // end of the interval watched so far
+  Vec shift_, ga_, gb_, ra_, rb_, gtmp_, rtmp_, x_;
+  std::vector<char> armed_, from_zero_;
+};
+
+/// A whole segment of a mode whose state is a known function of time (a zero-dimensional mode,
+/// or a closed-form flow): up to t_stop or the first firing guard, with the grid's samples.
+SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p, double t0,
+                                 double t_stop, const StateOfTime& state_at,
+                                 const SampleGrid& grid, const SampleSink& sink,
+                                 BackendStats& stats);
+
+}  // namespace vibrocoat::hybrid
