@@ -15,11 +15,11 @@ SegmentResult AnalyticBackend::advance(const HybridSystem& sys, int mode, double
                                        const Vec& x0, const Vec& p, double t_stop,
                                        const SampleGrid& grid, const SampleSink& sink) {
   if (sys.dimension(mode) == 0)
-    return locate_first_guard(sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
+    return locate_first_guard(watch_, sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
                               grid, sink, stats_);
   if (sys.has_exact_flow(mode))
     return locate_first_guard(
-        sys, mode, p, t0, t_stop,
+        watch_, sys, mode, p, t0, t_stop,
         [&](double t, Vec& x) { sys.exact_flow(mode, t0, x0, p, t, x); }, grid, sink, stats_);
   const BackendStats before = ode_.stats();
   SegmentResult r = ode_.advance(sys, mode, t0, x0, p, t_stop, grid, sink);

@@ -18,6 +18,7 @@ class AnalyticBackend : public Backend {
 
  private:
   CvodeBackend ode_;
+  GuardWatch watch_;
 };
 
 }  // namespace vibrocoat::hybrid

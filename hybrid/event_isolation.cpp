@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace vibrocoat::hybrid {
 namespace {
@@ -44,41 +45,57 @@ double SampleGrid::next_after(double t) const {
   return s;
 }
 
-GuardWatch::GuardWatch(const HybridSystem& sys, int mode, const Vec& p, double t0, const Vec& x0,
-                       BackendStats& stats)
-    : sys_(sys), mode_(mode), p_(p), specs_(sys.guards(mode, p)), stats_(stats),
-      n_(static_cast<int>(specs_.size())), rates_(sys.has_guard_rates(mode)),
-      h_(sys.sample_step(mode)), a_(t0), shift_(n_), ga_(n_), gb_(n_), ra_(n_), rb_(n_),
-      gtmp_(n_), rtmp_(n_), x_(x0), armed_(n_), from_zero_(n_) {
+void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t0,
+                       const Vec& x0, BackendStats& stats) {
+  sys_ = &sys;
+  mode_ = mode;
+  p_ = &p;
+  specs_ = &sys.guards(mode, p);
+  stats_ = &stats;
+  n_ = static_cast<int>(specs_->size());
+  rates_ = sys.has_guard_rates(mode);
+  h_ = sys.sample_step(mode);
   if (!(h_ > 0)) h_ = std::numeric_limits<double>::infinity();
+  a_ = t0;
+  x_ = x0;
+  const size_t n = static_cast<size_t>(n_);
+  buf_.resize(7 * n);
+  double* b = buf_.data();
+  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &gtmp_, &rtmp_}) {
+    *v = b;
+    b += n;
+  }
+  armed_.resize(n);
+  from_zero_.resize(n);
   // A guard must pass zero by more than its round-off level to fire: shifted by 16 ulps of its
   // scale toward the side it fires from, it never fires on noise when it only touches zero.
   for (int i = 0; i < n_; ++i) {
-    const double touch = 16 * kEps * specs_[i].scale;
-    shift_[i] = specs_[i].direction == Crossing::Falling ? touch
-                : specs_[i].direction == Crossing::Rising ? -touch
-                                                           : 0.0;
+    const GuardSpec& spec = (*specs_)[i];
+    const double touch = 16 * kEps * spec.scale;
+    shift_[i] = spec.direction == Crossing::Falling ? touch
+                : spec.direction == Crossing::Rising ? -touch
+                                                      : 0.0;
   }
   if (n_ == 0) return;
-  if (rates_) sys_.guard_values_and_rates(mode_, t0, x_.data(), p_, ga_.data(), ra_.data());
+  if (rates_) sys.guard_values_and_rates(mode, t0, x_.data(), p, ga_, ra_);
   else {
-    sys_.guard_values(mode_, t0, x_.data(), p_, ga_.data());
-    ra_.setZero();
+    sys.guard_values(mode, t0, x_.data(), p, ga_);
+    std::fill(ra_, ra_ + n_, 0.0);
   }
-  ga_ += shift_;
-  ++stats_.guard_evals;
+  for (int i = 0; i < n_; ++i) ga_[i] += shift_[i];
+  ++stats.guard_evals;
   for (int i = 0; i < n_; ++i) {
     from_zero_[i] = ga_[i] == 0 && ra_[i] != 0;
     armed_[i] = ga_[i] != 0 || from_zero_[i];
   }
 }
 
-void GuardWatch::evaluate(double t, const StateOfTime& state_at, Vec& g, Vec& r) {
+void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r) {
   state_at(t, x_);
-  if (rates_) sys_.guard_values_and_rates(mode_, t, x_.data(), p_, g.data(), r.data());
-  else sys_.guard_values(mode_, t, x_.data(), p_, g.data());
-  g += shift_;
-  ++stats_.guard_evals;
+  if (rates_) sys_->guard_values_and_rates(mode_, t, x_.data(), *p_, g, r);
+  else sys_->guard_values(mode_, t, x_.data(), *p_, g);
+  for (int i = 0; i < n_; ++i) g[i] += shift_[i];
+  ++stats_->guard_evals;
 }
 
 GuardHit GuardWatch::watch(double b, const StateOfTime& state_at) {
@@ -99,14 +116,14 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   evaluate(b, state_at, gb_, rb_);
   auto guard_at = [&](int i, double t) {
     state_at(t, x_);
-    sys_.guard_values(mode_, t, x_.data(), p_, gtmp_.data());
-    ++stats_.guard_evals;
+    sys_->guard_values(mode_, t, x_.data(), *p_, gtmp_);
+    ++stats_->guard_evals;
     return gtmp_[i] + shift_[i];
   };
   auto rate_at = [&](int i, double t) {
     state_at(t, x_);
-    sys_.guard_rates(mode_, t, x_.data(), p_, rtmp_.data());
-    ++stats_.guard_evals;
+    sys_->guard_rates(mode_, t, x_.data(), *p_, rtmp_);
+    ++stats_->guard_evals;
     return rtmp_[i];
   };
   GuardHit best{-1, std::numeric_limits<double>::infinity()};
@@ -116,7 +133,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
       armed_[i] = gb_[i] != 0;  // armed once it has left zero; it cannot fire on this interval
       continue;
     }
-    const Crossing dir = specs_[i].direction;
+    const Crossing dir = (*specs_)[i].direction;
     double lo = a, hi = b, flo = ga_[i], fhi = gb_[i];
     bool bracketed = fires(dir, flo, fhi);
     if (from_zero_[i]) {
@@ -155,14 +172,15 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   return {};
 }
 
-SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p, double t0,
-                                 double t_stop, const StateOfTime& state_at,
-                                 const SampleGrid& grid, const SampleSink& sink,
-                                 BackendStats& stats) {
+SegmentResult locate_first_guard(GuardWatch& watch, const HybridSystem& sys, int mode,
+                                 const Vec& p, double t0, double t_stop,
+                                 const StateOfTime& state_at, const SampleGrid& grid,
+                                 const SampleSink& sink, BackendStats& stats) {
   ++stats.segments;
+  ++stats.steps;
   Vec x;
   state_at(t0, x);
-  GuardWatch watch(sys, mode, p, t0, x, stats);
+  watch.begin(sys, mode, p, t0, x, stats);
   const GuardHit hit = watch.watch(t_stop, state_at);
   const double end = hit.guard >= 0 ? hit.t : t_stop;
   for (double s = grid.next_after(t0); s <= end; s = grid.next_after(s)) {
@@ -170,8 +188,7 @@ SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p
     sink(s, x);
   }
   state_at(end, x);
-  ++stats.steps;
-  return {end, x, hit.guard};
+  return {end, std::move(x), hit.guard};
 }
 
 }  // namespace vibrocoat::hybrid

@@ -26,13 +26,15 @@ struct GuardHit {
   double t = 0.0;  // local time just past the crossing
 };
 
-/// Watches the guards of one segment, interval by interval.
+/// Watches the guards of one segment, interval by interval. A backend keeps one and restarts it
+/// at every segment (its buffers are reused: no allocation per segment once sized).
 class GuardWatch {
  public:
-  /// Arms the guards at the segment start (t0, x0): a guard non-zero there is armed; one that
-  /// starts at zero is armed on the side its rate leaves to (its first bracket starts at its
-  /// extremum), or, without rates, once it has left zero.
-  GuardWatch(const HybridSystem& sys, int mode, const Vec& p, double t0, const Vec& x0,
+  /// Starts a segment at (t0, x0) and arms its guards: a guard non-zero there is armed; one
+  /// that starts at zero is armed on the side its rate leaves to (its first bracket starts at
+  /// its extremum), or, without rates, once it has left zero. sys, p and stats must outlive
+  /// the segment.
+  void begin(const HybridSystem& sys, int mode, const Vec& p, double t0, const Vec& x0,
              BackendStats& stats);
 
   /// The first guard firing on (a, b], a the previous call's b (or t0), with the state on
@@ -41,27 +43,31 @@ class GuardWatch {
   GuardHit watch(double b, const StateOfTime& state_at);
 
  private:
-  void evaluate(double t, const StateOfTime& state_at, Vec& g, Vec& r);
+  void evaluate(double t, const StateOfTime& state_at, double* g, double* r);
   GuardHit piece(double b, const StateOfTime& state_at);
 
-  const HybridSystem& sys_;
-  int mode_;
-  const Vec& p_;
-  const std::vector<GuardSpec>& specs_;
-  BackendStats& stats_;
-  int n_;
-  bool rates_;
-  double h_;       // sample spacing
-  double a_;       // end of the interval watched so far
-  Vec shift_, ga_, gb_, ra_, rb_, gtmp_, rtmp_, x_;
+  const HybridSystem* sys_ = nullptr;
+  int mode_ = 0;
+  const Vec* p_ = nullptr;
+  const std::vector<GuardSpec>* specs_ = nullptr;
+  BackendStats* stats_ = nullptr;
+  int n_ = 0;
+  bool rates_ = false;
+  double h_ = 0;  // sample spacing
+  double a_ = 0;  // end of the interval watched so far
+  // Per guard: shift, values and rates at a and b, scratch values and rates (7 n doubles).
+  std::vector<double> buf_;
+  double *shift_ = nullptr, *ga_ = nullptr, *gb_ = nullptr, *ra_ = nullptr, *rb_ = nullptr,
+         *gtmp_ = nullptr, *rtmp_ = nullptr;
   std::vector<char> armed_, from_zero_;
+  Vec x_;
 };
 
 /// A whole segment of a mode whose state is a known function of time (a zero-dimensional mode,
 /// or a closed-form flow): up to t_stop or the first firing guard, with the grid's samples.
-SegmentResult locate_first_guard(const HybridSystem& sys, int mode, const Vec& p, double t0,
-                                 double t_stop, const StateOfTime& state_at,
-                                 const SampleGrid& grid, const SampleSink& sink,
-                                 BackendStats& stats);
+SegmentResult locate_first_guard(GuardWatch& watch, const HybridSystem& sys, int mode,
+                                 const Vec& p, double t0, double t_stop,
+                                 const StateOfTime& state_at, const SampleGrid& grid,
+                                 const SampleSink& sink, BackendStats& stats);
 
 }  // namespace vibrocoat::hybrid

@@ -98,7 +98,7 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
   const int dim = sys.dimension(mode);
   if (dim == 0) {
     // Nothing to integrate: the guards are functions of time.
-    return locate_first_guard(sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
+    return locate_first_guard(watch_, sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
                               grid, sink, stats_);
   }
   Solver& s = solver_for(dim);
@@ -130,7 +130,7 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
     std::copy(y, y + dim, x.data());
   };
 
-  GuardWatch watch(sys, mode, p, t0, x0, stats_);
+  watch_.begin(sys, mode, p, t0, x0, stats_);
   SegmentResult out;
   double next_sample = grid.next_after(t0);
   for (;;) {
@@ -138,7 +138,7 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
     const int flag = CVode(mem, t_stop, s.y.get(), &tret, CV_ONE_STEP);
     rethrow();
     cvode::check(flag, "CVode", tret);
-    const GuardHit hit = watch.watch(tret, dense_at);
+    const GuardHit hit = watch_.watch(tret, dense_at);
     const double end = hit.guard >= 0 ? hit.t : tret;
     for (; next_sample <= end; next_sample = grid.next_after(next_sample)) {
       dense_at(next_sample, out.x);

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "hybrid/backend.hpp"
+#include "hybrid/event_isolation.hpp"
 #include "hybrid/cvode/cvode_handles.hpp"
 
 namespace vibrocoat::hybrid {
@@ -41,6 +42,7 @@ class CvodeBackend : public Backend {
   CvodeOptions options_;
   cvode::ContextHandle context_;  // first member constructed, last destroyed
   std::map<int, std::unique_ptr<Solver>> solvers_;
+  GuardWatch watch_;
 };
 
 }  // namespace vibrocoat::hybrid

@@ -103,12 +103,15 @@ DrumTablet::FlightGeometry DrumTablet::flight_geometry(const double* x, const Ve
   // third-order gap of a grazing flight is not lost to cancellation against R.
   FlightGeometry f;
   const Vec2 r0{p[kR0], p[kR0 + 1]};
-  const auto change = kin_.centre_change(p[kTl], p[kThL], x[kClock]);
+  // theta at launch from t_launch, not from p's theta_launch: the guard depends on the launch
+  // through (t_launch, r0) only, as guard_gradient says.
+  const double theta_launch = kin_.theta(p[kTl]);
+  const auto change = kin_.centre_change(p[kTl], theta_launch, x[kClock]);
   f.d = flight_displacement(x) - change.d;
   f.r = r0 + f.d;
   f.r_len = std::sqrt(dot(f.r, f.r));
   f.gap = -(2 * dot(r0, f.d) + dot(f.d, f.d)) / (kin_.R() + f.r_len);
-  f.theta = p[kThL] + change.theta;
+  f.theta = theta_launch + change.theta;
   return f;
 }
 

@@ -52,7 +52,7 @@ SegmentResult OdeintBackend::advance(const HybridSystem& sys, int mode, double t
   const int dim = sys.dimension(mode);
   if (dim == 0) {
     // Nothing to integrate: the guards are functions of time.
-    return locate_first_guard(sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
+    return locate_first_guard(watch_, sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
                               grid, sink, stats_);
   }
   const double hmax = sys.max_step(mode);
@@ -71,7 +71,7 @@ SegmentResult OdeintBackend::advance(const HybridSystem& sys, int mode, double t
   dense.initialize(x0, t0, h_scale * std::min(1.0, 0.1 * std::pow(options_.rtol, 0.2)));
 
   auto dense_at = [&](double t, Vec& x) { dense.calc_state(t, x); };
-  GuardWatch watch(sys, mode, p, t0, x0, stats_);
+  watch_.begin(sys, mode, p, t0, x0, stats_);
   double a = t0;
   double next_sample = grid.next_after(t0);
   for (long k = 0;; ++k) {
@@ -87,7 +87,7 @@ SegmentResult OdeintBackend::advance(const HybridSystem& sys, int mode, double t
     }
     ++stats_.steps;
     const double b = std::min(tb, t_stop);
-    const GuardHit hit = watch.watch(b, dense_at);
+    const GuardHit hit = watch_.watch(b, dense_at);
     const double end = hit.guard >= 0 ? hit.t : b;
     for (; next_sample <= end; next_sample = grid.next_after(next_sample)) {
       dense.calc_state(next_sample, s.x_probe);

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "hybrid/backend.hpp"
+#include "hybrid/event_isolation.hpp"
 
 namespace vibrocoat::hybrid {
 
@@ -40,6 +41,7 @@ class OdeintBackend : public Backend {
 
   OdeintOptions options_;
   std::map<std::pair<int, double>, std::unique_ptr<Stepper>> steppers_;
+  GuardWatch watch_;
 };
 
 }  // namespace vibrocoat::hybrid

@@ -259,7 +259,8 @@ struct TwoGuards final : hybrid::HybridSystem {
 TEST_CASE("simultaneous guards: the first listed wins") {
   TwoGuards sys;
   hybrid::BackendStats stats;
-  const auto r = hybrid::locate_first_guard(sys, 0, hybrid::Vec(), 0.0, 5.0, [](double, hybrid::Vec& x) { x.resize(0); },
+  hybrid::GuardWatch watch;
+  const auto r = hybrid::locate_first_guard(watch, sys, 0, hybrid::Vec(), 0.0, 5.0, [](double, hybrid::Vec& x) { x.resize(0); },
                                             {}, [](double, const hybrid::Vec&) {}, stats);
   CHECK(r.guard == 0);
   CHECK_NEAR(r.t, 1.0, 0.0, 1e-15);  // the guards' common root, to round-off
