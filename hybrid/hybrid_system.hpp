@@ -41,6 +41,7 @@ struct GuardSpec {
   std::string name;
   Crossing direction = Crossing::Falling;
   double scale = 0.0;  // magnitude of the guard's terms; 0: exact sign only
+  int event = -1;      // the model's id of this guard (its enum), on which its reset dispatches
 };
 
 /// One event produced by a reset, with the mode entered after it.

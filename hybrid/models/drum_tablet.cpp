@@ -6,11 +6,8 @@
 namespace vibrocoat::hybrid::models {
 namespace {
 
-// Slide-mode segment constants p = {s, free}.
-constexpr int kDir = 0, kFree = 1;
-// Flight-mode segment constants p = {t_launch, psi_launch, theta_launch, r0 (2), x0 (2)}: the
-// launch point relative to the centre and in the inertial frame, kept to save trig per guard.
-constexpr int kTl = 0, kPsiL = 1, kThL = 2, kR0 = 3, kX0 = 5;
+// Index of r0 in the flight's p (FlightConstants), for the guard gradient's columns.
+constexpr int kR0 = 3;
 // Guards (with the dip test) are sampled every T/16 whatever the backend's step: N and F have
 // harmonics up to 2 omega, so their extrema are typically T/8 or more apart (two within one
 // sample need a near-degenerate inflection).
@@ -28,6 +25,8 @@ EventTag tag(const char* name, bool ambiguous = false) { return {name, kUnset, a
 
 double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
 
+int id(DrumGuard g) { return static_cast<int>(g); }
+
 }  // namespace
 
 DrumTablet::DrumTablet(const DrumTabletParams& params)
@@ -35,14 +34,17 @@ DrumTablet::DrumTablet(const DrumTabletParams& params)
   // Size of the terms of N and F (for the touching test of rest guards).
   const double force_scale = params.g * (1 + 2 * params.Fr);
   const double slip_scale = (infinite_friction() ? 0.0 : params.mu + 1) * force_scale;
-  if (infinite_friction()) rest_guards_ = {{"liftoff", Crossing::Falling, force_scale}};
+  if (infinite_friction())
+    rest_guards_ = {{"liftoff", Crossing::Falling, force_scale, id(DrumGuard::Liftoff)}};
   else
-    rest_guards_ = {{"liftoff", Crossing::Falling, force_scale},
-                    {"slip_backward", Crossing::Falling, slip_scale},
-                    {"slip_forward", Crossing::Falling, slip_scale}};
-  slide_guards_ = {{"liftoff", Crossing::Falling}, {"stop", Crossing::Falling}};
-  free_slide_guards_ = {{"liftoff", Crossing::Falling}, {"friction_sign", Crossing::Falling}};
-  flight_guards_ = {{"impact", Crossing::Falling}};
+    rest_guards_ = {{"liftoff", Crossing::Falling, force_scale, id(DrumGuard::Liftoff)},
+                    {"slip_backward", Crossing::Falling, slip_scale, id(DrumGuard::SlipBackward)},
+                    {"slip_forward", Crossing::Falling, slip_scale, id(DrumGuard::SlipForward)}};
+  slide_guards_ = {{"liftoff", Crossing::Falling, 0.0, id(DrumGuard::Liftoff)},
+                   {"stop", Crossing::Falling, 0.0, id(DrumGuard::Stop)}};
+  free_slide_guards_ = {{"liftoff", Crossing::Falling, 0.0, id(DrumGuard::Liftoff)},
+                        {"friction_sign", Crossing::Falling, 0.0, id(DrumGuard::FrictionSign)}};
+  flight_guards_ = {{"impact", Crossing::Falling, 0.0, id(DrumGuard::Impact)}};
 }
 
 std::string DrumTablet::mode_name(int mode) const {
@@ -58,12 +60,13 @@ int DrumTablet::dimension(int mode) const { return mode == kRest ? 0 : mode == k
 
 double DrumTablet::sample_step(int) const { return kin_.period() / kSamplesPerPeriod; }
 
-Vec DrumTablet::rest_constants(double psi) { return Vec::Constant(1, psi); }
+Vec DrumTablet::rest_constants(double psi) { return RestConstants{psi}.vec(); }
 
 double DrumTablet::slide_acceleration(const DrumMotion& m, const WallAngles& a, double w,
                                       const Vec& p) const {
+  const SlideConstants c = SlideConstants::of(p);
   const double friction =
-      p[kFree] != 0 ? 0.0 : -params_.mu * kin_.normal_slide(m, a, w) * p[kDir];
+      c.free ? 0.0 : -params_.mu * kin_.normal_slide(m, a, w) * c.dir;
   return (friction - kin_.tangential_rest(m, a)) / kin_.R();
 }
 
@@ -86,7 +89,7 @@ void DrumTablet::vector_field(int mode, double t, const double* x, const Vec& p,
 
 const std::vector<GuardSpec>& DrumTablet::guards(int mode, const Vec& p) const {
   if (mode == kRest) return rest_guards_;
-  if (mode == kSlide) return p[kFree] != 0 ? free_slide_guards_ : slide_guards_;
+  if (mode == kSlide) return SlideConstants::of(p).free ? free_slide_guards_ : slide_guards_;
   return flight_guards_;
 }
 
@@ -102,11 +105,12 @@ DrumTablet::FlightGeometry DrumTablet::flight_geometry(const double* x, const Ve
   // Displacement relative to the drum centre's own motion; small quantities only, so the
   // third-order gap of a grazing flight is not lost to cancellation against R.
   FlightGeometry f;
-  const Vec2 r0{p[kR0], p[kR0 + 1]};
+  const FlightConstants c = FlightConstants::of(p);
+  const Vec2 r0 = c.r0;
   // theta at launch from t_launch, not from p's theta_launch: the guard depends on the launch
   // through (t_launch, r0) only, as guard_gradient says.
-  const double theta_launch = kin_.theta(p[kTl]);
-  const auto change = kin_.centre_change(p[kTl], theta_launch, x[kClock]);
+  const double theta_launch = kin_.theta(c.t_launch);
+  const auto change = kin_.centre_change(c.t_launch, theta_launch, x[kClock]);
   f.d = flight_displacement(x) - change.d;
   f.r = r0 + f.d;
   f.r_len = std::sqrt(dot(f.r, f.r));
@@ -143,7 +147,7 @@ void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, do
   }
   const DrumMotion m = kin_.motion(t);
   if (mode == kRest) {
-    const WallAngles a = kin_.angles(m, p[0]);
+    const WallAngles a = kin_.angles(m, RestConstants::of(p).psi);
     const double N = kin_.normal_rest(m, a);
     g[0] = N;
     if (!infinite_friction()) {
@@ -164,16 +168,16 @@ void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, do
   // Slide: N_slide, and s w (or s F_rest on the frictionless slide); rates from the gradients
   // in (t, psi, w) along (1, w, w').
   const double psi = x[0], w = x[1], R = kin_.R();
-  const bool free = p[kFree] != 0;
+  const SlideConstants c = SlideConstants::of(p);
   const WallAngles a = kin_.angles(m, psi);
   g[0] = kin_.normal_slide(m, a, w);
-  g[1] = free ? p[kDir] * kin_.tangential_rest(m, a) : p[kDir] * w;
+  g[1] = c.free ? c.dir * kin_.tangential_rest(m, a) : c.dir * w;
   if (!dg) return;
   const double accel = slide_acceleration(m, a, w, p);
   dg[0] = kin_.normal_rest_rate(m, a) + 2 * R * m.accel * w + kin_.normal_rest_slope(m, a) * w +
           (2 * R * m.rate + 2 * R * w) * accel;
-  dg[1] = free ? p[kDir] * (kin_.tangential_rest_rate(m, a) + kin_.tangential_rest_slope(m, a) * w)
-               : p[kDir] * accel;
+  dg[1] = c.free ? c.dir * (kin_.tangential_rest_rate(m, a) + kin_.tangential_rest_slope(m, a) * w)
+                 : c.dir * accel;
 }
 
 double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate) const {
@@ -186,7 +190,8 @@ double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate) con
   const FlightGeometry f = flight_geometry(x, p);
   const double R = kin_.R(), wt = w * tau;
   if (rate) {
-    const Vec2 vrel = flight_velocity(x) - kin_.centre_velocity(p[kTl] + tau, f.theta);
+    const Vec2 vrel =
+        flight_velocity(x) - kin_.centre_velocity(FlightConstants::of(p).t_launch + tau, f.theta);
     const double gap_rate = -dot(f.r, vrel) / f.r_len;
     *rate = (gap_rate * tau - 3 * f.gap) / (R * w * w * w * tau * tau * tau * tau);
   }
@@ -213,7 +218,8 @@ Mat DrumTablet::vector_field_jacobian(int mode, double t, const Vec& x, const Ve
   // y = (t, psi, w, s, free); R w' = -mu s N_slide - F_rest (free: friction 0).
   const DrumMotion m = kin_.motion(t);
   const double psi = x[0], w = x[1], R = kin_.R();
-  const double k = p[kFree] != 0 ? 0.0 : params_.mu * p[kDir];
+  const SlideConstants c = SlideConstants::of(p);
+  const double k = c.free ? 0.0 : params_.mu * c.dir;
   const double dN_dt = kin_.normal_rest_rate(m, psi) + 2 * R * m.accel * w;
   const double dN_dpsi = kin_.normal_rest_slope(m, psi);
   const double dN_dw = 2 * R * m.rate + 2 * R * w;
@@ -230,11 +236,14 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
   const double R = kin_.R();
   if (mode == kRest) {
     // y = (t, psi): N, mu N - F, mu N + F.
-    const double psi = p[0];
+    const double psi = RestConstants::of(p).psi;
+    const DrumGuard which = guard_id(mode, guard, p);
     const Vec2 dN{kin_.normal_rest_rate(m, psi), kin_.normal_rest_slope(m, psi)};
     const Vec2 dF{kin_.tangential_rest_rate(m, psi), kin_.tangential_rest_slope(m, psi)};
-    const double sF = guard == 0 ? 0.0 : guard == 1 ? -1.0 : 1.0;
-    const double sN = guard == 0 ? 1.0 : params_.mu;
+    const double sF = which == DrumGuard::Liftoff        ? 0.0
+                      : which == DrumGuard::SlipBackward ? -1.0
+                                                         : 1.0;
+    const double sN = which == DrumGuard::Liftoff ? 1.0 : params_.mu;
     Vec g(2);
     g << sN * dN.x + sF * dF.x, sN * dN.y + sF * dF.y;
     return g;
@@ -242,16 +251,20 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
   if (mode == kSlide) {
     // y = (t, psi, w, s, free): N_slide, and s w (or s F_rest on the frictionless slide).
     const double psi = x[0], w = x[1];
+    const SlideConstants c = SlideConstants::of(p);
     Vec g = Vec::Zero(5);
-    if (guard == 0) {
-      g[0] = kin_.normal_rest_rate(m, psi) + 2 * R * m.accel * w;
-      g[1] = kin_.normal_rest_slope(m, psi);
-      g[2] = 2 * R * m.rate + 2 * R * w;
-    } else if (p[kFree] != 0) {
-      g[0] = p[kDir] * kin_.tangential_rest_rate(m, psi);
-      g[1] = p[kDir] * kin_.tangential_rest_slope(m, psi);
-    } else {
-      g[2] = p[kDir];
+    switch (guard_id(mode, guard, p)) {
+      case DrumGuard::Liftoff:
+        g[0] = kin_.normal_rest_rate(m, psi) + 2 * R * m.accel * w;
+        g[1] = kin_.normal_rest_slope(m, psi);
+        g[2] = 2 * R * m.rate + 2 * R * w;
+        break;
+      case DrumGuard::FrictionSign:
+        g[0] = c.dir * kin_.tangential_rest_rate(m, psi);
+        g[1] = c.dir * kin_.tangential_rest_slope(m, psi);
+        break;
+      default:  // Stop
+        g[2] = c.dir;
     }
     return g;
   }
@@ -267,7 +280,8 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
   const double L = f.r_len, gap = f.gap;
   const Vec2 dgap_dd = (-2.0 / (R + L)) * r - (gap / (L * (R + L))) * r;
   const Vec2 dgap_dr0 = (-2.0 / (R + L)) * d - (gap / (L * (R + L))) * r;
-  const Vec2 c_now = kin_.centre_velocity(p[kTl] + tau), c_launch = kin_.centre_velocity(p[kTl]);
+  const double t_launch = FlightConstants::of(p).t_launch;
+  const Vec2 c_now = kin_.centre_velocity(t_launch + tau), c_launch = kin_.centre_velocity(t_launch);
   const Vec2 dd_ds = Vec2{0.0, -kin_.g() * tau} - c_now;
   const Vec2 dd_dtl = -1.0 * (c_now - c_launch);
   const double w3 = kin_.omega() * kin_.omega() * kin_.omega();
@@ -292,9 +306,7 @@ Transition DrumTablet::launch(double t, double psi, double w, double vn,
   tr.mode = kFlight;
   tr.x = Vec(5);
   tr.x << 0.0, 0.0, v.x, v.y, 0.0;
-  const Vec2 r0 = x_wall - kin_.centre(t);
-  tr.p = Vec(7);
-  tr.p << t, psi, th, r0.x, r0.y, x_wall.x, x_wall.y;
+  tr.p = FlightConstants{t, psi, th, x_wall - kin_.centre(t), x_wall}.vec();
   return tr;
 }
 
@@ -312,18 +324,22 @@ Transition DrumTablet::lift_off_from_rest(double t, double psi, std::vector<Even
     const double C6 = -kin_.normal_rest_rate(t, psi) + 2 * kin_.theta_dot(t) * F;
     if (C6 < 0) {
       events.push_back(tag("slip", true));
-      Transition tr;
-      tr.events = std::move(events);
-      tr.mode = kSlide;
-      tr.x = Vec(2);
-      tr.x << psi, 0.0;
-      tr.p = Vec(2);
-      tr.p << sign_of(F), 1.0;
-      return tr;
+      return slide_from(psi, 0.0, {sign_of(F), true}, std::move(events));
     }
   }
   events.push_back(tag("liftoff"));
   return launch(t, psi, 0.0, 0.0, std::move(events));
+}
+
+Transition DrumTablet::slide_from(double psi, double w, SlideConstants c,
+                                  std::vector<EventTag> events) const {
+  Transition tr;
+  tr.events = std::move(events);
+  tr.mode = kSlide;
+  tr.x = Vec(2);
+  tr.x << psi, w;
+  tr.p = c.vec();
+  return tr;
 }
 
 Transition DrumTablet::contact(double t, double psi, double w, std::vector<EventTag> events) const {
@@ -337,14 +353,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
     return tr;
   };
   auto slide = [&](double speed, double dir) {
-    Transition tr;
-    tr.events = std::move(events);
-    tr.mode = kSlide;
-    tr.x = Vec(2);
-    tr.x << psi, speed;
-    tr.p = Vec(2);
-    tr.p << dir, 0.0;
-    return tr;
+    return slide_from(psi, speed, {dir, false}, std::move(events));
   };
   // Leaving at the touch-down instant when the wall cannot push (N <= 0 and falling).
   auto cannot_hold = [&](double normal) {
@@ -385,41 +394,31 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
 
 Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const Vec& p) const {
   Transition tr;
+  const DrumGuard fired = guard_id(mode, guard, p);
   if (mode == kRest) {
-    const double psi = p[0];
-    if (guard == 0) tr = lift_off_from_rest(t, psi, {});
+    const double psi = RestConstants::of(p).psi;
+    if (fired == DrumGuard::Liftoff) tr = lift_off_from_rest(t, psi, {});
     else {
-      tr.events = {tag("slip")};
-      tr.mode = kSlide;
-      tr.x = Vec(2);
-      tr.x << psi, 0.0;
-      tr.p = Vec(2);
-      tr.p << (guard == 1 ? -1.0 : 1.0), 0.0;
+      const double dir = fired == DrumGuard::SlipBackward ? -1.0 : 1.0;
+      tr = slide_from(psi, 0.0, {dir, false}, {tag("slip")});
     }
   } else if (mode == kSlide) {
     const double psi = x[0], w = x[1];
-    const bool free = p[kFree] != 0;
-    if (guard == 0) {
-      tr = launch(t, psi, w, 0.0, {tag("liftoff", free)});
-    } else if (free) {
+    const SlideConstants c = SlideConstants::of(p);
+    if (fired == DrumGuard::Liftoff) {
+      tr = launch(t, psi, w, 0.0, {tag("liftoff", c.free)});
+    } else if (fired == DrumGuard::FrictionSign) {
       tr = contact(t, psi, 0.0, {tag("stick", true)});  // infinite friction acts again
     } else {
       const double N = kin_.normal_rest(t, psi), F = kin_.tangential_rest(t, psi);
       if (N < 0) tr = launch(t, psi, 0.0, 0.0, {tag("liftoff")});
       else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, {tag("stick")});
-      else {
-        tr.events = {tag("reverse")};
-        tr.mode = kSlide;
-        tr.x = Vec(2);
-        tr.x << psi, 0.0;
-        tr.p = Vec(2);
-        tr.p << -p[kDir], 0.0;
-      }
+      else tr = slide_from(psi, 0.0, {-c.dir, false}, {tag("reverse")});
     }
   } else {
     // Impact: where the flight meets the wall, in the drum frame.
     const double th = kin_.theta(t);
-    const Vec2 xi = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x.data());
+    const Vec2 xi = FlightConstants::of(p).x0 + flight_displacement(x.data());
     const double psi = kin_.psi_of(rotate(xi, -th));
     const Vec2 v_rel = rotate(flight_velocity(x.data()) - kin_.frame_velocity(t, xi), -th);
     const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
@@ -430,12 +429,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
       // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+
       // until the friction needed to rest changes sign.
       events.push_back(tag("slip", true));
-      tr.events = std::move(events);
-      tr.mode = kSlide;
-      tr.x = Vec(2);
-      tr.x << psi, w;
-      tr.p = Vec(2);
-      tr.p << sign_of(kin_.tangential_rest(t, psi)), 1.0;
+      tr = slide_from(psi, w, {sign_of(kin_.tangential_rest(t, psi)), true}, std::move(events));
       for (auto& e : tr.events)
         if (e.mode_after == kUnset) e.mode_after = tr.mode;
       return tr;
@@ -454,14 +448,14 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
 }
 
 Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) const {
-  if (mode == kSlide && p[kFree] == 0) {
+  if (mode == kSlide && !SlideConstants::of(p).free) {
     Transition tr = contact(t, x[0], x[1], {});
     for (auto& e : tr.events)
       if (e.mode_after == kUnset) e.mode_after = tr.mode;
     return tr;
   }
   if (mode != kRest) return HybridSystem::admit(mode, t, x, p);
-  const double psi = p[0];
+  const double psi = RestConstants::of(p).psi;
   const double N = kin_.normal_rest(t, psi);
   Transition tr;
   if (N < 0) {
@@ -482,11 +476,11 @@ TabletPosition DrumTablet::position(int mode, double t, const Vec& x, const Vec&
   TabletPosition pos;
   const double th = kin_.theta(t);
   if (mode == kFlight) {
-    pos.inertial = Vec2{p[kX0], p[kX0 + 1]} + flight_displacement(x.data());
+    pos.inertial = FlightConstants::of(p).x0 + flight_displacement(x.data());
     pos.drum = rotate(pos.inertial, -th);
     pos.psi = kin_.psi_of(pos.drum);
   } else {
-    pos.psi = mode == kRest ? p[0] : x[0];
+    pos.psi = mode == kRest ? RestConstants::of(p).psi : x[0];
     pos.drum = kin_.wall_point(pos.psi);
     pos.inertial = rotate(pos.drum, th);
   }

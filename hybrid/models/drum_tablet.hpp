@@ -64,6 +64,34 @@ struct DrumTabletParams {
 
 enum DrumMode : int { kRest = 0, kSlide = 1, kFlight = 2 };
 
+/// The guards of the drum's modes (GuardSpec::event); reset() and guard_gradient() dispatch on
+/// these, never on a guard's index or name.
+enum class DrumGuard : int { Liftoff, SlipBackward, SlipForward, Stop, FrictionSign, Impact };
+
+/// Segment constants p of each mode, typed (of: from p; vec: back to p, in this order).
+struct RestConstants {
+  double psi = 0;  // where the tablet rests (rad)
+  static RestConstants of(const Vec& p) { return {p[0]}; }
+  Vec vec() const { return Vec::Constant(1, psi); }
+};
+struct SlideConstants {
+  double dir = 1;     // s, the sign of dpsi/dt (a label)
+  bool free = false;  // the frictionless N = 0+ slide of the mu = inf singular case (a label)
+  static SlideConstants of(const Vec& p) { return {p[0], p[1] != 0}; }
+  Vec vec() const { return (Vec(2) << dir, free ? 1.0 : 0.0).finished(); }
+};
+struct FlightConstants {
+  double t_launch = 0, psi_launch = 0, theta_launch = 0;
+  Vec2 r0;  // launch point - drum centre at launch (inertial, m)
+  Vec2 x0;  // launch point (inertial, m)
+  static FlightConstants of(const Vec& p) {
+    return {p[0], p[1], p[2], {p[3], p[4]}, {p[5], p[6]}};
+  }
+  Vec vec() const {
+    return (Vec(7) << t_launch, psi_launch, theta_launch, r0.x, r0.y, x0.x, x0.y).finished();
+  }
+};
+
 /// Where the tablet is, whatever the mode.
 struct TabletPosition {
   double psi = 0;       // polar angle about the centre, drum frame (rad)
@@ -124,6 +152,9 @@ class DrumTablet final : public HybridSystem {
   void guards_at(int mode, double t, const double* x, const Vec& p, double* g, double* dg) const;
   /// d(psi')/dt on a slide.
   double slide_acceleration(const DrumMotion& m, const WallAngles& a, double w, const Vec& p) const;
+  DrumGuard guard_id(int mode, int guard, const Vec& p) const {
+    return static_cast<DrumGuard>(guards(mode, p)[guard].event);
+  }
   /// A flight's geometry: displacement from the launch point relative to the centre's own
   /// motion d, tablet - centre r = r0 + d and its length, the gap, theta now.
   struct FlightGeometry {
@@ -136,6 +167,8 @@ class DrumTablet final : public HybridSystem {
   /// Puts the tablet on the wall at psi with tangential relative speed w = dpsi/dt and decides
   /// what follows (rest, slide, or an immediate relaunch). `events` gets what happened.
   Transition contact(double t, double psi, double w, std::vector<EventTag> events) const;
+  /// The slide from psi at dpsi/dt = w with constants c, after `events`.
+  Transition slide_from(double psi, double w, SlideConstants c, std::vector<EventTag> events) const;
   /// Launches a flight from the wall point psi with relative tangential speed w (and relative
   /// normal speed vn >= 0 inward-positive... outward-negative convention: vn is the rate of the gap).
   Transition launch(double t, double psi, double w, double vn, std::vector<EventTag> events) const;
