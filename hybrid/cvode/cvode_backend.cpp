@@ -122,10 +122,15 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
     CVodeGetNumRhsEvals(mem, &v);
     stats_.rhs_evals += v;
   };
-  // The dense output of the last step (valid on [t_previous, t_current]).
+  // The dense output of the last step (valid on [t_previous, t_current]); at the step end it is
+  // the step's own solution (what CVodeGetDky would return there, without its sum).
+  sunrealtype tret = t0;
   auto dense_at = [&](double t, Vec& x) {
-    cvode::check(CVodeGetDky(mem, t, 0, s.dense.get()), "CVodeGetDky", t);
-    const double* y = N_VGetArrayPointer(s.dense.get());
+    const double* y = N_VGetArrayPointer(s.y.get());
+    if (t != tret) {
+      cvode::check(CVodeGetDky(mem, t, 0, s.dense.get()), "CVodeGetDky", t);
+      y = N_VGetArrayPointer(s.dense.get());
+    }
     x.resize(dim);
     std::copy(y, y + dim, x.data());
   };
@@ -134,7 +139,6 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
   SegmentResult out;
   double next_sample = grid.next_after(t0);
   for (;;) {
-    sunrealtype tret = t0;
     const int flag = CVode(mem, t_stop, s.y.get(), &tret, CV_ONE_STEP);
     rethrow();
     cvode::check(flag, "CVode", tret);
