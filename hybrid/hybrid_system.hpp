@@ -7,9 +7,11 @@
 ///    zero. This is what stops a guard from re-firing right after its own reset.
 ///  - Guards of a mode are listed in priority order: when several fire at the same instant the
 ///    first listed wins (e.g. lift-off before slip).
-///  - A guard value that only touches zero (an extremum at 0) does not fire. Where a guard is
-///    located as a function of time, it must pass zero by more than 16 ulps of its `scale` (the
-///    size of the terms it is the sum of): below that its sign is round-off.
+///  - A guard value that only touches zero (an extremum at 0) does not fire. A guard must pass
+///    zero by more than 16 ulps of its `scale` (the size of the terms it is the sum of): below
+///    that its sign is round-off (hybrid/event_isolation.hpp applies this in every backend).
+///  - A guard carries an event id (`GuardSpec::event`, the model's enum) on which the model's
+///    reset dispatches; its index is only its place in the priority order.
 ///  - A reset is a map (t, x-, p-) -> (mode+, x+, p+) with a list of named events (one impact can
 ///    be followed at once by a relaunch); it may depend on t only through T-periodic functions.
 ///  - `p` are segment constants: frozen along a segment, set by the reset that starts it (the
@@ -98,8 +100,9 @@ class HybridSystem {
   /// Longest step an ODE backend may take in `mode` (an accuracy cap; guards do not need it).
   virtual double max_step(int /*mode*/) const { return std::numeric_limits<double>::infinity(); }
   /// Guards are sampled at least this often on the flow or a backend's dense output, whatever
-  /// the step (hybrid/event_isolation.hpp); with the dip test two roots of one guard are missed
-  /// only if they fall between two samples with no extremum of the rate's sign change between.
+  /// the step (hybrid/event_isolation.hpp). With guard rates, a dip through zero and back
+  /// between two samples is found at the guard's extremum; only two extrema of one guard
+  /// between two samples can hide a pair of roots.
   virtual double sample_step(int mode) const { return max_step(mode); }
 
   /// Closed-form flow of a mode, where one exists (a parabola, a frozen state).
