@@ -30,8 +30,22 @@ double refine(F&& f, double a, double b, double fa, double fb) {
   auto tol = [](double lo, double hi) {
     return hi - lo <= 4 * kEps * std::max(std::fabs(hi), 1e-300);
   };
-  const auto r = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, iters);
-  const double flo = f(r.first);
+  // The last evaluations, so the sign at the final bracket's end is looked up, not recomputed.
+  constexpr int kMemo = 8;
+  double memo_t[kMemo], memo_f[kMemo];
+  int count = 0;
+  auto remembered = [&](double t) {
+    const double v = f(t);
+    memo_t[count % kMemo] = t;
+    memo_f[count % kMemo] = v;
+    ++count;
+    return v;
+  };
+  const auto r = boost::math::tools::toms748_solve(remembered, a, b, fa, fb, tol, iters);
+  double flo = r.first == a ? fa : std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < std::min(count, kMemo) && std::isnan(flo); ++k)
+    if (memo_t[k] == r.first) flo = memo_f[k];
+  if (std::isnan(flo)) flo = f(r.first);
   return (flo == 0 || std::signbit(flo) != std::signbit(fa)) ? r.first : r.second;
 }
 
