@@ -107,6 +107,13 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
   std::copy(x0.data(), x0.data() + dim, N_VGetArrayPointer(s.y.get()));
 
   cvode::check(CVodeReInit(mem, t0, s.y.get()), "CVodeReInit", t0);
+  // First step: the order-1 step whose local error h^2 / 2 |x''| meets rtol on the mode's guard
+  // time scale, h0 = sample_step sqrt(rtol). CVODE's own estimate starts a slide from w = 0
+  // (tiny error weights) far smaller, and then needs ~20 % more steps; a too large h0 is only a
+  // rejected first step.
+  const double h0 = sys.sample_step(mode) * std::sqrt(options_.rtol);
+  if (std::isfinite(h0) && h0 > 0)
+    cvode::check(CVodeSetInitStep(mem, std::min(h0, t_stop - t0)), "CVodeSetInitStep", t0);
   const double hmax = sys.max_step(mode);
   cvode::check(CVodeSetMaxStep(mem, std::isfinite(hmax) ? hmax : 0.0), "CVodeSetMaxStep", t0);
   cvode::check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime", t0);
