@@ -11,7 +11,8 @@ namespace vibrocoat::hybrid {
 
 struct EventRecord {
   TimePoint t;
-  std::string name;  // "start", "end", or the reset's event name
+  std::string name;  // "start", "end", or the reset's event name (for outputs)
+  int kind = kStartEvent;  // kStartEvent, kEndEvent or the model's event id (for decisions)
   int guard = -1;    // the guard that fired, -1 for start/end/admission events
   int mode_before = 0, mode_after = 0;
   Vec x_before, p_before, x_after, p_after;

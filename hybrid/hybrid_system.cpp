@@ -50,7 +50,7 @@ bool same_outcome(const Transition& a, const Transition& b) {
       a.p.size() != b.p.size())
     return false;
   for (size_t i = 0; i < a.events.size(); ++i)
-    if (a.events[i].name != b.events[i].name) return false;
+    if (a.events[i].kind != b.events[i].kind) return false;
   return true;
 }
 

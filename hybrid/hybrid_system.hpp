@@ -46,11 +46,17 @@ struct GuardSpec {
   int event = -1;      // the model's id of this guard (its enum), on which its reset dispatches
 };
 
-/// One event produced by a reset, with the mode entered after it.
+/// Event kinds every run has; a model numbers its own events (its enum) from 0 up.
+inline constexpr int kStartEvent = -1;
+inline constexpr int kEndEvent = -2;
+
+/// One event produced by a reset, with the mode entered after it. Decisions read `kind`; `name`
+/// is what outputs print.
 struct EventTag {
   std::string name;
   int mode_after = 0;
   bool ambiguous = false;  // a singular case resolved by a documented convention
+  int kind = 0;            // the model's id of this event (its enum)
 };
 
 struct Transition {

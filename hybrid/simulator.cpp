@@ -17,10 +17,10 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
   Vec x = x0, p = p0;
   std::deque<double> recent;  // times of the last zeno_events events (s)
 
-  auto record = [&](const std::string& name, int guard, int mode_before, int mode_after,
+  auto record = [&](const std::string& name, int kind, int guard, int mode_before, int mode_after,
                     const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous,
                     bool continues = false) {
-    EventRecord e{t, name, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous, continues};
+    EventRecord e{t, name, kind, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous, continues};
     if (options_.keep_states) {
       e.x_before = xb; e.p_before = pb; e.x_after = xa; e.p_after = pa;
     }
@@ -43,7 +43,7 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     int before = mode;
     bool continues = false;
     for (const auto& tag : tr.events) {
-      end = record(tag.name, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous,
+      end = record(tag.name, tag.kind, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous,
                    continues) || end;
       continues = true;
       before = tag.mode_after;
@@ -56,7 +56,7 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
   };
 
   traj.segments.push_back({mode, p, t});
-  bool done = record("start", -1, mode, mode, x, p, x, p, false);
+  bool done = record("start", kStartEvent, -1, mode, mode, x, p, x, p, false);
   if (!done) {
     const Transition first = system_.admit(mode, t.tau, x, p);
     if (!first.events.empty()) traj.segments.pop_back();
@@ -80,8 +80,8 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     const Transition tr = system_.reset(mode, r.guard, t.tau, r.x, p);
     done = apply(tr, r.guard, r.x);
   }
-  if (!done || traj.events.back().name != "end") {
-    record("end", -1, mode, mode, x, p, x, p, false);
+  if (!done || traj.events.back().kind != kEndEvent) {
+    record("end", kEndEvent, -1, mode, mode, x, p, x, p, false);
   }
   traj.final_mode = mode;
   traj.final_x = x;

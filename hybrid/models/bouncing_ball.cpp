@@ -7,12 +7,12 @@ Transition BouncingBall::reset(int, int, double, const Vec& x, const Vec& p) con
   Transition tr;
   tr.p = p;
   if (rebound > params_.capture_speed || params_.capture_speed == 0) {
-    tr.events = {{"impact", kFlight, false}};
+    tr.events = {{"impact", kFlight, false, kImpact}};
     tr.mode = kFlight;
     tr.x = Vec(2);
     tr.x << 0.0, rebound;  // on the floor exactly
   } else {
-    tr.events = {{"impact", kRest, false}, {"capture", kRest, false}};
+    tr.events = {{"impact", kRest, false, kImpact}, {"capture", kRest, false, kCapture}};
     tr.mode = kRest;
     tr.x = Vec();
   }

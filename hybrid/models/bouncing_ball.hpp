@@ -19,6 +19,7 @@ struct BouncingBallParams {
 class BouncingBall final : public HybridSystem {
  public:
   enum Mode : int { kFlight = 0, kRest = 1 };
+  enum Event : int { kImpact = 0, kCapture = 1 };  // EventTag::kind
   explicit BouncingBall(BouncingBallParams params) : params_(params) {}
 
   int mode_count() const override { return 2; }

@@ -21,13 +21,29 @@ constexpr double kReentryPeriods = 1e-6;
 
 constexpr int kUnset = -1;
 
-EventTag tag(const char* name, bool ambiguous = false) { return {name, kUnset, ambiguous}; }
+EventTag tag(DrumEvent e, bool ambiguous = false) {
+  return {drum_event_name(e), kUnset, ambiguous, static_cast<int>(e)};
+}
 
 double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
 
 int id(DrumGuard g) { return static_cast<int>(g); }
 
 }  // namespace
+
+const char* drum_event_name(DrumEvent e) {
+  switch (e) {
+    case DrumEvent::Impact: return "impact";
+    case DrumEvent::Slip: return "slip";
+    case DrumEvent::Reverse: return "reverse";
+    case DrumEvent::Stick: return "stick";
+    case DrumEvent::Liftoff: return "liftoff";
+    case DrumEvent::Relaunch: return "relaunch";
+    case DrumEvent::Capture: return "capture";
+    case DrumEvent::Rebound: return "rebound";
+  }
+  return "?";
+}
 
 DrumTablet::DrumTablet(const DrumTabletParams& params)
     : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g) {
@@ -311,7 +327,7 @@ Transition DrumTablet::launch(double t, double psi, double w, double vn,
 }
 
 Transition DrumTablet::leave_wall(double t, double psi, double w, double vn) const {
-  Transition tr = launch(t, psi, w, vn, {tag("rebound")});
+  Transition tr = launch(t, psi, w, vn, {tag(DrumEvent::Rebound)});
   for (auto& e : tr.events) e.mode_after = tr.mode;
   return tr;
 }
@@ -323,11 +339,11 @@ Transition DrumTablet::lift_off_from_rest(double t, double psi, std::vector<Even
     const double F = kin_.tangential_rest(t, psi);
     const double C6 = -kin_.normal_rest_rate(t, psi) + 2 * kin_.theta_dot(t) * F;
     if (C6 < 0) {
-      events.push_back(tag("slip", true));
+      events.push_back(tag(DrumEvent::Slip, true));
       return slide_from(psi, 0.0, {sign_of(F), true}, std::move(events));
     }
   }
-  events.push_back(tag("liftoff"));
+  events.push_back(tag(DrumEvent::Liftoff));
   return launch(t, psi, 0.0, 0.0, std::move(events));
 }
 
@@ -360,7 +376,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
     return normal < 0 || (normal == 0 && kin_.normal_rest_rate(t, psi) < 0);
   };
   auto relaunch = [&](double speed) {
-    events.push_back(tag("relaunch"));
+    events.push_back(tag(DrumEvent::Relaunch));
     return launch(t, psi, speed, 0.0, std::move(events));
   };
 
@@ -372,7 +388,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
     if (cannot_hold(N)) return relaunch(0.0);
     const double F = kin_.tangential_rest(t, psi);
     if (std::fabs(F) > params_.mu * N) {
-      events.push_back(tag("slip"));
+      events.push_back(tag(DrumEvent::Slip));
       return slide(0.0, F > 0 ? -1.0 : 1.0);
     }
     return rest();
@@ -381,7 +397,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
   if (w != 0) {
     if (kin_.normal_slide(t, psi, w) < 0) return relaunch(w);
     if (N >= 0) {
-      events.push_back(tag("stick"));
+      events.push_back(tag(DrumEvent::Stick));
       return rest();
     }
     const double thd = kin_.theta_dot(t);
@@ -400,20 +416,20 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     if (fired == DrumGuard::Liftoff) tr = lift_off_from_rest(t, psi, {});
     else {
       const double dir = fired == DrumGuard::SlipBackward ? -1.0 : 1.0;
-      tr = slide_from(psi, 0.0, {dir, false}, {tag("slip")});
+      tr = slide_from(psi, 0.0, {dir, false}, {tag(DrumEvent::Slip)});
     }
   } else if (mode == kSlide) {
     const double psi = x[0], w = x[1];
     const SlideConstants c = SlideConstants::of(p);
     if (fired == DrumGuard::Liftoff) {
-      tr = launch(t, psi, w, 0.0, {tag("liftoff", c.free)});
+      tr = launch(t, psi, w, 0.0, {tag(DrumEvent::Liftoff, c.free)});
     } else if (fired == DrumGuard::FrictionSign) {
-      tr = contact(t, psi, 0.0, {tag("stick", true)});  // infinite friction acts again
+      tr = contact(t, psi, 0.0, {tag(DrumEvent::Stick, true)});  // infinite friction acts again
     } else {
       const double N = kin_.normal_rest(t, psi), F = kin_.tangential_rest(t, psi);
-      if (N < 0) tr = launch(t, psi, 0.0, 0.0, {tag("liftoff")});
-      else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, {tag("stick")});
-      else tr = slide_from(psi, 0.0, {-c.dir, false}, {tag("reverse")});
+      if (N < 0) tr = launch(t, psi, 0.0, 0.0, {tag(DrumEvent::Liftoff)});
+      else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, {tag(DrumEvent::Stick)});
+      else tr = slide_from(psi, 0.0, {-c.dir, false}, {tag(DrumEvent::Reverse)});
     }
   } else {
     // Impact: where the flight meets the wall, in the drum frame.
@@ -424,11 +440,11 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
     double w = dot(v_rel, {std::cos(psi), std::sin(psi)}) / kin_.R();
     if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
-    std::vector<EventTag> events{tag("impact")};
+    std::vector<EventTag> events{tag(DrumEvent::Impact)};
     if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
       // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+
       // until the friction needed to rest changes sign.
-      events.push_back(tag("slip", true));
+      events.push_back(tag(DrumEvent::Slip, true));
       tr = slide_from(psi, w, {sign_of(kin_.tangential_rest(t, psi)), true}, std::move(events));
       for (auto& e : tr.events)
         if (e.mode_after == kUnset) e.mode_after = tr.mode;
@@ -438,7 +454,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     if (rebound > params_.capture_speed) {
       tr = launch(t, psi, w, rebound, std::move(events));
     } else {
-      if (params_.restitution > 0) events.push_back(tag("capture"));
+      if (params_.restitution > 0) events.push_back(tag(DrumEvent::Capture));
       tr = contact(t, psi, w, std::move(events));
     }
   }
@@ -461,7 +477,7 @@ Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) con
   if (N < 0) {
     // Placed where the wall cannot push: it leaves at once, its gap opening at second order
     // (-N tau^2 / 2), so the third-order singular test of a lift-off does not apply.
-    tr = launch(t, psi, 0.0, 0.0, {tag("liftoff")});
+    tr = launch(t, psi, 0.0, 0.0, {tag(DrumEvent::Liftoff)});
   } else if (N == 0 && kin_.normal_rest_rate(t, psi) < 0) {
     tr = lift_off_from_rest(t, psi, {});
   } else {

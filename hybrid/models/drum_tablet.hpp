@@ -68,6 +68,12 @@ enum DrumMode : int { kRest = 0, kSlide = 1, kFlight = 2 };
 /// these, never on a guard's index or name.
 enum class DrumGuard : int { Liftoff, SlipBackward, SlipForward, Stop, FrictionSign, Impact };
 
+/// The drum's events (EventTag::kind, EventRecord::kind): what decisions read. `rebound` is the
+/// e > 0 impact's relaunch; outputs print drum_event_name().
+enum class DrumEvent : int { Impact, Slip, Reverse, Stick, Liftoff, Relaunch, Capture, Rebound };
+const char* drum_event_name(DrumEvent e);
+inline bool is_event(int kind, DrumEvent e) { return kind == static_cast<int>(e); }
+
 /// Segment constants p of each mode, typed (of: from p; vec: back to p, in this order).
 struct RestConstants {
   double psi = 0;  // where the tablet rests (rad)

@@ -80,7 +80,7 @@ WpErrors compare_runs(const TabletRun& reference, const TabletRun& run, double p
   e.reference_events = static_cast<long>(a.size());
   const size_t n = std::min(a.size(), b.size());
   size_t k = 0;
-  for (; k < n && a[k].name == b[k].name; ++k)
+  for (; k < n && a[k].kind == b[k].kind; ++k)
     e.event_time = std::max(e.event_time, std::fabs(a[k].t.seconds(period) - b[k].t.seconds(period)));
   e.matched = static_cast<long>(k);
   e.same_sequence = k == a.size() && k == b.size();

@@ -167,6 +167,21 @@ TEST_SUITE("hybrid.drum_tablet") {
     for (size_t i = 1; i < ra.trajectory.events.size(); ++i)
       CHECK(ra.trajectory.events[i].t.seconds(T) > ra.trajectory.events[i - 1].t.seconds(T));
   }
+
+  TEST_CASE("every recorded event's kind names it: start/end kinds at the ends, the model's events between") {
+    for (double e : {0.0, 0.5}) {
+      auto prm = drum(0.03, 3.0, 0.4);
+      prm.restitution = e;
+      const DrumTablet model(prm);
+      Analytic c;
+      const auto& ev = run_tablet(model, c, 0.0, 0.5).trajectory.events;
+      REQUIRE(ev.size() > 4);
+      CHECK(ev.front().kind == hybrid::kStartEvent);
+      CHECK(ev.back().kind == hybrid::kEndEvent);
+      for (size_t i = 1; i + 1 < ev.size(); ++i)
+        CHECK(ev[i].name == hybrid::models::drum_event_name(static_cast<hybrid::models::DrumEvent>(ev[i].kind)));
+    }
+  }
 }
 
 TEST_SUITE("hybrid.drum_tablet.mu_inf_rules") {
