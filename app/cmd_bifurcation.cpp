@@ -291,6 +291,14 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("signature_after", sp.signature_after);
   o.add("smooth", sp.type == "period_doubling" || sp.type == "fold" || sp.type == "branch_point");
   o.add("note", sp.note);
+  // Non-smooth points located as tangencies: what appears or disappears, and the residuals.
+  if (!sp.event.empty()) {
+    o.add("event", sp.event);
+    o.add("orbit_residual", sp.orbit_residual);
+    o.add("boundary_residual", sp.boundary_residual);
+    o.add("location", "the boundary quantity driven to 0 along the branch (orbit by Newton "
+                      "shooting at each trial parameter, secant safeguarded by the bracket)");
+  }
   JsonObject side;
   side.add("param_below", sim.lambda_below);
   side.add("period_below", sim.period_below);

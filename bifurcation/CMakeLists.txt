@@ -15,7 +15,8 @@ target_link_libraries(vibrocoat_bifurcation_core
 
 add_library(vibrocoat_bifurcation
   drum_frozen_map.cpp
+  hybrid_boundaries.cpp
   local_circulation.cpp)
 target_link_libraries(vibrocoat_bifurcation
   PUBLIC vibrocoat_bifurcation_core vibrocoat_hybrid
-  PRIVATE fmt::fmt vibrocoat_warnings)
+  PRIVATE Boost::headers fmt::fmt vibrocoat_warnings)

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <boost/math/tools/toms748_solve.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -292,6 +293,137 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
   return sp;
 }
 
+/// The branch's orbit at lambda, solved by Newton shooting from the tangent's prediction, and
+/// its boundary quantity q; nullopt if there is none of the branch's kind (no convergence,
+/// another signature, far from the prediction, or q changed sign).
+struct EndTrial {
+  double lambda = 0, value = 0, residual = 0;
+  PeriodicOrbit orbit;
+  std::vector<BoundaryQuantity> boundaries;
+};
+constexpr std::size_t kAnyQuantity = static_cast<std::size_t>(-1);
+
+std::optional<EndTrial> branch_orbit_at(const BranchSystem& sys, const BranchPoint& last,
+                                        const std::vector<BoundaryQuantity>& last_boundaries,
+                                        const Vec& dx_dlambda, std::size_t q, double lambda) {
+  const Vec guess = last.x + (lambda - last.lambda) * dx_dlambda;
+  ShootingOptions so;
+  so.max_iterations = 20;
+  so.tol = sys.options().newton_tol;
+  PeriodicOrbit orbit = find_periodic_orbit(sys.map(), guess, lambda, sys.period(), so);
+  if (!orbit.converged || orbit.signature != last.signature) return std::nullopt;
+  // The prediction's error is O(dlambda^2) on a smooth branch; another orbit lies O(1) away.
+  const double far = 1e-4 + 10 * std::abs(lambda - last.lambda) *
+                                (1 + dx_dlambda.lpNorm<Eigen::Infinity>());
+  if (angle_difference(sys.map(), orbit.x, guess).lpNorm<Eigen::Infinity>() > far)
+    return std::nullopt;
+  Iterate it;
+  try {
+    it = iterate_map(sys.map(), orbit.x, lambda, sys.period(), false, true);
+  } catch (const MapError&) {
+    return std::nullopt;
+  }
+  if (it.boundaries.size() != last_boundaries.size()) return std::nullopt;
+  EndTrial t{lambda, 0.0, orbit.residual, orbit, it.boundaries};
+  if (q == kAnyQuantity) return t;
+  const double v = it.boundaries[q].value, v0 = last_boundaries[q].value;
+  if (!std::isfinite(v) || (v > 0) != (v0 > 0)) return std::nullopt;
+  t.value = v;
+  return t;
+}
+
+/// Locates the end of a branch at `last` (continued along `tangent`, no orbit at `ahead`) as
+/// the zero of its boundary quantity nearest 0 (continuation.hpp); false if none vanishes there.
+bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last, const Vec& tangent,
+                       double ahead, SpecialPoint& sp) {
+  const int n = sys.n();
+  const double scale = sys.options().param_scale, tol = sys.options().locate_tol;
+  std::vector<BoundaryQuantity> lb;
+  try {
+    lb = iterate_map(sys.map(), last.x, last.lambda, sys.period(), false, true).boundaries;
+  } catch (const MapError&) {
+    return false;
+  }
+  if (lb.empty() || std::abs(tangent[n]) < 1e-6) return false;
+  const Vec dx_dlambda = tangent.head(n) / (tangent[n] * scale);
+  const double dir = tangent[n] > 0 ? 1.0 : -1.0;
+  double bad = ahead;
+  if ((bad - last.lambda) * dir <= 0) bad = last.lambda + dir * 1e-9;
+  // The quantity whose zero, extrapolated from a point a little behind, comes first ahead.
+  const double back_step = std::max(4 * std::abs(bad - last.lambda), 1e-8);
+  const auto back = branch_orbit_at(sys, last, lb, dx_dlambda, kAnyQuantity,
+                                    last.lambda - dir * back_step);
+  if (!back) return false;
+  std::size_t q = kAnyQuantity;
+  double nearest = 100 * back_step;  // a zero farther ahead cannot explain the end
+  for (std::size_t i = 0; i < lb.size(); ++i) {
+    const double v = lb[i].value, v_back = back->boundaries[i].value;
+    if (!std::isfinite(v) || !std::isfinite(v_back) || (v > 0) != (v_back > 0) ||
+        (v == 0 && v_back == 0))
+      continue;
+    const double ahead_by = v * back_step / (v_back - v);  // the secant's zero, along dir
+    if (ahead_by > -back_step && ahead_by < nearest) {
+      nearest = ahead_by;
+      q = i;
+    }
+  }
+  if (q == kAnyQuantity) return false;
+  EndTrial good{last.lambda, lb[q].value, 0.0, {}, lb};
+  good.orbit.x = last.x;
+  // Make sure `bad` has no orbit of the branch (else move the bracket on).
+  for (int i = 0; i < 30; ++i) {
+    const auto t = branch_orbit_at(sys, last, lb, dx_dlambda, q, bad);
+    if (!t) break;
+    good = *t;
+    bad = good.lambda + 2 * (bad - last.lambda);
+    if (i == 29) return false;
+  }
+  EndTrial other = *back;
+  other.value = back->boundaries[q].value;
+  bool secant_failed = false;
+  for (int i = 0; i < 100 && std::abs(bad - good.lambda) > tol; ++i) {
+    const double slope = (good.value - other.value) / (good.lambda - other.lambda);
+    double next = good.lambda - good.value / slope;
+    // Progress by at least tol / 4; bisect after a secant step that left the branch.
+    if (std::isfinite(next) && (next - good.lambda) * dir < 0.25 * tol) next = good.lambda + dir * 0.25 * tol;
+    const bool inside = std::isfinite(next) && (next - good.lambda) * dir > 0 && (bad - next) * dir > 0;
+    const bool secant = inside && !secant_failed;
+    if (!secant) next = 0.5 * (good.lambda + (inside ? next : bad));
+    const auto t = branch_orbit_at(sys, last, lb, dx_dlambda, q, next);
+    if (t) {
+      other = good;
+      good = *t;
+      secant_failed = false;
+    } else {
+      bad = next;
+      secant_failed = secant;
+    }
+  }
+  const double slope = (good.value - other.value) / (good.lambda - other.lambda);
+  const double root = good.lambda - good.value / slope;
+  const double width = std::abs(bad - good.lambda);
+  sp.type = lb[q].kind;
+  sp.event = lb[q].event;
+  sp.lambda_lo = std::min(good.lambda, bad);
+  sp.lambda_hi = std::max(good.lambda, bad);
+  sp.lambda = std::clamp(root, sp.lambda_lo, sp.lambda_hi);
+  sp.x = good.orbit.x;
+  sp.orbit_residual = good.residual;
+  sp.boundary_residual = good.value;
+  // Converged: the bracket met locate_tol and the quantity's zero lies inside it to first order.
+  sp.converged = std::isfinite(slope) && width <= 10 * tol &&
+                 std::abs(good.value) <= std::abs(slope) * 10 * tol + 1e-12;
+  if (good.orbit.monodromy.size() > 0) {
+    sp.monodromy = good.orbit.monodromy;
+    sp.multiplier = good.orbit.multipliers.empty() ? 0.0 : good.orbit.multipliers.front();
+  }
+  sp.note = fmt::format("branch ends where {} ({}: the quantity {:.3g} at the bracket's branch "
+                        "side, slope {:.6g} per unit {}; orbit residual {:.2g})",
+                        sp.event, sp.converged ? "tangency solved" : "tangency not resolved",
+                        good.value, slope, sys.map().parameter_name(), good.residual);
+  return true;
+}
+
 }  // namespace
 
 Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
@@ -373,8 +505,10 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           sp.signature_before = last.signature;
           sp.signature_after = it.signature;
           sp.ends_branch = true;
-          sp.note = "branch ends: the map is discontinuous here, no orbit beyond";
           if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
+          if (!locate_branch_end(sys, last, *t, sys.lambda(ahead), sp))
+            sp.note = "branch ends: the map is discontinuous here, no orbit beyond; no boundary "
+                      "quantity of the return vanishes there, so it is located as the jump only";
           br.special.push_back(sp);
         } catch (const MapError&) {
         }

@@ -18,7 +18,15 @@
 /// orthogonally to the chord (Newton); the test function of theta is solved by TOMS 748 (smooth
 /// points), the signature change by bisection (non-smooth points), until the bracket in lambda
 /// is below locate_tol.
+/// A branch that ends (no orbit beyond: the map jumps) is located as a tangency: of the map's
+/// boundary quantities (poincare_map.hpp) the one nearest 0 at the last point is driven to 0
+/// along the branch, each trial parameter's orbit solved by Newton shooting from the branch's
+/// tangent, by a secant safeguarded by the bracket [last orbit found, first parameter without
+/// the branch's orbit], until the bracket is below locate_tol; converged if the quantity's zero
+/// (to first order) lies inside it. Where no quantity vanishes there the end stays a bracketed
+/// jump (converged = false, and the note says so).
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +76,12 @@ struct SpecialPoint {
   MultiplierJump jump = MultiplierJump::None;  // what `note` says in words, for decisions
   bool ends_branch = false;  // no orbit continues the branch beyond this point
   std::string note;
+  // Non-smooth points located as tangencies (converged: the boundary quantity vanishes inside
+  // the bracket): the event that appears or disappears and the residuals at the bracket's end
+  // on the branch's side.
+  std::string event;
+  double orbit_residual = std::numeric_limits<double>::quiet_NaN();     // |P^k(x) - x|_inf
+  double boundary_residual = std::numeric_limits<double>::quiet_NaN();  // the quantity there
 };
 
 struct Branch {

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
+#include "bifurcation/hybrid_boundaries.hpp"
 #include "bifurcation/shooting.hpp"
 #include "hybrid/analytic_backend.hpp"
 #include "hybrid/simulator.hpp"
@@ -35,6 +37,49 @@ char event_letter(const std::string& name) {
 }
 
 bool is_liftoff(const hybrid::EventRecord& e) { return e.name == "liftoff" || e.name == "relaunch"; }
+
+/// The landing decisions of the run's impacts 0..last (boundary quantities, units g): the
+/// normal force that decides between contact and an immediate relaunch, N_rest, or N_slide(w)
+/// where the tangential speed w is kept (both for `limit`, which may also rest); with e > 0 the
+/// rebound speed above the capture speed (units a omega).
+std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
+                                                 const hybrid::Trajectory& tr, std::size_t last,
+                                                 bool keeps_w) {
+  const auto& kin = model.kinematics();
+  const auto& par = model.params();
+  std::vector<BoundaryQuantity> out;
+  for (std::size_t j = 0; j <= last && j < tr.events.size(); ++j) {
+    const hybrid::EventRecord& imp = tr.events[j];
+    if (imp.name != "impact") continue;
+    const double tau = imp.t.tau;
+    const double psi = model.position(hybrid::models::kFlight, tau, imp.x_before, imp.p_before).psi;
+    const Vec2 v = model.relative_velocity(hybrid::models::kFlight, tau, imp.x_before, imp.p_before);
+    const double vn = dot(v, Vec2{-std::sin(psi), std::cos(psi)});
+    const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
+    if (!keeps_w || std::isinf(par.mu))
+      out.push_back({"border_collision", "landing where N_rest = 0 (contact or relaunch)",
+                     kin.normal_rest(tau, psi) / kin.g()});
+    if (keeps_w)
+      out.push_back({"border_collision", "landing where N_slide = 0 (slide or relaunch)",
+                     kin.normal_slide(tau, psi, w) / kin.g()});
+    if (par.restitution > 0)
+      out.push_back({"border_collision", "rebound at the capture speed (rebound or capture)",
+                     (-par.restitution * vn - par.capture_speed) /
+                         (kin.eps() * kin.R() * kin.omega())});
+  }
+  return out;
+}
+
+/// Every boundary quantity of the run up to event `last`: the guards' (generic) and the
+/// landing decisions (this model's).
+std::vector<BoundaryQuantity> run_boundaries(const DrumTablet& model, hybrid::Backend& backend,
+                                             const hybrid::Trajectory& tr, std::size_t last,
+                                             bool keeps_w) {
+  auto out = guard_boundaries(model, backend, tr, last);
+  const auto landing = landing_boundaries(model, tr, last, keeps_w);
+  out.insert(out.end(), landing.begin(), landing.end());
+  return out;
+}
 
 }  // namespace
 
@@ -191,6 +236,8 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   } else {
     s.signature = letters + (ambiguous ? "A" : "");
   }
+  if (request.boundaries)
+    s.boundaries = run_boundaries(model, *backend_, tr, last, keeps_tangential_speed(base_));
   if (request.records) {
     s.records.push_back({SectionKind::Liftoff, wrap_2pi(omega * launch->t.tau), s.drift});
     s.records.push_back({SectionKind::Impact, wrap_2pi(omega * impact->t.tau), s.drift});
@@ -346,6 +393,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
     if (e.name != "end" && e.name != "rebound") s.signature += event_letter(e.name);
   }
   if (ambiguous) s.signature += 'A';
+  if (request.boundaries) s.boundaries = run_boundaries(model, *backend_, tr, last, with_u);
   if (request.records) {
     s.records.push_back({SectionKind::Impact, s.x[0], s.drift});
     for (const auto& e : tr.events)

@@ -127,7 +127,10 @@ FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles) {
         f.d_duration_d_gamma = -h_gamma / rate;
         return f;
       }
-      if (j == 0 && local_min) ++f.near_misses;
+      if (j == 0 && local_min) {
+        ++f.near_misses;
+        f.closest_miss = std::min(f.closest_miss, hq);
+      }
     }
   }
   throw MapError(fmt::format("flat wall: no impact within {} cycles (Fr = {}, launch phase {})",
@@ -150,6 +153,14 @@ MapStep FlatWallMap::step(const Vec& x, double gamma, const MapRequest& request)
   s.x = Vec::Constant(1, wrap_2pi(land.phase));
   s.cycles = (land.phase - phi) / kTwoPi;
   s.signature = fmt::format("F{}{}", flight.near_misses, land.waited ? "S" : "R");
+  if (request.boundaries)
+    s.boundaries = {{"grazing", "impact at a gap minimum (the closest near miss touches)",
+                   flight.closest_miss},
+                  // squared: near a tangent landing the speed goes as a square root
+                  {"grazing", "impact at zero speed (the landing is tangent)",
+                   flight.impact_speed * flight.impact_speed},
+                  {"border_collision", "landing at an edge of the lift-off window (N = 0)",
+                   1 - gamma * std::sin(phi1)}};
   if (request.jacobian) {
     const double dphi1 = (1 + flight.d_duration_d_phi0) * start.d_phase;
     const double dphi1_dg =

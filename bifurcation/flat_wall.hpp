@@ -20,9 +20,14 @@
 ///    passed before the impact), R = relaunched at once, S = stuck and waited. A change of m is a
 ///    grazing bifurcation, a change of R/S a border collision (the landing crosses an edge of the
 ///    lift-off window).
+///  - Boundary quantities of a return (MapStep::boundaries): the least gap at a near miss, the
+///    squared impact speed, and N = 1 - Gamma sin(phi) at the landing; each vanishes at one kind of
+///    non-smooth point (a near miss that touches, a tangent landing, a landing at a window edge).
 /// Flights first last a whole period at Gamma = sqrt(1 + pi^2); the period-1 orbit of 2 pi
 /// flights, phi* = acos(pi / Gamma), has the multiplier 1 - sqrt(Gamma^2 - pi^2).
 #pragma once
+#include <limits>
+
 #include "bifurcation/poincare_map.hpp"
 
 namespace vibrocoat::bifurcation {
@@ -37,6 +42,7 @@ struct FlatFlight {
   double duration = 0;      // D of the first impact (rad of phase)
   int near_misses = 0;      // local minima of the gap passed before it
   double impact_speed = 0;  // -h'(D), units of g / omega
+  double closest_miss = std::numeric_limits<double>::infinity();  // least h at a near miss
   double d_duration_d_phi0 = 0, d_duration_d_gamma = 0;
 };
 /// The first impact of a flight launched at phi0 (which must lie in the lift-off window).

@@ -37,6 +37,18 @@ struct SectionRecord {
 struct MapRequest {
   bool jacobian = false;  // fill MapStep::jacobian and MapStep::dparam
   bool records = false;   // fill MapStep::records
+  bool boundaries = false;  // fill MapStep::boundaries (maps where they cost extra work)
+};
+
+/// A quantity of one return that vanishes where the map is non-smooth (MODEL.md: grazing and
+/// border collisions): along a branch of one signature it is smooth and keeps its sign, and a
+/// branch that ends (or changes its signature) where one of them reaches 0 is located as that
+/// tangency (continuation.hpp). Each is scaled by the map to order 1 and listed in the same
+/// order for every return of one signature.
+struct BoundaryQuantity {
+  std::string kind;   // "grazing" (a guard and its rate both 0) or "border_collision"
+  std::string event;  // what appears or disappears there, e.g. "impact at a gap minimum"
+  double value = 0;   // +inf: no such point in this return (e.g. a flight without a gap minimum)
 };
 
 struct MapStep {
@@ -47,6 +59,7 @@ struct MapStep {
   double drift = 0;   // Delta psi of the return (rad), 0 where the model has none
   double cycles = 0;  // forcing periods elapsed during the return
   std::vector<SectionRecord> records;
+  std::vector<BoundaryQuantity> boundaries;  // of this return (filled by maps that know them)
 };
 
 /// The map cannot be evaluated there (no lift-off, no landing within the search horizon, solver

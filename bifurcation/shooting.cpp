@@ -50,7 +50,8 @@ Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapSt
 
 }  // namespace
 
-Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian) {
+Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
+                    bool boundaries) {
   const int n = map.dimension();
   Iterate it;
   it.x = x0;
@@ -60,6 +61,7 @@ Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k,
   }
   MapRequest request;
   request.jacobian = jacobian;
+  request.boundaries = boundaries;
   for (int i = 0; i < k; ++i) {
     it.orbit.push_back(it.x);
     MapStep s = map.step(it.x, lambda, request);
@@ -72,6 +74,7 @@ Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k,
     it.signature += (i ? "|" : "") + s.signature;
     it.drift += s.drift;
     it.cycles += s.cycles;
+    it.boundaries.insert(it.boundaries.end(), s.boundaries.begin(), s.boundaries.end());
     it.x = s.x;
   }
   return it;

@@ -21,12 +21,14 @@ struct Iterate {
   std::string signature;  // the k one-return signatures joined by '|'
   double drift = 0, cycles = 0;
   std::vector<Vec> orbit;  // x0, P(x0), ..., P^(k-1)(x0)
+  std::vector<BoundaryQuantity> boundaries;  // of the k returns, in order
 };
 
 /// Relative step of the central difference in lambda used when a map gives no dP/dlambda.
 inline constexpr double kParamDifferenceStep = 1e-6;
 
-Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian);
+Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
+                    bool boundaries = false);
 
 /// Eigenvalues of DP^k, sorted by decreasing modulus.
 Multipliers floquet_multipliers(const Mat& monodromy);

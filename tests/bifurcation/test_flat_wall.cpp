@@ -204,4 +204,37 @@ TEST_CASE("flat wall: the period doubling and the end of the period-2 branch fro
   }
 }
 
+// Proves: the end of the period-2 branch (Fr 4.6033, a landing that becomes tangent) is located
+// as a tangency, the squared impact speed solved to 0 inside a bracket below 1e-9, at the Fr
+// where the attractor simulated from that orbit stops having period 2 (bisection on direct
+// iteration of the map, sharing neither the shooting nor the continuation).
+TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where simulation "
+          "loses period 2") {
+  const FlatWallMap map;
+  Vec x = Vec::Constant(1, 0.5);
+  for (int i = 0; i < 200; ++i) x = map.step(x, 4.3, {}).x;
+  PeriodicOrbit start = find_periodic_orbit(map, x, 4.3, 2);
+  // Started after the resting return (F0S|F0R) the doubled map jumps there; started from the
+  // other point (F0R|F0S) the waiting collapses the jump and the branch goes on through it.
+  if (start.signature.rfind("F0S", 0) != 0)
+    start = find_periodic_orbit(map, map.step(start.x, 4.3, {}).x, 4.3, 2);
+  REQUIRE(start.converged);
+  REQUIRE(start.signature == "F0S|F0R");
+  ContinuationOptions o;
+  o.lambda_min = 4.0;
+  o.lambda_max = 5.0;
+  const Branch branch = continue_branch(map, start, o);
+  const SpecialPoint* end = testing::branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == "grazing");
+  CHECK(end->event.find("tangent") != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  CHECK(std::abs(end->boundary_residual) < 1e-9);
+  CHECK(end->orbit_residual < 1e-10);
+  const double simulated = testing::simulated_period_switch(map, end->x, 2, 4.5, 4.7);
+  // Both locate the same point: the tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+}
+
 }  // TEST_SUITE

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "bifurcation/continuation.hpp"
+#include "bifurcation/orbit_diagram.hpp"
 #include "bifurcation/poincare_map.hpp"
 #include "bifurcation/shooting.hpp"
 
@@ -102,6 +104,39 @@ inline bool derivative_pair(const PoincareMap& map, double phase, double lambda,
   } catch (const MapError&) {
     return false;
   }
+}
+
+/// Where the attractor simulated from x0 (the map iterated `transient` times, then the period
+/// of the next 16 returns detected to 1e-9) stops having period k, bisected in lambda between
+/// `with` (period k there) and `without` to 1e-12: independent of the shooting and the
+/// continuation (it shares only the map).
+inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int k, double with,
+                                      double without, int transient = 100) {
+  auto has_period = [&](double lambda) {
+    Vec x = x0;
+    std::vector<Vec> states;
+    try {
+      for (int i = 0; i < transient + 16; ++i) {
+        x = map.step(x, lambda, {}).x;
+        if (i >= transient) states.push_back(x);
+      }
+    } catch (const MapError&) {
+      return false;
+    }
+    return detect_period(map, states, 1e-9, 8) == k;
+  };
+  while (std::abs(without - with) > 1e-12) {
+    const double mid = 0.5 * (with + without);
+    (has_period(mid) ? with : without) = mid;
+  }
+  return 0.5 * (with + without);
+}
+
+/// The special point that ends the branch (nullptr if none).
+inline const SpecialPoint* branch_end(const Branch& b) {
+  for (const auto& sp : b.special)
+    if (sp.ends_branch) return &sp;
+  return nullptr;
 }
 
 }  // namespace vibrocoat::bifurcation::testing
