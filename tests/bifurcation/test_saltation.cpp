@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/pd_boundary.hpp"
@@ -231,8 +233,14 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
   tight.atol = 1e-14;
   AnalyticBackend backend(tight);
   std::map<std::string, int> checked;
-  for (double mu : {0.2, 0.9}) {
-   for (double e : {0.0, 0.5}) {
+  struct Start {
+    double phase, u, psi;
+  };
+  std::vector<Start> starts;
+  for (double phase : {0.3, 0.9, 2.0})
+    for (double u : {0.0, -2.0, 0.7, 0.2})
+      for (double psi : {0.0, 0.3, 0.35}) starts.push_back({phase, u, psi});
+  for (const auto& [mu, e] : {std::pair{0.2, 0.0}, {0.2, 0.5}, {0.9, 0.0}, {0.9, 0.5}}) {
     DrumTabletParams p;
     p.mu = mu;
     p.restitution = e;
@@ -242,114 +250,109 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
       const DrumTablet m(p);
       const double Tm = m.period();
       Simulator run(m, backend);
-      for (double phase : {0.3, 0.9, 2.0}) {
-        for (double u : {0.0, -2.0, 0.7, 0.2}) {
-         for (double psi : {0.0, 0.3, 0.35}) {
-          Vec x0(2), p0(2);
-          x0 << psi, u;
-          p0 << (u < 0 ? -1.0 : 1.0), 0.0;
-          const TimePoint start{0, phase / (2 * std::numbers::pi) * Tm};
-          const int mode0 = u == 0 ? models::kRest : models::kSlide;
-          const Vec xs = u == 0 ? Vec() : x0, ps = u == 0 ? DrumTablet::rest_constants(psi) : p0;
-          Trajectory tr;
-          try {
-            tr = run.run(mode0, xs, ps, start, TimePoint{3, start.tau});
-          } catch (const NumericalError&) {
+      for (const auto& [phase, u, psi] : starts) {
+        Vec x0(2), p0(2);
+        x0 << psi, u;
+        p0 << (u < 0 ? -1.0 : 1.0), 0.0;
+        const TimePoint start{0, phase / (2 * std::numbers::pi) * Tm};
+        const int mode0 = u == 0 ? models::kRest : models::kSlide;
+        const Vec xs = u == 0 ? Vec() : x0, ps = u == 0 ? DrumTablet::rest_constants(psi) : p0;
+        Trajectory tr;
+        try {
+          tr = run.run(mode0, xs, ps, start, TimePoint{3, start.tau});
+        } catch (const NumericalError&) {
+          continue;
+        }
+        const auto& ev = tr.events;
+        for (std::size_t i = 1; i + 1 < ev.size(); ++i) {
+          // One reset (its chain i..j), a segment a..i before it, a segment j..b after it.
+          if (ev[i].guard < 0 || ev[i].continues || ev[i].ambiguous) continue;
+          std::size_t j = i;
+          std::string key = ev[i].name;
+          while (j + 1 < ev.size() && ev[j + 1].continues) key += "+" + ev[++j].name;
+          // Not yet: a captured impact's chain differs from the differences by ~1e-3 of the
+          // column in the flight's normal coordinate and clock (rebounds and e = 0 landings
+          // through the same contact code agree); left open, see README.
+          if (key.find("capture") != std::string::npos) continue;
+          const std::string tally = key + (e > 0 ? " (e > 0)" : "");
+          if (j + 1 >= ev.size() || checked[tally] >= 2) continue;
+          const EventRecord& a = ev[i - 1];
+          const EventRecord& b = ev[j + 1];
+          // (the segment before starts at a guard event, or at the start if nothing was
+          // admitted)
+          if (ev[i - 1].continues || (a.guard < 0 && a.name != "start") ||
+              a.mode_after != ev[i].mode_before)
             continue;
-          }
-          const auto& ev = tr.events;
-          for (std::size_t i = 1; i + 1 < ev.size(); ++i) {
-            // One reset (its chain i..j), a segment a..i before it, a segment j..b after it.
-            if (ev[i].guard < 0 || ev[i].continues || ev[i].ambiguous) continue;
-            std::size_t j = i;
-            std::string key = ev[i].name;
-            while (j + 1 < ev.size() && ev[j + 1].continues) key += "+" + ev[++j].name;
-            // Not yet: a captured impact's chain differs from the differences by ~1e-3 of the
-            // column in the flight's normal coordinate and clock (rebounds and e = 0 landings
-            // through the same contact code agree); left open, see README.
-            if (key.find("capture") != std::string::npos) continue;
-            const std::string tally = key + (e > 0 ? " (e > 0)" : "");
-            if (j + 1 >= ev.size() || checked[tally] >= 2) continue;
-            const EventRecord& a = ev[i - 1];
-            const EventRecord& b = ev[j + 1];
-            // (the segment before starts at a guard event, or at the start if nothing was
-            // admitted)
-            if (ev[i - 1].continues || (a.guard < 0 && a.name != "start") ||
-                a.mode_after != ev[i].mode_before)
-              continue;
-            const double ta = a.t.seconds(Tm), te = ev[i].t.seconds(Tm), tb = b.t.seconds(Tm);
-            if (te - ta < 1e-3 * Tm || tb - te < 1e-3 * Tm) continue;
-            const int m0 = ev[i].mode_before, m1 = ev[j].mode_after;
-            // Start 30% into the segment before, stop halfway into the one after.
-            const double t0 = ta + 0.3 * (te - ta), t1 = te + 0.5 * (tb - te);
-            Vec xa = a.x_after;
-            if (xa.size() > 0)
-              xa = backend.advance(m, m0, a.t.tau, a.x_after, a.p_after,
-                                   a.t.tau + (t0 - ta), SampleGrid{}, {}).x;
-            const double tau0 = a.t.tau + (t0 - ta), taue = ev[i].t.tau;
-            // The chain: flow before, the event's saltation, flow after.
-            const Mat before = flow_jacobian(m, m0, tau0, xa, a.p_after, te - t0);
-            const EventJacobian ej =
-                event_jacobian(m, m0, ev[i].guard, taue, ev[i].x_before, ev[i].p_before, m1,
-                               ev[j].x_after, ev[j].p_after);
-            const Mat after = flow_jacobian(m, m1, taue, ev[j].x_after, ev[j].p_after, t1 - te);
-            const Mat chain = after * ej.saltation * before;
-            // The simulated flow from (t0 + dt, x0 + dx) to t1 + dt, through that one reset.
-            const int n0 = static_cast<int>(xa.size());
-            const double h = 1e-5;
-            bool ok = true;
-            Mat diff(chain.rows(), 1 + n0);
-            for (int c = 0; c <= n0 && ok; ++c) {
-              const double step = c == 0 ? h * Tm : h * std::max(1.0, std::abs(xa[c - 1]));
-              Vec y[2];
-              for (int sgn = 0; sgn < 2 && ok; ++sgn) {
-                const double k = sgn == 0 ? 1.0 : -1.0;
-                Vec xx = xa;
-                double tt0 = tau0, tt1 = tau0 + (t1 - t0);
-                if (c == 0) {
-                  tt0 += k * step;
-                  tt1 += k * step;
-                } else {
-                  xx[c - 1] += k * step;
-                }
-                Trajectory r;
-                try {
-                  r = run.run(m0, xx, a.p_after, TimePoint{0, tt0}.rebased(Tm),
-                              TimePoint{0, tt1}.rebased(Tm));
-                } catch (const NumericalError&) {
-                  ok = false;
-                  break;
-                }
-                std::string got;
-                for (const auto& re : r.events)
-                  if (re.name != "start" && re.name != "end") got += (got.empty() ? "" : "+") + re.name;
-                ok = got == key && r.final_mode == m1;
-                if (ok) y[sgn] = extended_state(tt1, r.final_x, r.final_p);
+          const double ta = a.t.seconds(Tm), te = ev[i].t.seconds(Tm), tb = b.t.seconds(Tm);
+          if (te - ta < 1e-3 * Tm || tb - te < 1e-3 * Tm) continue;
+          const int m0 = ev[i].mode_before, m1 = ev[j].mode_after;
+          // Start 30% into the segment before, stop halfway into the one after.
+          const double t0 = ta + 0.3 * (te - ta), t1 = te + 0.5 * (tb - te);
+          Vec xa = a.x_after;
+          if (xa.size() > 0)
+            xa = backend.advance(m, m0, a.t.tau, a.x_after, a.p_after,
+                                 a.t.tau + (t0 - ta), SampleGrid{}, {}).x;
+          const double tau0 = a.t.tau + (t0 - ta), taue = ev[i].t.tau;
+          // The chain: flow before, the event's saltation, flow after.
+          const Mat before = flow_jacobian(m, m0, tau0, xa, a.p_after, te - t0);
+          const EventJacobian ej =
+              event_jacobian(m, m0, ev[i].guard, taue, ev[i].x_before, ev[i].p_before, m1,
+                             ev[j].x_after, ev[j].p_after);
+          const Mat after = flow_jacobian(m, m1, taue, ev[j].x_after, ev[j].p_after, t1 - te);
+          const Mat chain = after * ej.saltation * before;
+          // The simulated flow from (t0 + dt, x0 + dx) to t1 + dt, through that one reset.
+          const int n0 = static_cast<int>(xa.size());
+          const double h = 1e-5;
+          bool ok = true;
+          Mat diff(chain.rows(), 1 + n0);
+          for (int c = 0; c <= n0 && ok; ++c) {
+            const double step = c == 0 ? h * Tm : h * std::max(1.0, std::abs(xa[c - 1]));
+            Vec y[2];
+            for (int sgn = 0; sgn < 2 && ok; ++sgn) {
+              const double k = sgn == 0 ? 1.0 : -1.0;
+              Vec xx = xa;
+              double tt0 = tau0, tt1 = tau0 + (t1 - t0);
+              if (c == 0) {
+                tt0 += k * step;
+                tt1 += k * step;
+              } else {
+                xx[c - 1] += k * step;
               }
-              if (ok) diff.col(c) = (y[0] - y[1]) / (2 * step);
+              Trajectory r;
+              try {
+                r = run.run(m0, xx, a.p_after, TimePoint{0, tt0}.rebased(Tm),
+                            TimePoint{0, tt1}.rebased(Tm));
+              } catch (const NumericalError&) {
+                ok = false;
+                break;
+              }
+              std::string got;
+              for (const auto& re : r.events)
+                if (re.name != "start" && re.name != "end") got += (got.empty() ? "" : "+") + re.name;
+              ok = got == key && r.final_mode == m1;
+              if (ok) y[sgn] = extended_state(tt1, r.final_x, r.final_p);
             }
-            if (!ok) continue;
-            CAPTURE(key);
-            CAPTURE(e);
-            CAPTURE(fr);
-            CAPTURE(phase);
-            CAPTURE(u);
-            // Differences with relative step 1e-5 of runs to rtol 1e-12: round-off and solver
-            // noise ~1e-12 / 1e-5 = 1e-7, truncation h^2 ~1e-10, of each column's scale; the
-            // Jacobians' own differences (relative step 2e-4, fourth order) err ~1e-13. A wrong
-            // or missing saltation term is O(1) of the column.
-            for (int c = 0; c <= n0; ++c) {
-              const double scale = 1 + diff.col(c).cwiseAbs().maxCoeff();
-              for (int r = 1; r < chain.rows(); ++r)
-                CHECK_NEAR(chain(r, c), diff(r, c), 0.0, 2e-5 * scale);
-            }
-            ++checked[tally];
+            if (ok) diff.col(c) = (y[0] - y[1]) / (2 * step);
           }
-         }
+          if (!ok) continue;
+          CAPTURE(key);
+          CAPTURE(e);
+          CAPTURE(fr);
+          CAPTURE(phase);
+          CAPTURE(u);
+          // Differences with relative step 1e-5 of runs to rtol 1e-12: round-off and solver
+          // noise ~1e-12 / 1e-5 = 1e-7, truncation h^2 ~1e-10, of each column's scale; the
+          // Jacobians' own differences (relative step 2e-4, fourth order) err ~1e-13. A wrong
+          // or missing saltation term is O(1) of the column.
+          for (int c = 0; c <= n0; ++c) {
+            const double scale = 1 + diff.col(c).cwiseAbs().maxCoeff();
+            for (int r = 1; r < chain.rows(); ++r)
+              CHECK_NEAR(chain(r, c), diff(r, c), 0.0, 2e-5 * scale);
+          }
+          ++checked[tally];
         }
       }
     }
-   }
   }
   std::string seen;
   for (const auto& [k, n] : checked) seen += k + "; ";
