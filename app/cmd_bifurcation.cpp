@@ -3,7 +3,8 @@
 // boundary in (a/R, Fr) (INTERFACE.md; bifurcation/analysis.hpp says how).
 //
 // Keys besides the single-tablet model's (flags alike, '_' -> '-'):
-//   model          drum | flat          the rocking drum, or its flat-wall limit (Gamma = Fr)
+//   model          drum | flat          the rocking drum, or its flat-wall limit (Gamma = Fr; with
+//                                      restitution > 0 the bouncing ball on the impact section)
 //   param          Fr | a-over-R | mu   the parameter varied (mu: drum only, from/to give its
 //                  range, default 0.1 to 2; the map is then the finite-mu one in (phase, dpsi/dt))
 //   from, to       range of param       default 1, 8 for Fr; 0.005, 0.08 for a-over-R
@@ -130,12 +131,20 @@ void check_used_keys(const ParamSet& p, const Setup& s) {
       throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
                                    "(allowed: Fr; the flat-wall limit has no a/R)",
                                    p.origin("param"), s.param));
-    // The flat-wall map is the dimensionless inelastic ball on a plate (Gamma = Fr).
-    const std::string why = "by model flat (the dimensionless e = 0 ball on a plate, Gamma = Fr)";
-    for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "restitution", "R", "g",
-                            "capture_speed", "psi_star", "boundary_from", "boundary_to",
-                            "boundary_param"})
+    // The flat-wall map is the dimensionless ball on a plate (Gamma = Fr), inelastic or
+    // bouncing (restitution; captured below a fixed 1e-9 g/omega).
+    const std::string why = "by model flat (the dimensionless ball on a plate, Gamma = Fr)";
+    for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "R", "g", "capture_speed",
+                            "psi_star", "boundary_from", "boundary_to", "boundary_param"})
       reject_if_set(p, key, why);
+    if (s.tablet.restitution >= 1)
+      throw InputError(fmt::format("{}: key 'restitution': value '{}' is not allowed with model "
+                                   "flat (allowed: 0 <= X < 1)",
+                                   p.origin("restitution"), s.tablet.restitution));
+    if (s.tablet.restitution > 0 && s.section == "strobe")
+      throw InputError(fmt::format("{}: key 'section': value 'strobe' is not allowed with "
+                                   "restitution > 0 (allowed: impact, liftoff, frozen)",
+                                   p.origin("section")));
     if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");
     return;
   }
@@ -163,7 +172,9 @@ Setup make_setup(const ParamSet& p) {
   s.model = p.text("model");
   s.param = p.text("param");
   s.tablet = tablet_params(p);
-  s.section = p.has("section") ? p.text("section") : (s.model == "drum" ? "frozen" : "liftoff");
+  s.section = p.has("section") ? p.text("section")
+                               : (s.model == "drum" ? "frozen"
+                                  : s.tablet.restitution > 0 ? "impact" : "liftoff");
   s.boundary_param = p.text("boundary_param") == "mu" ? "mu" : "a_over_R";
   check_used_keys(p, s);
   const bool fr = s.param == "Fr", mu = s.param == "mu";
@@ -185,7 +196,13 @@ Setup make_setup(const ParamSet& p) {
   dm.psi_star = p.real("psi_star");
   const double strobe = p.real("strobe_phase");
   dm.strobe_phase = strobe;
-  if (s.model == "flat") {
+  if (s.model == "flat" && s.tablet.restitution > 0) {
+    const double e = s.tablet.restitution;
+    s.factory = [e] { return std::unique_ptr<bif::PoincareMap>(new bif::FlatImpactMap(e)); };
+    s.boundary_family = [e](double) {
+      return std::unique_ptr<bif::PoincareMap>(new bif::FlatImpactMap(e));
+    };
+  } else if (s.model == "flat") {
     s.factory = [strobe] { return std::unique_ptr<bif::PoincareMap>(new bif::FlatWallMap(strobe)); };
     s.boundary_family = [strobe](double) {
       return std::unique_ptr<bif::PoincareMap>(new bif::FlatWallMap(strobe));
@@ -339,6 +356,17 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   o.confirm_transient = static_cast<int>(params.integer("confirm_transient"));
   o.x0 = bif::Vec::Zero(s.factory()->dimension());
   o.x0[0] = 0.5;  // phase; a finite-mu start at u = 0 (relative rest)
+  // e > 0: the bouncing orbit the diagram's start at rest does not reach (it finds the
+  // chattering attractor), seeded from the flat ball's closed form across the range.
+  if (s.tablet.restitution > 0) {
+    for (double lambda : bif::linear_grid(s.from, s.to, 5)) {
+      auto at = s.tablet;
+      (s.param_name == "Fr" ? at.Fr : s.param_name == "mu" ? at.mu : at.a_over_R) = lambda;
+      const bif::Vec guess = s.model == "flat" ? bif::flat_bouncing_orbit(at.restitution, lambda)
+                                               : bif::bouncing_orbit_guess(at);
+      if (guess.size() > 0) o.seeds.push_back({guess, lambda, 1});
+    }
+  }
   o.continuation.ds = params.real("ds");
   o.continuation.ds_max = params.real("ds_max");
   o.continuation.locate_tol = params.real("locate_tol");

@@ -84,6 +84,10 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
     int direction = 0;  // 0: both ways; +-1: away from the period doubling it was switched at
   };
   std::deque<Seed> queue;
+  for (const auto& guess : o.seeds) {
+    PeriodicOrbit orbit = find_periodic_orbit(*map, guess.x, guess.lambda, guess.period);
+    if (orbit.converged) queue.push_back({orbit, 0});
+  }
   // Seeds: the middle column of each run of equal (period, cycles) in the diagram.
   const auto& cols = res.diagram;
   for (size_t i = 0; i < cols.size();) {

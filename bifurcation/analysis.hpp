@@ -1,7 +1,8 @@
 /// One bifurcation study of a Poincare-map family over a parameter range: the brute-force orbit
 /// diagram, then every distinct periodic orbit the diagram shows continued in both directions
 /// (seeded by Newton from the diagram's states), with branch switching at each period doubling
-/// onto the doubled branch (up to max_switch_period). What `vibrocoat bifurcation` runs.
+/// onto the doubled branch (up to max_switch_period); orbits given as seeds are continued too.
+/// What `vibrocoat bifurcation` runs.
 #pragma once
 #include <functional>
 #include <stdexcept>
@@ -25,6 +26,9 @@ struct AnalysisOptions {
   int max_branches = 24;
   double switch_offset = 1e-4; // parameter offset of the doubled-branch seed (times the range)
   Vec x0;
+  /// Guesses of orbits to continue besides the diagram's (x, lambda, period; e.g. closed-form
+  /// orbits the diagram's start does not reach), Newton-solved and continued first.
+  std::vector<PeriodicOrbit> seeds;
   int threads = 0;
   // Confirmation of every special point by simulation (iterating the map, i.e. running the
   // model, from the orbit at the point) at lambda_lo - d and lambda_hi + d, d = confirm_offset

@@ -430,4 +430,15 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
   return s;
 }
 
+Vec bouncing_orbit_guess(const DrumTabletParams& p) {
+  const double e = p.restitution, pi = std::numbers::pi;
+  const double exists = pi * (1 - e) / (1 + e);
+  if (!(e > 0) || !(p.Fr > exists)) return Vec();
+  const hybrid::models::DrumKinematics kin(p.R, p.a_over_R, p.Fr, p.g);
+  Vec x = Vec::Zero(keeps_tangential_speed(p) ? 3 : 2);
+  x[0] = std::acos(exists / p.Fr);
+  x[1] = 2 * pi * e / (1 + e) * p.g / kin.omega();
+  return x;
+}
+
 }  // namespace vibrocoat::bifurcation

@@ -90,4 +90,10 @@ class DrumFrozenMap final : public PoincareMap {
   mutable double model_lambda_ = 0;
 };
 
+/// The flat-wall bouncing ball's one-bounce-per-cycle orbit (MODEL.md, e > 0) as a guess of the
+/// impact map's period-1 orbit for the drum `p`: impact phase acos(pi (1-e)/(1+e) / Fr) (the
+/// stable one, sin > 0), rebound speed 2 pi e/(1+e) g/omega[, dpsi/dt 0]. Empty where that
+/// orbit does not exist (Fr <= pi (1-e)/(1+e)) or e = 0.
+Vec bouncing_orbit_guess(const hybrid::models::DrumTabletParams& p);
+
 }  // namespace vibrocoat::bifurcation

@@ -72,16 +72,16 @@ double flat_lift_off_phase(double gamma) {
   return std::asin(1.0 / gamma);
 }
 
-double flat_gap(double phi0, double gamma, double d) {
-  return gamma * std::sin(phi0) * one_minus_cos(d) + gamma * std::cos(phi0) * d_minus_sin(d) -
-         0.5 * d * d;
+double flat_gap(double phi0, double gamma, double d, double v) {
+  return gamma * std::sin(phi0) * one_minus_cos(d) + gamma * std::cos(phi0) * d_minus_sin(d) +
+         v * d - 0.5 * d * d;
 }
 
-double flat_gap_rate(double phi0, double gamma, double d) {
-  return gamma * std::sin(phi0) * std::sin(d) + gamma * std::cos(phi0) * one_minus_cos(d) - d;
+double flat_gap_rate(double phi0, double gamma, double d, double v) {
+  return gamma * std::sin(phi0) * std::sin(d) + gamma * std::cos(phi0) * one_minus_cos(d) + v - d;
 }
 
-FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles) {
+FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles, double v) {
   const double phi_l = flat_lift_off_phase(gamma);
   // Zeros of h'' (window edges) after the launch, as flight durations.
   std::vector<double> edges;
@@ -93,11 +93,13 @@ FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles) {
       if (d > kWindowEdge) edges.push_back(d);
     }
   }
-  auto h = [&](double d) { return flat_gap(phi0, gamma, d); };
-  auto hp = [&](double d) { return flat_gap_rate(phi0, gamma, d); };
+  auto h = [&](double d) { return flat_gap(phi0, gamma, d, v); };
+  auto hp = [&](double d) { return flat_gap_rate(phi0, gamma, d, v); };
   FlatFlight f;
-  // The first piece, from the launch to the first edge, lies in the window (h'' >= 0 with
-  // h = h' = 0 at the launch): no root there.
+  // From rest (v = 0) the first piece, from the launch to the first edge, lies in the window
+  // (h'' >= 0 with h = h' = 0 at the launch): no root there. A rebound (v > 0) starts rising
+  // anywhere: its first piece starts at the launch.
+  if (v > 0) edges.insert(edges.begin(), 0.0);
   for (size_t i = 0; i + 1 < edges.size(); ++i) {
     const double a = edges[i], b = edges[i + 1];
     const double hpa = hp(a), hpb = hp(b);
@@ -122,9 +124,10 @@ FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles) {
         f.impact_speed = -rate;
         const double h_phi0 = gamma * std::cos(phi0) * one_minus_cos(d) -
                               gamma * std::sin(phi0) * d_minus_sin(d);
-        const double h_gamma = 0.5 * d * d / gamma;
+        const double h_gamma = (0.5 * d * d - v * d) / gamma;
         f.d_duration_d_phi0 = -h_phi0 / rate;
         f.d_duration_d_gamma = -h_gamma / rate;
+        f.d_duration_d_v = -d / rate;
         return f;
       }
       if (j == 0 && local_min) {
@@ -180,6 +183,87 @@ MapStep FlatWallMap::step(const Vec& x, double gamma, const MapRequest& request)
     }
   }
   return s;
+}
+
+FlatImpactMap::FlatImpactMap(double restitution, double capture, double max_cycles)
+    : e_(restitution), capture_(capture), max_cycles_(max_cycles) {
+  if (!(restitution > 0 && restitution < 1))
+    throw std::invalid_argument("flat impact map: restitution must lie in (0, 1)");
+}
+
+std::string FlatImpactMap::description() const {
+  return fmt::format("flat-wall impact map (bouncing ball, e = {}, Gamma = Fr; state: impact "
+                     "phase, rebound speed in g/omega; capture below {:g} g/omega): exact gap, "
+                     "impacts by monotone pieces + TOMS 748 to full double precision; analytic "
+                     "Jacobian (implicit function theorem on the impact)",
+                     e_, capture_);
+}
+
+MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& request) const {
+  const double phi = x[0], v = x[1];
+  if (v < 0) throw MapError(fmt::format("flat impact map: rebound speed {} < 0", v));
+  // The launch: (phase, speed) and their derivatives in (phi, v, Gamma).
+  double launch = phi, d_launch[3] = {1, 0, 0};
+  const char* sig = "B";
+  if (v == 0) {
+    const Wait w = wait_for_lift_off(phi, gamma);
+    launch = w.phase;
+    d_launch[0] = w.d_phase;
+    d_launch[2] = w.d_gamma;
+    sig = w.waited ? "LS" : "LR";
+  }
+  const FlatFlight f = flat_first_impact(launch, gamma, max_cycles_, v);
+  const double d = f.duration, speed = f.impact_speed;
+  const bool captured = e_ * speed < capture_;
+  MapStep s;
+  s.x = Vec(2);
+  s.x << wrap_2pi(launch + d), captured ? 0.0 : e_ * speed;
+  s.cycles = (launch + d - phi) / kTwoPi;
+  s.signature = fmt::format("{}{}{}", sig, f.near_misses, captured ? "C" : "");
+  if (request.jacobian) {
+    // D(launch, v, Gamma) and the impact speed -h'(D) along it.
+    const double c0 = std::cos(launch), s0 = std::sin(launch);
+    const double hpp = gamma * std::sin(launch + d) - 1;
+    const double hp_phi = gamma * c0 * std::sin(d) - gamma * s0 * one_minus_cos(d);
+    const double hp_gamma = (-speed - v + d) / gamma;
+    const double dd[3] = {f.d_duration_d_phi0, f.d_duration_d_v, f.d_duration_d_gamma};
+    const double hp_in[3] = {hp_phi, 1.0, hp_gamma};
+    // Chain through the launch: inputs (phi, v, Gamma); the launch moves only phi and Gamma.
+    double dphi1[3], dspeed[3];
+    for (int j = 0; j < 3; ++j) {
+      const double dl = d_launch[j];              // d launch / d input j
+      const double dv = (j == 1 && v > 0) ? 1.0 : 0.0;  // d v / d input j
+      const double dg = j == 2 ? 1.0 : 0.0;
+      const double dD = dd[0] * dl + dd[1] * dv + dd[2] * dg;
+      dphi1[j] = dl + dD;
+      dspeed[j] = -(hpp * dD + hp_in[0] * dl + hp_in[1] * dv + hp_in[2] * dg);
+    }
+    s.jacobian = Mat(2, 2);
+    s.jacobian << dphi1[0], dphi1[1], captured ? 0.0 : e_ * dspeed[0],
+        captured ? 0.0 : e_ * dspeed[1];
+    s.dparam = Vec(2);
+    s.dparam << dphi1[2], captured ? 0.0 : e_ * dspeed[2];
+  }
+  if (request.records) {
+    s.records.push_back({SectionKind::Impact, s.x[0], s.x[1]});
+    if (v == 0) s.records.push_back({SectionKind::Liftoff, wrap_2pi(launch), d / kTwoPi});
+  }
+  if (request.boundaries)
+    s.boundaries = {{"grazing", "impact at a gap minimum (the closest near miss touches)",
+                     f.closest_miss},
+                    // squared: near a tangent landing the speed goes as a square root
+                    {"grazing", "impact at zero speed (the landing is tangent)", speed * speed},
+                    {"border_collision", "rebound at the capture speed (rebound or capture)",
+                     e_ * speed - capture_}};
+  return s;
+}
+
+Vec flat_bouncing_orbit(double restitution, double gamma) {
+  const double e = restitution, exists = kPi * (1 - e) / (1 + e);
+  if (!(gamma > exists)) return Vec();
+  Vec x(2);
+  x << std::acos(exists / gamma), 2 * kPi * e / (1 + e);
+  return x;
 }
 
 std::string FlatWallMap::classify_change(const std::string& a, const std::string& b) const {

@@ -34,19 +34,20 @@ namespace vibrocoat::bifurcation {
 
 /// phi_L = asin(1 / Gamma); throws MapError for Gamma <= 1 (the ball never leaves).
 double flat_lift_off_phase(double gamma);
-/// The gap h(D) of a flight launched at phi0 and its rate h'(D).
-double flat_gap(double phi0, double gamma, double d);
-double flat_gap_rate(double phi0, double gamma, double d);
+/// The gap h(D) of a flight launched at phi0 with relative speed v (0: from rest) and its rate.
+double flat_gap(double phi0, double gamma, double d, double v = 0);
+double flat_gap_rate(double phi0, double gamma, double d, double v = 0);
 
 struct FlatFlight {
   double duration = 0;      // D of the first impact (rad of phase)
   int near_misses = 0;      // local minima of the gap passed before it
   double impact_speed = 0;  // -h'(D), units of g / omega
   double closest_miss = std::numeric_limits<double>::infinity();  // least h at a near miss
-  double d_duration_d_phi0 = 0, d_duration_d_gamma = 0;
+  double d_duration_d_phi0 = 0, d_duration_d_gamma = 0, d_duration_d_v = 0;
 };
-/// The first impact of a flight launched at phi0 (which must lie in the lift-off window).
-FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles = 200);
+/// The first impact of a flight launched at phi0 with relative speed v: from rest (v = 0,
+/// phi0 in the lift-off window), or a rebound (v > 0, any phi0).
+FlatFlight flat_first_impact(double phi0, double gamma, double max_cycles = 200, double v = 0);
 
 class FlatWallMap final : public PoincareMap {
  public:
@@ -63,5 +64,33 @@ class FlatWallMap final : public PoincareMap {
  private:
   double strobe_phase_, max_cycles_;
 };
+
+/// The flat wall with restitution e > 0 (MODEL.md, impact section): the bouncing ball on the
+/// plate. State (phi, v): the phase of an impact and the relative rebound speed just after it
+/// (units g / omega; 0 if the ball stays on the plate: captured). One return: a rebound flight
+/// (v > 0) to the next impact, or (v = 0) the wait at rest until the lift-off (W above) and the
+/// flight from there; the new rebound is v' = e times the impact speed, captured (v' = 0) below
+/// `capture` (the Zeno policy: a chattering sequence ends in contact). Derivatives by the
+/// implicit function theorem on the impact, as for the lift-off map; d/dv at v = 0 is 0 (the
+/// start does not depend on a rebound speed). Period-1 orbit: exists from Gamma = pi (1-e)/(1+e),
+/// doubles at Gamma = sqrt((pi (1-e)/(1+e))^2 + (2 (1+e^2)/(1+e)^2)^2).
+/// Signature of a return: B (rebound flight) or L<R|S> (from rest: relaunched at once or waited),
+/// then the near-miss count, then C if the impact is captured.
+class FlatImpactMap final : public PoincareMap {
+ public:
+  FlatImpactMap(double restitution, double capture = 1e-9, double max_cycles = 200);
+  int dimension() const override { return 2; }
+  bool is_angle(int component) const override { return component == 0; }
+  std::string parameter_name() const override { return "Fr"; }
+  std::string description() const override;
+  MapStep step(const Vec& x, double gamma, const MapRequest& request) const override;
+
+ private:
+  double e_, capture_, max_cycles_;
+};
+
+/// The closed-form period-1 orbit (phi, v) of FlatImpactMap at Gamma (the stable one: sin phi >
+/// 0); empty below its existence.
+Vec flat_bouncing_orbit(double restitution, double gamma);
 
 }  // namespace vibrocoat::bifurcation

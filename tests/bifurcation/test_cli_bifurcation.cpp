@@ -76,6 +76,39 @@ TEST_CASE("vibrocoat bifurcation --model flat writes the contract's files and fi
   fs::remove_all(out);
 }
 
+// Proves: with e = 0.5 the command seeds the bouncing orbit (the diagram's start at rest falls
+// on the chattering attractor) and finds its branch: born at the fold Gamma = pi (1-e)/(1+e),
+// doubling at sqrt((pi (1-e)/(1+e))^2 + (2 (1+e^2)/(1+e)^2)^2) (closed forms, MODEL.md).
+TEST_CASE("vibrocoat bifurcation --model flat --restitution 0.5 finds the bouncing orbit's "
+          "branch, its fold and period doubling at the closed forms") {
+  require_binary();
+  const fs::path out =
+      fs::temp_directory_path() / ("vibrocoat_bif_e_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  REQUIRE(run("bifurcation --model flat --restitution 0.5 --from 1.02 --to 1.6 --grid-points 21 "
+              "--boundary-points 0 --no-plot --threads 1 --out " + out.string()) == 0);
+  const auto json = nlohmann::json::parse(read(out / "bifurcations.json"));
+  REQUIRE(json.is_array());
+  auto find = [&](const char* type) {
+    return std::find_if(json.begin(), json.end(), [&](const auto& p) {
+      return p["type"] == type && p["period"] == 1;
+    });
+  };
+  const double pi = std::numbers::pi, e = 0.5;
+  const double exists = pi * (1 - e) / (1 + e), k = 2 * (1 + e * e) / ((1 + e) * (1 + e));
+  const auto pd = find("period_doubling");
+  REQUIRE(pd != json.end());
+  // Located by TOMS 748 to 1e-10 in Fr on an exact map.
+  CHECK_NEAR((*pd)["value"].get<double>(), std::sqrt(exists * exists + k * k), 0.0, 1e-8);
+  CHECK((*pd)["simulated"]["confirmed"] == true);
+  const auto fold = find("fold");
+  REQUIRE(fold != json.end());
+  CHECK_NEAR((*fold)["value"].get<double>(), exists, 0.0, 1e-8);
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  CHECK(summary["branches"].get<int>() >= 2);  // period 1 and the doubled branch
+  fs::remove_all(out);
+}
+
 TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
   require_binary();
   const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_bad_" + std::to_string(::getpid()));
@@ -87,7 +120,8 @@ TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
 }
 
 // Proves: a key the chosen model/section does not use is rejected (exit 2), not silently ignored
-// (before, --model flat --restitution 0.5 computed e = 0 and recorded 0.5).
+// (once, --model flat --restitution 0.5 computed e = 0 and recorded 0.5; the flat model now
+// bounces, with a fixed capture speed).
 TEST_CASE("vibrocoat bifurcation exits 2 on a key its model or section does not use") {
   if (!have_binary()) {
     MESSAGE("VIBROCOAT_BIN not set or missing: skipped");
@@ -96,7 +130,8 @@ TEST_CASE("vibrocoat bifurcation exits 2 on a key its model or section does not 
   const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_unused_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const std::string flat = "bifurcation --model flat --boundary-points 0 --grid-points 2 --out " + out.string();
-  CHECK(run(flat + " --restitution 0.5") == 2);
+  CHECK(run(flat + " --restitution 0.5 --capture-speed 1e-3") == 2);
+  CHECK(run(flat + " --restitution 0.5 --section strobe") == 2);
   CHECK(run(flat + " --mu 0.4") == 2);
   CHECK(run(flat + " --a-over-R 0.02") == 2);
   CHECK(run(flat + " --strobe-phase 1") == 2);

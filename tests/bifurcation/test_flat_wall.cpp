@@ -237,4 +237,55 @@ TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where
   CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
 }
 
+// Proves: the bouncing map's analytic Jacobian (implicit function theorem through rebound
+// flights, waits at rest and lift-offs) equals central differences of the map, and its
+// closed-form period-1 orbit is a fixed point.
+TEST_CASE("flat impact map: analytic Jacobian against differences; the closed-form bouncing orbit "
+          "is a fixed point") {
+  const FlatImpactMap map(0.5);
+  int compared = 0;
+  for (double gamma : {1.3, 2.2, 3.5}) {
+    const Vec orbit = flat_bouncing_orbit(0.5, gamma);
+    REQUIRE(orbit.size() == 2);
+    const MapStep fixed = map.step(orbit, gamma, {});
+    // Exact map, exact orbit: round-off only.
+    CHECK(angle_difference(map, fixed.x, orbit).cwiseAbs().maxCoeff() < 1e-12);
+    for (double phi : {0.2, 1.0, 2.5, 4.0}) {
+      for (double v : {0.0, 0.4, 1.5}) {
+        Vec x(2);
+        x << phi, v;
+        MapRequest jac;
+        jac.jacobian = true;
+        const MapStep s = map.step(x, gamma, jac);
+        for (int j = 0; j < (v == 0 ? 1 : 2); ++j) {
+          const double h = 1e-6;
+          Vec xp = x, xm = x;
+          xp[j] += h;
+          xm[j] -= h;
+          const MapStep up = map.step(xp, gamma, {}), dn = map.step(xm, gamma, {});
+          if (up.signature != s.signature || dn.signature != s.signature) continue;
+          const Vec col = angle_difference(map, up.x, dn.x) / (2 * h);
+          CAPTURE(gamma);
+          CAPTURE(phi);
+          CAPTURE(v);
+          CAPTURE(s.signature);
+          // Central differences of an exact map, h = 1e-6: truncation h^2 ~1e-12 and round-off
+          // 1e-16 / h ~1e-10 of the column's scale.
+          const double scale = 1 + col.cwiseAbs().maxCoeff();
+          for (int r = 0; r < 2; ++r) CHECK_NEAR(s.jacobian(r, j), col[r], 0.0, 1e-7 * scale);
+          ++compared;
+        }
+        const Vec gp = map.step(x, gamma + 1e-6, {}).x, gm = map.step(x, gamma - 1e-6, {}).x;
+        if (map.step(x, gamma + 1e-6, {}).signature != s.signature ||
+            map.step(x, gamma - 1e-6, {}).signature != s.signature)
+          continue;
+        const Vec dg = angle_difference(map, gp, gm) / 2e-6;
+        for (int r = 0; r < 2; ++r)
+          CHECK_NEAR(s.dparam[r], dg[r], 0.0, 1e-7 * (1 + dg.cwiseAbs().maxCoeff()));
+      }
+    }
+  }
+  CHECK(compared > 20);
+}
+
 }  // TEST_SUITE
