@@ -222,9 +222,9 @@ TEST_CASE("drum frozen map: mu -> large converges to the limit rule's map") {
 }
 
 // Proves: the saltation matrix of each single event of the drum model (lift-off, slip, stick,
-// reverse, impact with e = 0 and e = 0.5, relaunch; capture not yet, below), joined to the flow Jacobians on either side
-// (hybrid/variational), equals central differences of the simulated flow across that one event,
-// from a start inside the segment before it to a fixed time inside the segment after it.
+// reverse, impact with e = 0 and e = 0.5, relaunch; capture not yet, below), joined to the flow
+// Jacobians on either side (hybrid/variational), equals central differences of the simulated
+// flow across that one event, from inside the segment before it to inside the one after it.
 TEST_CASE("drum tablet: the saltation matrix of every single event type agrees with differences "
           "of the simulated flow across that event") {
   using namespace vibrocoat::hybrid;
@@ -270,9 +270,9 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
           std::size_t j = i;
           std::string key = ev[i].name;
           while (j + 1 < ev.size() && ev[j + 1].continues) key += "+" + ev[++j].name;
-          // Not yet: a captured impact's chain differs from the differences by ~1e-3 of the
-          // column in the flight's normal coordinate and clock (rebounds and e = 0 landings
-          // through the same contact code agree); left open, see README.
+          // Not yet: for some captured impacts the differences with h = 1e-5 or 1e-6 differ from
+          // the chain by up to 1e-3 of the column (with h = 1e-4 or 1e-7 the cases checked
+          // agree): a non-smoothness of the simulated flow there, left open (README).
           if (key.find("capture") != std::string::npos) continue;
           const std::string tally = key + (e > 0 ? " (e > 0)" : "");
           if (j + 1 >= ev.size() || checked[tally] >= 2) continue;
