@@ -385,8 +385,10 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last, const V
     const double slope = (good.value - other.value) / (good.lambda - other.lambda);
     double next = good.lambda - good.value / slope;
     // Progress by at least tol / 4; bisect after a secant step that left the branch.
-    if (std::isfinite(next) && (next - good.lambda) * dir < 0.25 * tol) next = good.lambda + dir * 0.25 * tol;
-    const bool inside = std::isfinite(next) && (next - good.lambda) * dir > 0 && (bad - next) * dir > 0;
+    if (std::isfinite(next) && (next - good.lambda) * dir < 0.25 * tol)
+      next = good.lambda + dir * 0.25 * tol;
+    const bool inside =
+        std::isfinite(next) && (next - good.lambda) * dir > 0 && (bad - next) * dir > 0;
     const bool secant = inside && !secant_failed;
     if (!secant) next = 0.5 * (good.lambda + (inside ? next : bad));
     const auto t = branch_orbit_at(sys, last, lb, dx_dlambda, q, next);

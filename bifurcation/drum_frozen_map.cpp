@@ -53,7 +53,8 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     if (imp.name != "impact") continue;
     const double tau = imp.t.tau;
     const double psi = model.position(hybrid::models::kFlight, tau, imp.x_before, imp.p_before).psi;
-    const Vec2 v = model.relative_velocity(hybrid::models::kFlight, tau, imp.x_before, imp.p_before);
+    const Vec2 v =
+        model.relative_velocity(hybrid::models::kFlight, tau, imp.x_before, imp.p_before);
     const double vn = dot(v, Vec2{-std::sin(psi), std::cos(psi)});
     const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
     if (!keeps_w || std::isinf(par.mu))

@@ -328,7 +328,8 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
               }
               std::string got;
               for (const auto& re : r.events)
-                if (re.name != "start" && re.name != "end") got += (got.empty() ? "" : "+") + re.name;
+                if (re.name != "start" && re.name != "end")
+                  got += (got.empty() ? "" : "+") + re.name;
               ok = got == key && r.final_mode == m1;
               if (ok) y[sgn] = extended_state(tt1, r.final_x, r.final_p);
             }
