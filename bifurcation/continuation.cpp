@@ -256,6 +256,33 @@ SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const 
   return sp;
 }
 
+/// Names the event of a signature change located by bisection: of the boundary quantities on
+/// a's side the one that has shrunk most from a to the point (which must show a's signature
+/// there), with its value and the orbit's residual.
+void name_boundary(const BranchSystem& sys, const BranchPoint& a, SpecialPoint& sp) {
+  const double side = a.lambda < sp.lambda ? sp.lambda_lo : sp.lambda_hi;
+  try {
+    const Iterate far = iterate_map(sys.map(), a.x, a.lambda, sys.period(), false, true);
+    const Iterate near = iterate_map(sys.map(), sp.x, side, sys.period(), false, true);
+    if (near.signature != a.signature || near.boundaries.size() != far.boundaries.size()) return;
+    std::size_t q = near.boundaries.size();
+    double best = 1e-3;  // a quantity that has not shrunk by 1e3 does not mark the point
+    for (std::size_t i = 0; i < near.boundaries.size(); ++i) {
+      const double v = near.boundaries[i].value, v0 = far.boundaries[i].value;
+      if (!std::isfinite(v) || !std::isfinite(v0) || v0 == 0) continue;
+      if (std::abs(v / v0) < best) {
+        best = std::abs(v / v0);
+        q = i;
+      }
+    }
+    if (q == near.boundaries.size()) return;
+    sp.event = near.boundaries[q].event;
+    sp.boundary_residual = near.boundaries[q].value;
+    sp.orbit_residual = angle_difference(sys.map(), near.x, sp.x).lpNorm<Eigen::Infinity>();
+  } catch (const MapError&) {
+  }
+}
+
 SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint& a,
                                      const BranchPoint& b) {
   const Bracket br(sys, a, b);
@@ -290,6 +317,7 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
   // The multiplier reported for a non-smooth point is the largest one on its far side.
   const auto m = b.multipliers;
   if (!m.empty()) sp.multiplier = m.front();
+  name_boundary(sys, a, sp);
   return sp;
 }
 
