@@ -135,13 +135,17 @@ def main(d):
     by = [fnum(r["Fr_one_parameter"]) for r in boundary if r.get("Fr_one_parameter", "nan") != "nan"]
     if bx:
         a2.plot(bx, by, "o", color="tab:red", mfc="none", label="one-parameter location at each a/R")
-    a2.axhline(math.sqrt(4 + math.pi ** 2), color="tab:blue", ls="--",
-               label="flat-wall limit sqrt(4 + pi^2) = 3.724")
+    # The flat-wall doubling of the bouncing orbit (MODEL.md; e = 0: sqrt(4 + pi^2)).
+    e = float(summary.get("parameters", {}).get("restitution", "0") or 0)
+    c = math.pi * (1 - e) / (1 + e)
+    k = 2 * (1 + e * e) / (1 + e) ** 2
+    a2.axhline(math.sqrt(c * c + k * k), color="tab:blue", ls="--",
+               label=f"flat-wall limit (e = {e:g}) = {math.sqrt(c * c + k * k):.4f}")
     a2.axhline(5, color="0.4", ls=":", label="article: Fr about 5")
     a2.set_xlabel("a/R")
     a2.set_ylabel("Fr")
     a2.set_xlim(0, 0.06)
-    a2.set_ylim(1.5, 6)
+    a2.set_ylim(1.0 if e > 0 else 1.5, 6)
     a2.set_title("period-doubling boundary (period-1 orbit, multiplier -1)")
     a2.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
