@@ -204,4 +204,88 @@ TEST_CASE("flat wall: the period doubling and the end of the period-2 branch fro
   }
 }
 
+// Proves: the end of the period-2 branch (Fr 4.6033, a landing that becomes tangent) is located
+// as a tangency, the squared impact speed solved to 0 inside a bracket below 1e-9, at the Fr
+// where the attractor simulated from that orbit stops having period 2 (bisection on direct
+// iteration of the map, sharing neither the shooting nor the continuation).
+TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where simulation "
+          "loses period 2") {
+  const FlatWallMap map;
+  Vec x = Vec::Constant(1, 0.5);
+  for (int i = 0; i < 200; ++i) x = map.step(x, 4.3, {}).x;
+  PeriodicOrbit start = find_periodic_orbit(map, x, 4.3, 2);
+  // Started after the resting return (F0S|F0R) the doubled map jumps there; started from the
+  // other point (F0R|F0S) the waiting collapses the jump and the branch goes on through it.
+  if (start.signature.rfind("F0S", 0) != 0)
+    start = find_periodic_orbit(map, map.step(start.x, 4.3, {}).x, 4.3, 2);
+  REQUIRE(start.converged);
+  REQUIRE(start.signature == "F0S|F0R");
+  ContinuationOptions o;
+  o.lambda_min = 4.0;
+  o.lambda_max = 5.0;
+  const Branch branch = continue_branch(map, start, o);
+  const SpecialPoint* end = testing::branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == "grazing");
+  CHECK(end->event.find("tangent") != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  CHECK(std::abs(end->boundary_residual) < 1e-9);
+  CHECK(end->orbit_residual < 1e-10);
+  const double simulated = testing::simulated_period_switch(map, end->x, 2, 4.5, 4.7);
+  // Both locate the same point: the tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+}
+
+// Proves: the bouncing map's analytic Jacobian (implicit function theorem through rebound
+// flights, waits at rest and lift-offs) equals central differences of the map, and its
+// closed-form period-1 orbit is a fixed point.
+TEST_CASE("flat impact map: analytic Jacobian against differences; the closed-form bouncing orbit "
+          "is a fixed point") {
+  const FlatImpactMap map(0.5);
+  int compared = 0;
+  for (double gamma : {1.3, 2.2, 3.5}) {
+    const Vec orbit = flat_bouncing_orbit(0.5, gamma);
+    REQUIRE(orbit.size() == 2);
+    const MapStep fixed = map.step(orbit, gamma, {});
+    // Exact map, exact orbit: round-off only.
+    CHECK(angle_difference(map, fixed.x, orbit).cwiseAbs().maxCoeff() < 1e-12);
+    for (double phi : {0.2, 1.0, 2.5, 4.0}) {
+      for (double v : {0.0, 0.4, 1.5}) {
+        Vec x(2);
+        x << phi, v;
+        MapRequest jac;
+        jac.jacobian = true;
+        const MapStep s = map.step(x, gamma, jac);
+        for (int j = 0; j < (v == 0 ? 1 : 2); ++j) {
+          const double h = 1e-6;
+          Vec xp = x, xm = x;
+          xp[j] += h;
+          xm[j] -= h;
+          const MapStep up = map.step(xp, gamma, {}), dn = map.step(xm, gamma, {});
+          if (up.signature != s.signature || dn.signature != s.signature) continue;
+          const Vec col = angle_difference(map, up.x, dn.x) / (2 * h);
+          CAPTURE(gamma);
+          CAPTURE(phi);
+          CAPTURE(v);
+          CAPTURE(s.signature);
+          // Central differences of an exact map, h = 1e-6: truncation h^2 ~1e-12 and round-off
+          // 1e-16 / h ~1e-10 of the column's scale.
+          const double scale = 1 + col.cwiseAbs().maxCoeff();
+          for (int r = 0; r < 2; ++r) CHECK_NEAR(s.jacobian(r, j), col[r], 0.0, 1e-7 * scale);
+          ++compared;
+        }
+        const Vec gp = map.step(x, gamma + 1e-6, {}).x, gm = map.step(x, gamma - 1e-6, {}).x;
+        if (map.step(x, gamma + 1e-6, {}).signature != s.signature ||
+            map.step(x, gamma - 1e-6, {}).signature != s.signature)
+          continue;
+        const Vec dg = angle_difference(map, gp, gm) / 2e-6;
+        for (int r = 0; r < 2; ++r)
+          CHECK_NEAR(s.dparam[r], dg[r], 0.0, 1e-7 * (1 + dg.cwiseAbs().maxCoeff()));
+      }
+    }
+  }
+  CHECK(compared > 20);
+}
+
 }  // TEST_SUITE
