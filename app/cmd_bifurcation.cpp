@@ -291,7 +291,7 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
 std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPoint& sp,
                          const bif::SimulatedSides& sim) {
   JsonObject o;
-  o.add("type", sp.type);
+  o.add("type", bif::point_type_name(sp.type));
   o.add("param", s.param_name);
   o.add("value", sp.lambda);
   o.add("a_over_R", s.param_name == "a_over_R" ? sp.lambda : s.tablet.a_over_R);
@@ -306,7 +306,7 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("phase", sp.x.size() ? bif::wrap_2pi(sp.x[0]) : 0.0);
   o.add("signature_before", sp.signature_before);
   o.add("signature_after", sp.signature_after);
-  o.add("smooth", sp.type == "period_doubling" || sp.type == "fold" || sp.type == "branch_point");
+  o.add("smooth", bif::is_smooth(sp.type));
   o.add("note", sp.note);
   // Non-smooth points located as tangencies: what appears or disappears, and the residuals.
   if (!sp.event.empty()) {
@@ -424,7 +424,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     if (start.converged) {
       const bif::Branch br = bif::continue_branch(*map, start, co);
       for (const auto& sp : br.special) {
-        if (sp.type != "period_doubling") continue;
+        if (sp.type != bif::PointType::PeriodDoubling) continue;
         bif::ContinuationOptions c2 = o.continuation;
         const bool by_mu = s.boundary_param == "mu";
         c2.param_scale = by_mu ? 0.1 : 0.01;
@@ -448,9 +448,9 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     const bif::BoundaryPoint two = i < curve.at.size() ? curve.at[i] : bif::BoundaryPoint{};
     bcsv << fmt::format("{:.9g},{:.12g},{},{},{},{:.9g},{:.12g},{},{},{},{},{}\n", b.second,
                         two.found ? two.lambda : std::nan(""), two.found ? 1 : 0,
-                        two.converged ? 1 : 0, two.type.empty() ? "none" : two.type,
+                        two.converged ? 1 : 0, bif::point_type_name(two.type),
                         two.multiplier, b.found ? b.lambda : std::nan(""), b.converged ? 1 : 0,
-                        b.type.empty() ? "none" : b.type, s.model, params.real("psi_star"),
+                        bif::point_type_name(b.type), s.model, params.real("psi_star"),
                         "two-parameter pseudo-arclength continuation of {P(x) - x = 0, "
                         "det(DP + I) = 0}; one-parameter: first period doubling of the primary "
                         "orbit from Fr = 2");
@@ -503,7 +503,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     const auto& sim = r.simulated[i];
     std::cout << fmt::format("  {:<16} {} = {:.10f}  period {}  branch {}  multiplier {:+.6f}  {}"
                              "  simulated {} | {}{}{}\n",
-                             sp.type, s.param_name, sp.lambda, sp.period, sp.branch,
+                             bif::point_type_name(sp.type), s.param_name, sp.lambda, sp.period,
+                             sp.branch,
                              sp.multiplier.real(), sp.converged ? "converged" : "not converged",
                              sim.period_below, sim.period_above, sim.confirmed ? " confirmed" : "",
                              sp.note.empty() ? "" : "  (" + sp.note + ")");
@@ -516,7 +517,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
                                   ? fmt::format("Fr = {:.8f}", curve.at[i].lambda)
                                   : std::string("none");
       std::cout << fmt::format("  {} = {:.4f}: {}   ({})\n", s.boundary_param, b.second, two,
-                               b.found ? fmt::format("{:.8f}, {}{}", b.lambda, b.type,
+                               b.found ? fmt::format("{:.8f}, {}{}", b.lambda, bif::point_type_name(b.type),
                                                      b.converged ? "" : ", not converged")
                                        : "none: " + b.note);
     }

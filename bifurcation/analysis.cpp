@@ -136,7 +136,7 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
     }
     if (sampled > 0 && 2 * known > sampled) continue;
     for (const auto& sp : b.special) {
-      if (sp.type != "period_doubling" || 2 * sp.period > o.max_switch_period) continue;
+      if (sp.type != PointType::PeriodDoubling || 2 * sp.period > o.max_switch_period) continue;
       PeriodicOrbit two = switch_at_period_doubling(*map, sp, o.switch_offset * range);
       if (two.converged) queue.push_front({two, two.lambda > sp.lambda ? +1 : -1});
     }
@@ -198,7 +198,7 @@ SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& s
   s.period_below = period_at(s.lambda_below);
   s.period_above = period_at(s.lambda_above);
   const int lo = std::min(s.period_below, s.period_above), hi = std::max(s.period_below, s.period_above);
-  if (sp.type == "period_doubling") s.confirmed = lo > 0 && hi == 2 * lo;
+  if (sp.type == PointType::PeriodDoubling) s.confirmed = lo > 0 && hi == 2 * lo;
   else s.confirmed = s.period_below == sp.period || s.period_above == sp.period;
   return s;
 }

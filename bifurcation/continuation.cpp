@@ -240,9 +240,9 @@ SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const 
   }
   if (failed || max_iter >= 200) sp.converged = false;
   if (period_doubling) {
-    sp.type = "period_doubling";
+    sp.type = PointType::PeriodDoubling;
   } else {
-    sp.type = (tangent_dlambda_a * tangent_dlambda_b < 0) ? "fold" : "branch_point";
+    sp.type = (tangent_dlambda_a * tangent_dlambda_b < 0) ? PointType::Fold : PointType::BranchPoint;
   }
   finish_point(sys, ua, ub, lo, hi, period_doubling ? -1.0 : 1.0, sp);
   // A test function that changes sign by a jump, not through zero: the map is non-smooth there
@@ -251,7 +251,7 @@ SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const 
   if (!sp.converged && std::abs(sp.multiplier - target) > 1e-3) {
     sp.note = std::string("the ") + (period_doubling ? "det(DP + I)" : "det(DP - I)") +
               " test function jumps here: a non-smooth point the event signature does not show";
-    sp.type = "grazing";
+    sp.type = PointType::Grazing;
   }
   return sp;
 }
@@ -524,7 +524,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           SpecialPoint sp;
           sp.type = it.signature != last.signature
                         ? map.classify_change(last.signature, it.signature)
-                        : "grazing";
+                        : PointType::Grazing;
           sp.branch = br.id;
           sp.period = start.period;
           sp.lambda = last.lambda;

@@ -65,7 +65,7 @@ struct BranchPoint {
 enum class MultiplierJump { None, AcrossMinusOne, AcrossPlusOne };
 
 struct SpecialPoint {
-  std::string type;  // period_doubling, fold, branch_point, border_collision, grazing
+  PointType type = PointType::None;
   int branch = 0;
   int period = 1;
   double lambda = 0;

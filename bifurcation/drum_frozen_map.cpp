@@ -25,18 +25,28 @@ bool keeps_tangential_speed(const DrumTabletParams& p) {
   return !std::isinf(p.mu) || p.mu_inf_impact == hybrid::models::MuInfImpact::Limit;
 }
 
-char event_letter(const std::string& name) {
-  if (name == "impact") return 'I';
-  if (name == "slip") return 'P';
-  if (name == "reverse") return 'V';
-  if (name == "stick") return 'S';
-  if (name == "liftoff") return 'L';
-  if (name == "relaunch") return 'R';
-  if (name == "capture") return 'C';
+using hybrid::models::DrumEvent;
+
+bool is(const hybrid::EventRecord& e, DrumEvent k) { return hybrid::models::is_event(e.kind, k); }
+
+char event_letter(const hybrid::EventRecord& e) {
+  if (e.kind < 0) return '?';
+  switch (static_cast<DrumEvent>(e.kind)) {
+    case DrumEvent::Impact: return 'I';
+    case DrumEvent::Slip: return 'P';
+    case DrumEvent::Reverse: return 'V';
+    case DrumEvent::Stick: return 'S';
+    case DrumEvent::Liftoff: return 'L';
+    case DrumEvent::Relaunch: return 'R';
+    case DrumEvent::Capture: return 'C';
+    case DrumEvent::Rebound: return '?';
+  }
   return '?';
 }
 
-bool is_liftoff(const hybrid::EventRecord& e) { return e.name == "liftoff" || e.name == "relaunch"; }
+bool is_liftoff(const hybrid::EventRecord& e) {
+  return is(e, DrumEvent::Liftoff) || is(e, DrumEvent::Relaunch);
+}
 
 /// The landing decisions of the run's impacts 0..last (boundary quantities, units g): the
 /// normal force that decides between contact and an immediate relaunch, N_rest, or N_slide(w)
@@ -50,7 +60,7 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
   std::vector<BoundaryQuantity> out;
   for (std::size_t j = 0; j <= last && j < tr.events.size(); ++j) {
     const hybrid::EventRecord& imp = tr.events[j];
-    if (imp.name != "impact") continue;
+    if (!is(imp, DrumEvent::Impact)) continue;
     const double tau = imp.t.tau;
     const double psi = model.position(hybrid::models::kFlight, tau, imp.x_before, imp.p_before).psi;
     const Vec2 v =
@@ -58,13 +68,13 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     const double vn = dot(v, Vec2{-std::sin(psi), std::cos(psi)});
     const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
     if (!keeps_w || std::isinf(par.mu))
-      out.push_back({"border_collision", "landing where N_rest = 0 (contact or relaunch)",
+      out.push_back({PointType::BorderCollision, "landing where N_rest = 0 (contact or relaunch)",
                      kin.normal_rest(tau, psi) / kin.g()});
     if (keeps_w)
-      out.push_back({"border_collision", "landing where N_slide = 0 (slide or relaunch)",
+      out.push_back({PointType::BorderCollision, "landing where N_slide = 0 (slide or relaunch)",
                      kin.normal_slide(tau, psi, w) / kin.g()});
     if (par.restitution > 0)
-      out.push_back({"border_collision", "rebound at the capture speed (rebound or capture)",
+      out.push_back({PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
                      (-par.restitution * vn - par.capture_speed) /
                          (kin.eps() * kin.R() * kin.omega())});
   }
@@ -177,7 +187,7 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   bool departed = false, seen_impact = false;
   StopPredicate stop = [&](const EventRecord& e) {
     if (!departed) departed = is_liftoff(e);
-    else if (e.name == "impact") seen_impact = true;
+    else if (is(e, DrumEvent::Impact)) seen_impact = true;
     else if (seen_impact && is_liftoff(e)) return true;
     return false;
   };
@@ -203,8 +213,8 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
       if (is_liftoff(e)) launch = &e;
       continue;
     }
-    if (e.name != "end") letters += event_letter(e.name);
-    if (!impact && e.name == "impact") impact = &e;
+    if (e.kind != hybrid::kEndEvent) letters += event_letter(e);
+    if (!impact && is(e, DrumEvent::Impact)) impact = &e;
     else if (impact && is_liftoff(e)) {
       last = i;
       break;
@@ -233,7 +243,7 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   s.cycles = (t2 - start.seconds(T)) / T;
   s.drift = psi1 - psi_star;
   if (dimension_ == 1) {
-    s.signature = std::string("F") + (end.name == "relaunch" ? "R" : "S") + (ambiguous ? "A" : "");
+    s.signature = std::string("F") + (is(end, DrumEvent::Relaunch) ? "R" : "S") + (ambiguous ? "A" : "");
   } else {
     s.signature = letters + (ambiguous ? "A" : "");
   }
@@ -339,7 +349,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
     }
     d_start(0, 0) = 1.0 / omega;
   }
-  StopPredicate stop = [](const EventRecord& e) { return e.name == "impact"; };
+  StopPredicate stop = [](const EventRecord& e) { return is(e, DrumEvent::Impact); };
   SimulatorOptions so;
   so.keep_states = true;
   Simulator sim(model, *backend_, so);
@@ -352,7 +362,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
   }
   std::size_t last = 0;
   for (std::size_t i = 0; i < tr.events.size(); ++i)
-    if (tr.events[i].name == "impact") last = i;
+    if (is(tr.events[i], DrumEvent::Impact)) last = i;
   if (last == 0)
     throw MapError(fmt::format("drum impact map at {} = {}, phase {}: no impact within {} cycles",
                                parameter_name(), lambda, phase0, options_.max_cycles));
@@ -391,7 +401,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
   for (std::size_t i = 1; i < tr.events.size(); ++i) {
     const auto& e = tr.events[i];
     ambiguous = ambiguous || e.ambiguous;
-    if (e.name != "end" && e.name != "rebound") s.signature += event_letter(e.name);
+    if (e.kind != hybrid::kEndEvent && !is(e, DrumEvent::Rebound)) s.signature += event_letter(e);
   }
   if (ambiguous) s.signature += 'A';
   if (request.boundaries) s.boundaries = run_boundaries(model, *backend_, tr, last, with_u);

@@ -157,12 +157,12 @@ MapStep FlatWallMap::step(const Vec& x, double gamma, const MapRequest& request)
   s.cycles = (land.phase - phi) / kTwoPi;
   s.signature = fmt::format("F{}{}", flight.near_misses, land.waited ? "S" : "R");
   if (request.boundaries)
-    s.boundaries = {{"grazing", "impact at a gap minimum (the closest near miss touches)",
+    s.boundaries = {{PointType::Grazing, "impact at a gap minimum (the closest near miss touches)",
                    flight.closest_miss},
                   // squared: near a tangent landing the speed goes as a square root
-                  {"grazing", "impact at zero speed (the landing is tangent)",
+                  {PointType::Grazing, "impact at zero speed (the landing is tangent)",
                    flight.impact_speed * flight.impact_speed},
-                  {"border_collision", "landing at an edge of the lift-off window (N = 0)",
+                  {PointType::BorderCollision, "landing at an edge of the lift-off window (N = 0)",
                    1 - gamma * std::sin(phi1)}};
   if (request.jacobian) {
     const double dphi1 = (1 + flight.d_duration_d_phi0) * start.d_phase;
@@ -249,11 +249,11 @@ MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& reques
     if (v == 0) s.records.push_back({SectionKind::Liftoff, wrap_2pi(launch), d / kTwoPi});
   }
   if (request.boundaries)
-    s.boundaries = {{"grazing", "impact at a gap minimum (the closest near miss touches)",
+    s.boundaries = {{PointType::Grazing, "impact at a gap minimum (the closest near miss touches)",
                      f.closest_miss},
                     // squared: near a tangent landing the speed goes as a square root
-                    {"grazing", "impact at zero speed (the landing is tangent)", speed * speed},
-                    {"border_collision", "rebound at the capture speed (rebound or capture)",
+                    {PointType::Grazing, "impact at zero speed (the landing is tangent)", speed * speed},
+                    {PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
                      e_ * speed - capture_}};
   return s;
 }
@@ -266,7 +266,7 @@ Vec flat_bouncing_orbit(double restitution, double gamma) {
   return x;
 }
 
-std::string FlatWallMap::classify_change(const std::string& a, const std::string& b) const {
+PointType FlatWallMap::classify_change(const std::string& a, const std::string& b) const {
   // Signatures of k returns: "F<m><R|S>|F<m><R|S>|...". Grazing if any near-miss count differs.
   auto misses = [](const std::string& s) {
     std::vector<std::string> m;
@@ -279,7 +279,7 @@ std::string FlatWallMap::classify_change(const std::string& a, const std::string
     }
     return m;
   };
-  return misses(a) != misses(b) ? "grazing" : "border_collision";
+  return misses(a) != misses(b) ? PointType::Grazing : PointType::BorderCollision;
 }
 
 }  // namespace vibrocoat::bifurcation

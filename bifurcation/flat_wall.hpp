@@ -59,7 +59,7 @@ class FlatWallMap final : public PoincareMap {
   std::string parameter_name() const override { return "Fr"; }
   std::string description() const override;
   MapStep step(const Vec& x, double gamma, const MapRequest& request) const override;
-  std::string classify_change(const std::string& a, const std::string& b) const override;
+  PointType classify_change(const std::string& a, const std::string& b) const override;
 
  private:
   double strobe_phase_, max_cycles_;

@@ -45,8 +45,8 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
     // A segment starts at the final record of a reset chain (the start record only if the
     // admission logged nothing).
     if (i + 1 < ev.size() && ev[i + 1].continues) continue;
-    if (i == 0 && ev.size() > 1 && ev[1].guard < 0 && ev[1].name != "end") continue;
-    if (ev[i].name == "end") continue;
+    if (i == 0 && ev.size() > 1 && ev[1].guard < 0 && ev[1].kind != hybrid::kEndEvent) continue;
+    if (ev[i].kind == hybrid::kEndEvent) continue;
     std::size_t j = i + 1;
     while (j < ev.size() && ev[j].continues) ++j;
     if (j > last || j >= ev.size() || ev[j].guard < 0) continue;  // ends beyond the return
@@ -84,7 +84,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
         const auto m = boost::math::tools::brent_find_minima(armed, ts[k - 1], ts[k + 1], 52);
         nearest = std::min(nearest, m.second);
       }
-      out.push_back({"grazing",
+      out.push_back({PointType::Grazing,
                      fmt::format("{} guard '{}' touches 0 at an extremum (guard and rate both 0)",
                                  sys.mode_name(mode), specs[q].name),
                      nearest / scale});
@@ -93,7 +93,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
     // speed) turns its event on or off there.
     for (int q = 0; q < ng; ++q) {
       const double sign = specs[q].direction == Crossing::Rising ? -1.0 : 1.0;
-      out.push_back({"border_collision",
+      out.push_back({PointType::BorderCollision,
                      fmt::format("{} guard '{}' starts at 0 (after event '{}')",
                                  sys.mode_name(mode), specs[q].name, a.name),
                      sign * g[0][q] / (specs[q].scale > 0 ? specs[q].scale : 1.0)});
@@ -105,7 +105,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
     for (int q = 0; q < ng; ++q) {
       if (q == b.guard) continue;
       const double sign = specs[q].direction == Crossing::Rising ? -1.0 : 1.0;
-      out.push_back({"border_collision",
+      out.push_back({PointType::BorderCollision,
                      fmt::format("{} guard '{}' reaches 0 at event '{}' (simultaneous events)",
                                  sys.mode_name(mode), specs[q].name, b.name),
                      sign * ge[q] / (specs[q].scale > 0 ? specs[q].scale : 1.0)});
@@ -117,7 +117,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
         h.dot(hybrid::extended_field(sys, mb, b.t.tau, b.x_before, b.p_before));
     const auto& spec = sys.guards(mb, b.p_before)[b.guard];
     const double rate_scale = (spec.scale > 0 ? spec.scale : 1.0) / T;
-    out.push_back({"grazing",
+    out.push_back({PointType::Grazing,
                    fmt::format("event '{}' becomes tangent (the rate of guard '{}' reaches 0)",
                                b.name, spec.name),
                    rate * rate / (rate_scale * rate_scale)});

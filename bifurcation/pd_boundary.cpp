@@ -43,7 +43,7 @@ std::vector<BoundaryPoint> period_doubling_boundary(const MapFamily& family,
       }
       const Branch br = continue_branch(*map, start, options);
       for (const auto& sp : br.special) {
-        const bool smooth = sp.type == "period_doubling";
+        const bool smooth = sp.type == PointType::PeriodDoubling;
         const bool flip = sp.jump == MultiplierJump::AcrossMinusOne;
         if (!smooth && !flip) continue;
         b.found = true;
@@ -157,7 +157,7 @@ PeriodDoublingCurve continue_period_doubling(const MapFamily& family, const Spec
       b.second = p.lambda;
       b.lambda = b.lambda_lo = b.lambda_hi = p.x[n];
       b.found = b.converged = true;
-      b.type = "period_doubling";
+      b.type = PointType::PeriodDoubling;
       base_multiplier(p.lambda, p.x, b);
       res.curve.push_back(b);
       states.push_back(p.x);
@@ -167,7 +167,7 @@ PeriodDoublingCurve continue_period_doubling(const MapFamily& family, const Spec
       b.second = sp.lambda;
       b.lambda = sp.x.size() > n ? sp.x[n] : std::nan("");
       b.type = sp.type;
-      b.note = "the period-doubling curve meets a " + sp.type + " (" + sp.signature_before +
+      b.note = "the period-doubling curve meets a " + std::string(point_type_name(sp.type)) + " (" + sp.signature_before +
                " -> " + sp.signature_after + ")";
       res.curve.push_back(b);
       states.push_back(sp.x.size() > n ? sp.x : Vec(start.x));
@@ -197,7 +197,7 @@ PeriodDoublingCurve continue_period_doubling(const MapFamily& family, const Spec
     const PeriodicOrbit f = find_periodic_orbit(q, states[best], mu, 1, so);
     b.found = f.converged;
     b.converged = f.converged;
-    b.type = "period_doubling";
+    b.type = PointType::PeriodDoubling;
     b.lambda = b.lambda_lo = b.lambda_hi = f.x[n];
     if (f.converged) base_multiplier(mu, f.x, b);
     else b.note = "Newton on the period-doubling system did not converge";

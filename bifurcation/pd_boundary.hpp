@@ -29,7 +29,7 @@ struct BoundaryPoint {
   double lambda = 0;   // e.g. Fr at the period doubling
   double lambda_lo = 0, lambda_hi = 0;
   bool converged = false;
-  std::string type;    // period_doubling or border_collision
+  PointType type = PointType::None;  // PeriodDoubling or BorderCollision; None: not found
   double multiplier = 0;
   std::string note;    // why none was found
 };

@@ -26,6 +26,26 @@ using Mat = Eigen::MatrixXd;
 
 enum class SectionKind { Strobe, Liftoff, Impact };
 
+/// What a special point of a branch is. Decisions compare these; outputs print point_type_name.
+/// Smooth: the multipliers pass the unit circle; non-smooth: an event appears or disappears.
+enum class PointType { None, PeriodDoubling, Fold, BranchPoint, BorderCollision, Grazing };
+
+inline const char* point_type_name(PointType t) {
+  switch (t) {
+    case PointType::None: return "none";
+    case PointType::PeriodDoubling: return "period_doubling";
+    case PointType::Fold: return "fold";
+    case PointType::BranchPoint: return "branch_point";
+    case PointType::BorderCollision: return "border_collision";
+    case PointType::Grazing: return "grazing";
+  }
+  return "none";
+}
+
+inline bool is_smooth(PointType t) {
+  return t == PointType::PeriodDoubling || t == PointType::Fold || t == PointType::BranchPoint;
+}
+
 /// One crossing of a section recorded during a return (for orbit diagrams): the forcing phase
 /// omega t mod 2 pi of the crossing and one value that describes the state there (see the map).
 struct SectionRecord {
@@ -46,7 +66,7 @@ struct MapRequest {
 /// tangency (continuation.hpp). Each is scaled by the map to order 1 and listed in the same
 /// order for every return of one signature.
 struct BoundaryQuantity {
-  std::string kind;   // "grazing" (a guard and its rate both 0) or "border_collision"
+  PointType kind = PointType::BorderCollision;  // Grazing: a guard and its rate both 0
   std::string event;  // what appears or disappears there, e.g. "impact at a gap minimum"
   double value = 0;   // +inf: no such point in this return (e.g. a flight without a gap minimum)
 };
@@ -79,9 +99,9 @@ class PoincareMap {
   /// Method and tolerances, recorded with every result.
   virtual std::string description() const = 0;
   virtual MapStep step(const Vec& x, double lambda, const MapRequest& request) const = 0;
-  /// Name of the non-smooth bifurcation at which the signature changes from a to b.
-  virtual std::string classify_change(const std::string& /*a*/, const std::string& /*b*/) const {
-    return "border_collision";
+  /// The non-smooth bifurcation at which the signature changes from a to b.
+  virtual PointType classify_change(const std::string& /*a*/, const std::string& /*b*/) const {
+    return PointType::BorderCollision;
   }
 };
 

@@ -91,7 +91,7 @@ EventSensitivity trajectory_sensitivity(const HybridSystem& sys, const Trajector
                                         const Mat& d_start, std::size_t last,
                                         const VariationalOptions& options) {
   const auto& ev = traj.events;
-  if (ev.empty() || last >= ev.size() || ev.front().name != "start")
+  if (ev.empty() || last >= ev.size() || ev.front().kind != kStartEvent)
     throw std::invalid_argument("trajectory_sensitivity: no such event in the trajectory");
   if (ev.front().x_before.size() + ev.front().p_before.size() == 0 && d_start.rows() > 1)
     throw std::invalid_argument("trajectory_sensitivity: the trajectory kept no states");
@@ -105,7 +105,7 @@ EventSensitivity trajectory_sensitivity(const HybridSystem& sys, const Trajector
   Vec x = admitted.x, p = admitted.p;
   TimePoint t_prev = s0.t;
   std::size_t i = 1;
-  while (i < ev.size() && ev[i].guard < 0 && ev[i].name != "end" && i <= last) ++i;  // admission
+  while (i < ev.size() && ev[i].guard < 0 && ev[i].kind != kEndEvent && i <= last) ++i;  // admission
   for (; i <= last; ++i) {
     const EventRecord& e = ev[i];
     if (e.continues) continue;

@@ -65,7 +65,7 @@ TEST_CASE("drum frozen map: the period doubling tends to the flat-wall value sqr
   REQUIRE(b[0].found);
   REQUIRE(b[1].found);
   CHECK(b[0].converged);
-  CHECK(b[0].type == "period_doubling");
+  CHECK(b[0].type == PointType::PeriodDoubling);
   CHECK(std::abs(b[0].multiplier + 1) < 1e-6);
   // Linear in a/R near 0: extrapolate.
   const double at_zero = 2 * b[0].lambda - b[1].lambda;
@@ -128,7 +128,7 @@ TEST_CASE("drum frozen map: continued orbits are fixed points, P(x*) = x* to 1e-
   }
   double pd = 0;
   for (const auto& sp : res.special)
-    if (sp.type == "period_doubling" && sp.period == 1) pd = sp.lambda;
+    if (sp.type == PointType::PeriodDoubling && sp.period == 1) pd = sp.lambda;
   REQUIRE(pd > 0);
   for (const auto& c : res.diagram) {
     CAPTURE(c.lambda);
@@ -182,7 +182,7 @@ TEST_CASE("drum frozen map: the two-parameter continuation of the period doublin
   o.lambda_min = 1.5;
   o.lambda_max = 8;
   const Branch br = continue_branch(*map, start, o);
-  const SpecialPoint* pd = testing::first_of(br, "period_doubling");
+  const SpecialPoint* pd = testing::first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   ContinuationOptions c;
   c.param_scale = 0.01;
@@ -218,7 +218,7 @@ TEST_CASE("drum frozen map: the two-cycle period-1 branch ends at a solved borde
   const SpecialPoint* end = testing::branch_end(branch);
   REQUIRE(end != nullptr);
   CHECK(end->converged);
-  CHECK(end->type == "border_collision");
+  CHECK(end->type == PointType::BorderCollision);
   CHECK(end->event.find("N_rest = 0") != std::string::npos);
   CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
   CHECK(std::abs(end->boundary_residual) < 1e-5);  // slope ~4e3 per unit Fr times the bracket

@@ -110,7 +110,7 @@ TEST_CASE("drum frozen map, mu 0.4: the period doubling is confirmed by simulati
   const Branch br = continue_branch(map, start, o);
   const SpecialPoint* pd = nullptr;
   for (const auto& sp : br.special)
-    if (sp.type == "period_doubling") pd = &sp;
+    if (sp.type == PointType::PeriodDoubling) pd = &sp;
   REQUIRE(pd != nullptr);
   // Measured with `vibrocoat bifurcation --mu 0.4` (a/R 0.03, psi* = 0); the orbit relaunches
   // at its impact ("IR"), so friction never acts on it.

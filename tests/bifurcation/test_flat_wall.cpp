@@ -134,12 +134,12 @@ TEST_CASE("flat wall: analytic multipliers and dP/dGamma agree with central diff
 TEST_CASE("flat wall: continuation finds the border collision at sqrt(1 + pi^2) and the period "
           "doubling at sqrt(4 + pi^2), as the explicit phase map does") {
   const Branch br = primary_branch(4.5);
-  const SpecialPoint* bc = first_of(br, "border_collision");
+  const SpecialPoint* bc = first_of(br, PointType::BorderCollision);
   REQUIRE(bc != nullptr);
   CHECK(std::abs(bc->lambda - kGammaWholePeriod) < 1e-8);
   CHECK(bc->signature_before == "F0S");
   CHECK(bc->signature_after == "F0R");
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   CHECK(pd->converged);
   CHECK(std::abs(pd->lambda - kGammaPd) < 1e-8);
@@ -160,7 +160,7 @@ TEST_CASE("flat wall: the period doubling and the end of the period-2 branch fro
           "bracket the period changes of the brute-force orbit diagram") {
   FlatWallMap map;
   const Branch br = primary_branch(4.5);
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   const PeriodicOrbit two = switch_at_period_doubling(map, *pd, 1e-4);
   REQUIRE(two.converged);
@@ -172,7 +172,7 @@ TEST_CASE("flat wall: the period doubling and the end of the period-2 branch fro
   const Branch br2 = continue_branch(map, two, o, 1);
   // Period 2 of two relaunches turns into stick + relaunch (superstable) at a border collision,
   // and ends where its sticking landing reaches the upper window edge (the map jumps there).
-  const SpecialPoint* bc = first_of(br2, "border_collision");
+  const SpecialPoint* bc = first_of(br2, PointType::BorderCollision);
   REQUIRE(bc != nullptr);
   CHECK(bc->signature_before == "F0R|F0R");
   CHECK(bc->signature_after == "F0S|F0R");
@@ -227,7 +227,7 @@ TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where
   const SpecialPoint* end = testing::branch_end(branch);
   REQUIRE(end != nullptr);
   CHECK(end->converged);
-  CHECK(end->type == "grazing");
+  CHECK(end->type == PointType::Grazing);
   CHECK(end->event.find("tangent") != std::string::npos);
   CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
   CHECK(std::abs(end->boundary_residual) < 1e-9);

@@ -36,7 +36,7 @@ TEST_CASE("logistic map: continuation locates the period doubling at r = 3 to 1e
   o.lambda_max = 3.4;
   const Branch br = continue_branch(map, start, o);
   CHECK(br.end_reason == "left the parameter range");
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   CHECK(pd->converged);
   CHECK(std::abs(pd->lambda - 3.0) < 1e-8);
@@ -53,7 +53,7 @@ TEST_CASE("logistic map: branch switching at r = 3 follows period 2 to its doubl
   o.lambda_min = 2.0;
   o.lambda_max = 3.5;
   const Branch br = continue_branch(map, start, o);
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   const PeriodicOrbit two = switch_at_period_doubling(map, *pd, 1e-3);
   REQUIRE(two.converged);
@@ -61,7 +61,7 @@ TEST_CASE("logistic map: branch switching at r = 3 follows period 2 to its doubl
   CHECK(two.lambda > 3.0);  // supercritical: period 2 exists beyond r = 3
   o.direction = two.lambda > pd->lambda ? +1 : -1;
   const Branch br2 = continue_branch(map, two, o, 1);
-  const SpecialPoint* pd2 = first_of(br2, "period_doubling");
+  const SpecialPoint* pd2 = first_of(br2, PointType::PeriodDoubling);
   REQUIRE(pd2 != nullptr);
   CHECK(pd2->converged);
   CHECK(std::abs(pd2->lambda - (1 + std::sqrt(6.0))) < 1e-8);
@@ -83,7 +83,7 @@ TEST_CASE("Henon map: the 2-D Jacobian chain and EigenSolver give the period dou
   o.lambda_min = 0.0;
   o.lambda_max = 0.5;
   const Branch br = continue_branch(map, start, o);
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   CHECK(std::abs(pd->lambda - 3 * (1 - b) * (1 - b) / 4) < 1e-8);
 }
@@ -101,12 +101,12 @@ TEST_CASE("fold map: continuation passes the fold at lambda = 0 and the period d
   o.lambda_max = 1.5;
   const Branch br = continue_branch(map, start, o);
   CHECK(br.end_reason == "left the parameter range");
-  const SpecialPoint* fold = first_of(br, "fold");
+  const SpecialPoint* fold = first_of(br, PointType::Fold);
   REQUIRE(fold != nullptr);
   CHECK(fold->converged);
   CHECK(std::abs(fold->lambda) < 1e-8);
   CHECK(std::abs(fold->x[0]) < 1e-4);
-  const SpecialPoint* pd = first_of(br, "period_doubling");
+  const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
   REQUIRE(pd != nullptr);
   CHECK(std::abs(pd->lambda - 1.0) < 1e-8);
   // The branch came back on x = +sqrt(lambda) and went on past the period doubling.
@@ -149,7 +149,7 @@ TEST_CASE("logistic map: repeated branch switching follows the cascade to r = 3.
   for (int level = 0; level < 4; ++level) {
     REQUIRE(orbit.converged);
     const Branch br = continue_branch(map, orbit, o, level);
-    const SpecialPoint* pd = first_of(br, "period_doubling");
+    const SpecialPoint* pd = first_of(br, PointType::PeriodDoubling);
     REQUIRE(pd != nullptr);
     CHECK(pd->converged);
     r.push_back(pd->lambda);

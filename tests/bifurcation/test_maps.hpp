@@ -76,7 +76,7 @@ class HenonMap final : public PoincareMap {
 };
 
 /// The first special point of a type on a branch (nullptr: none).
-inline const SpecialPoint* first_of(const Branch& br, const std::string& type) {
+inline const SpecialPoint* first_of(const Branch& br, PointType type) {
   for (const auto& sp : br.special)
     if (sp.type == type) return &sp;
   return nullptr;

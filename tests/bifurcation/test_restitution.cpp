@@ -47,7 +47,7 @@ TEST_CASE("drum impact map: the period-1 bouncing orbit doubles at the flat-wall
     const Branch br = continue_branch(map, start, o);
     const SpecialPoint* found = nullptr;
     for (const auto& sp : br.special)
-      if (sp.type == "period_doubling") found = &sp;
+      if (sp.type == PointType::PeriodDoubling) found = &sp;
     REQUIRE(found != nullptr);
     // The drum's curvature and the rotation of gravity move it by O(a/R) = 1e-4 (relative).
     CHECK_NEAR(found->lambda, pd, 1e-3, 0.0);
