@@ -70,6 +70,7 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
   od.period_tol = o.period_tol;
   od.max_period = o.max_period;
   od.threads = o.threads;
+  od.stop_requested = o.stop_requested;
   res.diagram = orbit_diagram(factory, od);
   res.diagram_seconds = seconds_since(t0);
 

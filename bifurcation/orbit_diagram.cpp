@@ -53,6 +53,11 @@ std::vector<OrbitColumn> orbit_diagram(const MapFactory& factory,
         col.error = factory_error;
         continue;
       }
+      if (o.stop_requested && o.stop_requested()) {
+        col.period = -1;
+        col.error = "stopped";
+        continue;
+      }
       try {
         Vec x = o.x0;
         const MapRequest plain{};

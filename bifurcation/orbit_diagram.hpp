@@ -4,6 +4,7 @@
 /// |P^p(x_n) - x_n| <= period_tol for every recorded n; 0: none found). The grid is shared among
 /// OpenMP threads (dynamic schedule), each with its own map instance from the factory.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct OrbitDiagramOptions {
   double period_tol = 1e-7;
   int max_period = 32;
   int threads = 0;        // 0: all available
+  // Polled before each column (from every thread): once true, the remaining columns are skipped
+  // (period -1, error "stopped") so that a caller can stop within one column's time.
+  std::function<bool()> stop_requested;
 };
 
 struct OrbitColumn {
