@@ -175,6 +175,7 @@ void add_shape_outputs(JsonObject& j, const DemConfig& cfg, const dem::RunSummar
       .add("listed_pairs", static_cast<long>(st.listed))
       .add("bounding_sphere_overlaps", static_cast<long>(st.bounding))
       .add("cap_sphere_survivors", static_cast<long>(st.cap))
+      .add("separating_axis_rejections", static_cast<long>(st.separated))
       .add("fine_checks", static_cast<long>(st.fine))
       .add("contacts", static_cast<long>(st.contacts))
       .add("fine_fraction_of_bounding", fine_share);

@@ -1,14 +1,28 @@
 // dem_lite throughput on the article's scene (800 tablets, dt 2e-6 s, 96-plate or cylinder wall):
 // particle-steps per second at 1 and 2 threads, spheres and biconvex tablets (with and without the
 // cap-sphere stage) in one run. The bed is settled once per shape (0.3 s) and each benchmark
-// restores that state and steps the vibrating drum (Fr 3, a/R 0.03). Biconvex counters: pairs
+// restores that state (0.002 s into the vibration, as `vibrocoat dem --t-end 0.002 --skip 0`
+// writes it) and steps the vibrating drum (Fr 3, a/R 0.03). Biconvex counters: pairs
 // per step at each detection stage and the wall time per fine check (an upper bound: all the
-// step's time divided by its fine checks).
-//   build/<preset>/bench/bench_dem --benchmark_counters_tabular=true
+// step's time divided by its fine checks). BM_biconvex_detection_stages times each detection
+// stage on the settled bed's listed pairs (cost per check and share of the detection time).
+// Settling a biconvex bed takes minutes: with VIBROCOAT_BENCH_CACHE=DIR the settled states are
+// kept in DIR (settled_<shape>_<wall>.bin, the checkpoint format) and reused by later runs.
+//   VIBROCOAT_BENCH_CACHE=out/bench_cache build/<preset>/bench/bench_dem --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "dem_lite/biconvex_contact.hpp"
+#include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/simulation.hpp"
 
 namespace {
@@ -31,13 +45,30 @@ DemConfig scene(WallKind wall, TabletShape shape = TabletShape::Sphere, bool cap
 const std::string& settled(WallKind wall, TabletShape shape, bool cap) {
   static std::string cache[2][2][2];
   std::string& s = cache[wall == WallKind::Plates][shape == TabletShape::Biconvex][cap];
-  if (s.empty()) {
-    DemConfig c = scene(wall, shape, cap);
-    c.threads = 1;
-    Simulation sim(c);
-    sim.start();
-    sim.advance(sim.world().settle_steps() + 5000);  // settled, then vibrating for 0.01 s
-    s = sim.checkpoint();
+  if (!s.empty()) return s;
+  DemConfig c = scene(wall, shape, cap);
+  c.threads = 1;
+  Simulation sim(c);
+  std::filesystem::path file;
+  if (const char* dir = std::getenv("VIBROCOAT_BENCH_CACHE")) {
+    file = std::filesystem::path(dir) / (std::string("settled_") +
+                                         (shape == TabletShape::Biconvex ? "biconvex" : "sphere") +
+                                         (wall == WallKind::Plates ? "_plates" : "_cylinder") + ".bin");
+    std::ifstream in(file, std::ios::binary);
+    if (in) {
+      std::stringstream buf;
+      buf << in.rdbuf();
+      s = buf.str();
+      sim.restore(s);  // throws on a stale cache (other version or parameters): delete DIR
+      return s;
+    }
+  }
+  sim.start();
+  sim.advance(sim.world().settle_steps() + 1000);  // settled, then vibrating for 0.002 s
+  s = sim.checkpoint();
+  if (!file.empty()) {
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream(file, std::ios::binary) << s;
   }
   return s;
 }
@@ -50,7 +81,10 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
   const std::string& start = settled(wall, shape, true);
   Simulation sim(c);
   sim.restore(start);
-  const int steps = 2000;
+  // One iteration = one vibration period: the work per step changes with the bed's phase (in
+  // flight it has few contacts, on impact many).
+  const double omega = std::sqrt(c.Fr * c.g / c.amplitude());
+  const int steps = static_cast<int>(std::lround(2.0 * std::numbers::pi / omega / c.dt));
   const auto before = sim.world().stage_counts();
   for (auto _ : state) {
     sim.advance(steps);
@@ -67,6 +101,8 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
     const auto after = sim.world().stage_counts();
     const double n_steps = static_cast<double>(state.iterations()) * steps;
     state.counters["bounding_per_step"] = double(after.bounding - before.bounding) / n_steps;
+    state.counters["cap_per_step"] = double(after.cap - before.cap) / n_steps;
+    state.counters["separated_per_step"] = double(after.separated - before.separated) / n_steps;
     state.counters["fine_per_step"] = double(after.fine - before.fine) / n_steps;
     state.counters["contacts_per_step"] = double(after.contacts - before.contacts) / n_steps;
     state.counters["s_per_fine_check"] = benchmark::Counter(
@@ -83,11 +119,93 @@ void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
   run(s, WallKind::Cylinder, TabletShape::Biconvex, false);
 }
 
+/// The settled biconvex bed's listed pairs (16 states over one vibration period) through the
+/// detection stages, each stage timed on its own over the pairs the previous one passed: bounding spheres, cap spheres, the separating axes
+/// (the pair's stored last normal, then the centre line), fine detection. Counters: ns per check
+/// and share of the detection time per stage, fractions passed.
+void BM_biconvex_detection_stages(benchmark::State& state) {
+  using namespace vibrocoat::dem;
+  DemConfig c = scene(WallKind::Cylinder, TabletShape::Biconvex, true);
+  c.threads = 1;
+  Simulation sim(c);
+  sim.restore(settled(WallKind::Cylinder, TabletShape::Biconvex, true));
+  const World& w = sim.world();
+  const auto& p = w.particles();
+  const BiconvexGeometry& g = w.tablet();
+  struct PairPoses { Pose a, b; Vec3 axis; };
+  std::vector<PairPoses> listed;
+  // The listed pairs of 16 states spread over one vibration period (the phases differ a lot).
+  const double omega = std::sqrt(c.Fr * c.g / c.amplitude());
+  const int period = static_cast<int>(std::lround(2.0 * std::numbers::pi / omega / c.dt));
+  for (int snap = 0; snap < 16; ++snap) {
+    sim.advance(period / 16);
+    const auto& off = w.neighbors().offsets();
+    const auto& nbr = w.neighbors().partners();
+    const auto& hist = w.neighbors().history();
+    for (int i = 0; i < w.size(); ++i)
+      for (int k = off[i]; k < off[i + 1]; ++k) {
+        const int j = nbr[k];
+        const Vec3 xi{p.x[i], p.y[i], p.z[i]};
+        const Vec3 d{p.x[j] - xi.x, p.y[j] - xi.y, periodic_delta(p.z[j] - xi.z, c.length)};
+        listed.push_back({{xi, w.orientation(i)}, {xi + d, w.orientation(j)}, hist[k].axis});
+      }
+  }
+  const double touch2 = 4.0 * g.bounding_radius() * g.bounding_radius();
+  std::vector<PairPoses> bounding, cap, fine;
+  for (const auto& q : listed)
+    if (dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2) bounding.push_back(q);
+  for (const auto& q : bounding)
+    if (biconvex_pair_filter(g, q.a, q.b, true) == FilterStage::Fine) cap.push_back(q);
+  for (const auto& q : cap) {
+    const Vec3 d = q.b.x - q.a.x;
+    if (!((dot(q.axis, q.axis) > 0 && biconvex_separated_along(g, q.a, q.b, q.axis)) ||
+          biconvex_separated_along(g, q.a, q.b, (1.0 / norm(d)) * d)))
+      fine.push_back(q);
+  }
+  using clock = std::chrono::steady_clock;
+  double t[4] = {0, 0, 0, 0};
+  long sink = 0;
+  for (auto _ : state) {
+    auto t0 = clock::now();
+    for (const auto& q : listed) sink += dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2;
+    auto t1 = clock::now();
+    for (const auto& q : bounding) sink += biconvex_pair_filter(g, q.a, q.b, true) == FilterStage::Fine;
+    auto t2 = clock::now();
+    for (const auto& q : cap) {
+      const Vec3 d = q.b.x - q.a.x;
+      sink += (dot(q.axis, q.axis) > 0 && biconvex_separated_along(g, q.a, q.b, q.axis)) ||
+              biconvex_separated_along(g, q.a, q.b, (1.0 / norm(d)) * d);
+    }
+    auto t3 = clock::now();
+    for (const auto& q : fine) sink += biconvex_pair(g, q.a, q.b).overlap > 0;
+    auto t4 = clock::now();
+    const std::chrono::duration<double> d0 = t1 - t0, d1 = t2 - t1, d2 = t3 - t2, d3 = t4 - t3;
+    t[0] += d0.count(); t[1] += d1.count(); t[2] += d2.count(); t[3] += d3.count();
+  }
+  benchmark::DoNotOptimize(sink);
+  const double it = static_cast<double>(state.iterations()), total = t[0] + t[1] + t[2] + t[3];
+  const std::size_t sizes[4] = {listed.size(), bounding.size(), cap.size(), fine.size()};
+  const char* names[4] = {"bounding", "cap", "sep_axis", "fine"};
+  for (int s = 0; s < 4; ++s) {
+    state.counters[std::string("ns_per_") + names[s]] = 1e9 * t[s] / (it * double(sizes[s]));
+    state.counters[std::string("share_") + names[s]] = t[s] / total;
+  }
+  long touching = 0;
+  for (const auto& q : fine) touching += biconvex_pair(g, q.a, q.b).overlap > 0;
+  state.counters["listed_per_state"] = double(listed.size()) / 16.0;
+  state.counters["bounding_of_listed"] = double(bounding.size()) / double(listed.size());
+  state.counters["cap_of_bounding"] = double(cap.size()) / double(bounding.size());
+  state.counters["fine_of_cap"] = double(fine.size()) / double(cap.size());
+  state.counters["touching_of_fine"] = double(touching) / double(fine.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_biconvex_detection_stages)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_dem_800_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_dem_800_plates96)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_dem_800_biconvex_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_dem_800_biconvex_cylinder_no_cap_stage)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+// One period of the biconvex bed takes tens of seconds: one iteration each.
+BENCHMARK(BM_dem_800_biconvex_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_dem_800_biconvex_cylinder_no_cap_stage)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 BENCHMARK_MAIN();

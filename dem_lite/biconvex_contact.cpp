@@ -446,6 +446,12 @@ ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Po
   return cg;
 }
 
+bool biconvex_separated_along(const BiconvexGeometry& g, const Pose& a, const Pose& b,
+                              const Vec3& n) {
+  const Shape s(g);
+  return s.phi(dot(n, body_z(a.q))) + s.phi(dot(n, body_z(b.q))) <= dot(n, b.x - a.x);
+}
+
 ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
                                const Vec3& up) {
   const Shape s(g);

@@ -77,6 +77,14 @@ struct ContactGeometry {
 
 /// Tablet A against tablet B (same geometry).
 ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b);
+/// Separating-axis test along the unit direction n (from A toward B): true when the tablets'
+/// extents along n do not overlap, f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A) <= 0 (phi
+/// the support function). The overlap biconvex_pair returns is min over n of f, so this is true
+/// only for a pair that is separated (or just touching, overlap 0): an exact certificate that
+/// needs no search, for the World to try the last step's normal and the centre line before the
+/// fine detection (most pairs the filters pass are not in contact).
+bool biconvex_separated_along(const BiconvexGeometry& g, const Pose& a, const Pose& b,
+                              const Vec3& n);
 /// Tablet against the plane through `origin` with unit `up` normal, the solid on the -up side.
 ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
                                const Vec3& up);

@@ -32,7 +32,8 @@ struct BiconvexGeometry {
   double cap_centre_offset() const { return cap_radius() - half_thickness(); }
   /// Radius of the smallest sphere about the centroid that holds the tablet (the rim's distance).
   double bounding_radius() const {
-    return std::max(std::hypot(band_radius(), band_half_thickness()), half_thickness());
+    const double rb = band_radius(), hb = band_half_thickness();
+    return std::max(std::sqrt(rb * rb + hb * hb), half_thickness());  // not hypot: a hot path
   }
   /// V = pi r_b^2 (2 h_b) + 2 pi h_c^2 (3 R_c - h_c) / 3.
   double volume() const {

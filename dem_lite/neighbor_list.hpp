@@ -12,9 +12,12 @@
 
 namespace vibrocoat::dem {
 
-/// Per-pair contact memory: the tangential spring (inertial frame, m).
+/// Per-pair contact memory: the tangential spring (inertial frame, m) and, for biconvex
+/// tablets, the last normal the fine detection returned (zero: none yet), tried first as a
+/// separating axis at the next step (temporal coherence; it never changes a result).
 struct PairHistory {
   Vec3 spring;
+  Vec3 axis;
 };
 
 struct NeighborBox {

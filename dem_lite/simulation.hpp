@@ -14,8 +14,8 @@ namespace vibrocoat::dem {
 
 /// Checkpoint format version; a checkpoint of another version is refused. 2: orientations,
 /// angular momenta, stage counts; the payload sits in a checksummed container
-/// (dem_lite/checkpoint_container.hpp).
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+/// (dem_lite/checkpoint_container.hpp). 3: each pair's last normal, the separating-axis count.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct RunSummary {
   double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;

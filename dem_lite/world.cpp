@@ -405,7 +405,7 @@ void World::forces_in_region(std::int64_t step) {
   if (t == 0) live_threads_ = omp_get_num_threads();
   double vmax = thread_vmax_[t];
   long contacts = 0;
-  std::array<long long, 5> stages{};  // listed, bounding, cap, fine, contacts
+  std::array<long long, 6> stages{};  // listed, bounding, cap, separated, fine, contacts
 #pragma omp for schedule(static)
   for (int i = 0; i < n; ++i) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
@@ -451,13 +451,24 @@ void World::forces_in_region(std::int64_t step) {
         continue;
       }
       ++stages[2];
-      ++stages[3];
-      const ContactGeometry cg = biconvex_pair(geo, a, b);
-      if (!(cg.overlap > 0)) {
+      // Separating axes first: the last step's normal (a separated pair stays separated along
+      // it while it moves little), then the centre line (a new pair's usual gap).
+      Vec3& axis = hist[k].axis;
+      const Vec3 centre_line = (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz};
+      if ((dot(axis, axis) > 0 && biconvex_separated_along(geo, a, b, axis)) ||
+          biconvex_separated_along(geo, a, b, centre_line)) {
+        ++stages[3];
         no_contact();
         continue;
       }
       ++stages[4];
+      const ContactGeometry cg = biconvex_pair(geo, a, b);
+      axis = cg.normal;
+      if (!(cg.overlap > 0)) {
+        no_contact();
+        continue;
+      }
+      ++stages[5];
       const Vec3 nrm = -cg.normal;  // toward i
       const Vec3 ri = cg.point - a.x, rj = cg.point - b.x;
       const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
@@ -556,7 +567,7 @@ void World::forces_in_region(std::int64_t step) {
   thread_vmax_[t] = vmax;
   thread_contacts_[t] = contacts;
   auto& acc = thread_stages_[t];  // cumulative per thread (a thread's pairs are fixed by i)
-  for (int c = 0; c < 5; ++c) acc[c] += stages[c];
+  for (int c = 0; c < 6; ++c) acc[c] += stages[c];
 }
 
 double World::max_impact_speed() const {
@@ -577,8 +588,9 @@ StageCounts World::stage_counts() const {
     s.listed += a[0];
     s.bounding += a[1];
     s.cap += a[2];
-    s.fine += a[3];
-    s.contacts += a[4];
+    s.separated += a[3];
+    s.fine += a[4];
+    s.contacts += a[5];
   }
   return s;
 }
@@ -654,7 +666,8 @@ void World::save(std::string& out) const {
   bin::put_vec(out, nbl_.history());
   bin::put(out, nbl_.builds());
   const StageCounts s = stage_counts();
-  for (long long c : {s.listed, s.bounding, s.cap, s.fine, s.contacts}) bin::put(out, c);
+  for (long long c : {s.listed, s.bounding, s.cap, s.separated, s.fine, s.contacts})
+    bin::put(out, c);
 }
 
 void World::load(const std::string& in, size_t& pos) {
@@ -673,7 +686,7 @@ void World::load(const std::string& in, size_t& pos) {
   const long builds = bin::get<long>(in, pos);
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
   thread_stages_.assign(threads_, {});
-  for (int c = 0; c < 5; ++c) thread_stages_[0][c] = bin::get<long long>(in, pos);
+  for (int c = 0; c < 6; ++c) thread_stages_[0][c] = bin::get<long long>(in, pos);
   index_pairs();  // the reverse index and pair slots follow from the restored list
 }
 

@@ -6,8 +6,9 @@
 /// Biconvex tablets (cfg.shape): orientation q (qw, qx, qy, qz; body -> world) and world-frame
 /// angular momentum L (lx, ly, lz), integrated by the symmetric-top splitting of rigid_body.hpp;
 /// wx, wy, wz hold the angular velocity derived from them. Contacts: the neighbour list on the
-/// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then the fine
-/// detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
+/// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then two
+/// separating-axis tests (the pair's last normal, the centre line: biconvex_separated_along),
+/// then the fine detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
 /// 1 / R* = 1 / r_a + 1 / r_b from the features' radii of curvature (cap R_c, band and rim r_b,
 /// plane infinite, drum -R), with k_n = 4/3 E* sqrt(R*), k_t = 8 G* sqrt(R* delta) and the
 /// Kuwabara-Kono constant rescaled from the calibrated reference law, c_n ~ R*^(3/10): the
@@ -62,7 +63,8 @@ struct StageCounts {
   long long listed = 0;     // pairs in the neighbour list (checked against the bounding spheres)
   long long bounding = 0;   // bounding spheres overlap
   long long cap = 0;        // ... and the cap-sphere stage passes them (= bounding when off)
-  long long fine = 0;       // fine checks run (= cap)
+  long long separated = 0;  // ... of which a separating axis (last normal, centre line) rejects
+  long long fine = 0;       // fine checks run (= cap - separated)
   long long contacts = 0;   // fine overlap > 0
 };
 
@@ -143,7 +145,7 @@ class World {
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
-  std::vector<std::array<long long, 5>> thread_stages_;  // cumulative StageCounts per thread
+  std::vector<std::array<long long, 6>> thread_stages_;  // cumulative StageCounts per thread
   std::vector<double> thread_vmax_;
   std::vector<long> thread_contacts_;
   std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2

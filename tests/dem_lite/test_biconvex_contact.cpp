@@ -387,6 +387,36 @@ TEST_CASE("separated pairs: overlap is negative and no less than minus the dista
   }
 }
 
+TEST_CASE("separating-axis test: false along every direction for pairs the oracle finds in contact, true along the oracle's normal for separated pairs") {
+  // The oracle's depth is min over n of f(n): positive means no direction separates, negative
+  // means its minimiser does (by its margin |ref|, far above rounding for gaps >= 1e-8 m).
+  Oracle o(kTableI);
+  std::mt19937_64 rng(314);
+  std::uniform_real_distribution<double> ur(0.0, 1.0);
+  int touching = 0, separated = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose a{{0.001, -0.002, 0.0005}, random_quat(rng)};
+    const double target = (i % 2 ? 1.0 : -1.0) * std::pow(10.0, -8.0 + 4.0 * ur(rng));
+    const Pose b = place(kTableI, a, random_quat(rng), random_unit(rng), target);
+    const auto [ref, ref_n] = o.solve(a, b);
+    if (ref > 0) {
+      ++touching;
+      const Vec3 d = b.x - a.x;
+      CHECK_FALSE(biconvex_separated_along(kTableI, a, b, (1.0 / norm(d)) * d));
+      CHECK_FALSE(biconvex_separated_along(kTableI, a, b, ref_n));
+      CHECK_FALSE(biconvex_separated_along(kTableI, a, b, biconvex_pair(kTableI, a, b).normal));
+      for (int k = 0; k < 50; ++k) CHECK_FALSE(biconvex_separated_along(kTableI, a, b, random_unit(rng)));
+    } else {
+      ++separated;
+      CHECK(biconvex_separated_along(kTableI, a, b, ref_n));
+      // The fine detection's normal of a separated pair separates too (its gap is negative).
+      CHECK(biconvex_separated_along(kTableI, a, b, biconvex_pair(kTableI, a, b).normal));
+    }
+  }
+  CHECK(touching > 100);
+  CHECK(separated > 100);
+}
+
 TEST_CASE("enhanced intermediate filter never rejects a pair or wall contact that the fine detection finds in contact") {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ur(-1.0, 1.0), u01(0.0, 1.0);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/vtk.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
@@ -258,9 +259,50 @@ TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with 
   const StageCounts a = with.world().stage_counts(), b = without.world().stage_counts();
   CHECK(a.contacts == b.contacts);
   CHECK(a.contacts > 0);
-  CHECK(b.fine == b.bounding);
-  CHECK(a.fine < b.fine);
+  CHECK(b.cap == b.bounding);
+  CHECK(a.cap < b.cap);
+  CHECK(a.fine == a.cap - a.separated);
   MESSAGE("fine checks with / without the cap stage: " << a.fine << " / " << b.fine);
+}
+
+TEST_CASE("in a settling then vibrating bed every pair the separating axes reject (last normal, centre line) has fine overlap <= 0") {
+  // The World skips the fine check of such pairs; this is what keeps the skip exact: checked
+  // against the fine detection itself on every listed pair of a vibrating bed, step after step.
+  DemConfig cfg = biconvex(small_config(60));
+  cfg.Fr = 4;
+  cfg.settle = 0.05;
+  cfg.t_end = 0.01;
+  Simulation sim(cfg);
+  sim.start();
+  sim.advance(sim.world().settle_steps() - 10000);  // the tablets have landed
+  const World& w = sim.world();
+  const BiconvexGeometry& g = w.tablet();
+  long rejected = 0, contacts = 0;
+  for (int step = 0; step < 200; ++step) {  // the last 0.02 s at rest, then 0.01 s vibrating
+    sim.advance(75);
+    const auto& p = w.particles();
+    const auto& off = w.neighbors().offsets();
+    const auto& nbr = w.neighbors().partners();
+    const auto& hist = w.neighbors().history();
+    for (int i = 0; i < w.size(); ++i)
+      for (int k = off[i]; k < off[i + 1]; ++k) {
+        const int j = nbr[k];
+        const Pose a{{p.x[i], p.y[i], p.z[i]}, w.orientation(i)};
+        const Vec3 d{p.x[j] - p.x[i], p.y[j] - p.y[i], periodic_delta(p.z[j] - p.z[i], cfg.length)};
+        const Pose b{a.x + d, w.orientation(j)};
+        const Vec3 axis = hist[k].axis;
+        const double overlap = biconvex_pair(g, a, b).overlap;
+        contacts += overlap > 0;
+        if ((dot(axis, axis) > 0 && biconvex_separated_along(g, a, b, axis)) ||
+            biconvex_separated_along(g, a, b, (1.0 / norm(d)) * d)) {
+          ++rejected;
+          CHECK(overlap <= 0);
+        }
+      }
+  }
+  MESSAGE("pair-states rejected by a separating axis: " << rejected << ", in contact: " << contacts);
+  CHECK(rejected > 1000);
+  CHECK(contacts > 100);
 }
 
 TEST_CASE("biconvex checkpoint then resume equals the uninterrupted run bit for bit") {
