@@ -132,6 +132,7 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   const World& w = sim.world();
   const auto& p = w.particles();
   const BiconvexGeometry& g = w.tablet();
+  const TabletConstants tc(g);
   struct PairPoses { Pose a, b; Vec3 axis; };
   std::vector<PairPoses> listed;
   // The listed pairs of 16 states spread over one vibration period (the phases differ a lot).
@@ -150,16 +151,16 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
         listed.push_back({{xi, w.orientation(i)}, {xi + d, w.orientation(j)}, hist[k].axis});
       }
   }
-  const double touch2 = 4.0 * g.bounding_radius() * g.bounding_radius();
+  const double touch2 = 4.0 * tc.bounding * tc.bounding;
   std::vector<PairPoses> bounding, cap, fine;
   for (const auto& q : listed)
     if (dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2) bounding.push_back(q);
   for (const auto& q : bounding)
-    if (biconvex_pair_filter(g, q.a, q.b, true) == FilterStage::Fine) cap.push_back(q);
+    if (biconvex_pair_filter(tc, q.a, q.b, true) == FilterStage::Fine) cap.push_back(q);
   for (const auto& q : cap) {
     const Vec3 d = q.b.x - q.a.x;
-    if (!((dot(q.axis, q.axis) > 0 && biconvex_separated_along(g, q.a, q.b, q.axis)) ||
-          biconvex_separated_along(g, q.a, q.b, (1.0 / norm(d)) * d)))
+    if (!((dot(q.axis, q.axis) > 0 && biconvex_separated_along(tc, q.a, q.b, q.axis)) ||
+          biconvex_separated_along(tc, q.a, q.b, (1.0 / norm(d)) * d)))
       fine.push_back(q);
   }
   using clock = std::chrono::steady_clock;
@@ -169,12 +170,12 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
     auto t0 = clock::now();
     for (const auto& q : listed) sink += dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2;
     auto t1 = clock::now();
-    for (const auto& q : bounding) sink += biconvex_pair_filter(g, q.a, q.b, true) == FilterStage::Fine;
+    for (const auto& q : bounding) sink += biconvex_pair_filter(tc, q.a, q.b, true) == FilterStage::Fine;
     auto t2 = clock::now();
     for (const auto& q : cap) {
       const Vec3 d = q.b.x - q.a.x;
-      sink += (dot(q.axis, q.axis) > 0 && biconvex_separated_along(g, q.a, q.b, q.axis)) ||
-              biconvex_separated_along(g, q.a, q.b, (1.0 / norm(d)) * d);
+      sink += (dot(q.axis, q.axis) > 0 && biconvex_separated_along(tc, q.a, q.b, q.axis)) ||
+              biconvex_separated_along(tc, q.a, q.b, (1.0 / norm(d)) * d);
     }
     auto t3 = clock::now();
     for (const auto& q : fine) sink += biconvex_pair(g, q.a, q.b).overlap > 0;

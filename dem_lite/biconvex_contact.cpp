@@ -40,19 +40,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBandCos = 1e-12;
 constexpr double kSlack = 1e-9;
 
-struct Shape {
-  double rb, hb, rc, d, cos_alpha;
-  double rim_min;  // min of phi over the rim region: phi(cos(alpha)) = R_c - d cos(alpha)
-  explicit Shape(const BiconvexGeometry& g)
-      : rb(g.band_radius()), hb(g.band_half_thickness()), rc(g.cap_radius()),
-        d(g.cap_centre_offset()), cos_alpha(std::sqrt(1.0 - (rb / rc) * (rb / rc))),
-        rim_min(std::min(rb, rc - d * cos_alpha)) {}
-  double phi(double c) const {
-    const double ac = std::abs(c);
-    if (ac >= cos_alpha) return rc - d * ac;
-    return rb * std::sqrt(std::max(0.0, 1.0 - c * c)) + hb * ac;
-  }
-};
+using Shape = TabletConstants;
 
 Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
 double sgn(double v) { return v < 0 ? -1.0 : 1.0; }
@@ -437,19 +425,13 @@ ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Po
   // tablet: search only those arcs of the rims, then certify the penetration by the contact
   // point lying in both tablets. Without the certificate (a separation only a rim search can
   // see, or a marginal case) search the whole rims.
-  rim_searches(p, g.bounding_radius(), p.best + kSlack);
+  rim_searches(p, s.bounding, p.best + kSlack);
   ContactGeometry cg = finish_pair(p);
   if (cg.overlap > 0 && !(inside(s, p.xa, p.a, cg.point) && inside(s, p.xb, p.b, cg.point))) {
-    rim_searches(p, g.bounding_radius(), kInf);
+    rim_searches(p, s.bounding, kInf);
     cg = finish_pair(p);
   }
   return cg;
-}
-
-bool biconvex_separated_along(const BiconvexGeometry& g, const Pose& a, const Pose& b,
-                              const Vec3& n) {
-  const Shape s(g);
-  return s.phi(dot(n, body_z(a.q))) + s.phi(dot(n, body_z(b.q))) <= dot(n, b.x - a.x);
 }
 
 ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,

@@ -44,6 +44,8 @@
 /// axis (caps closed form, rims by Newton); this is the minimum translation distance while the
 /// overlap is small against the tablet's curvature relative to the drum's (always so in a DEM).
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "dem_lite/biconvex_geometry.hpp"
@@ -75,6 +77,25 @@ struct ContactGeometry {
   std::string feature() const { return feature_name(feature_a) + "-" + feature_name(feature_b); }
 };
 
+/// The constants of a tablet's support function and filters, computed once from the geometry
+/// (hot loops pass this; a BiconvexGeometry converts to it). Support function along a unit n
+/// with c = n . axis: phi(c) = R_c - d |c| on a cap (|c| >= cos(alpha), sin(alpha) = r_b / R_c),
+/// else r_b sqrt(1 - c^2) + h_b |c| (rim; the band at c = 0).
+struct TabletConstants {
+  double rb, hb, rc, d, cos_alpha;
+  double rim_min;   // min of phi over the rim region: min(r_b, R_c - d cos(alpha))
+  double bounding;  // bounding-sphere radius
+  TabletConstants(const BiconvexGeometry& g)  // NOLINT: implicit on purpose
+      : rb(g.band_radius()), hb(g.band_half_thickness()), rc(g.cap_radius()),
+        d(g.cap_centre_offset()), cos_alpha(std::sqrt(1.0 - (rb / rc) * (rb / rc))),
+        rim_min(std::min(rb, rc - d * cos_alpha)), bounding(g.bounding_radius()) {}
+  double phi(double c) const {
+    const double ac = std::abs(c);
+    if (ac >= cos_alpha) return rc - d * ac;
+    return rb * std::sqrt(std::max(0.0, 1.0 - c * c)) + hb * ac;
+  }
+};
+
 /// Tablet A against tablet B (same geometry).
 ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b);
 /// Separating-axis test along the unit direction n (from A toward B): true when the tablets'
@@ -82,9 +103,16 @@ ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Po
 /// the support function). The overlap biconvex_pair returns is min over n of f, so this is true
 /// only for a pair that is separated (or just touching, overlap 0): an exact certificate that
 /// needs no search, for the World to try the last step's normal and the centre line before the
-/// fine detection (most pairs the filters pass are not in contact).
-bool biconvex_separated_along(const BiconvexGeometry& g, const Pose& a, const Pose& b,
-                              const Vec3& n);
+/// fine detection (most pairs the filters pass are not in contact). The first form takes the
+/// centroids and unit axes (the World keeps each tablet's axis per step).
+inline bool biconvex_separated_along(const TabletConstants& t, const Vec3& xa, const Vec3& axis_a,
+                                     const Vec3& xb, const Vec3& axis_b, const Vec3& n) {
+  return t.phi(dot(n, axis_a)) + t.phi(dot(n, axis_b)) <= dot(n, xb - xa);
+}
+inline bool biconvex_separated_along(const TabletConstants& t, const Pose& a, const Pose& b,
+                                     const Vec3& n) {
+  return biconvex_separated_along(t, a.x, body_z(a.q), b.x, body_z(b.q), n);
+}
 /// Tablet against the plane through `origin` with unit `up` normal, the solid on the -up side.
 ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
                                const Vec3& up);

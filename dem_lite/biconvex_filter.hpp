@@ -21,9 +21,12 @@ enum class FilterStage { BoundingSphere, CapSpheres, Fine };
 struct CapCentres {
   Vec3 upper, lower;
 };
-inline CapCentres cap_centres(const BiconvexGeometry& g, const Pose& p) {
-  const Vec3 dz = g.cap_centre_offset() * body_z(p.q);
-  return {p.x - dz, p.x + dz};
+inline CapCentres cap_centres(const TabletConstants& t, const Vec3& x, const Vec3& axis) {
+  const Vec3 dz = t.d * axis;
+  return {x - dz, x + dz};
+}
+inline CapCentres cap_centres(const TabletConstants& t, const Pose& p) {
+  return cap_centres(t, p.x, body_z(p.q));
 }
 
 namespace detail {
@@ -34,37 +37,42 @@ inline bool spheres_meet(const Vec3& c1, double r1, const Vec3& c2, double r2) {
 }
 }  // namespace detail
 
-/// Tablet-tablet filter; with `cap_stage` false only the bounding spheres are checked (the
-/// article's baseline, Kodam et al.).
-inline FilterStage biconvex_pair_filter(const BiconvexGeometry& g, const Pose& a, const Pose& b,
+/// Tablet-tablet filter on the centroids and unit axes; with `cap_stage` false only the bounding
+/// spheres are checked (the article's baseline, Kodam et al.).
+inline FilterStage biconvex_pair_filter(const TabletConstants& t, const Vec3& xa,
+                                        const Vec3& axis_a, const Vec3& xb, const Vec3& axis_b,
                                         bool cap_stage = true) {
-  const double rb = g.bounding_radius(), rc = g.cap_radius();
-  if (!detail::spheres_meet(a.x, rb, b.x, rb)) return FilterStage::BoundingSphere;
+  const double rb = t.bounding, rc = t.rc;
+  if (!detail::spheres_meet(xa, rb, xb, rb)) return FilterStage::BoundingSphere;
   if (!cap_stage) return FilterStage::Fine;
-  const CapCentres ca = cap_centres(g, a), cb = cap_centres(g, b);
+  const CapCentres ca = cap_centres(t, xa, axis_a), cb = cap_centres(t, xb, axis_b);
   using detail::spheres_meet;
-  const bool all = spheres_meet(a.x, rb, cb.upper, rc) && spheres_meet(a.x, rb, cb.lower, rc) &&
-                   spheres_meet(ca.upper, rc, b.x, rb) && spheres_meet(ca.lower, rc, b.x, rb) &&
+  const bool all = spheres_meet(xa, rb, cb.upper, rc) && spheres_meet(xa, rb, cb.lower, rc) &&
+                   spheres_meet(ca.upper, rc, xb, rb) && spheres_meet(ca.lower, rc, xb, rb) &&
                    spheres_meet(ca.upper, rc, cb.upper, rc) && spheres_meet(ca.upper, rc, cb.lower, rc) &&
                    spheres_meet(ca.lower, rc, cb.upper, rc) && spheres_meet(ca.lower, rc, cb.lower, rc);
   return all ? FilterStage::Fine : FilterStage::CapSpheres;
 }
+inline FilterStage biconvex_pair_filter(const TabletConstants& t, const Pose& a, const Pose& b,
+                                        bool cap_stage = true) {
+  return biconvex_pair_filter(t, a.x, body_z(a.q), b.x, body_z(b.q), cap_stage);
+}
 
 /// Tablet against the plane through `origin` with unit `up` (solid below): each sphere must
 /// reach below the plane.
-inline FilterStage biconvex_plane_filter(const BiconvexGeometry& g, const Pose& a,
+inline FilterStage biconvex_plane_filter(const TabletConstants& t, const Pose& a,
                                          const Vec3& origin, const Vec3& up, bool cap_stage = true) {
-  if (dot(up, a.x - origin) > g.bounding_radius()) return FilterStage::BoundingSphere;
+  if (dot(up, a.x - origin) > t.bounding) return FilterStage::BoundingSphere;
   if (!cap_stage) return FilterStage::Fine;
-  const CapCentres c = cap_centres(g, a);
-  const double rc = g.cap_radius();
+  const CapCentres c = cap_centres(t, a);
+  const double rc = t.rc;
   return dot(up, c.upper - origin) <= rc && dot(up, c.lower - origin) <= rc ? FilterStage::Fine
                                                                             : FilterStage::CapSpheres;
 }
 
 /// Tablet inside the cylinder of radius `radius` about the axis through `centre` along unit
 /// `axis`: each sphere must reach beyond the radius.
-inline FilterStage biconvex_cylinder_filter(const BiconvexGeometry& g, const Pose& a,
+inline FilterStage biconvex_cylinder_filter(const TabletConstants& t, const Pose& a,
                                             const Vec3& centre, const Vec3& axis, double radius,
                                             bool cap_stage = true) {
   const auto reaches = [&](const Vec3& c, double r) {
@@ -73,10 +81,10 @@ inline FilterStage biconvex_cylinder_filter(const BiconvexGeometry& g, const Pos
     const double lim = radius - r;
     return lim <= 0 || dot(radial, radial) >= lim * lim;
   };
-  if (!reaches(a.x, g.bounding_radius())) return FilterStage::BoundingSphere;
+  if (!reaches(a.x, t.bounding)) return FilterStage::BoundingSphere;
   if (!cap_stage) return FilterStage::Fine;
-  const CapCentres c = cap_centres(g, a);
-  const double rc = g.cap_radius();
+  const CapCentres c = cap_centres(t, a);
+  const double rc = t.rc;
   return reaches(c.upper, rc) && reaches(c.lower, rc) ? FilterStage::Fine : FilterStage::CapSpheres;
 }
 

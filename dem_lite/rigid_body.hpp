@@ -18,6 +18,8 @@
 /// The splitting is chosen because it is symplectic, needs one force evaluation per step and is
 /// exact for the free symmetric top, so the only error is the O(dt^2) of the torque splitting.
 #pragma once
+#include <cmath>
+
 #include "dem_lite/quaternion.hpp"
 #include "dem_lite/vec3.hpp"
 
@@ -30,14 +32,25 @@ inline Vec3 top_angular_velocity(const Quat& q, const Vec3& L, double i_transver
   return rotate(q, {lb.x / i_transverse, lb.y / i_transverse, lb.z / i_axial});
 }
 
+/// axis_angle for the per-step rotations, whose angles are tiny (|omega| dt ~ 1e-4): below
+/// |angle / 2| = 1e-2 the Taylor series of sin and cos to x^9 / x^8 (remainders below 1e-24,
+/// far under the rounding of x) instead of the library's sin and cos (an eighth of a step).
+inline Quat step_axis_angle(const Vec3& axis, double angle) {
+  const double x = 0.5 * angle, x2 = x * x;
+  if (!(std::abs(x) < 1e-2)) return axis_angle(axis, angle);
+  const double s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
+  const double c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+  return {c, s * axis.x, s * axis.y, s * axis.z};
+}
+
 /// The exact torque-free motion of the symmetric top over `dt` at constant L (renormalised).
 inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, double i_transverse,
                               double i_axial) {
   const double l = norm(L);
   if (l == 0) return q;
   const double lz_body = rotate_inverse(q, L).z;
-  const Quat precess = axis_angle((1.0 / l) * L, l * dt / i_transverse);
-  const Quat spin = axis_angle({0, 0, 1}, lz_body * (1.0 / i_axial - 1.0 / i_transverse) * dt);
+  const Quat precess = step_axis_angle((1.0 / l) * L, l * dt / i_transverse);
+  const Quat spin = step_axis_angle({0, 0, 1}, lz_body * (1.0 / i_axial - 1.0 / i_transverse) * dt);
   return normalized(precess * q * spin);
 }
 

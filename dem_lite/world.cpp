@@ -109,7 +109,7 @@ void ParticleArrays::resize(int n) {
 }
 
 
-World::World(const DemConfig& cfg) : cfg_(cfg) {
+World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   cfg_.validate();
   wall_ = make_wall(cfg_);
   threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
@@ -273,6 +273,11 @@ void World::index_pairs() {
     for (int k = off[i]; k < off[i + 1]; ++k) rev_pair_[fill[nbr[k]]++] = k;
 }
 
+void World::refresh_axes() {
+  axis_.resize(n_);
+  for (int i = 0; i < n_; ++i) axis_[i] = body_z(orientation(i));
+}
+
 void World::prepare() {
   for (int i = 0; i < n_; ++i) {
     p_.x0[i] = p_.x[i];
@@ -280,6 +285,7 @@ void World::prepare() {
     p_.z0[i] = p_.z[i];
     update_spin(i);
   }
+  refresh_axes();
   build_neighbors();
 #pragma omp parallel num_threads(threads_)
   forces_in_region(step_);
@@ -302,7 +308,9 @@ void World::advance(std::int64_t steps) {
   const double limit = 0.5 * cfg_.skin * touch_, limit2 = limit * limit;
   const bool top = biconvex_ && cfg_.rotation;
   const double i1 = inertia_, i3 = inertia_axial_;
+  refresh_axes();  // the orientations may have been set or restored since the last call
   auto& p = p_;
+  auto& axis = axis_;
   const int n = n_;
   const std::int64_t first = step_;
   auto half_kick = [&p, h, im, ii, top, i1, i3](int i) {
@@ -351,7 +359,10 @@ void World::advance(std::int64_t steps) {
         if (z >= length) z -= length;
         else if (z < 0) z += length;
         p.z[i] = z;
-        if (top) rotate_drift(i);
+        if (top) {
+          rotate_drift(i);
+          axis[i] = body_z({p.qw[i], p.qx[i], p.qy[i], p.qz[i]});
+        }
         // Neighbour update test: moved more than skin / 2 since the last build (the bounding
         // sphere is centred on the centroid, so rotation never invalidates the list).
         const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
@@ -392,12 +403,14 @@ void World::forces_in_region(std::int64_t step) {
   const ContactLaw& wl = wall_law_;
   const double eta_t = tl.eta_coeff(), eta_w = wl.eta_coeff();
   const BiconvexGeometry& geo = cfg_.tablet;
+  const TabletConstants& tc = support_;
   const double r_fallback = geo.cap_radius();
   const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter;
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   auto& hist = nbl_.history();
   auto& p = p_;
+  const auto& axis = axis_;
   double* out = pair_out_.data();
   std::uint8_t* touch = pair_touch_.data();
   const int n = n_;
@@ -411,6 +424,7 @@ void World::forces_in_region(std::int64_t step) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
     const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
     const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]};
+    const Vec3 ai = biconvex ? axis[i] : Vec3{};
     for (int k = off[i]; k < off[i + 1]; ++k) {
       const int j = nbr[k];
       double* o = out + 9 * static_cast<size_t>(k);
@@ -446,24 +460,25 @@ void World::forces_in_region(std::int64_t step) {
         continue;
       }
       const Pose a{xi, qi}, b{xi - Vec3{dx, dy, dz}, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
-      if (cap_stage && biconvex_pair_filter(geo, a, b, true) != FilterStage::Fine) {
+      const Vec3& aj = axis[j];
+      if (cap_stage && biconvex_pair_filter(tc, a.x, ai, b.x, aj, true) != FilterStage::Fine) {
         no_contact();
         continue;
       }
       ++stages[2];
       // Separating axes first: the last step's normal (a separated pair stays separated along
       // it while it moves little), then the centre line (a new pair's usual gap).
-      Vec3& axis = hist[k].axis;
+      Vec3& last = hist[k].axis;
       const Vec3 centre_line = (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz};
-      if ((dot(axis, axis) > 0 && biconvex_separated_along(geo, a, b, axis)) ||
-          biconvex_separated_along(geo, a, b, centre_line)) {
+      if ((dot(last, last) > 0 && biconvex_separated_along(tc, a.x, ai, b.x, aj, last)) ||
+          biconvex_separated_along(tc, a.x, ai, b.x, aj, centre_line)) {
         ++stages[3];
         no_contact();
         continue;
       }
       ++stages[4];
       const ContactGeometry cg = biconvex_pair(geo, a, b);
-      axis = cg.normal;
+      last = cg.normal;
       if (!(cg.overlap > 0)) {
         no_contact();
         continue;
@@ -532,12 +547,12 @@ void World::forces_in_region(std::int64_t step) {
         if (cfg_.wall == WallKind::Plates) {
           const Vec3& up = hits[h].normal;  // the plate's plane, inward normal
           const Vec3 origin = xi - (0.5 * touch_ - hits[h].overlap) * up;
-          if (cap_stage && biconvex_plane_filter(geo, a, origin, up, true) != FilterStage::Fine)
+          if (cap_stage && biconvex_plane_filter(tc, a, origin, up, true) != FilterStage::Fine)
             continue;
           cg = biconvex_plane(geo, a, origin, up);
         } else {
           const Vec3 centre = drum.centre(), axis{0, 0, 1};
-          if (cap_stage && biconvex_cylinder_filter(geo, a, centre, axis, cfg_.R, true) !=
+          if (cap_stage && biconvex_cylinder_filter(tc, a, centre, axis, cfg_.R, true) !=
                                FilterStage::Fine)
             continue;
           cg = biconvex_cylinder(geo, a, centre, axis, cfg_.R);

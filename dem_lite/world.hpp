@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_mass.hpp"
 #include "dem_lite/config.hpp"
 #include "dem_lite/contact_law.hpp"
@@ -131,8 +132,10 @@ class World {
   void build_neighbors();
   void index_pairs();
   void update_spin(int i);
+  void refresh_axes();
 
   DemConfig cfg_;
+  TabletConstants support_;  // the biconvex detection's constants
   std::unique_ptr<Wall> wall_;
   ContactLaw tablet_law_, wall_law_;
   int n_ = 0, threads_ = 1;
@@ -142,6 +145,7 @@ class World {
   ParticleArrays p_;
   std::vector<std::array<WallSlot, Wall::kMaxHits>> wall_slots_;
   NeighborList nbl_;
+  std::vector<Vec3> axis_;  // biconvex: each tablet's world axis at the current orientation
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)

@@ -71,6 +71,15 @@ double plate_restitution(const DemConfig& cfg, const Quat& q, double lowest, dou
 
 TEST_SUITE("dem_lite biconvex world") {
 
+TEST_CASE("the per-step rotation's series sin and cos equal the library's to rounding (|angle| < 0.02)") {
+  const Vec3 axis{0.6, 0.0, 0.8};
+  for (double angle = -0.03; angle <= 0.03; angle += 1.37e-4) {
+    const Quat a = step_axis_angle(axis, angle), b = axis_angle(axis, angle);
+    CHECK_NEAR(a.w, b.w, 0.0, 2.3e-16);  // one ulp of cos near 1
+    CHECK_NEAR(a.z, b.z, 4.5e-16, 1e-300);  // sin times the axis: two relative ulps
+  }
+}
+
 TEST_CASE("a torque-free symmetric top precesses about L at |L| / I1 with energy, L and |q| conserved") {
   DemConfig cfg = biconvex(impact_config(1e-5));
   cfg.particles = 1;
@@ -277,6 +286,7 @@ TEST_CASE("in a settling then vibrating bed every pair the separating axes rejec
   sim.advance(sim.world().settle_steps() - 10000);  // the tablets have landed
   const World& w = sim.world();
   const BiconvexGeometry& g = w.tablet();
+  const TabletConstants tc(g);
   long rejected = 0, contacts = 0;
   for (int step = 0; step < 200; ++step) {  // the last 0.02 s at rest, then 0.01 s vibrating
     sim.advance(75);
@@ -293,8 +303,8 @@ TEST_CASE("in a settling then vibrating bed every pair the separating axes rejec
         const Vec3 axis = hist[k].axis;
         const double overlap = biconvex_pair(g, a, b).overlap;
         contacts += overlap > 0;
-        if ((dot(axis, axis) > 0 && biconvex_separated_along(g, a, b, axis)) ||
-            biconvex_separated_along(g, a, b, (1.0 / norm(d)) * d)) {
+        if ((dot(axis, axis) > 0 && biconvex_separated_along(tc, a, b, axis)) ||
+            biconvex_separated_along(tc, a, b, (1.0 / norm(d)) * d)) {
           ++rejected;
           CHECK(overlap <= 0);
         }
