@@ -6,8 +6,9 @@
 /// Biconvex tablets (cfg.shape): orientation q (qw, qx, qy, qz; body -> world) and world-frame
 /// angular momentum L (lx, ly, lz), integrated by the symmetric-top splitting of rigid_body.hpp;
 /// wx, wy, wz hold the angular velocity derived from them. Contacts: the neighbour list on the
-/// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then the fine
-/// detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
+/// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then two
+/// separating-axis tests (the pair's last normal, the centre line: biconvex_separated_along),
+/// then the fine detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
 /// 1 / R* = 1 / r_a + 1 / r_b from the features' radii of curvature (cap R_c, band and rim r_b,
 /// plane infinite, drum -R), with k_n = 4/3 E* sqrt(R*), k_t = 8 G* sqrt(R* delta) and the
 /// Kuwabara-Kono constant rescaled from the calibrated reference law, c_n ~ R*^(3/10): the
@@ -27,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_mass.hpp"
 #include "dem_lite/config.hpp"
 #include "dem_lite/contact_law.hpp"
@@ -62,7 +64,8 @@ struct StageCounts {
   long long listed = 0;     // pairs in the neighbour list (checked against the bounding spheres)
   long long bounding = 0;   // bounding spheres overlap
   long long cap = 0;        // ... and the cap-sphere stage passes them (= bounding when off)
-  long long fine = 0;       // fine checks run (= cap)
+  long long separated = 0;  // ... of which a separating axis (last normal, centre line) rejects
+  long long fine = 0;       // fine checks run (= cap - separated)
   long long contacts = 0;   // fine overlap > 0
 };
 
@@ -129,8 +132,10 @@ class World {
   void build_neighbors();
   void index_pairs();
   void update_spin(int i);
+  void refresh_axes();
 
   DemConfig cfg_;
+  TabletConstants support_;  // the biconvex detection's constants
   std::unique_ptr<Wall> wall_;
   ContactLaw tablet_law_, wall_law_;
   int n_ = 0, threads_ = 1;
@@ -140,10 +145,11 @@ class World {
   ParticleArrays p_;
   std::vector<std::array<WallSlot, Wall::kMaxHits>> wall_slots_;
   NeighborList nbl_;
+  std::vector<Vec3> axis_;  // biconvex: each tablet's world axis at the current orientation
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
-  std::vector<std::array<long long, 5>> thread_stages_;  // cumulative StageCounts per thread
+  std::vector<std::array<long long, 6>> thread_stages_;  // cumulative StageCounts per thread
   std::vector<double> thread_vmax_;
   std::vector<long> thread_contacts_;
   std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2
