@@ -86,25 +86,26 @@ TEST_CASE("drum frozen map: the period-doubling Fr rises with a/R over 0.01-0.05
   }
 }
 
-TEST_CASE("analyse stops with Cancelled at its first poll once stop_requested says so, after "
-          "the orbit diagram and before any branch") {
+TEST_CASE("analyse stops with Cancelled once stop_requested says so: polled before each orbit-"
+          "diagram column, after the diagram and between branches") {
   DrumTabletParams p;
   AnalysisOptions o;
   o.from = 2;
   o.to = 5;
   o.grid_points = 11;
   o.transient = 50;
+  o.threads = 1;  // the polls are counted without synchronisation
   o.x0 = Vec::Constant(1, 0.5);
-  int polls = 0;
+  const auto factory = [p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); };
+  int polls = 0;  // a stop from the first poll skips every column, then ends after the diagram
   o.stop_requested = [&polls] { return ++polls >= 1; };
-  CHECK_THROWS_AS(analyse([p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); }, o),
-                  Cancelled);
-  CHECK(polls == 1);
-  int later = 0;  // a poll that says no lets the study go on to the next poll
-  o.stop_requested = [&later] { return ++later >= 2; };
-  CHECK_THROWS_AS(analyse([p] { return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr)); }, o),
-                  Cancelled);
-  CHECK(later == 2);
+  CHECK_THROWS_AS(analyse(factory, o), Cancelled);
+  CHECK(polls == o.grid_points + 1);
+  int later = 0;  // polls that say no let the study go on to the next poll, the first branch's
+  const int first_branch_poll = o.grid_points + 2;
+  o.stop_requested = [&later, first_branch_poll] { return ++later >= first_branch_poll; };
+  CHECK_THROWS_AS(analyse(factory, o), Cancelled);
+  CHECK(later == first_branch_poll);
 }
 
 TEST_CASE("drum frozen map: continued orbits are fixed points, P(x*) = x* to 1e-10, and the "
