@@ -46,7 +46,7 @@ std::vector<ParamSpec> crosscheck_schema() {
       dem_spec("settle", "settle", "DEM settling time (s)"),
       dem_spec("skip", "skip", "DEM start-up time left out of the statistics (s)"),
       dem_spec("dem_dt", "dt", "DEM time step (s)"),
-      dem_spec("threads", "threads", "DEM OpenMP threads (0: all cores)"),
+      dem_spec("threads", "threads", "DEM OpenMP threads (0: automatic, 1 for spheres, all for biconvex)"),
       dem_spec("seed", "seed", "DEM insertion seed"),
       {"dem_shapes", ParamKind::Text, "sphere", "DEM tablet models, comma-separated: sphere, biconvex (one row each)"},
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},

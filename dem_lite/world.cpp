@@ -112,8 +112,10 @@ void ParticleArrays::resize(int n) {
 World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   cfg_.validate();
   wall_ = make_wall(cfg_);
-  threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
   biconvex_ = cfg_.shape == TabletShape::Biconvex;
+  // Automatic: spheres on one thread (two were measured slower, 0.73x: RESULTS.md), biconvex
+  // tablets on every core (1.5x on two).
+  threads_ = cfg_.threads > 0 ? cfg_.threads : biconvex_ ? omp_get_max_threads() : 1;
   radius_ = cfg_.radius();
   mass_ = cfg_.mass();
   inertia_ = inertia_axial_ = 0.4 * mass_ * radius_ * radius_;

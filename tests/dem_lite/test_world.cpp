@@ -2,6 +2,8 @@
 // parameter validation.
 #include <doctest/doctest.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -223,3 +225,13 @@ TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an
 }
 
 }  // TEST_SUITE
+
+TEST_CASE("threads = 0 picks one thread for spheres and every core for biconvex tablets (README)") {
+  DemConfig c = testing::small_config(10);
+  c.threads = 0;
+  CHECK(World(c).threads() == 1);
+  c.shape = TabletShape::Biconvex;
+  CHECK(World(c).threads() == omp_get_max_threads());
+  c.threads = 2;  // an explicit count is kept for either shape
+  CHECK(World(c).threads() == 2);
+}
