@@ -277,10 +277,7 @@ void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig&
       .add_raw("restitution_vs_speed", restitution.str(0))
       .add("wall", cfg.wall == dem::WallKind::Plates ? fmt::format("{} plates", cfg.plates)
                                                       : std::string("cylinder"))
-      .add("method",
-           "dem_lite: spheres, Hertz + Kuwabara-Kono normal force (damping calibrated to the "
-           "restitution at e_ref_speed), Mindlin spring-slider capped at mu F_n, velocity Verlet, "
-           "linked cells + Verlet lists, axial periodic")
+      .add("method", cfg.method())
       .add_raw("parameters", par.str(0));
   add_shape_outputs(j, cfg, s);
   write_file_atomic(dir / "summary.json", j.str() + "\n");

@@ -98,4 +98,23 @@ std::string DemConfig::physics_key() const {
   return key;
 }
 
+std::string DemConfig::method() const {
+  char dt_text[32];
+  std::snprintf(dt_text, sizeof dt_text, "%.3g", dt);
+  const std::string tail =
+      std::string("Mindlin spring-slider capped at mu F_n") +
+      (rolling_resistance > 0 ? ", rolling resistance" : "") + ", linked cells + Verlet lists, " +
+      "axial periodic, dt " + dt_text + " s";
+  if (shape == TabletShape::Biconvex)
+    return std::string("dem_lite: true biconvex tablets (Table I), exact fine contact detection "
+                       "behind bounding-sphere, ") +
+           (cap_filter ? "cap-sphere and " : "") +
+           "separating-axis filters; Hertz + Kuwabara-Kono normal force with the curvature of "
+           "the features in contact (damping calibrated to the restitution at e_ref_speed), "
+           "forces at the contact point; kick-drift-kick with the exact free symmetric-top "
+           "rotation; " + tail;
+  return "dem_lite: equal-volume spheres, Hertz + Kuwabara-Kono normal force (damping calibrated "
+         "to the restitution at e_ref_speed), velocity Verlet; " + tail;
+}
+
 }  // namespace vibrocoat::dem

@@ -88,6 +88,9 @@ struct DemConfig {
   /// A text key of every field that changes the trajectory (not t_end or threads): checkpoints
   /// refuse to resume a run whose key differs.
   std::string physics_key() const;
+  /// The method that produces a run of this configuration (shape, contact detection and law,
+  /// integrator, time step), recorded with every result.
+  std::string method() const;
 };
 
 }  // namespace vibrocoat::dem

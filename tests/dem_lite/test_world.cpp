@@ -235,3 +235,15 @@ TEST_CASE("threads = 0 picks one thread for spheres and every core for biconvex 
   c.threads = 2;  // an explicit count is kept for either shape
   CHECK(World(c).threads() == 2);
 }
+
+TEST_CASE("the recorded method names the shape, its contact detection and the time step") {
+  DemConfig c = testing::small_config(10);
+  c.dt = 2e-6;
+  CHECK(c.method().find("equal-volume spheres") != std::string::npos);
+  CHECK(c.method().find("dt 2e-06 s") != std::string::npos);
+  c.shape = TabletShape::Biconvex;
+  CHECK(c.method().find("true biconvex tablets") != std::string::npos);
+  CHECK(c.method().find("cap-sphere") != std::string::npos);
+  c.cap_filter = false;
+  CHECK(c.method().find("cap-sphere") == std::string::npos);
+}
