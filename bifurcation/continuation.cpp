@@ -256,9 +256,10 @@ SpecialPoint locate_smooth(const BranchSystem& sys, const BranchPoint& a, const 
   return sp;
 }
 
-/// Names the event of a signature change located by bisection: of the boundary quantities on
-/// a's side the one that has shrunk most from a to the point (which must show a's signature
-/// there), with its value and the orbit's residual.
+/// Names the event and the kind of a signature change located by bisection: of the boundary
+/// quantities on a's side the one that has shrunk most from a to the point (which must show a's
+/// signature there), with its value and the orbit's residual; classify_change's kind stays where
+/// none has.
 void name_boundary(const BranchSystem& sys, const BranchPoint& a, SpecialPoint& sp) {
   const double side = a.lambda < sp.lambda ? sp.lambda_lo : sp.lambda_hi;
   try {
@@ -276,6 +277,7 @@ void name_boundary(const BranchSystem& sys, const BranchPoint& a, SpecialPoint& 
       }
     }
     if (q == near.boundaries.size()) return;
+    sp.type = near.boundaries[q].kind;  // the vanishing quantity says which kind of point it is
     sp.event = near.boundaries[q].event;
     sp.boundary_residual = near.boundaries[q].value;
     sp.orbit_residual = angle_difference(sys.map(), near.x, sp.x).lpNorm<Eigen::Infinity>();
