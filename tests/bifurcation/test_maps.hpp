@@ -76,6 +76,23 @@ class HenonMap final : public PoincareMap {
 };
 
 /// The first special point of a type on a branch (nullptr: none).
+/// Central differences of the map in component j (step h), or false if the event sequence
+/// changes within the step (the map is not smooth there).
+inline bool map_difference(const PoincareMap& map, const Vec& x, double lambda, int j, double h,
+                    const std::string& signature, Vec& column) {
+  try {
+    Vec xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const MapStep up = map.step(xp, lambda, {}), dn = map.step(xm, lambda, {});
+    if (up.signature != signature || dn.signature != signature) return false;
+    column = angle_difference(map, up.x, dn.x) / (2 * h);
+    return true;
+  } catch (const MapError&) {
+    return false;
+  }
+}
+
 inline const SpecialPoint* first_of(const Branch& br, PointType type) {
   for (const auto& sp : br.special)
     if (sp.type == type) return &sp;

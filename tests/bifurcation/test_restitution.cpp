@@ -9,6 +9,7 @@
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/shooting.hpp"
+#include "tests/bifurcation/test_maps.hpp"
 #include "tests/support/near.hpp"
 
 using namespace vibrocoat::bifurcation;
@@ -85,18 +86,8 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
           }
           for (int j = 0; j < 3; ++j) {
             const double h = (j == 1 ? 1e-7 : 1e-5) * std::max(1.0, std::abs(x[j]));
-            Vec xp = x, xm = x;
-            xp[j] += h;
-            xm[j] -= h;
-            MapStep up, dn;
-            try {
-              up = map.step(xp, fr, {});
-              dn = map.step(xm, fr, {});
-            } catch (const MapError&) {
-              continue;
-            }
-            if (up.signature != s.signature || dn.signature != s.signature) continue;
-            const Vec col = angle_difference(map, up.x, dn.x) / (2 * h);
+            Vec col;
+            if (!vibrocoat::bifurcation::testing::map_difference(map, x, fr, j, h, s.signature, col)) continue;
             CAPTURE(e);
             CAPTURE(fr);
             CAPTURE(phase);

@@ -16,6 +16,7 @@
 #include "hybrid/models/drum_tablet.hpp"
 #include "hybrid/simulator.hpp"
 #include "hybrid/variational.hpp"
+#include "tests/bifurcation/test_maps.hpp"
 #include "tests/support/near.hpp"
 
 using namespace vibrocoat::bifurcation;
@@ -24,27 +25,7 @@ using vibrocoat::hybrid::models::DrumTablet;
 using vibrocoat::hybrid::models::DrumTabletParams;
 using vibrocoat::hybrid::models::MuInfImpact;
 namespace models = vibrocoat::hybrid::models;
-
-namespace {
-
-/// Central differences of the map in component j (step h), or false if the event sequence
-/// changes within the step (the map is not smooth there).
-bool map_difference(const DrumFrozenMap& map, const Vec& x, double lambda, int j, double h,
-                    const std::string& signature, Vec& column) {
-  try {
-    Vec xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const MapStep up = map.step(xp, lambda, {}), dn = map.step(xm, lambda, {});
-    if (up.signature != signature || dn.signature != signature) return false;
-    column = angle_difference(map, up.x, dn.x) / (2 * h);
-    return true;
-  } catch (const MapError&) {
-    return false;
-  }
-}
-
-}  // namespace
+using vibrocoat::bifurcation::testing::map_difference;
 
 TEST_SUITE("bifurcation") {
 
