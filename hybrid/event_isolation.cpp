@@ -49,6 +49,62 @@ double refine(F&& f, double a, double b, double fa, double fb) {
   return (flo == 0 || std::signbit(flo) != std::signbit(fa)) ? r.first : r.second;
 }
 
+// Root in (0, 1) of the cubic Hermite interpolant of values fa, fb and slopes da, db (per unit
+// of s) at s = 0, 1, fa and fb of opposite sign: a start for Newton's method accurate to the
+// fourth power of the interval. Pure arithmetic: safeguarded Newton on the cubic.
+double hermite_root(double fa, double fb, double da, double db) {
+  auto cubic = [&](double s, double& slope) {
+    const double s2 = s * s, s3 = s2 * s;
+    slope = (6 * s2 - 6 * s) * fa + (3 * s2 - 4 * s + 1) * da + (6 * s - 6 * s2) * fb +
+            (3 * s2 - 2 * s) * db;
+    return (2 * s3 - 3 * s2 + 1) * fa + (s3 - 2 * s2 + s) * da + (3 * s2 - 2 * s3) * fb +
+           (s3 - s2) * db;
+  };
+  double lo = 0, hi = 1, s = fa / (fa - fb);
+  for (int k = 0; k < 30 && hi - lo > 1e-12; ++k) {
+    double slope = 0;
+    const double v = cubic(s, slope);
+    if (v == 0) return s;
+    (std::signbit(v) == std::signbit(fa) ? lo : hi) = s;
+    const double next = s - v / slope;
+    s = next > lo && next < hi ? next : 0.5 * (lo + hi);
+  }
+  return s;
+}
+
+// The same as refine() where the function's rate is known with its value (f_and_rate(t, rate)
+// returns the value): Newton's method inside the shrinking bracket, started at the Hermite
+// interpolant's root, a bisection whenever an iterate would leave the bracket or its step is
+// not at least halved (Numerical Recipes' rtsafe), and a last step of at least half the final
+// width across a converged iterate, so the bracket closes.
+template <class F>
+double refine_with_rates(F&& f_and_rate, double a, double b, double fa, double fb, double ra,
+                         double rb) {
+  if (fb == 0) return b;
+  double lo = a, hi = b;
+  auto narrow = [](double l, double h) { return h - l <= 4 * kEps * std::max(std::fabs(h), 1e-300); };
+  const double h = b - a;
+  double t = a + h * std::clamp(hermite_root(fa, fb, ra * h, rb * h), 0.0, 1.0);
+  if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+  double step_before = h;
+  for (int k = 0; k < 200 && !narrow(lo, hi); ++k) {
+    double rate = 0;
+    const double v = f_and_rate(t, rate);
+    if (v == 0) return t;  // an exact zero is past the crossing (as fb == 0 above)
+    (std::signbit(v) == std::signbit(fa) ? lo : hi) = t;
+    if (narrow(lo, hi)) break;
+    const double close = 2 * kEps * std::max(std::fabs(t), 1e-300);
+    double next = rate != 0 ? t - v / rate : std::numeric_limits<double>::quiet_NaN();
+    const bool converged = std::fabs(next - t) < close;
+    if (converged) next = t == hi ? t - close : t + close;  // toward the root
+    if (!(next > lo && next < hi) || (!converged && std::fabs(next - t) > 0.5 * step_before))
+      next = 0.5 * (lo + hi);
+    step_before = std::fabs(next - t);
+    t = next;
+  }
+  return hi;
+}
+
 }  // namespace
 
 double SampleGrid::next_after(double t) const {
@@ -134,6 +190,13 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
     ++stats_->guard_evals;
     return gtmp_[i] + shift_[i];
   };
+  auto guard_and_rate_at = [&](int i, double t, double& rate) {
+    state_at(t, x_);
+    sys_->guard_values_and_rates(mode_, t, x_.data(), *p_, gtmp_, rtmp_);
+    ++stats_->guard_evals;
+    rate = rtmp_[i];
+    return gtmp_[i] + shift_[i];
+  };
   auto rate_at = [&](int i, double t) {
     state_at(t, x_);
     sys_->guard_rates(mode_, t, x_.data(), *p_, rtmp_);
@@ -148,7 +211,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
       continue;
     }
     const Crossing dir = (*specs_)[i].direction;
-    double lo = a, hi = b, flo = ga_[i], fhi = gb_[i];
+    double lo = a, hi = b, flo = ga_[i], fhi = gb_[i], rlo = ra_[i], rhi = rb_[i];
     bool bracketed = fires(dir, flo, fhi);
     if (from_zero_[i]) {
       // Started at zero: the first bracket starts at the guard's extremum, never at t0.
@@ -157,6 +220,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
       if (fires(dir, ra_[i], fhi) && std::signbit(ra_[i]) != std::signbit(rb_[i])) {
         lo = refine([&](double t) { return rate_at(i, t); }, a, b, ra_[i], rb_[i]);
         flo = guard_at(i, lo);
+        rlo = 0;  // at the extremum
         bracketed = fires(dir, flo, fhi);
       }
       if (!bracketed) continue;
@@ -171,12 +235,16 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
         if (fires(dir, flo, gm) && gm != 0) {
           hi = tm;
           fhi = gm;
+          rhi = 0;  // at the extremum
           bracketed = true;
         }
       }
     }
     if (!bracketed) continue;
-    const double root = refine([&](double t) { return guard_at(i, t); }, lo, hi, flo, fhi);
+    const double root =
+        rates_ ? refine_with_rates([&](double t, double& rate) { return guard_and_rate_at(i, t, rate); },
+                                   lo, hi, flo, fhi, rlo, rhi)
+               : refine([&](double t) { return guard_at(i, t); }, lo, hi, flo, fhi);
     if (root < best.t - tie) best = {i, root};  // listed first wins a tie
   }
   if (best.guard >= 0) return best;
