@@ -61,12 +61,13 @@ double hermite_root(double fa, double fb, double da, double db) {
            (s3 - s2) * db;
   };
   double lo = 0, hi = 1, s = fa / (fa - fb);
-  for (int k = 0; k < 30 && hi - lo > 1e-12; ++k) {
+  for (int k = 0; k < 30; ++k) {
     double slope = 0;
     const double v = cubic(s, slope);
     if (v == 0) return s;
     (std::signbit(v) == std::signbit(fa) ? lo : hi) = s;
     const double next = s - v / slope;
+    if (std::fabs(next - s) < 1e-12) return next;  // far below the interpolant's own error
     s = next > lo && next < hi ? next : 0.5 * (lo + hi);
   }
   return s;
@@ -129,9 +130,9 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   a_ = t0;
   x_ = x0;
   const size_t n = static_cast<size_t>(n_);
-  buf_.resize(7 * n);
+  buf_.resize(9 * n);
   double* b = buf_.data();
-  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &gtmp_, &rtmp_}) {
+  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &sa_, &sb_, &gtmp_, &rtmp_}) {
     *v = b;
     b += n;
   }
@@ -146,31 +147,37 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
                 : spec.direction == Crossing::Rising ? -touch
                                                       : 0.0;
   }
+  spans_a_ = spans_b_ = false;
   if (n_ == 0) return;
-  if (rates_) sys.guard_values_and_rates(mode, t0, x_.data(), p, ga_, ra_);
-  else {
-    sys.guard_values(mode, t0, x_.data(), p, ga_);
-    std::fill(ra_, ra_ + n_, 0.0);
-  }
-  for (int i = 0; i < n_; ++i) ga_[i] += shift_[i];
-  ++stats.guard_evals;
+  if (!rates_) std::fill(ra_, ra_ + n_, 0.0);
+  evaluate(t0, [](double, Vec&) {}, ga_, ra_, sa_);  // x_ is x0 already
+  spans_a_ = spans_b_;
   for (int i = 0; i < n_; ++i) {
     from_zero_[i] = ga_[i] == 0 && ra_[i] != 0;
     armed_[i] = ga_[i] != 0 || from_zero_[i];
   }
 }
 
-void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r) {
+void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r,
+                          double* span) {
   state_at(t, x_);
-  if (rates_) sys_->guard_values_and_rates(mode_, t, x_.data(), *p_, g, r);
+  spans_b_ = false;
+  if (rates_) spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_.data(), *p_, shift_, g, r, span);
   else sys_->guard_values(mode_, t, x_.data(), *p_, g);
   for (int i = 0; i < n_; ++i) g[i] += shift_[i];
   ++stats_->guard_evals;
 }
 
+double GuardWatch::next_sample() const {
+  if (!spans_a_) return a_ + h_;
+  double span = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n_; ++i) span = armed_[i] && !from_zero_[i] ? std::min(span, sa_[i]) : 0.0;
+  return a_ + std::max(h_, span);
+}
+
 GuardHit GuardWatch::watch(double b, const StateOfTime& state_at) {
   while (a_ < b) {
-    const GuardHit hit = piece(std::min(a_ + h_, b), state_at);
+    const GuardHit hit = piece(std::min(next_sample(), b), state_at);
     if (hit.guard >= 0) return hit;
   }
   return {};
@@ -183,7 +190,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
     a_ = b;
     return {};
   }
-  evaluate(b, state_at, gb_, rb_);
+  evaluate(b, state_at, gb_, rb_, sb_);
   auto guard_at = [&](int i, double t) {
     state_at(t, x_);
     sys_->guard_values(mode_, t, x_.data(), *p_, gtmp_);
@@ -225,7 +232,9 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
       }
       if (!bracketed) continue;
     }
-    if (!bracketed && rates_ && flo != 0 && fhi != 0 && std::signbit(flo) == std::signbit(fhi)) {
+    const bool kept = spans_a_ && sa_[i] >= b - a;  // proven free of sign changes on [a, b]
+    if (!bracketed && !kept && rates_ && flo != 0 && fhi != 0 &&
+        std::signbit(flo) == std::signbit(fhi)) {
       // Same sign at both ends: look for a dip through zero at an extremum of the guard.
       const bool can_dip = (flo > 0 && dir != Crossing::Rising && ra_[i] < 0 && rb_[i] > 0) ||
                            (flo < 0 && dir != Crossing::Falling && ra_[i] > 0 && rb_[i] < 0);
@@ -251,6 +260,8 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   a_ = b;
   std::swap(ga_, gb_);
   std::swap(ra_, rb_);
+  std::swap(sa_, sb_);
+  spans_a_ = spans_b_;
   return {};
 }
 

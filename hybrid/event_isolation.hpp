@@ -5,10 +5,13 @@
 /// calc_state).
 ///
 /// Guards are sampled at most the mode's `sample_step` apart, independently of the backend's
-/// step; between two samples a root is bracketed either by a sign change or, when the guard
-/// dips to the other side and back (a grazing lift-off), by the extremum found as a root of the
-/// guard's rate (where the system has guard_rates). Roots are refined with TOMS 748 to a bracket
-/// of a few ulps; the reported time is the bracket end past the crossing. A guard shifts by 16
+/// step, or further where the system proves (guard_values_rates_spans) that no guard changes
+/// sign before the next sample; between two samples a root is bracketed either by a sign change
+/// or, when the guard dips to the other side and back (a grazing lift-off), by the extremum
+/// found as a root of the guard's rate (where the system has guard_rates; skipped where a span
+/// covers the interval). Roots are refined to a bracket of a few ulps, by Newton's method inside
+/// the bracket where rates are known (TOMS 748 otherwise and for the rate's roots); the
+/// reported time is the bracket end past the crossing. A guard shifts by 16
 /// ulps of its `scale` toward the side it fires from (hybrid_system.hpp's touching rule).
 #pragma once
 #include <functional>
@@ -43,8 +46,11 @@ class GuardWatch {
   GuardHit watch(double b, const StateOfTime& state_at);
 
  private:
-  void evaluate(double t, const StateOfTime& state_at, double* g, double* r);
+  // Values and rates at t; spans too where the system has them (spans_valid_ says).
+  void evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span);
   GuardHit piece(double b, const StateOfTime& state_at);
+  /// The next sample after a_: the sample step, or longer where every guard's span covers it.
+  double next_sample() const;
 
   const HybridSystem* sys_ = nullptr;
   int mode_ = 0;
@@ -55,10 +61,12 @@ class GuardWatch {
   bool rates_ = false;
   double h_ = 0;  // sample spacing
   double a_ = 0;  // end of the interval watched so far
-  // Per guard: shift, values and rates at a and b, scratch values and rates (7 n doubles).
+  // Per guard: shift, values, rates and sign-keeping spans at a and b, scratch values and
+  // rates (9 n doubles).
   std::vector<double> buf_;
   double *shift_ = nullptr, *ga_ = nullptr, *gb_ = nullptr, *ra_ = nullptr, *rb_ = nullptr,
-         *gtmp_ = nullptr, *rtmp_ = nullptr;
+         *sa_ = nullptr, *sb_ = nullptr, *gtmp_ = nullptr, *rtmp_ = nullptr;
+  bool spans_a_ = false, spans_b_ = false;  // whether sa_ / sb_ hold spans
   std::vector<char> armed_, from_zero_;
   Vec x_;
 };

@@ -95,6 +95,19 @@ class HybridSystem {
     guard_rates(mode, t, x, p, dg);
   }
 
+  /// A rigorous look-ahead, where the model has one: the values and rates as above and, for each
+  /// guard i, a span[i] >= 0 such that on the mode's exact flow from (t, x) the guard raised by
+  /// level[i] (the event layer's touching shift) keeps on [t, t + span[i]) the sign it has at t
+  /// (0: no claim; a value at 0 has none). The event layer then samples no sooner than it must
+  /// and skips the dip test where the span covers the interval. Returns false where the mode has
+  /// no spans (default: values and rates only).
+  virtual bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
+                                        const double* /*level*/, double* g, double* dg,
+                                        double* /*span*/) const {
+    guard_values_and_rates(mode, t, x, p, g, dg);
+    return false;
+  }
+
   virtual Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const = 0;
 
   /// Makes a requested start state consistent (a body placed at rest where it cannot rest
@@ -106,7 +119,8 @@ class HybridSystem {
   /// Longest step an ODE backend may take in `mode` (an accuracy cap; guards do not need it).
   virtual double max_step(int /*mode*/) const { return std::numeric_limits<double>::infinity(); }
   /// Guards are sampled at least this often on the flow or a backend's dense output, whatever
-  /// the step (hybrid/event_isolation.hpp). With guard rates, a dip through zero and back
+  /// the step, unless guard_values_rates_spans proves a longer span free of sign changes
+  /// (hybrid/event_isolation.hpp). With guard rates, a dip through zero and back
   /// between two samples is found at the guard's extremum; only two extrema of one guard
   /// between two samples can hide a pair of roots.
   virtual double sample_step(int mode) const { return max_step(mode); }

@@ -8,19 +8,24 @@ DrumKinematics::DrumKinematics(double R, double a_over_R, double Fr, double g)
     : R_(R), eps_(a_over_R), Fr_(Fr), g_(g),
       omega_(std::sqrt(Fr * g / (a_over_R * R))), period_(2 * std::numbers::pi / omega_) {}
 
-double DrumKinematics::theta_change(double t0, double tau) const {
-  return 2 * eps_ * std::cos(omega_ * (t0 + 0.5 * tau)) * std::sin(0.5 * omega_ * tau);
-}
-
-DrumKinematics::CentreChange DrumKinematics::centre_change(double t0, double theta0,
-                                                          double tau) const {
-  const double d = theta_change(t0, tau);
-  const double mid = theta0 + 0.5 * d, s = std::sin(0.5 * d);
-  return {{-2 * R_ * std::sin(mid) * s, 2 * R_ * std::cos(mid) * s}, d};
+DrumKinematics::CentreChange DrumKinematics::centre_change(double t0, double tau) const {
+  const double s0 = std::sin(omega_ * t0), c0 = std::cos(omega_ * t0);
+  const double sh = std::sin(0.5 * omega_ * tau), ch = std::cos(0.5 * omega_ * tau);
+  const double c_mid = c0 * ch - s0 * sh;                                   // cos omega (t0 + tau/2)
+  const double c_end = c0 * (ch * ch - sh * sh) - s0 * (2 * sh * ch);       // cos omega (t0 + tau)
+  const double theta0 = eps_ * s0, d = 2 * eps_ * c_mid * sh;
+  const double mid = theta0 + 0.5 * d;
+  const SinCos m = small_angle_sincos(mid), h = small_angle_sincos(0.5 * d);
+  const double sm = m.sin, cm = m.cos, sd = h.sin, cd = h.cos;
+  const double s_end = sm * cd + cm * sd, c_end_theta = cm * cd - sm * sd;  // of theta(t0 + tau)
+  const double rate = eps_ * omega_ * c_end;
+  return {{-2 * R_ * sm * sd, 2 * R_ * cm * sd}, theta0, d, {-R_ * rate * s_end, R_ * rate * c_end_theta}};
 }
 
 WallAngles DrumKinematics::angles(const DrumMotion& m, double psi) const {
-  return {std::cos(psi), std::sin(psi), std::cos(psi + m.theta), std::sin(psi + m.theta)};
+  const double c = std::cos(psi), s = std::sin(psi);
+  const SinCos th = small_angle_sincos(m.theta);
+  return {c, s, c * th.cos - s * th.sin, s * th.cos + c * th.sin};
 }
 
 double DrumKinematics::normal_rest(const DrumMotion& m, const WallAngles& a) const {

@@ -31,6 +31,20 @@ inline Vec2 rotate(Vec2 a, double th) {
 /// k x a (rotation by +90 degrees).
 inline Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
 
+/// sin and cos of a small angle (the drum's theta and its changes, |x| <= eps): Taylor
+/// polynomials to x^9 and x^10 where |x| <= 0.1 (truncation below 3e-18 relative, under half an
+/// ulp), the library's otherwise. A fifth of a libm sincos.
+struct SinCos {
+  double sin = 0, cos = 1;
+};
+inline SinCos small_angle_sincos(double x) {
+  if (!(std::fabs(x) <= 0.1)) return {std::sin(x), std::cos(x)};
+  const double x2 = x * x;
+  const double s = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880)))));
+  const double c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800)))));
+  return {s, c};
+}
+
 /// theta and its first three time derivatives at one instant (one sin/cos pair).
 struct DrumMotion {
   double theta = 0, rate = 0, accel = 0, jerk = 0;
@@ -59,19 +73,21 @@ class DrumKinematics {
   double theta_dddot(double t) const {
     return -eps_ * omega_ * omega_ * omega_ * std::cos(omega_ * t);
   }
-  /// theta(t0 + tau) - theta(t0) without cancellation: 2 eps cos(w(2 t0 + tau)/2) sin(w tau/2).
-  double theta_change(double t0, double tau) const;
 
   /// Drum-frame point of the wall at psi, and the drum centre (R, 0).
   Vec2 wall_point(double psi) const { return {R_ + R_ * std::sin(psi), -R_ * std::cos(psi)}; }
   /// Inertial position of the drum centre at time t.
   Vec2 centre(double t) const { const double th = theta(t); return {R_ * std::cos(th), R_ * std::sin(th)}; }
-  /// C(t0 + tau) - C(t0) without cancellation, given theta0 = theta(t0), and the change of theta.
+  /// The drum's motion from t0 to t0 + tau (a flight): C(t0 + tau) - C(t0) and theta's change
+  /// without cancellation (theta's change is 2 eps cos(omega (t0 + tau/2)) sin(omega tau/2)),
+  /// and the centre's velocity at t0 + tau; four sincos, the other angles by addition.
   struct CentreChange {
     Vec2 d;
-    double theta = 0;  // theta(t0 + tau) - theta(t0)
+    double theta0 = 0;       // theta(t0)
+    double theta = 0;        // theta(t0 + tau) - theta(t0)
+    Vec2 velocity;           // C'(t0 + tau)
   };
-  CentreChange centre_change(double t0, double theta0, double tau) const;
+  CentreChange centre_change(double t0, double tau) const;
   Vec2 centre_velocity(double t) const { return centre_velocity(t, theta(t)); }
   /// The same where theta(t) is known.
   Vec2 centre_velocity(double t, double theta_t) const {

@@ -125,13 +125,12 @@ DrumTablet::FlightGeometry DrumTablet::flight_geometry(const double* x, const Ve
   const Vec2 r0 = c.r0;
   // theta at launch from t_launch, not from p's theta_launch: the guard depends on the launch
   // through (t_launch, r0) only, as guard_gradient says.
-  const double theta_launch = kin_.theta(c.t_launch);
-  const auto change = kin_.centre_change(c.t_launch, theta_launch, x[kClock]);
+  const auto change = kin_.centre_change(c.t_launch, x[kClock]);
   f.d = flight_displacement(x) - change.d;
   f.r = r0 + f.d;
   f.r_len = std::sqrt(dot(f.r, f.r));
   f.gap = -(2 * dot(r0, f.d) + dot(f.d, f.d)) / (kin_.R() + f.r_len);
-  f.theta = theta_launch + change.theta;
+  f.centre_velocity = change.velocity;
   return f;
 }
 
@@ -153,6 +152,52 @@ void DrumTablet::guard_rates(int mode, double t, const double* x, const Vec& p,
 void DrumTablet::guard_values_and_rates(int mode, double t, const double* x, const Vec& p,
                                         double* g, double* dg) const {
   guards_at(mode, t, x, p, g, dg);
+}
+
+namespace {
+
+// How long v + r s - M s^2 / 2 (a lower bound of |guard| for |guard''| <= M, v = |guard| at s =
+// 0, r its rate) stays positive, shortened by a relative 1e-9 for the round-off of this formula.
+double sign_kept_for(double value, double rate, double curvature_bound) {
+  if (value == 0) return 0.0;
+  const double v = std::fabs(value), r = value > 0 ? rate : -rate, M = curvature_bound;
+  if (!(M > 0)) return r >= 0 ? std::numeric_limits<double>::infinity() : v / -r;
+  const double root = std::sqrt(r * r + 2 * M * v);
+  // The positive root of M s^2 / 2 - r s - v, in the form without cancellation.
+  const double s = r >= 0 ? (r + root) / M : 2 * v / (root - r);
+  return s * (1 - 1e-9);
+}
+
+}  // namespace
+
+bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
+                                          const double* level, double* g, double* dg,
+                                          double* span) const {
+  if (mode == kSlide) {
+    guards_at(mode, t, x, p, g, dg);
+    return false;
+  }
+  if (mode == kFlight) {
+    g[0] = flight_guard(x, p, dg, span);
+    if (level[0] != 0) span[0] = 0.0;  // the span is the gap's; a shifted guard is not its sign
+    return true;
+  }
+  guards_at(mode, t, x, p, g, dg);
+  // |N''| and |F''| at rest over every t: theta = eps sin(omega t) gives |theta''''| <= eps
+  // omega^4, |(theta'^2)''| <= 2 eps^2 omega^4, |(cos, sin)(psi + theta)''| <= eps omega^2
+  // (eps <= 1); R eps omega^2 = Fr g.
+  const double psi = RestConstants::of(p).psi, w2 = kin_.omega() * kin_.omega(),
+               eps = kin_.eps(), Fr = kin_.Fr(), G = kin_.g() * w2;
+  const double cos_psi = std::fabs(std::cos(psi)), one_sin = 1 + std::sin(psi);
+  const double MN = G * (Fr * cos_psi + 2 * eps * Fr * one_sin + eps);
+  span[0] = sign_kept_for(g[0] + level[0], dg[0], MN);
+  if (!infinite_friction()) {
+    const double MF = G * (Fr * one_sin + 2 * eps * Fr * cos_psi + eps);
+    const double M = params_.mu * MN + MF;
+    span[1] = sign_kept_for(g[1] + level[1], dg[1], M);
+    span[2] = sign_kept_for(g[2] + level[2], dg[2], M);
+  }
+  return true;
 }
 
 void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, double* g,
@@ -196,22 +241,42 @@ void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, do
                  : c.dir * accel;
 }
 
-double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate) const {
+double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, double* span) const {
   const double tau = x[kClock];
   if (tau <= kBlankingPeriods * kin_.period()) {
     if (rate) *rate = 0.0;
+    if (span) *span = 0.0;
     return 1.0;  // the flight has just left the wall: inside by construction
   }
   const double w = kin_.omega();
   const FlightGeometry f = flight_geometry(x, p);
   const double R = kin_.R(), wt = w * tau;
-  if (rate) {
-    const Vec2 vrel =
-        flight_velocity(x) - kin_.centre_velocity(FlightConstants::of(p).t_launch + tau, f.theta);
+  if (rate || span) {
+    const Vec2 vrel = flight_velocity(x) - f.centre_velocity;
     const double gap_rate = -dot(f.r, vrel) / f.r_len;
-    *rate = (gap_rate * tau - 3 * f.gap) / (R * w * w * w * tau * tau * tau * tau);
+    if (rate) *rate = (gap_rate * tau - 3 * f.gap) / (R * w * w * w * tau * tau * tau * tau);
+    if (span) *span = gap_sign_span(f, vrel, gap_rate);
   }
   return f.gap / (R * wt * wt * wt);
+}
+
+double DrumTablet::gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate) const {
+  // r = tablet - centre: |r''| <= A = g (1 + Fr) (free fall, and the centre's |C''| = R
+  // sqrt(theta''^2 + theta'^4) <= Fr g), so over s ahead |r'| <= V(s) = |r'| + A s and |r| >=
+  // L(s) = |r| - |r'| s - A s^2 / 2, and |gap''| = ||r|''| <= A + V^2 / L. Any look-ahead S
+  // whose bound G(S) holds gives min(S, span under G(S)); G grows with S, so S is raised to the
+  // span found, twice.
+  const double A = kin_.g() * (1 + kin_.Fr()), v = std::sqrt(dot(vrel, vrel));
+  double S = sample_step(kFlight), best = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double V = v + A * S, L = f.r_len - v * S - 0.5 * A * S * S;
+    if (!(L > 0)) break;
+    const double s = sign_kept_for(f.gap, gap_rate, A + V * V / L);
+    best = std::max(best, std::min(s, S));
+    if (s <= S) break;
+    S = s;
+  }
+  return best;
 }
 
 void DrumTablet::exact_flow(int mode, double t0, const Vec& x0, const Vec&, double t,

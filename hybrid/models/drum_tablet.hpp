@@ -124,6 +124,12 @@ class DrumTablet final : public HybridSystem {
   void guard_rates(int mode, double t, const double* x, const Vec& p, double* dg) const override;
   void guard_values_and_rates(int mode, double t, const double* x, const Vec& p, double* g,
                               double* dg) const override;
+  /// Spans for rest (bounds of |N''| and |F''| over every t: quadratic lower bounds from the
+  /// value and rate) and flight (the same on the gap, with |gap''| <= |r''| + |r'|^2 / |r| along
+  /// the look-ahead). Slides have none.
+  bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
+                                const double* level, double* g, double* dg,
+                                double* span) const override;
   Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   Transition admit(int mode, double t, const Vec& x, const Vec& p) const override;
   double period() const override { return kin_.period(); }
@@ -162,14 +168,18 @@ class DrumTablet final : public HybridSystem {
     return static_cast<DrumGuard>(guards(mode, p)[guard].event);
   }
   /// A flight's geometry: displacement from the launch point relative to the centre's own
-  /// motion d, tablet - centre r = r0 + d and its length, the gap, theta now.
+  /// motion d, tablet - centre r = r0 + d and its length, the gap, the centre's velocity now.
   struct FlightGeometry {
     Vec2 d, r;
-    double r_len = 0, gap = 0, theta = 0;
+    double r_len = 0, gap = 0;
+    Vec2 centre_velocity;
   };
   FlightGeometry flight_geometry(const double* x, const Vec& p) const;
-  /// The impact guard gap / (R (omega tau)^3) and (if rate) its time rate.
-  double flight_guard(const double* x, const Vec& p, double* rate) const;
+  /// How long the gap provably keeps its sign, from the geometry, r' and the gap's rate.
+  double gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate) const;
+  /// The impact guard gap / (R (omega tau)^3) and (if rate) its time rate; (if span) how long
+  /// the gap provably keeps its sign (0 inside the blanking window).
+  double flight_guard(const double* x, const Vec& p, double* rate, double* span = nullptr) const;
   /// Puts the tablet on the wall at psi with tangential relative speed w = dpsi/dt and decides
   /// what follows (rest, slide, or an immediate relaunch). `events` gets what happened.
   Transition contact(double t, double psi, double w, std::vector<EventTag> events) const;

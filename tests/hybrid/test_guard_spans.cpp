@@ -1,0 +1,109 @@
+// The drum's sign-keeping spans (guard_values_rates_spans), which let the event layer skip
+// samples and dip tests: each claim is checked against the guard itself sampled densely on the
+// exact flow (an independent check: the guard's own formula, no bound), on states far wider than
+// the reference scenes (a/R up to 0.05, Fr up to 8, finite and infinite mu, rebounds).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "tests/hybrid/drum_helpers.hpp"
+
+using namespace vibrocoat;
+using namespace vibrocoat::test;
+using hybrid::Vec;
+using hybrid::models::kFlight;
+using hybrid::models::kRest;
+
+namespace {
+
+constexpr int kDense = 400;  // guard samples inside each claimed span
+
+// Largest span claimed over the states; fails the test case at the first guard that changes
+// sign inside its span. `state` gives (t, x) on the segment at fraction u in [0, 1).
+struct SpanCheck {
+  double longest = 0;  // longest span claimed (s)
+  long claims = 0;     // spans > 0 checked
+};
+
+SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0, const Vec& x0,
+                      double duration, int points) {
+  SpanCheck out;
+  const int n = static_cast<int>(model.guards(mode, p).size());
+  std::vector<double> level(n, 0.0), g(n), dg(n), span(n), gs(n);
+  Vec x = x0, xs;
+  for (int k = 0; k < points; ++k) {
+    const double t = t0 + duration * k / points;
+    if (mode == kFlight) model.exact_flow(mode, t0, x0, p, t, x);
+    model.guard_values_rates_spans(mode, t, x.data(), p, level.data(), g.data(), dg.data(),
+                                   span.data());
+    for (int i = 0; i < n; ++i) {
+      if (!(span[i] > 0)) continue;
+      ++out.claims;
+      out.longest = std::max(out.longest, span[i]);
+      for (int j = 1; j <= kDense; ++j) {
+        const double s = t + span[i] * j / (kDense + 1.0);
+        if (mode == kFlight) model.exact_flow(mode, t0, x0, p, s, xs);
+        model.guard_values(mode, s, xs.data(), p, gs.data());
+        // For a flight the sign is the gap's (the guard is gap / (R (omega tau)^3)).
+        const double now = mode == kFlight ? model.flight_gap(xs.data(), p) : gs[i];
+        const double then = mode == kFlight ? model.flight_gap(x.data(), p) : g[i];
+        if (std::signbit(now) != std::signbit(then) || now == 0) {
+          CAPTURE(mode);
+          CAPTURE(i);
+          CAPTURE(t);
+          CAPTURE(span[i]);
+          CAPTURE(s);
+          FAIL_CHECK("guard changed sign inside its claimed span");
+          return out;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_SUITE("hybrid.guard_spans") {
+  TEST_CASE("rest spans: N and mu N -+ F keep their sign over every claimed span (random wall "
+            "points and phases, a/R 0.01-0.05, Fr 1-8, mu inf and 0.2-0.9)") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long claims = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      const double aR = 0.01 + 0.04 * u(rng), Fr = 1 + 7 * u(rng);
+      const double mu = trial % 3 == 0 ? INFINITY : 0.2 + 0.7 * u(rng);
+      const DrumTablet model(drum(aR, Fr, mu));
+      const double psi = -std::numbers::pi / 2 + 1.5 * std::numbers::pi * u(rng);
+      const SpanCheck c = check_spans(model, kRest, DrumTablet::rest_constants(psi),
+                                      model.period() * u(rng), Vec(), model.period(), 16);
+      claims += c.claims;
+    }
+    CHECK(claims > 500);  // the check saw spans (a model claiming none would pass vacuously)
+  }
+
+  TEST_CASE("flight spans: the gap keeps its sign over every claimed span (random launches: "
+            "lift-offs at zero speed and rebounds with tangential and normal speed)") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long claims = 0;
+    double longest_over_T = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      const double aR = 0.01 + 0.04 * u(rng), Fr = 1.5 + 6.5 * u(rng);
+      const DrumTablet model(drum(aR, Fr));
+      const double T = model.period(), t = T * u(rng), psi = -0.5 + 1.5 * u(rng);
+      const double scale = std::sqrt(model.params().g * model.params().R);  // m/s
+      const double w = trial % 2 ? 0.0 : (u(rng) - 0.5) * scale / model.params().R;
+      const double vn = trial % 2 ? 0.0 : 0.3 * scale * u(rng);
+      const hybrid::Transition tr = model.leave_wall(t, psi, w, vn);
+      const SpanCheck c = check_spans(model, kFlight, tr.p, t, tr.x, 2 * T, 40);
+      claims += c.claims;
+      longest_over_T = std::max(longest_over_T, c.longest / T);
+    }
+    CHECK(claims > 500);
+    CHECK(longest_over_T > 1.0 / 16);  // spans beyond the fixed sample step exist
+  }
+}
