@@ -1,5 +1,6 @@
 #include "hybrid/models/drum_kinematics.hpp"
 
+#include <limits>
 #include <numbers>
 
 namespace vibrocoat::hybrid::models {
@@ -8,8 +9,24 @@ DrumKinematics::DrumKinematics(double R, double a_over_R, double Fr, double g)
     : R_(R), eps_(a_over_R), Fr_(Fr), g_(g),
       omega_(std::sqrt(Fr * g / (a_over_R * R))), period_(2 * std::numbers::pi / omega_) {}
 
+SinCos remembered_sincos(double x) {
+  struct Slot {
+    double x = std::numeric_limits<double>::quiet_NaN();
+    SinCos v;
+  };
+  thread_local Slot slots[2];
+  thread_local int older = 0;
+  for (const Slot& s : slots)
+    if (s.x == x) return s.v;
+  Slot& s = slots[older];
+  older = 1 - older;
+  s = {x, {std::sin(x), std::cos(x)}};
+  return s.v;
+}
+
 DrumKinematics::CentreChange DrumKinematics::centre_change(double t0, double tau) const {
-  const double s0 = std::sin(omega_ * t0), c0 = std::cos(omega_ * t0);
+  const SinCos launch = remembered_sincos(omega_ * t0);
+  const double s0 = launch.sin, c0 = launch.cos;
   const double sh = std::sin(0.5 * omega_ * tau), ch = std::cos(0.5 * omega_ * tau);
   const double c_mid = c0 * ch - s0 * sh;                                   // cos omega (t0 + tau/2)
   const double c_end = c0 * (ch * ch - sh * sh) - s0 * (2 * sh * ch);       // cos omega (t0 + tau)
@@ -23,7 +40,8 @@ DrumKinematics::CentreChange DrumKinematics::centre_change(double t0, double tau
 }
 
 WallAngles DrumKinematics::angles(const DrumMotion& m, double psi) const {
-  const double c = std::cos(psi), s = std::sin(psi);
+  const SinCos wall = remembered_sincos(psi);
+  const double c = wall.cos, s = wall.sin;
   const SinCos th = small_angle_sincos(m.theta);
   return {c, s, c * th.cos - s * th.sin, s * th.cos + c * th.sin};
 }

@@ -45,6 +45,10 @@ inline SinCos small_angle_sincos(double x) {
   return {s, c};
 }
 
+/// sin and cos of x, remembered for the last two x per thread: the rest angle psi and the
+/// launch phase omega t_launch are constant along a segment yet needed at every guard sample.
+SinCos remembered_sincos(double x);
+
 /// theta and its first three time derivatives at one instant (one sin/cos pair).
 struct DrumMotion {
   double theta = 0, rate = 0, accel = 0, jerk = 0;
