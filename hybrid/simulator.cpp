@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <deque>
+#include <utility>
 
 namespace vibrocoat::hybrid {
 
@@ -37,8 +38,9 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
                                        ts - recent.front(), name, ts), ts);
     return stop && stop(traj.events.back());
   };
-  // Applies a transition: logs its events, switches state; returns true if the run must end.
-  auto apply = [&](const Transition& tr, int guard, const Vec& xb) {
+  // Applies a transition: logs its events, switches state (taking tr's); returns true if the run
+  // must end.
+  auto apply = [&](Transition& tr, int guard, const Vec& xb) {
     bool end = tr.stop;
     int before = mode;
     bool continues = false;
@@ -50,17 +52,19 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     }
     if (mode != tr.mode || !tr.events.empty()) traj.segments.push_back({tr.mode, tr.p, t});
     mode = tr.mode;
-    x = tr.x;
-    p = tr.p;
+    x = std::move(tr.x);
+    p = std::move(tr.p);
     return end;
   };
 
+  traj.events.reserve(32);  // a short run's events without regrowth
+  traj.segments.reserve(32);
   traj.segments.push_back({mode, p, t});
   bool done = record("start", kStartEvent, -1, mode, mode, x, p, x, p, false);
   if (!done) {
-    const Transition first = system_.admit(mode, t.tau, x, p);
+    Transition first = system_.admit(mode, t.tau, x, p);
     if (!first.events.empty()) traj.segments.pop_back();
-    done = apply(first, -1, x);
+    done = apply(first, -1, x);  // x is read by the records before it is replaced
   }
   SampleGrid grid{options_.sample_dt};
   while (!done) {
@@ -77,7 +81,7 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
       x = r.x;
       break;
     }
-    const Transition tr = system_.reset(mode, r.guard, t.tau, r.x, p);
+    Transition tr = system_.reset(mode, r.guard, t.tau, r.x, p);
     done = apply(tr, r.guard, r.x);
   }
   if (!done || traj.events.back().kind != kEndEvent) {
