@@ -7,7 +7,7 @@ namespace vibrocoat::hybrid {
 AnalyticBackend::AnalyticBackend(CvodeOptions ode_options) : ode_(ode_options) {}
 
 std::string AnalyticBackend::description() const {
-  return "analytic: closed-form rest and flight, guards by TOMS 748 root finding to a few ulps; "
+  return "analytic: closed-form rest and flight, guards skipped ahead by proven sign-keeping spans and refined by bracketed Newton to a few ulps; "
          "modes without closed form by " + ode_.description();
 }
 

@@ -99,8 +99,10 @@ class HybridSystem {
   /// guard i, a span[i] >= 0 such that on the mode's exact flow from (t, x) the guard raised by
   /// level[i] (the event layer's touching shift) keeps on [t, t + span[i]) the sign it has at t
   /// (0: no claim; a value at 0 has none). The event layer then samples no sooner than it must
-  /// and skips the dip test where the span covers the interval. Returns false where the mode has
-  /// no spans (default: values and rates only).
+  /// and skips the dip test where the span covers the interval. On an ODE backend's dense output
+  /// the span is the exact flow's through the numerical state (the drum claims spans only where
+  /// that state is exact: rest, and flight, uniform motion for every method). Returns false
+  /// where the mode has no spans (default: values and rates only).
   virtual bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
                                         const double* /*level*/, double* g, double* dg,
                                         double* /*span*/) const {

@@ -52,7 +52,7 @@ CvodeBackend::CvodeBackend(CvodeOptions options)
 CvodeBackend::~CvodeBackend() = default;
 
 std::string CvodeBackend::description() const {
-  return fmt::format("CVODE {} (SUNDIALS 6), one step at a time, guards sampled and refined by TOMS 748 on its "
+  return fmt::format("CVODE {} (SUNDIALS 6), one step at a time, guards sampled and refined (bracketed Newton) on its "
                      "dense output (CVodeGetDky), rtol={:g}, atol={:g}",
                      options_.method == CvodeMethod::Adams ? "Adams, fixed-point iteration"
                                                            : "BDF, Newton with dense LU",

@@ -1,8 +1,8 @@
 /// The CVODE backend: each mode of dimension > 0 is integrated by CVODE (SUNDIALS 6) one step at
 /// a time (CV_ONE_STEP, a fresh CVodeReInit at every segment start); each step's interval is
 /// handed with CVODE's dense output (CVodeGetDky) to the event-isolation layer
-/// (hybrid/event_isolation.hpp), which samples the guards at the mode's sample_step and finds
-/// dips between samples, so the steps are as long as the tolerance allows (CVODE's own
+/// (hybrid/event_isolation.hpp), which samples the guards at the mode's sample_step (or later
+/// where the model proves a sign kept) and finds dips between samples, so the steps are as long as the tolerance allows (CVODE's own
 /// rootfinding sees guard signs at step ends only, which needed a step cap). Zero-dimensional
 /// modes integrate nothing: their guards are functions of time, located by the same layer.
 #pragma once

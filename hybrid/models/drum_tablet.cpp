@@ -8,7 +8,8 @@ namespace {
 
 // Index of r0 in the flight's p (FlightConstants), for the guard gradient's columns.
 constexpr int kR0 = 3;
-// Guards (with the dip test) are sampled every T/16 whatever the backend's step: N and F have
+// Guards (with the dip test) are sampled every T/16 whatever the backend's step, unless a span
+// (guard_values_rates_spans) proves a longer stretch free of sign changes: N and F have
 // harmonics up to 2 omega, so their extrema are typically T/8 or more apart (two within one
 // sample need a near-degenerate inflection).
 constexpr double kSamplesPerPeriod = 16;

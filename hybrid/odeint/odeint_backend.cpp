@@ -34,7 +34,7 @@ OdeintBackend::~OdeintBackend() = default;
 
 std::string OdeintBackend::description() const {
   return fmt::format("Boost.Odeint dense-output Dormand-Prince 5(4), guards sampled and refined by "
-                     "TOMS 748 on the dense output, rtol={:g}, atol={:g}",
+                     "Newton (with rates) or TOMS 748 on the dense output, rtol={:g}, atol={:g}",
                      options_.rtol, options_.atol);
 }
 
