@@ -17,10 +17,19 @@ SegmentResult AnalyticBackend::advance(const HybridSystem& sys, int mode, double
   if (sys.dimension(mode) == 0)
     return locate_first_guard(watch_, sys, mode, p, t0, t_stop, [](double, Vec& x) { x.resize(0); },
                               grid, sink, stats_);
-  if (sys.has_exact_flow(mode))
+  if (sys.has_exact_flow(mode)) {
+    // One captured pointer: the closure fits std::function's small buffer (no allocation).
+    const struct Flow {
+      const HybridSystem& sys;
+      int mode;
+      double t0;
+      const Vec &x0, &p;
+    } flow{sys, mode, t0, x0, p};
     return locate_first_guard(
         watch_, sys, mode, p, t0, t_stop,
-        [&](double t, Vec& x) { sys.exact_flow(mode, t0, x0, p, t, x); }, grid, sink, stats_);
+        [f = &flow](double t, Vec& x) { f->sys.exact_flow(f->mode, f->t0, f->x0, f->p, t, x); },
+        grid, sink, stats_);
+  }
   const BackendStats before = ode_.stats();
   SegmentResult r = ode_.advance(sys, mode, t0, x0, p, t_stop, grid, sink);
   const BackendStats& after = ode_.stats();

@@ -67,14 +67,22 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     done = apply(first, -1, x);  // x is read by the records before it is replaced
   }
   SampleGrid grid{options_.sample_dt};
+  // Where the current segment's samples go; the sink captures two pointers (std::function's
+  // small buffer: no allocation), made once.
+  struct Current {
+    int seg = 0;
+    std::int64_t origin = 0;
+    double T = 0;
+  } cur{0, 0, T};
+  const SampleSink sink = [&traj, c = &cur](double tau, const Vec& xs) {
+    traj.samples.push_back({TimePoint{c->origin, tau}.rebased(c->T), c->seg, xs});
+  };
   while (!done) {
     const double tau_stop = t_end.tau_from(t.cycles, T);
     if (tau_stop <= t.tau) break;
-    const int seg = static_cast<int>(traj.segments.size()) - 1;
+    cur.seg = static_cast<int>(traj.segments.size()) - 1;
+    cur.origin = t.cycles;
     const std::int64_t origin = t.cycles;
-    auto sink = [&](double tau, const Vec& xs) {
-      traj.samples.push_back({TimePoint{origin, tau}.rebased(T), seg, xs});
-    };
     SegmentResult r = backend_.advance(system_, mode, t.tau, x, p, tau_stop, grid, sink);
     t = TimePoint{origin, r.t}.rebased(T);
     if (r.guard < 0) {

@@ -132,7 +132,8 @@ SegmentResult CvodeBackend::advance(const HybridSystem& sys, int mode, double t0
   // The dense output of the last step (valid on [t_previous, t_current]); at the step end it is
   // the step's own solution (what CVodeGetDky would return there, without its sum).
   sunrealtype tret = t0;
-  auto dense_at = [&](double t, Vec& x) {
+  // Made a std::function once per segment, not at every step's watch() call.
+  const StateOfTime dense_at = [&](double t, Vec& x) {
     const double* y = N_VGetArrayPointer(s.y.get());
     if (t != tret) {
       cvode::check(CVodeGetDky(mem, t, 0, s.dense.get()), "CVodeGetDky", t);
