@@ -266,10 +266,10 @@ double DrumTablet::gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_
   // sqrt(theta''^2 + theta'^4) <= Fr g), so over s ahead |r'| <= V(s) = |r'| + A s and |r| >=
   // L(s) = |r| - |r'| s - A s^2 / 2, and |gap''| = ||r|''| <= A + V^2 / L. Any look-ahead S
   // whose bound G(S) holds gives min(S, span under G(S)); G grows with S, so S is raised to the
-  // span found, twice.
+  // span found, once.
   const double A = kin_.g() * (1 + kin_.Fr()), v = std::sqrt(dot(vrel, vrel));
   double S = sample_step(kFlight), best = 0.0;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     const double V = v + A * S, L = f.r_len - v * S - 0.5 * A * S * S;
     if (!(L > 0)) break;
     const double s = sign_kept_for(f.gap, gap_rate, A + V * V / L);
