@@ -29,29 +29,30 @@ inline CapCentres cap_centres(const TabletConstants& t, const Pose& p) {
   return cap_centres(t, p.x, body_z(p.q));
 }
 
-namespace detail {
-inline bool spheres_meet(const Vec3& c1, double r1, const Vec3& c2, double r2) {
-  const Vec3 d = c2 - c1;
-  const double r = r1 + r2;
-  return dot(d, d) <= r * r;
-}
-}  // namespace detail
-
 /// Tablet-tablet filter on the centroids and unit axes; with `cap_stage` false only the bounding
 /// spheres are checked (the article's baseline, Kodam et al.).
+/// The 8 cap-stage checks in closed form: with D = x_b - x_a, the cap balls at x -/+ d axis,
+///   bounding A - cap balls of B: |D|^2 + d^2 + 2 d |D . b| <= (r_bound + R_c)^2 (and A for B),
+///   cap balls - cap balls: |D|^2 + 2 d^2 + max(2 d |D.a + D.b| + 2 d^2 a.b,
+///                                             2 d |D.a - D.b| - 2 d^2 a.b) <= 4 R_c^2,
+/// the worst sign of each pair of balls: three dot products instead of eight distances. The
+/// limits carry a relative slack of 1e-12, so rounding can only pass a pair, never drop one.
 inline FilterStage biconvex_pair_filter(const TabletConstants& t, const Vec3& xa,
                                         const Vec3& axis_a, const Vec3& xb, const Vec3& axis_b,
                                         bool cap_stage = true) {
-  const double rb = t.bounding, rc = t.rc;
-  if (!detail::spheres_meet(xa, rb, xb, rb)) return FilterStage::BoundingSphere;
+  const double rb = t.bounding, rc = t.rc, d = t.d;
+  const Vec3 dx = xb - xa;
+  const double d2 = dot(dx, dx);
+  if (d2 > 4.0 * rb * rb) return FilterStage::BoundingSphere;
   if (!cap_stage) return FilterStage::Fine;
-  const CapCentres ca = cap_centres(t, xa, axis_a), cb = cap_centres(t, xb, axis_b);
-  using detail::spheres_meet;
-  const bool all = spheres_meet(xa, rb, cb.upper, rc) && spheres_meet(xa, rb, cb.lower, rc) &&
-                   spheres_meet(ca.upper, rc, xb, rb) && spheres_meet(ca.lower, rc, xb, rb) &&
-                   spheres_meet(ca.upper, rc, cb.upper, rc) && spheres_meet(ca.upper, rc, cb.lower, rc) &&
-                   spheres_meet(ca.lower, rc, cb.upper, rc) && spheres_meet(ca.lower, rc, cb.lower, rc);
-  return all ? FilterStage::Fine : FilterStage::CapSpheres;
+  constexpr double slack = 1.0 + 1e-12;
+  const double da = dot(dx, axis_a), db = dot(dx, axis_b), ab = dot(axis_a, axis_b);
+  const double mixed = (rb + rc) * (rb + rc) * slack - d2 - d * d;
+  if (2.0 * d * std::max(std::abs(da), std::abs(db)) > mixed) return FilterStage::CapSpheres;
+  const double worst = std::max(2.0 * d * std::abs(da + db) + 2.0 * d * d * ab,
+                                2.0 * d * std::abs(da - db) - 2.0 * d * d * ab);
+  return d2 + 2.0 * d * d + worst <= 4.0 * rc * rc * slack ? FilterStage::Fine
+                                                             : FilterStage::CapSpheres;
 }
 inline FilterStage biconvex_pair_filter(const TabletConstants& t, const Pose& a, const Pose& b,
                                         bool cap_stage = true) {

@@ -25,39 +25,49 @@
 
 namespace vibrocoat::dem {
 
+/// The principal moments of a symmetric top and their inverses (the per-step arithmetic
+/// multiplies: a division costs as much as a dozen multiplications).
+struct TopInertia {
+  double transverse = 1, axial = 1;          // I1 = I2, I3 (kg m^2)
+  double inv_transverse = 1, inv_axial = 1;  // 1 / I1, 1 / I3
+  TopInertia() = default;
+  TopInertia(double i1, double i3)
+      : transverse(i1), axial(i3), inv_transverse(1.0 / i1), inv_axial(1.0 / i3) {}
+};
+
 /// World-frame angular velocity of a symmetric top: omega = q (I^-1 (q* L q)) q*.
-inline Vec3 top_angular_velocity(const Quat& q, const Vec3& L, double i_transverse,
-                                 double i_axial) {
+inline Vec3 top_angular_velocity(const Quat& q, const Vec3& L, const TopInertia& in) {
   const Vec3 lb = rotate_inverse(q, L);
-  return rotate(q, {lb.x / i_transverse, lb.y / i_transverse, lb.z / i_axial});
+  return rotate(q, {lb.x * in.inv_transverse, lb.y * in.inv_transverse, lb.z * in.inv_axial});
 }
 
 /// axis_angle for the per-step rotations, whose angles are tiny (|omega| dt ~ 1e-4): below
 /// |angle / 2| = 1e-2 the Taylor series of sin and cos to x^9 / x^8 (remainders below 1e-24,
-/// far under the rounding of x) instead of the library's sin and cos (an eighth of a step).
+/// far under the rounding of x) instead of the library's sin and cos (an eighth of a step);
+/// Horner form with the factorials' reciprocals as constants (no division).
 inline Quat step_axis_angle(const Vec3& axis, double angle) {
   const double x = 0.5 * angle, x2 = x * x;
   if (!(std::abs(x) < 1e-2)) return axis_angle(axis, angle);
-  const double s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
-  const double c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+  constexpr double s3 = 1.0 / 6, s5 = 1.0 / 120, s7 = 1.0 / 5040, s9 = 1.0 / 362880;
+  constexpr double c4 = 1.0 / 24, c6 = 1.0 / 720, c8 = 1.0 / 40320;
+  const double s = x * (1.0 - x2 * (s3 - x2 * (s5 - x2 * (s7 - x2 * s9))));
+  const double c = 1.0 - x2 * (0.5 - x2 * (c4 - x2 * (c6 - x2 * c8)));
   return {c, s * axis.x, s * axis.y, s * axis.z};
 }
 
 /// The exact torque-free motion of the symmetric top over `dt` at constant L (renormalised).
-inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, double i_transverse,
-                              double i_axial) {
+inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, const TopInertia& in) {
   const double l = norm(L);
   if (l == 0) return q;
   const double lz_body = rotate_inverse(q, L).z;
-  const Quat precess = step_axis_angle((1.0 / l) * L, l * dt / i_transverse);
-  const Quat spin = step_axis_angle({0, 0, 1}, lz_body * (1.0 / i_axial - 1.0 / i_transverse) * dt);
+  const Quat precess = step_axis_angle((1.0 / l) * L, l * dt * in.inv_transverse);
+  const Quat spin = step_axis_angle({0, 0, 1}, lz_body * (in.inv_axial - in.inv_transverse) * dt);
   return normalized(precess * q * spin);
 }
 
 /// Rotational kinetic energy L . omega / 2.
-inline double top_kinetic_energy(const Quat& q, const Vec3& L, double i_transverse,
-                                 double i_axial) {
-  return 0.5 * dot(L, top_angular_velocity(q, L, i_transverse, i_axial));
+inline double top_kinetic_energy(const Quat& q, const Vec3& L, const TopInertia& in) {
+  return 0.5 * dot(L, top_angular_velocity(q, L, in));
 }
 
 }  // namespace vibrocoat::dem

@@ -124,6 +124,7 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
     mass_ = bm.mass;
     inertia_ = bm.i_transverse;
     inertia_axial_ = bm.i_axial;
+    top_ = TopInertia(inertia_, inertia_axial_);
     // Reference laws: face on face (cap-cap, R* = R_c / 2) and face on a plate (R* = R_c).
     const double rc = cfg_.tablet.cap_radius();
     tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * rc, 0.5 * mass_,
@@ -198,8 +199,7 @@ void World::set_angular_velocity(int i, const Vec3& w) {
 // omega from (q, L) for biconvex tablets (spheres carry omega directly).
 inline void World::update_spin(int i) {
   if (!biconvex_) return;
-  const Vec3 w = top_angular_velocity(orientation(i), {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
-                                      inertia_axial_);
+  const Vec3 w = top_angular_velocity(orientation(i), {p_.lx[i], p_.ly[i], p_.lz[i]}, top_);
   p_.wx[i] = w.x;
   p_.wy[i] = w.y;
   p_.wz[i] = w.z;
@@ -309,13 +309,16 @@ void World::advance(std::int64_t steps) {
   const double length = cfg_.length;
   const double limit = 0.5 * cfg_.skin * touch_, limit2 = limit * limit;
   const bool top = biconvex_ && cfg_.rotation;
-  const double i1 = inertia_, i3 = inertia_axial_;
+  const TopInertia in = top_;
   refresh_axes();  // the orientations may have been set or restored since the last call
   auto& p = p_;
   auto& axis = axis_;
   const int n = n_;
   const std::int64_t first = step_;
-  auto half_kick = [&p, h, im, ii, top, i1, i3](int i) {
+  // `spin`: derive omega from the new L. Inside a run only the closing half kick of the last
+  // step needs it (the drift derives omega at the new orientation for the forces; the opening
+  // kick's would be overwritten unread), so omega is up to date whenever advance() returns.
+  auto half_kick = [&p, h, im, ii, top, in](int i, bool spin) {
     p.vx[i] += h * im * p.fx[i];
     p.vy[i] += h * im * p.fy[i];
     p.vz[i] += h * im * p.fz[i];
@@ -323,8 +326,9 @@ void World::advance(std::int64_t steps) {
       p.lx[i] += h * p.tx[i];
       p.ly[i] += h * p.ty[i];
       p.lz[i] += h * p.tz[i];
+      if (!spin) return;
       const Vec3 w = top_angular_velocity({p.qw[i], p.qx[i], p.qy[i], p.qz[i]},
-                                          {p.lx[i], p.ly[i], p.lz[i]}, i1, i3);
+                                          {p.lx[i], p.ly[i], p.lz[i]}, in);
       p.wx[i] = w.x;
       p.wy[i] = w.y;
       p.wz[i] = w.z;
@@ -335,14 +339,14 @@ void World::advance(std::int64_t steps) {
     }
   };
   // The exact free rotation over dt at constant L, then omega at the new orientation.
-  auto rotate_drift = [&p, dt, i1, i3](int i) {
+  auto rotate_drift = [&p, dt, in](int i) {
     const Vec3 L{p.lx[i], p.ly[i], p.lz[i]};
-    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, i1, i3);
+    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, in);
     p.qw[i] = q.w;
     p.qx[i] = q.x;
     p.qy[i] = q.y;
     p.qz[i] = q.z;
-    const Vec3 w = top_angular_velocity(q, L, i1, i3);
+    const Vec3 w = top_angular_velocity(q, L, in);
     p.wx[i] = w.x;
     p.wy[i] = w.y;
     p.wz[i] = w.z;
@@ -354,7 +358,7 @@ void World::advance(std::int64_t steps) {
       bool moved = false;
 #pragma omp for schedule(static) nowait
       for (int i = 0; i < n; ++i) {
-        half_kick(i);
+        half_kick(i, false);
         p.x[i] += dt * p.vx[i];
         p.y[i] += dt * p.vy[i];
         double z = p.z[i] + dt * p.vz[i];
@@ -388,7 +392,7 @@ void World::advance(std::int64_t steps) {
       }
       forces_in_region(first + s);
 #pragma omp for schedule(static) nowait
-      for (int i = 0; i < n; ++i) half_kick(i);
+      for (int i = 0; i < n; ++i) half_kick(i, s == steps);
     }
   }
   step_ = first + steps;
@@ -631,8 +635,7 @@ Energy World::energy() const {
       continue;
     }
     const Pose a{xi, orientation(i)};
-    e.rotational += top_kinetic_energy(a.q, {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
-                                       inertia_axial_);
+    e.rotational += top_kinetic_energy(a.q, {p_.lx[i], p_.ly[i], p_.lz[i]}, top_);
     const int nh = wall_->contacts(xi, 0.5 * touch_, drum, hits);
     for (int h = 0; h < nh; ++h) {
       const ContactGeometry cg =

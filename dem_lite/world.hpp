@@ -34,6 +34,7 @@
 #include "dem_lite/contact_law.hpp"
 #include "dem_lite/neighbor_list.hpp"
 #include "dem_lite/quaternion.hpp"
+#include "dem_lite/rigid_body.hpp"
 #include "dem_lite/walls.hpp"
 
 namespace vibrocoat::dem {
@@ -140,6 +141,7 @@ class World {
   ContactLaw tablet_law_, wall_law_;
   int n_ = 0, threads_ = 1;
   double mass_ = 0, radius_ = 0, inertia_ = 0, inertia_axial_ = 0;
+  TopInertia top_;  // biconvex: the moments and their inverses
   bool biconvex_ = false;
   double touch_ = 0;  // centre distance below which bodies may touch (bounding diameter)
   ParticleArrays p_;

@@ -472,6 +472,35 @@ TEST_CASE("enhanced intermediate filter never rejects a pair or wall contact tha
   CHECK(wall_caps > 0);
 }
 
+TEST_CASE("the cap-sphere stage's closed form decides as the 8 explicit sphere-sphere checks") {
+  // The reference: each of the 8 sphere pairs (bounding-cap, cap-bounding, cap-cap) checked as
+  // centre distance against the radii, as the article states the stage.
+  const TabletConstants t(kTableI);
+  const auto meet = [](const Vec3& c1, double r1, const Vec3& c2, double r2) {
+    const Vec3 d = c2 - c1;
+    return dot(d, d) <= (r1 + r2) * (r1 + r2);
+  };
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> ur(-1.0, 1.0);
+  int passed = 0, rejected = 0;
+  for (int i = 0; i < 40000; ++i) {
+    const Pose a{{0, 0, 0}, random_quat(rng)};
+    const Pose b{{11.7e-3 * ur(rng), 11.7e-3 * ur(rng), 11.7e-3 * ur(rng)}, random_quat(rng)};
+    if (biconvex_pair_filter(t, a, b, false) != FilterStage::Fine) continue;  // bounding stage
+    const Vec3 za = body_z(a.q), zb = body_z(b.q);
+    const Vec3 ca[2] = {a.x - t.d * za, a.x + t.d * za}, cb[2] = {b.x - t.d * zb, b.x + t.d * zb};
+    bool all = true;
+    for (int s = 0; s < 2; ++s)
+      all = all && meet(a.x, t.bounding, cb[s], t.rc) && meet(ca[s], t.rc, b.x, t.bounding) &&
+            meet(ca[s], t.rc, cb[0], t.rc) && meet(ca[s], t.rc, cb[1], t.rc);
+    const FilterStage st = biconvex_pair_filter(t, a, b, true);
+    CHECK((st == FilterStage::Fine) == all);
+    (all ? passed : rejected) += 1;
+  }
+  CHECK(passed > 1000);  // both outcomes are sampled
+  CHECK(rejected > 1000);
+}
+
 TEST_CASE("deep overlaps (coincident and 1 mm apart centroids) match the oracle") {
   // Not a DEM state, but the contract holds for every pose: the rim searches run unpruned.
   Oracle o(kTableI);
