@@ -12,7 +12,7 @@
 /// the rotation about the fixed L at |L| / I1 composed with the spin about the body axis.
 /// The scheme is second order, symplectic and time-reversible (the kick-drift-kick of velocity
 /// Verlet, with which it shares the force evaluations); it conserves |q| = 1 up to round-off
-/// (products of unit quaternions; renormalised every step) and, torque free, is exact.
+/// (products of unit quaternions; renormalised every step by a Newton step for 1 / |q|) and, torque free, is exact.
 /// Johnson, Williams & Cook (2008, Int. J. Numer. Meth. Engng 74 1303) compare quaternion schemes
 /// for particle methods; LAMMPS's fix nve/asphere instead updates q by a Richardson iteration.
 /// The splitting is chosen because it is symplectic, needs one force evaluation per step and is
@@ -41,28 +41,49 @@ inline Vec3 top_angular_velocity(const Quat& q, const Vec3& L, const TopInertia&
   return rotate(q, {lb.x * in.inv_transverse, lb.y * in.inv_transverse, lb.z * in.inv_axial});
 }
 
-/// axis_angle for the per-step rotations, whose angles are tiny (|omega| dt ~ 1e-4): below
-/// |angle / 2| = 1e-2 the Taylor series of sin and cos to x^9 / x^8 (remainders below 1e-24,
-/// far under the rounding of x) instead of the library's sin and cos (an eighth of a step);
-/// Horner form with the factorials' reciprocals as constants (no division).
+/// The per-step rotations' angles are tiny (|omega| dt ~ 1e-4): below |angle / 2| = x = 1e-2
+/// the Taylor series of cos x and sin(x) / x to x^8 (remainders below 1e-24, far under the
+/// rounding) replace the library's sin and cos; Horner form with constant coefficients.
+inline double step_cos(double x2) {
+  constexpr double c4 = 1.0 / 24, c6 = 1.0 / 720, c8 = 1.0 / 40320;
+  return 1.0 - x2 * (0.5 - x2 * (c4 - x2 * (c6 - x2 * c8)));
+}
+inline double step_sinc(double x2) {
+  constexpr double s3 = 1.0 / 6, s5 = 1.0 / 120, s7 = 1.0 / 5040, s9 = 1.0 / 362880;
+  return 1.0 - x2 * (s3 - x2 * (s5 - x2 * (s7 - x2 * s9)));
+}
+/// axis_angle for a per-step rotation: by the series below |angle / 2| = 1e-2.
 inline Quat step_axis_angle(const Vec3& axis, double angle) {
   const double x = 0.5 * angle, x2 = x * x;
   if (!(std::abs(x) < 1e-2)) return axis_angle(axis, angle);
-  constexpr double s3 = 1.0 / 6, s5 = 1.0 / 120, s7 = 1.0 / 5040, s9 = 1.0 / 362880;
-  constexpr double c4 = 1.0 / 24, c6 = 1.0 / 720, c8 = 1.0 / 40320;
-  const double s = x * (1.0 - x2 * (s3 - x2 * (s5 - x2 * (s7 - x2 * s9))));
-  const double c = 1.0 - x2 * (0.5 - x2 * (c4 - x2 * (c6 - x2 * c8)));
-  return {c, s * axis.x, s * axis.y, s * axis.z};
+  const double s = x * step_sinc(x2);
+  return {step_cos(x2), s * axis.x, s * axis.y, s * axis.z};
+}
+
+/// q / |q| for a q within rounding of unit length: one Newton step for 1 / sqrt(|q|^2) from 1,
+/// exact to rounding there (the error is 3/8 (|q|^2 - 1)^2) and free of sqrt and division.
+inline Quat renormalized(const Quat& q) {
+  const double s = 1.5 - 0.5 * (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  return {s * q.w, s * q.x, s * q.y, s * q.z};
 }
 
 /// The exact torque-free motion of the symmetric top over `dt` at constant L (renormalised).
+/// The precession quaternion is (cos x, sin(x) / x * k L) with x = k |L|, k = dt / (2 I1): no
+/// square root or division at the per-step angles.
 inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, const TopInertia& in) {
-  const double l = norm(L);
-  if (l == 0) return q;
+  const double k = 0.5 * dt * in.inv_transverse, x2 = dot(L, L) * k * k;
+  if (x2 == 0) return q;
   const double lz_body = rotate_inverse(q, L).z;
-  const Quat precess = step_axis_angle((1.0 / l) * L, l * dt * in.inv_transverse);
+  Quat precess;
+  if (x2 < 1e-4) {
+    const double s = k * step_sinc(x2);
+    precess = {step_cos(x2), s * L.x, s * L.y, s * L.z};
+  } else {
+    const double l = norm(L);
+    precess = axis_angle((1.0 / l) * L, 2.0 * k * l);
+  }
   const Quat spin = step_axis_angle({0, 0, 1}, lz_body * (in.inv_axial - in.inv_transverse) * dt);
-  return normalized(precess * q * spin);
+  return renormalized(precess * q * spin);  // a product of unit quaternions
 }
 
 /// Rotational kinetic energy L . omega / 2.

@@ -448,8 +448,8 @@ void World::forces_in_region(std::int64_t step) {
         continue;
       }
       ++stages[1];
-      const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       if (!biconvex) {
+        const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
         const double d = std::sqrt(d2), inv = 1.0 / d;
         const Vec3 nrm{dx * inv, dy * inv, dz * inv};
         const double overlap = 2.0 * r - d, lever = r - 0.5 * overlap;
@@ -465,9 +465,10 @@ void World::forces_in_region(std::int64_t step) {
         o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
         continue;
       }
-      const Pose a{xi, qi}, b{xi - Vec3{dx, dy, dz}, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
+      // The stages read only centroids and axes; the rest of j's state once a fine check runs.
+      const Vec3 xj = xi - Vec3{dx, dy, dz};
       const Vec3& aj = axis[j];
-      if (cap_stage && biconvex_pair_filter(tc, a.x, ai, b.x, aj, true) != FilterStage::Fine) {
+      if (cap_stage && biconvex_pair_filter(tc, xi, ai, xj, aj, true) != FilterStage::Fine) {
         no_contact();
         continue;
       }
@@ -475,14 +476,14 @@ void World::forces_in_region(std::int64_t step) {
       // Separating axes first: the last step's normal (a separated pair stays separated along
       // it while it moves little), then the centre line (a new pair's usual gap).
       Vec3& last = hist[k].axis;
-      const Vec3 centre_line = (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz};
-      if ((dot(last, last) > 0 && biconvex_separated_along(tc, a.x, ai, b.x, aj, last)) ||
-          biconvex_separated_along(tc, a.x, ai, b.x, aj, centre_line)) {
+      if ((dot(last, last) > 0 && biconvex_separated_along(tc, xi, ai, xj, aj, last)) ||
+          biconvex_separated_along(tc, xi, ai, xj, aj, (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz})) {
         ++stages[3];
         no_contact();
         continue;
       }
       ++stages[4];
+      const Pose a{xi, qi}, b{xj, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
       const ContactGeometry cg = biconvex_pair(geo, a, b);
       last = cg.normal;
       if (!(cg.overlap > 0)) {
@@ -492,6 +493,7 @@ void World::forces_in_region(std::int64_t step) {
       ++stages[5];
       const Vec3 nrm = -cg.normal;  // toward i
       const Vec3 ri = cg.point - a.x, rj = cg.point - b.x;
+      const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
       vmax = faster_max(vmax, -dot(v_rel, nrm));
       const ContactLaw law =
