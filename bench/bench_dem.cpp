@@ -122,7 +122,8 @@ void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
 /// The settled biconvex bed's listed pairs (16 states over one vibration period) through the
 /// detection stages, each stage timed on its own over the pairs the previous one passed: bounding spheres, cap spheres, the separating axes
 /// (the pair's stored last normal, then the centre line), fine detection. Counters: ns per check
-/// and share of the detection time per stage, fractions passed.
+/// and share of the detection time per stage, fractions passed; the same without the cap stage
+/// (the axes on every bounding-sphere overlap): fraction reaching fine and the time ratio.
 void BM_biconvex_detection_stages(benchmark::State& state) {
   using namespace vibrocoat::dem;
   DemConfig c = scene(WallKind::Cylinder, TabletShape::Biconvex, true);
@@ -133,7 +134,8 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   const auto& p = w.particles();
   const BiconvexGeometry& g = w.tablet();
   const TabletConstants tc(g);
-  struct PairPoses { Pose a, b; Vec3 axis; };
+  // Axes kept per pair as the World keeps them per tablet and step (the stages read them).
+  struct PairPoses { Pose a, b; Vec3 axis, za, zb; };
   std::vector<PairPoses> listed;
   // The listed pairs of 16 states spread over one vibration period (the phases differ a lot).
   const double omega = std::sqrt(c.Fr * c.g / c.amplitude());
@@ -148,40 +150,47 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
         const int j = nbr[k];
         const Vec3 xi{p.x[i], p.y[i], p.z[i]};
         const Vec3 d{p.x[j] - xi.x, p.y[j] - xi.y, periodic_delta(p.z[j] - xi.z, c.length)};
-        listed.push_back({{xi, w.orientation(i)}, {xi + d, w.orientation(j)}, hist[k].axis});
+        const Quat qi = w.orientation(i), qj = w.orientation(j);
+        listed.push_back({{xi, qi}, {xi + d, qj}, hist[k].axis, body_z(qi), body_z(qj)});
       }
   }
   const double touch2 = 4.0 * tc.bounding * tc.bounding;
-  std::vector<PairPoses> bounding, cap, fine;
+  std::vector<PairPoses> bounding, cap, fine, fine_no_cap;
   for (const auto& q : listed)
     if (dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2) bounding.push_back(q);
-  for (const auto& q : bounding)
-    if (biconvex_pair_filter(tc, q.a, q.b, true) == FilterStage::Fine) cap.push_back(q);
-  for (const auto& q : cap) {
+  const auto cap_passes = [&](const PairPoses& q) {
+    return biconvex_pair_filter(tc, q.a.x, q.za, q.b.x, q.zb, true) == FilterStage::Fine;
+  };
+  const auto axes_separate = [&](const PairPoses& q) {
     const Vec3 d = q.b.x - q.a.x;
-    if (!((dot(q.axis, q.axis) > 0 && biconvex_separated_along(tc, q.a, q.b, q.axis)) ||
-          biconvex_separated_along(tc, q.a, q.b, (1.0 / norm(d)) * d)))
-      fine.push_back(q);
-  }
+    return (dot(q.axis, q.axis) > 0 && biconvex_separated_along(tc, q.a.x, q.za, q.b.x, q.zb, q.axis)) ||
+           biconvex_separated_along(tc, q.a.x, q.za, q.b.x, q.zb, (1.0 / norm(d)) * d);
+  };
+  for (const auto& q : bounding)
+    if (cap_passes(q)) cap.push_back(q);
+  for (const auto& q : cap)
+    if (!axes_separate(q)) fine.push_back(q);
+  for (const auto& q : bounding)  // the order without the cap stage: axes on every overlap
+    if (!axes_separate(q)) fine_no_cap.push_back(q);
   using clock = std::chrono::steady_clock;
-  double t[4] = {0, 0, 0, 0};
+  double t[4] = {0, 0, 0, 0}, t_no_cap = 0;
   long sink = 0;
   for (auto _ : state) {
     auto t0 = clock::now();
     for (const auto& q : listed) sink += dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2;
     auto t1 = clock::now();
-    for (const auto& q : bounding) sink += biconvex_pair_filter(tc, q.a, q.b, true) == FilterStage::Fine;
+    for (const auto& q : bounding) sink += cap_passes(q);
     auto t2 = clock::now();
-    for (const auto& q : cap) {
-      const Vec3 d = q.b.x - q.a.x;
-      sink += (dot(q.axis, q.axis) > 0 && biconvex_separated_along(tc, q.a, q.b, q.axis)) ||
-              biconvex_separated_along(tc, q.a, q.b, (1.0 / norm(d)) * d);
-    }
+    for (const auto& q : cap) sink += axes_separate(q);
     auto t3 = clock::now();
     for (const auto& q : fine) sink += biconvex_pair(g, q.a, q.b).overlap > 0;
     auto t4 = clock::now();
     const std::chrono::duration<double> d0 = t1 - t0, d1 = t2 - t1, d2 = t3 - t2, d3 = t4 - t3;
     t[0] += d0.count(); t[1] += d1.count(); t[2] += d2.count(); t[3] += d3.count();
+    for (const auto& q : bounding) sink += axes_separate(q);
+    for (const auto& q : fine_no_cap) sink += biconvex_pair(g, q.a, q.b).overlap > 0;
+    const std::chrono::duration<double> d4 = clock::now() - t4;
+    t_no_cap += d0.count() + d4.count();
   }
   benchmark::DoNotOptimize(sink);
   const double it = static_cast<double>(state.iterations()), total = t[0] + t[1] + t[2] + t[3];
@@ -196,6 +205,10 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   state.counters["listed_per_state"] = double(listed.size()) / 16.0;
   state.counters["bounding_of_listed"] = double(bounding.size()) / double(listed.size());
   state.counters["cap_of_bounding"] = double(cap.size()) / double(bounding.size());
+  state.counters["fine_of_bounding"] = double(fine.size()) / double(bounding.size());
+  state.counters["fine_of_bounding_no_cap"] = double(fine_no_cap.size()) / double(bounding.size());
+  // Detection time per state without the cap stage over the time with it (> 1: it pays).
+  state.counters["no_cap_over_cap_time"] = t_no_cap / total;
   state.counters["fine_of_cap"] = double(fine.size()) / double(cap.size());
   state.counters["touching_of_fine"] = double(touching) / double(fine.size());
 }
