@@ -146,10 +146,7 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   NeighborBox box{-a - margin, 2.0 * cfg_.R + a + margin, -cfg_.R - a - margin,
                   cfg_.R + a + margin, cfg_.length};
   nbl_.configure(box, touch_ * (1.0 + cfg_.skin), threads_);
-  thread_vmax_.assign(threads_, 0.0);
-  thread_contacts_.assign(threads_, 0);
-  thread_moved_.assign(threads_, 0);
-  thread_stages_.assign(threads_, {});
+  per_thread_.assign(threads_, {});
 }
 
 ContactLaw World::law_at(const ContactLaw& ref, double r_star) const {
@@ -258,6 +255,56 @@ void World::insert() {
 void World::build_neighbors() {
   nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
   index_pairs();
+  balance_threads();
+}
+
+namespace {
+/// Bounds of `parts` contiguous ranges of equal total weight (bounds[0] = 0, bounds[parts] = n).
+void split_by_weight(const std::vector<double>& w, int parts, std::vector<int>& bounds) {
+  const int n = static_cast<int>(w.size());
+  double total = 0;
+  for (double x : w) total += x;
+  bounds.assign(parts + 1, n);
+  bounds[0] = 0;
+  double acc = 0;
+  int t = 1;
+  for (int i = 0; i < n && t < parts; ++i) {
+    acc += w[i];
+    while (t < parts && acc >= total * t / parts) bounds[t++] = i + 1;
+  }
+}
+}  // namespace
+
+// The expected cost of each particle's share of the pair loop and of the per-particle loops,
+// from the state at the build (relative costs measured per check: a listed pair's distance test
+// 1, a bounding-sphere overlap's cap stage and axes ~4 (biconvex) or contact law ~8 (spheres), a
+// touching biconvex pair's fine check ~300; a particle's integration 1, a wall contact 2
+// (spheres) or 5 (biconvex, the exact cylinder or plane)). The partition changes only which
+// thread does the work, never its result.
+void World::balance_threads() {
+  const auto& off = nbl_.offsets();
+  const auto& nbr = nbl_.partners();
+  const auto& hist = nbl_.history();
+  const double near_cost = biconvex_ ? 4.0 : 8.0, touch_cost = biconvex_ ? 300.0 : 0.0;
+  const double wall_cost = biconvex_ ? 5.0 : 2.0, touch2 = touch_ * touch_;
+  std::vector<double> pair_w(n_), particle_w(n_);
+  for (int i = 0; i < n_; ++i) {
+    double w = 0;
+    for (int k = off[i]; k < off[i + 1]; ++k) {
+      const int j = nbr[k];
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+      const double dz = periodic_delta(p_.z[i] - p_.z[j], cfg_.length);
+      const Vec3& sp = hist[k].spring;  // non-zero: in contact at the last force evaluation
+      w += 1.0 + (dx * dx + dy * dy + dz * dz < touch2 ? near_cost : 0.0) +
+           (sp.x != 0 || sp.y != 0 || sp.z != 0 ? touch_cost : 0.0);
+    }
+    pair_w[i] = w;
+    double v = 1.0;
+    for (const auto& slot : wall_slots_[i]) v += slot.id >= 0 ? wall_cost : 0.0;
+    particle_w[i] = v;
+  }
+  split_by_weight(pair_w, threads_, pair_split_);
+  split_by_weight(particle_w, threads_, particle_split_);
 }
 
 void World::index_pairs() {
@@ -354,10 +401,11 @@ void World::advance(std::int64_t steps) {
 #pragma omp parallel num_threads(threads_)
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    const std::vector<int>& split = particle_split_;  // rebuilt in place, never reallocated
     for (std::int64_t s = 1; s <= steps; ++s) {
       bool moved = false;
-#pragma omp for schedule(static) nowait
-      for (int i = 0; i < n; ++i) {
+      for (int part = t; part < threads_; part += team)
+      for (int i = split[part]; i < split[part + 1]; ++i) {
         half_kick(i, false);
         p.x[i] += dt * p.vx[i];
         p.y[i] += dt * p.vy[i];
@@ -375,10 +423,10 @@ void World::advance(std::int64_t steps) {
         const double dz = periodic_delta(z - p.z0[i], length);
         moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
       }
-      thread_moved_[t] = moved ? 1 : 0;
+      per_thread_[t].moved = moved ? 1 : 0;
 #pragma omp barrier
       bool rebuild = false;
-      for (int q = 0; q < team; ++q) rebuild = rebuild || thread_moved_[q];
+      for (int q = 0; q < team; ++q) rebuild = rebuild || per_thread_[q].moved;
       if (rebuild) {
 #pragma omp single
         {
@@ -391,8 +439,8 @@ void World::advance(std::int64_t steps) {
         }
       }
       forces_in_region(first + s);
-#pragma omp for schedule(static) nowait
-      for (int i = 0; i < n; ++i) half_kick(i, s == steps);
+      for (int part = t; part < threads_; part += team)
+        for (int i = split[part]; i < split[part + 1]; ++i) half_kick(i, s == steps);
     }
   }
   step_ = first + steps;
@@ -419,14 +467,13 @@ void World::forces_in_region(std::int64_t step) {
   const auto& axis = axis_;
   double* out = pair_out_.data();
   std::uint8_t* touch = pair_touch_.data();
-  const int n = n_;
-  const int t = omp_get_thread_num();
-  if (t == 0) live_threads_ = omp_get_num_threads();
-  double vmax = thread_vmax_[t];
+  const int t = omp_get_thread_num(), team = omp_get_num_threads();
+  if (t == 0 && live_threads_ != team) live_threads_ = team;  // no store in the steady state
+  double vmax = per_thread_[t].vmax;
   long contacts = 0;
   std::array<long long, 6> stages{};  // listed, bounding, cap, separated, fine, contacts
-#pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int part = t; part < threads_; part += team)
+  for (int i = pair_split_[part]; i < pair_split_[part + 1]; ++i) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
     const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
     const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]};
@@ -508,12 +555,13 @@ void World::forces_in_region(std::int64_t step) {
       o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
     }
   }
-  // Implicit barrier above: every pair slot is written. Each particle sums its slots in the
-  // list's order and adds the wall and gravity (per particle: no sharing). No barrier after it:
-  // the next loop over particles (the closing half kick) has the same static partition, so each
-  // thread only reads forces it wrote itself.
-#pragma omp for schedule(static) nowait
-  for (int i = 0; i < n; ++i) {
+  // After this barrier every pair slot is written. Each particle sums its slots in the list's
+  // order and adds the wall and gravity (per particle: no sharing). No barrier after it: the
+  // next loop over particles (the closing half kick) has the same partition, so each thread
+  // only reads forces it wrote itself.
+#pragma omp barrier
+  for (int part = t; part < threads_; part += team)
+  for (int i = particle_split_[part]; i < particle_split_[part + 1]; ++i) {
     double f[6] = {0, 0, 0, 0, 0, 0};
     for (int k = off[i]; k < off[i + 1]; ++k) {
       if (!touch[k]) continue;
@@ -587,27 +635,29 @@ void World::forces_in_region(std::int64_t step) {
     p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
   }
   // Per-thread results, combined on demand (max and sums do not depend on the order).
-  thread_vmax_[t] = vmax;
-  thread_contacts_[t] = contacts;
-  auto& acc = thread_stages_[t];  // cumulative per thread (a thread's pairs are fixed by i)
+  ThreadSlot& mine = per_thread_[t];
+  mine.vmax = vmax;
+  mine.contacts = contacts;
+  auto& acc = mine.stages;  // cumulative per thread: only their sum means something
   for (int c = 0; c < 6; ++c) acc[c] += stages[c];
 }
 
 double World::max_impact_speed() const {
   double v = 0;
-  for (double x : thread_vmax_) v = std::fmax(v, x);
+  for (const auto& slot : per_thread_) v = std::fmax(v, slot.vmax);
   return v;
 }
 
 long World::pair_contacts() const {
   long c = 0;
-  for (int q = 0; q < live_threads_; ++q) c += thread_contacts_[q];
+  for (int q = 0; q < live_threads_; ++q) c += per_thread_[q].contacts;
   return c;
 }
 
 StageCounts World::stage_counts() const {
   StageCounts s;
-  for (const auto& a : thread_stages_) {
+  for (const auto& slot : per_thread_) {
+    const auto& a = slot.stages;
     s.listed += a[0];
     s.bounding += a[1];
     s.cap += a[2];
@@ -695,8 +745,8 @@ void World::save(std::string& out) const {
 void World::load(const std::string& in, size_t& pos) {
   n_ = bin::get<int>(in, pos);
   step_ = bin::get<std::int64_t>(in, pos);
-  thread_vmax_.assign(threads_, 0.0);
-  thread_vmax_[0] = bin::get<double>(in, pos);
+  per_thread_.assign(threads_, {});
+  per_thread_[0].vmax = bin::get<double>(in, pos);
   for (auto* v : particle_fields(p_)) {
     *v = bin::get_vec<double>(in, pos);
     if (static_cast<int>(v->size()) != n_) throw std::runtime_error("checkpoint is inconsistent");
@@ -707,9 +757,9 @@ void World::load(const std::string& in, size_t& pos) {
   auto hist = bin::get_vec<PairHistory>(in, pos);
   const long builds = bin::get<long>(in, pos);
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
-  thread_stages_.assign(threads_, {});
-  for (int c = 0; c < 6; ++c) thread_stages_[0][c] = bin::get<long long>(in, pos);
-  index_pairs();  // the reverse index and pair slots follow from the restored list
+  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = bin::get<long long>(in, pos);
+  index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
+  balance_threads();
 }
 
 }  // namespace vibrocoat::dem

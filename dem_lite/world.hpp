@@ -134,6 +134,7 @@ class World {
   void index_pairs();
   void update_spin(int i);
   void refresh_axes();
+  void balance_threads();
 
   DemConfig cfg_;
   TabletConstants support_;  // the biconvex detection's constants
@@ -151,10 +152,18 @@ class World {
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
-  std::vector<std::array<long long, 6>> thread_stages_;  // cumulative StageCounts per thread
-  std::vector<double> thread_vmax_;
-  std::vector<long> thread_contacts_;
-  std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2
+  /// What each thread reports, one cache line each (no false sharing between the threads).
+  struct alignas(64) ThreadSlot {
+    std::array<long long, 6> stages{};  // cumulative StageCounts
+    double vmax = 0;
+    long contacts = 0;
+    char moved = 0;  // some particle moved more than skin / 2
+  };
+  std::vector<ThreadSlot> per_thread_;
+  // Thread t's particles are [split[t], split[t + 1]): one split for the pair loop, balanced by
+  // its pairs' expected work, one for the per-particle loops (gather, walls, kicks, drift),
+  // balanced by wall contacts; recomputed at each neighbour-list build (balance_threads()).
+  std::vector<int> pair_split_, particle_split_;
   std::int64_t step_ = 0, settle_steps_ = 0;
   int live_threads_ = 1;
 };

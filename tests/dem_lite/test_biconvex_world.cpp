@@ -232,7 +232,7 @@ TEST_CASE("no biconvex tablet leaves a vibrating drum at Fr 5") {
   CHECK(sim.world().stage_counts().contacts > 0);
 }
 
-TEST_CASE("one and two threads give bit-identical runs, for spheres and biconvex tablets") {
+TEST_CASE("one and two threads give bit-identical runs, for spheres and biconvex tablets, across re-balanced thread splits") {
   for (const bool bic : {false, true}) {
     CAPTURE(bic);
     DemConfig cfg = small_config(bic ? 40 : 120);
@@ -248,6 +248,7 @@ TEST_CASE("one and two threads give bit-identical runs, for spheres and biconvex
     a.advance(a.total_steps());
     b.advance(b.total_steps());
     CHECK(a.world().stage_counts().bounding > 1000);  // pair-steps with touching bounding spheres
+    CHECK(a.world().neighbors().builds() > 3);  // the threads' split changed at each build
     CHECK(a.checkpoint() == b.checkpoint());
   }
 }
