@@ -20,8 +20,12 @@ DrumState drum_state(const DemConfig& cfg, double tau) {
 int CylinderWall::contacts(const Vec3& r, double radius, const DrumState& drum,
                            WallHit* hits) const {
   const Vec3 c = drum.centre();
-  const double dx = r.x - c.x, dy = r.y - c.y;
-  const double rho = std::sqrt(dx * dx + dy * dy);
+  const double dx = r.x - c.x, dy = r.y - c.y, rho2 = dx * dx + dy * dy;
+  // Most particles are far from the wall: a squared test with a margin far above rounding
+  // skips the square root and leaves the result of the exact test below unchanged.
+  const double inner = R_ - radius;
+  if (inner > 0 && rho2 < (1.0 - 1e-9) * inner * inner) return 0;
+  const double rho = std::sqrt(rho2);
   const double overlap = rho + radius - R_;
   if (overlap <= 0 || rho == 0) return 0;
   hits[0] = {0, overlap, {-dx / rho, -dy / rho, 0}};

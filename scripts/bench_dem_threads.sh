@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# One- and two-thread throughput of dem_lite on the article's scene (800 tablets, dt 2e-6 s, Fr 3,
+# a/R 0.03, cylinder wall, one vibration period per benchmark iteration from the settled bed),
+# spheres and biconvex tablets, with spinning (OMP_WAIT_POLICY=active, libgomp's default) and
+# passive waits: the medians of REPS repetitions of bench/bench_dem.cpp's BM_dem_800_cylinder and
+# BM_dem_800_biconvex_cylinder, the 2-thread speed-up and the biconvex/sphere ratio at one thread.
+# Run it with nothing else on the machine (a loaded core makes spinning threads wait for a
+# descheduled partner: the 2-thread numbers then mean nothing).
+#
+# usage: scripts/bench_dem_threads.sh [REPS]   (default 3; about 1 min per repetition)
+#   BENCH (default build/release/bench/bench_dem), VIBROCOAT_BENCH_CACHE (default
+#   out/bench_cache: the settled beds, made on the first run, ~10 min for the biconvex bed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REPS=${1:-3}
+BENCH=${BENCH:-build/release/bench/bench_dem}
+export VIBROCOAT_BENCH_CACHE=${VIBROCOAT_BENCH_CACHE:-out/bench_cache}
+[[ -x "$BENCH" ]] || { echo "bench_dem_threads.sh: '$BENCH' not built (cmake --build build/release --target bench_dem)" >&2; exit 2; }
+[[ "$REPS" =~ ^[1-9][0-9]*$ ]] || { echo "bench_dem_threads.sh: REPS '$REPS' must be a positive integer" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for pol in active passive; do
+  OMP_WAIT_POLICY=$pol "$BENCH" --benchmark_filter='BM_dem_800_(cylinder|biconvex_cylinder)/[12]/' \
+    --benchmark_repetitions="$REPS" \
+    --benchmark_format=json > "$tmp/$pol.json"
+done
+python3 - "$tmp" "$REPS" <<'EOF'
+import json, statistics, sys
+runs = {}
+for pol in ("active", "passive"):
+    for b in json.load(open(f"{sys.argv[1]}/{pol}.json"))["benchmarks"]:
+        if b.get("run_type") != "iteration":
+            continue
+        name = b["run_name"]  # BM_dem_800_<shape>/<threads>/...
+        shape = "biconvex" if "biconvex" in name else "sphere"
+        runs.setdefault((shape, pol, int(name.split("/")[1])), []).append(b["particle_steps_per_s"])
+rate = {key: statistics.median(v) for key, v in runs.items()}
+print(f"medians of {sys.argv[2]} repetitions, tablet-steps/s")
+print("shape     wait     1 thread   2 threads  speed-up")
+for shape in ("sphere", "biconvex"):
+    for pol in ("active", "passive"):
+        one, two = rate[(shape, pol, 1)], rate[(shape, pol, 2)]
+        print(f"{shape:9s} {pol:8s} {one:10.3e} {two:10.3e}  {two / one:5.2f}x")
+for pol in ("active", "passive"):
+    print(f"biconvex / sphere at 1 thread ({pol}): {rate[('biconvex', pol, 1)] / rate[('sphere', pol, 1)]:.3f}x")
+EOF
