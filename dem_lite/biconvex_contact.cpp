@@ -408,8 +408,7 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
 
 }  // namespace
 
-ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b) {
-  const Shape s(g);
+ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pose& b) {
   PairProblem p{s, a.x, b.x, body_z(a.q), body_z(b.q), b.x - a.x};
   p.a = unit(p.a);
   p.b = unit(p.b);
@@ -434,9 +433,8 @@ ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Po
   return cg;
 }
 
-ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
+ContactGeometry biconvex_plane(const TabletConstants& s, const Pose& a, const Vec3& origin,
                                const Vec3& up) {
-  const Shape s(g);
   const Vec3 ax = unit(body_z(a.q));
   const Vec3 n = -up;  // tablet -> wall
   ContactGeometry cg;
@@ -452,12 +450,11 @@ ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const V
   return cg;
 }
 
-ContactGeometry biconvex_cylinder(const BiconvexGeometry& g, const Pose& a, const Vec3& centre,
+ContactGeometry biconvex_cylinder(const TabletConstants& s, const Pose& a, const Vec3& centre,
                                   const Vec3& axis, double radius) {
   // overlap = max over the tablet of the distance rho from the axis, minus R:
   //   max rho = max over unit u normal to the axis of G(u) = u . w + phi(u . a),
   // w the centroid's radial offset: a 1-D maximisation in the angle of u.
-  const Shape s(g);
   const Vec3 e = unit(axis);
   const Vec3 ax = unit(body_z(a.q));
   const Vec3 w = perp_to(a.x - centre, e);

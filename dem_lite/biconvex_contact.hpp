@@ -96,8 +96,9 @@ struct TabletConstants {
   }
 };
 
-/// Tablet A against tablet B (same geometry).
-ContactGeometry biconvex_pair(const BiconvexGeometry& g, const Pose& a, const Pose& b);
+/// Tablet A against tablet B (same geometry). The detections take the tablet's constants (a
+/// BiconvexGeometry converts; hot loops pass constants computed once).
+ContactGeometry biconvex_pair(const TabletConstants& t, const Pose& a, const Pose& b);
 /// Separating-axis test along the unit direction n (from A toward B): true when the tablets'
 /// extents along n do not overlap, f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A) <= 0 (phi
 /// the support function). The overlap biconvex_pair returns is min over n of f, so this is true
@@ -114,11 +115,11 @@ inline bool biconvex_separated_along(const TabletConstants& t, const Pose& a, co
   return biconvex_separated_along(t, a.x, body_z(a.q), b.x, body_z(b.q), n);
 }
 /// Tablet against the plane through `origin` with unit `up` normal, the solid on the -up side.
-ContactGeometry biconvex_plane(const BiconvexGeometry& g, const Pose& a, const Vec3& origin,
+ContactGeometry biconvex_plane(const TabletConstants& t, const Pose& a, const Vec3& origin,
                                const Vec3& up);
 /// Tablet inside the cylinder of radius `radius` about the axis through `centre` along unit
 /// `axis` (the solid outside); the normal points outward, from the tablet toward the wall.
-ContactGeometry biconvex_cylinder(const BiconvexGeometry& g, const Pose& a, const Vec3& centre,
+ContactGeometry biconvex_cylinder(const TabletConstants& t, const Pose& a, const Vec3& centre,
                                   const Vec3& axis, double radius);
 
 }  // namespace vibrocoat::dem

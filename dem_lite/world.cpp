@@ -531,7 +531,7 @@ void World::forces_in_region(std::int64_t step) {
       }
       ++stages[4];
       const Pose a{xi, qi}, b{xj, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
-      const ContactGeometry cg = biconvex_pair(geo, a, b);
+      const ContactGeometry cg = biconvex_pair(tc, a, b);
       last = cg.normal;
       if (!(cg.overlap > 0)) {
         no_contact();
@@ -605,13 +605,13 @@ void World::forces_in_region(std::int64_t step) {
           const Vec3 origin = xi - (0.5 * touch_ - hits[h].overlap) * up;
           if (cap_stage && biconvex_plane_filter(tc, a, origin, up, true) != FilterStage::Fine)
             continue;
-          cg = biconvex_plane(geo, a, origin, up);
+          cg = biconvex_plane(tc, a, origin, up);
         } else {
           const Vec3 centre = drum.centre(), axis{0, 0, 1};
           if (cap_stage && biconvex_cylinder_filter(tc, a, centre, axis, cfg_.R, true) !=
                                FilterStage::Fine)
             continue;
-          cg = biconvex_cylinder(geo, a, centre, axis, cfg_.R);
+          cg = biconvex_cylinder(tc, a, centre, axis, cfg_.R);
         }
         if (!(cg.overlap > 0)) continue;
         const Vec3 nrm = -cg.normal;  // from the wall toward the tablet
