@@ -123,25 +123,27 @@ void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
 /// detection stages, each stage timed on its own over the pairs the previous one passed: bounding spheres, cap spheres, the separating axes
 /// (the pair's stored last normal, then the centre line), fine detection. Counters: ns per check
 /// and share of the detection time per stage, fractions passed; the same without the cap stage
-/// (the axes on every bounding-sphere overlap): fraction reaching fine and the time ratio.
+/// (the axes on every bounding-sphere overlap, on a run without the cap stage, whose pairs carry
+/// their own last normals): fraction reaching fine and the time ratio.
 void BM_biconvex_detection_stages(benchmark::State& state) {
   using namespace vibrocoat::dem;
   DemConfig c = scene(WallKind::Cylinder, TabletShape::Biconvex, true);
   c.threads = 1;
-  Simulation sim(c);
+  // Two runs of the same trajectory (the cap stage never changes it), with and without the cap
+  // stage: their pairs' stored last normals differ (without it every bounding-sphere overlap
+  // that reached a fine check has one), and the order without it is timed on its own run's.
+  DemConfig c_no_cap = c;
+  c_no_cap.cap_filter = false;
+  Simulation sim(c), sim_no_cap(c_no_cap);
   sim.restore(settled(WallKind::Cylinder, TabletShape::Biconvex, true));
-  const World& w = sim.world();
-  const auto& p = w.particles();
-  const BiconvexGeometry& g = w.tablet();
+  sim_no_cap.restore(settled(WallKind::Cylinder, TabletShape::Biconvex, true));
+  const BiconvexGeometry& g = sim.world().tablet();
   const TabletConstants tc(g);
   // Axes kept per pair as the World keeps them per tablet and step (the stages read them).
   struct PairPoses { Pose a, b; Vec3 axis, za, zb; };
-  std::vector<PairPoses> listed;
-  // The listed pairs of 16 states spread over one vibration period (the phases differ a lot).
-  const double omega = std::sqrt(c.Fr * c.g / c.amplitude());
-  const int period = static_cast<int>(std::lround(2.0 * std::numbers::pi / omega / c.dt));
-  for (int snap = 0; snap < 16; ++snap) {
-    sim.advance(period / 16);
+  std::vector<PairPoses> listed, listed_no_cap;
+  const auto collect = [&](const World& w, std::vector<PairPoses>& out) {
+    const auto& p = w.particles();
     const auto& off = w.neighbors().offsets();
     const auto& nbr = w.neighbors().partners();
     const auto& hist = w.neighbors().history();
@@ -151,11 +153,20 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
         const Vec3 xi{p.x[i], p.y[i], p.z[i]};
         const Vec3 d{p.x[j] - xi.x, p.y[j] - xi.y, periodic_delta(p.z[j] - xi.z, c.length)};
         const Quat qi = w.orientation(i), qj = w.orientation(j);
-        listed.push_back({{xi, qi}, {xi + d, qj}, hist[k].axis, body_z(qi), body_z(qj)});
+        out.push_back({{xi, qi}, {xi + d, qj}, hist[k].axis, body_z(qi), body_z(qj)});
       }
+  };
+  // The listed pairs of 16 states spread over one vibration period (the phases differ a lot).
+  const double omega = std::sqrt(c.Fr * c.g / c.amplitude());
+  const int period = static_cast<int>(std::lround(2.0 * std::numbers::pi / omega / c.dt));
+  for (int snap = 0; snap < 16; ++snap) {
+    sim.advance(period / 16);
+    sim_no_cap.advance(period / 16);
+    collect(sim.world(), listed);
+    collect(sim_no_cap.world(), listed_no_cap);
   }
   const double touch2 = 4.0 * tc.bounding * tc.bounding;
-  std::vector<PairPoses> bounding, cap, fine, fine_no_cap;
+  std::vector<PairPoses> bounding, cap, fine, bounding_no_cap, fine_no_cap;
   for (const auto& q : listed)
     if (dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2) bounding.push_back(q);
   const auto cap_passes = [&](const PairPoses& q) {
@@ -170,7 +181,9 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
     if (cap_passes(q)) cap.push_back(q);
   for (const auto& q : cap)
     if (!axes_separate(q)) fine.push_back(q);
-  for (const auto& q : bounding)  // the order without the cap stage: axes on every overlap
+  for (const auto& q : listed_no_cap)  // without the cap stage: axes on every overlap
+    if (dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2) bounding_no_cap.push_back(q);
+  for (const auto& q : bounding_no_cap)
     if (!axes_separate(q)) fine_no_cap.push_back(q);
   using clock = std::chrono::steady_clock;
   double t[4] = {0, 0, 0, 0}, t_no_cap = 0;
@@ -187,10 +200,11 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
     auto t4 = clock::now();
     const std::chrono::duration<double> d0 = t1 - t0, d1 = t2 - t1, d2 = t3 - t2, d3 = t4 - t3;
     t[0] += d0.count(); t[1] += d1.count(); t[2] += d2.count(); t[3] += d3.count();
-    for (const auto& q : bounding) sink += axes_separate(q);
+    for (const auto& q : listed_no_cap) sink += dot(q.b.x - q.a.x, q.b.x - q.a.x) < touch2;
+    for (const auto& q : bounding_no_cap) sink += axes_separate(q);
     for (const auto& q : fine_no_cap) sink += biconvex_pair(g, q.a, q.b).overlap > 0;
     const std::chrono::duration<double> d4 = clock::now() - t4;
-    t_no_cap += d0.count() + d4.count();
+    t_no_cap += d4.count();
   }
   benchmark::DoNotOptimize(sink);
   const double it = static_cast<double>(state.iterations()), total = t[0] + t[1] + t[2] + t[3];
@@ -206,7 +220,8 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   state.counters["bounding_of_listed"] = double(bounding.size()) / double(listed.size());
   state.counters["cap_of_bounding"] = double(cap.size()) / double(bounding.size());
   state.counters["fine_of_bounding"] = double(fine.size()) / double(bounding.size());
-  state.counters["fine_of_bounding_no_cap"] = double(fine_no_cap.size()) / double(bounding.size());
+  state.counters["fine_of_bounding_no_cap"] =
+      double(fine_no_cap.size()) / double(bounding_no_cap.size());
   // Detection time per state without the cap stage over the time with it (> 1: it pays).
   state.counters["no_cap_over_cap_time"] = t_no_cap / total;
   state.counters["fine_of_cap"] = double(fine.size()) / double(cap.size());

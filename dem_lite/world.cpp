@@ -344,8 +344,9 @@ void World::step() { advance(1); }
 
 // The steps run inside one parallel region with two barriers per step: after the drift (the
 // pair loop reads every position) and after the pair loop (the gather reads every pair's
-// slot). The gather, the closing half kick and the next step's half kick + drift are loops with
-// the same static partition, so a thread only touches the particles it wrote itself in between.
+// slot). The gather, the closing half kick and the next step's half kick + drift are loops over
+// the same split (particle_split_, changed only inside the rebuild's `single`, between
+// barriers), so a thread only touches the particles it wrote itself in between.
 // The rebuild decision is the OR of per-thread flags read after the drift barrier; a thread
 // writes its flag again only in the next drift, after the pair-loop barrier, when every thread
 // has read it.

@@ -17,10 +17,11 @@
 /// wall: the rotational compliance of eccentric impacts is not in m*). Forces act at the contact
 /// point; torques r x F on both bodies. Spheres keep their orientation at identity.
 ///
-/// Determinism: the pair loop (a half neighbour list split statically over the threads) stores
-/// each pair's force and torques in its own slot; every particle then sums its pairs in the
-/// list's fixed order (own pairs by partner, then pairs where it is the partner, by first body),
-/// so a run is bit-identical for a fixed seed whatever the thread count.
+/// Determinism: the pair loop (a half neighbour list; each thread takes a contiguous range of
+/// first bodies, the ranges balanced by expected work at every list build) stores each pair's
+/// force and torques in its own slot; every particle then sums its pairs in the list's fixed
+/// order (own pairs by partner, then pairs where it is the partner, by first body), so a run is
+/// bit-identical for a fixed seed whatever the thread count and split.
 #pragma once
 #include <array>
 #include <cstdint>
