@@ -124,6 +124,7 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
     mass_ = bm.mass;
     inertia_ = bm.i_transverse;
     inertia_axial_ = bm.i_axial;
+    top_ = TopInertia(inertia_, inertia_axial_);
     // Reference laws: face on face (cap-cap, R* = R_c / 2) and face on a plate (R* = R_c).
     const double rc = cfg_.tablet.cap_radius();
     tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * rc, 0.5 * mass_,
@@ -145,10 +146,7 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   NeighborBox box{-a - margin, 2.0 * cfg_.R + a + margin, -cfg_.R - a - margin,
                   cfg_.R + a + margin, cfg_.length};
   nbl_.configure(box, touch_ * (1.0 + cfg_.skin), threads_);
-  thread_vmax_.assign(threads_, 0.0);
-  thread_contacts_.assign(threads_, 0);
-  thread_moved_.assign(threads_, 0);
-  thread_stages_.assign(threads_, {});
+  per_thread_.assign(threads_, {});
 }
 
 ContactLaw World::law_at(const ContactLaw& ref, double r_star) const {
@@ -198,8 +196,7 @@ void World::set_angular_velocity(int i, const Vec3& w) {
 // omega from (q, L) for biconvex tablets (spheres carry omega directly).
 inline void World::update_spin(int i) {
   if (!biconvex_) return;
-  const Vec3 w = top_angular_velocity(orientation(i), {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
-                                      inertia_axial_);
+  const Vec3 w = top_angular_velocity(orientation(i), {p_.lx[i], p_.ly[i], p_.lz[i]}, top_);
   p_.wx[i] = w.x;
   p_.wy[i] = w.y;
   p_.wz[i] = w.z;
@@ -258,6 +255,56 @@ void World::insert() {
 void World::build_neighbors() {
   nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
   index_pairs();
+  balance_threads();
+}
+
+namespace {
+/// Bounds of `parts` contiguous ranges of equal total weight (bounds[0] = 0, bounds[parts] = n).
+void split_by_weight(const std::vector<double>& w, int parts, std::vector<int>& bounds) {
+  const int n = static_cast<int>(w.size());
+  double total = 0;
+  for (double x : w) total += x;
+  bounds.assign(parts + 1, n);
+  bounds[0] = 0;
+  double acc = 0;
+  int t = 1;
+  for (int i = 0; i < n && t < parts; ++i) {
+    acc += w[i];
+    while (t < parts && acc >= total * t / parts) bounds[t++] = i + 1;
+  }
+}
+}  // namespace
+
+// The expected cost of each particle's share of the pair loop and of the per-particle loops,
+// from the state at the build (relative costs measured per check: a listed pair's distance test
+// 1, a bounding-sphere overlap's cap stage and axes ~4 (biconvex) or contact law ~8 (spheres), a
+// touching biconvex pair's fine check ~300; a particle's integration 1, a wall contact 2
+// (spheres) or 5 (biconvex, the exact cylinder or plane)). The partition changes only which
+// thread does the work, never its result.
+void World::balance_threads() {
+  const auto& off = nbl_.offsets();
+  const auto& nbr = nbl_.partners();
+  const auto& hist = nbl_.history();
+  const double near_cost = biconvex_ ? 4.0 : 8.0, touch_cost = biconvex_ ? 300.0 : 0.0;
+  const double wall_cost = biconvex_ ? 5.0 : 2.0, touch2 = touch_ * touch_;
+  std::vector<double> pair_w(n_), particle_w(n_);
+  for (int i = 0; i < n_; ++i) {
+    double w = 0;
+    for (int k = off[i]; k < off[i + 1]; ++k) {
+      const int j = nbr[k];
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+      const double dz = periodic_delta(p_.z[i] - p_.z[j], cfg_.length);
+      const Vec3& sp = hist[k].spring;  // non-zero: in contact at the last force evaluation
+      w += 1.0 + (dx * dx + dy * dy + dz * dz < touch2 ? near_cost : 0.0) +
+           (sp.x != 0 || sp.y != 0 || sp.z != 0 ? touch_cost : 0.0);
+    }
+    pair_w[i] = w;
+    double v = 1.0;
+    for (const auto& slot : wall_slots_[i]) v += slot.id >= 0 ? wall_cost : 0.0;
+    particle_w[i] = v;
+  }
+  split_by_weight(pair_w, threads_, pair_split_);
+  split_by_weight(particle_w, threads_, particle_split_);
 }
 
 void World::index_pairs() {
@@ -297,8 +344,9 @@ void World::step() { advance(1); }
 
 // The steps run inside one parallel region with two barriers per step: after the drift (the
 // pair loop reads every position) and after the pair loop (the gather reads every pair's
-// slot). The gather, the closing half kick and the next step's half kick + drift are loops with
-// the same static partition, so a thread only touches the particles it wrote itself in between.
+// slot). The gather, the closing half kick and the next step's half kick + drift are loops over
+// the same split (particle_split_, changed only inside the rebuild's `single`, between
+// barriers), so a thread only touches the particles it wrote itself in between.
 // The rebuild decision is the OR of per-thread flags read after the drift barrier; a thread
 // writes its flag again only in the next drift, after the pair-loop barrier, when every thread
 // has read it.
@@ -309,13 +357,16 @@ void World::advance(std::int64_t steps) {
   const double length = cfg_.length;
   const double limit = 0.5 * cfg_.skin * touch_, limit2 = limit * limit;
   const bool top = biconvex_ && cfg_.rotation;
-  const double i1 = inertia_, i3 = inertia_axial_;
+  const TopInertia in = top_;
   refresh_axes();  // the orientations may have been set or restored since the last call
   auto& p = p_;
   auto& axis = axis_;
   const int n = n_;
   const std::int64_t first = step_;
-  auto half_kick = [&p, h, im, ii, top, i1, i3](int i) {
+  // `spin`: derive omega from the new L. Inside a run only the closing half kick of the last
+  // step needs it (the drift derives omega at the new orientation for the forces; the opening
+  // kick's would be overwritten unread), so omega is up to date whenever advance() returns.
+  auto half_kick = [&p, h, im, ii, top, in](int i, bool spin) {
     p.vx[i] += h * im * p.fx[i];
     p.vy[i] += h * im * p.fy[i];
     p.vz[i] += h * im * p.fz[i];
@@ -323,8 +374,9 @@ void World::advance(std::int64_t steps) {
       p.lx[i] += h * p.tx[i];
       p.ly[i] += h * p.ty[i];
       p.lz[i] += h * p.tz[i];
+      if (!spin) return;
       const Vec3 w = top_angular_velocity({p.qw[i], p.qx[i], p.qy[i], p.qz[i]},
-                                          {p.lx[i], p.ly[i], p.lz[i]}, i1, i3);
+                                          {p.lx[i], p.ly[i], p.lz[i]}, in);
       p.wx[i] = w.x;
       p.wy[i] = w.y;
       p.wz[i] = w.z;
@@ -335,14 +387,14 @@ void World::advance(std::int64_t steps) {
     }
   };
   // The exact free rotation over dt at constant L, then omega at the new orientation.
-  auto rotate_drift = [&p, dt, i1, i3](int i) {
+  auto rotate_drift = [&p, dt, in](int i) {
     const Vec3 L{p.lx[i], p.ly[i], p.lz[i]};
-    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, i1, i3);
+    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, in);
     p.qw[i] = q.w;
     p.qx[i] = q.x;
     p.qy[i] = q.y;
     p.qz[i] = q.z;
-    const Vec3 w = top_angular_velocity(q, L, i1, i3);
+    const Vec3 w = top_angular_velocity(q, L, in);
     p.wx[i] = w.x;
     p.wy[i] = w.y;
     p.wz[i] = w.z;
@@ -350,11 +402,12 @@ void World::advance(std::int64_t steps) {
 #pragma omp parallel num_threads(threads_)
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    const std::vector<int>& split = particle_split_;  // rebuilt in place, never reallocated
     for (std::int64_t s = 1; s <= steps; ++s) {
       bool moved = false;
-#pragma omp for schedule(static) nowait
-      for (int i = 0; i < n; ++i) {
-        half_kick(i);
+      for (int part = t; part < threads_; part += team)
+      for (int i = split[part]; i < split[part + 1]; ++i) {
+        half_kick(i, false);
         p.x[i] += dt * p.vx[i];
         p.y[i] += dt * p.vy[i];
         double z = p.z[i] + dt * p.vz[i];
@@ -371,10 +424,10 @@ void World::advance(std::int64_t steps) {
         const double dz = periodic_delta(z - p.z0[i], length);
         moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
       }
-      thread_moved_[t] = moved ? 1 : 0;
+      per_thread_[t].moved = moved ? 1 : 0;
 #pragma omp barrier
       bool rebuild = false;
-      for (int q = 0; q < team; ++q) rebuild = rebuild || thread_moved_[q];
+      for (int q = 0; q < team; ++q) rebuild = rebuild || per_thread_[q].moved;
       if (rebuild) {
 #pragma omp single
         {
@@ -387,8 +440,8 @@ void World::advance(std::int64_t steps) {
         }
       }
       forces_in_region(first + s);
-#pragma omp for schedule(static) nowait
-      for (int i = 0; i < n; ++i) half_kick(i);
+      for (int part = t; part < threads_; part += team)
+        for (int i = split[part]; i < split[part + 1]; ++i) half_kick(i, s == steps);
     }
   }
   step_ = first + steps;
@@ -415,14 +468,13 @@ void World::forces_in_region(std::int64_t step) {
   const auto& axis = axis_;
   double* out = pair_out_.data();
   std::uint8_t* touch = pair_touch_.data();
-  const int n = n_;
-  const int t = omp_get_thread_num();
-  if (t == 0) live_threads_ = omp_get_num_threads();
-  double vmax = thread_vmax_[t];
+  const int t = omp_get_thread_num(), team = omp_get_num_threads();
+  if (t == 0 && live_threads_ != team) live_threads_ = team;  // no store in the steady state
+  double vmax = per_thread_[t].vmax;
   long contacts = 0;
   std::array<long long, 6> stages{};  // listed, bounding, cap, separated, fine, contacts
-#pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int part = t; part < threads_; part += team)
+  for (int i = pair_split_[part]; i < pair_split_[part + 1]; ++i) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
     const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
     const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]};
@@ -444,8 +496,8 @@ void World::forces_in_region(std::int64_t step) {
         continue;
       }
       ++stages[1];
-      const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       if (!biconvex) {
+        const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
         const double d = std::sqrt(d2), inv = 1.0 / d;
         const Vec3 nrm{dx * inv, dy * inv, dz * inv};
         const double overlap = 2.0 * r - d, lever = r - 0.5 * overlap;
@@ -461,9 +513,10 @@ void World::forces_in_region(std::int64_t step) {
         o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
         continue;
       }
-      const Pose a{xi, qi}, b{xi - Vec3{dx, dy, dz}, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
+      // The stages read only centroids and axes; the rest of j's state once a fine check runs.
+      const Vec3 xj = xi - Vec3{dx, dy, dz};
       const Vec3& aj = axis[j];
-      if (cap_stage && biconvex_pair_filter(tc, a.x, ai, b.x, aj, true) != FilterStage::Fine) {
+      if (cap_stage && biconvex_pair_filter(tc, xi, ai, xj, aj, true) != FilterStage::Fine) {
         no_contact();
         continue;
       }
@@ -471,15 +524,15 @@ void World::forces_in_region(std::int64_t step) {
       // Separating axes first: the last step's normal (a separated pair stays separated along
       // it while it moves little), then the centre line (a new pair's usual gap).
       Vec3& last = hist[k].axis;
-      const Vec3 centre_line = (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz};
-      if ((dot(last, last) > 0 && biconvex_separated_along(tc, a.x, ai, b.x, aj, last)) ||
-          biconvex_separated_along(tc, a.x, ai, b.x, aj, centre_line)) {
+      if ((dot(last, last) > 0 && biconvex_separated_along(tc, xi, ai, xj, aj, last)) ||
+          biconvex_separated_along(tc, xi, ai, xj, aj, (-1.0 / std::sqrt(d2)) * Vec3{dx, dy, dz})) {
         ++stages[3];
         no_contact();
         continue;
       }
       ++stages[4];
-      const ContactGeometry cg = biconvex_pair(geo, a, b);
+      const Pose a{xi, qi}, b{xj, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
+      const ContactGeometry cg = biconvex_pair(tc, a, b);
       last = cg.normal;
       if (!(cg.overlap > 0)) {
         no_contact();
@@ -488,6 +541,7 @@ void World::forces_in_region(std::int64_t step) {
       ++stages[5];
       const Vec3 nrm = -cg.normal;  // toward i
       const Vec3 ri = cg.point - a.x, rj = cg.point - b.x;
+      const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
       vmax = faster_max(vmax, -dot(v_rel, nrm));
       const ContactLaw law =
@@ -502,12 +556,13 @@ void World::forces_in_region(std::int64_t step) {
       o[6] = tj.x; o[7] = tj.y; o[8] = tj.z;
     }
   }
-  // Implicit barrier above: every pair slot is written. Each particle sums its slots in the
-  // list's order and adds the wall and gravity (per particle: no sharing). No barrier after it:
-  // the next loop over particles (the closing half kick) has the same static partition, so each
-  // thread only reads forces it wrote itself.
-#pragma omp for schedule(static) nowait
-  for (int i = 0; i < n; ++i) {
+  // After this barrier every pair slot is written. Each particle sums its slots in the list's
+  // order and adds the wall and gravity (per particle: no sharing). No barrier after it: the
+  // next loop over particles (the closing half kick) has the same partition, so each thread
+  // only reads forces it wrote itself.
+#pragma omp barrier
+  for (int part = t; part < threads_; part += team)
+  for (int i = particle_split_[part]; i < particle_split_[part + 1]; ++i) {
     double f[6] = {0, 0, 0, 0, 0, 0};
     for (int k = off[i]; k < off[i + 1]; ++k) {
       if (!touch[k]) continue;
@@ -551,13 +606,13 @@ void World::forces_in_region(std::int64_t step) {
           const Vec3 origin = xi - (0.5 * touch_ - hits[h].overlap) * up;
           if (cap_stage && biconvex_plane_filter(tc, a, origin, up, true) != FilterStage::Fine)
             continue;
-          cg = biconvex_plane(geo, a, origin, up);
+          cg = biconvex_plane(tc, a, origin, up);
         } else {
           const Vec3 centre = drum.centre(), axis{0, 0, 1};
           if (cap_stage && biconvex_cylinder_filter(tc, a, centre, axis, cfg_.R, true) !=
                                FilterStage::Fine)
             continue;
-          cg = biconvex_cylinder(geo, a, centre, axis, cfg_.R);
+          cg = biconvex_cylinder(tc, a, centre, axis, cfg_.R);
         }
         if (!(cg.overlap > 0)) continue;
         const Vec3 nrm = -cg.normal;  // from the wall toward the tablet
@@ -581,27 +636,29 @@ void World::forces_in_region(std::int64_t step) {
     p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
   }
   // Per-thread results, combined on demand (max and sums do not depend on the order).
-  thread_vmax_[t] = vmax;
-  thread_contacts_[t] = contacts;
-  auto& acc = thread_stages_[t];  // cumulative per thread (a thread's pairs are fixed by i)
+  ThreadSlot& mine = per_thread_[t];
+  mine.vmax = vmax;
+  mine.contacts = contacts;
+  auto& acc = mine.stages;  // cumulative per thread: only their sum means something
   for (int c = 0; c < 6; ++c) acc[c] += stages[c];
 }
 
 double World::max_impact_speed() const {
   double v = 0;
-  for (double x : thread_vmax_) v = std::fmax(v, x);
+  for (const auto& slot : per_thread_) v = std::fmax(v, slot.vmax);
   return v;
 }
 
 long World::pair_contacts() const {
   long c = 0;
-  for (int q = 0; q < live_threads_; ++q) c += thread_contacts_[q];
+  for (int q = 0; q < live_threads_; ++q) c += per_thread_[q].contacts;
   return c;
 }
 
 StageCounts World::stage_counts() const {
   StageCounts s;
-  for (const auto& a : thread_stages_) {
+  for (const auto& slot : per_thread_) {
+    const auto& a = slot.stages;
     s.listed += a[0];
     s.bounding += a[1];
     s.cap += a[2];
@@ -631,8 +688,7 @@ Energy World::energy() const {
       continue;
     }
     const Pose a{xi, orientation(i)};
-    e.rotational += top_kinetic_energy(a.q, {p_.lx[i], p_.ly[i], p_.lz[i]}, inertia_,
-                                       inertia_axial_);
+    e.rotational += top_kinetic_energy(a.q, {p_.lx[i], p_.ly[i], p_.lz[i]}, top_);
     const int nh = wall_->contacts(xi, 0.5 * touch_, drum, hits);
     for (int h = 0; h < nh; ++h) {
       const ContactGeometry cg =
@@ -690,8 +746,8 @@ void World::save(std::string& out) const {
 void World::load(const std::string& in, size_t& pos) {
   n_ = bin::get<int>(in, pos);
   step_ = bin::get<std::int64_t>(in, pos);
-  thread_vmax_.assign(threads_, 0.0);
-  thread_vmax_[0] = bin::get<double>(in, pos);
+  per_thread_.assign(threads_, {});
+  per_thread_[0].vmax = bin::get<double>(in, pos);
   for (auto* v : particle_fields(p_)) {
     *v = bin::get_vec<double>(in, pos);
     if (static_cast<int>(v->size()) != n_) throw std::runtime_error("checkpoint is inconsistent");
@@ -702,9 +758,9 @@ void World::load(const std::string& in, size_t& pos) {
   auto hist = bin::get_vec<PairHistory>(in, pos);
   const long builds = bin::get<long>(in, pos);
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
-  thread_stages_.assign(threads_, {});
-  for (int c = 0; c < 6; ++c) thread_stages_[0][c] = bin::get<long long>(in, pos);
-  index_pairs();  // the reverse index and pair slots follow from the restored list
+  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = bin::get<long long>(in, pos);
+  index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
+  balance_threads();
 }
 
 }  // namespace vibrocoat::dem

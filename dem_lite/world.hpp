@@ -17,10 +17,11 @@
 /// wall: the rotational compliance of eccentric impacts is not in m*). Forces act at the contact
 /// point; torques r x F on both bodies. Spheres keep their orientation at identity.
 ///
-/// Determinism: the pair loop (a half neighbour list split statically over the threads) stores
-/// each pair's force and torques in its own slot; every particle then sums its pairs in the
-/// list's fixed order (own pairs by partner, then pairs where it is the partner, by first body),
-/// so a run is bit-identical for a fixed seed whatever the thread count.
+/// Determinism: the pair loop (a half neighbour list; each thread takes a contiguous range of
+/// first bodies, the ranges balanced by expected work at every list build) stores each pair's
+/// force and torques in its own slot; every particle then sums its pairs in the list's fixed
+/// order (own pairs by partner, then pairs where it is the partner, by first body), so a run is
+/// bit-identical for a fixed seed whatever the thread count and split.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -34,6 +35,7 @@
 #include "dem_lite/contact_law.hpp"
 #include "dem_lite/neighbor_list.hpp"
 #include "dem_lite/quaternion.hpp"
+#include "dem_lite/rigid_body.hpp"
 #include "dem_lite/walls.hpp"
 
 namespace vibrocoat::dem {
@@ -133,6 +135,7 @@ class World {
   void index_pairs();
   void update_spin(int i);
   void refresh_axes();
+  void balance_threads();
 
   DemConfig cfg_;
   TabletConstants support_;  // the biconvex detection's constants
@@ -140,6 +143,7 @@ class World {
   ContactLaw tablet_law_, wall_law_;
   int n_ = 0, threads_ = 1;
   double mass_ = 0, radius_ = 0, inertia_ = 0, inertia_axial_ = 0;
+  TopInertia top_;  // biconvex: the moments and their inverses
   bool biconvex_ = false;
   double touch_ = 0;  // centre distance below which bodies may touch (bounding diameter)
   ParticleArrays p_;
@@ -149,10 +153,18 @@ class World {
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
-  std::vector<std::array<long long, 6>> thread_stages_;  // cumulative StageCounts per thread
-  std::vector<double> thread_vmax_;
-  std::vector<long> thread_contacts_;
-  std::vector<char> thread_moved_;  // per thread: some particle moved more than skin / 2
+  /// What each thread reports, one cache line each (no false sharing between the threads).
+  struct alignas(64) ThreadSlot {
+    std::array<long long, 6> stages{};  // cumulative StageCounts
+    double vmax = 0;
+    long contacts = 0;
+    char moved = 0;  // some particle moved more than skin / 2
+  };
+  std::vector<ThreadSlot> per_thread_;
+  // Thread t's particles are [split[t], split[t + 1]): one split for the pair loop, balanced by
+  // its pairs' expected work, one for the per-particle loops (gather, walls, kicks, drift),
+  // balanced by wall contacts; recomputed at each neighbour-list build (balance_threads()).
+  std::vector<int> pair_split_, particle_split_;
   std::int64_t step_ = 0, settle_steps_ = 0;
   int live_threads_ = 1;
 };
