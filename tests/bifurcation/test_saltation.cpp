@@ -4,7 +4,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -203,9 +205,9 @@ TEST_CASE("drum frozen map: mu -> large converges to the limit rule's map") {
 }
 
 // Proves: the saltation matrix of each single event of the drum model (lift-off, slip, stick,
-// reverse, impact with e = 0 and e = 0.5, relaunch; capture not yet, below), joined to the flow
-// Jacobians on either side (hybrid/variational), equals central differences of the simulated
-// flow across that one event, from inside the segment before it to inside the one after it.
+// reverse, impact with e = 0 and e = 0.5, relaunch, capture), joined to the flow Jacobians on
+// either side (hybrid/variational), equals central differences of the simulated flow across
+// that one event, from inside the segment before it to inside the one after it.
 TEST_CASE("drum tablet: the saltation matrix of every single event type agrees with differences "
           "of the simulated flow across that event") {
   using namespace vibrocoat::hybrid;
@@ -214,6 +216,7 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
   tight.atol = 1e-14;
   AnalyticBackend backend(tight);
   std::map<std::string, int> checked;
+  int truncation_checked = 0;
   struct Start {
     double phase, u, psi;
   };
@@ -251,10 +254,6 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
           std::size_t j = i;
           std::string key = ev[i].name;
           while (j + 1 < ev.size() && ev[j + 1].continues) key += "+" + ev[++j].name;
-          // Not yet: for some captured impacts the differences with h = 1e-5 or 1e-6 differ from
-          // the chain by up to 1e-3 of the column (with h = 1e-4 or 1e-7 the cases checked
-          // agree): a non-smoothness of the simulated flow there, left open (README).
-          if (key.find("capture") != std::string::npos) continue;
           const std::string tally = key + (e > 0 ? " (e > 0)" : "");
           if (j + 1 >= ev.size() || checked[tally] >= 2) continue;
           const EventRecord& a = ev[i - 1];
@@ -281,55 +280,89 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
                              ev[j].x_after, ev[j].p_after);
           const Mat after = flow_jacobian(m, m1, taue, ev[j].x_after, ev[j].p_after, t1 - te);
           const Mat chain = after * ej.saltation * before;
-          // The simulated flow from (t0 + dt, x0 + dx) to t1 + dt, through that one reset.
+          // The simulated flow from (t0 + dt, x0 + dx) to t1 + dt, through that one reset, by
+          // central differences with relative step h (nullopt if a perturbed run meets another
+          // event sequence).
           const int n0 = static_cast<int>(xa.size());
-          const double h = 1e-5;
-          bool ok = true;
-          Mat diff(chain.rows(), 1 + n0);
-          for (int c = 0; c <= n0 && ok; ++c) {
-            const double step = c == 0 ? h * Tm : h * std::max(1.0, std::abs(xa[c - 1]));
-            Vec y[2];
-            for (int sgn = 0; sgn < 2 && ok; ++sgn) {
-              const double k = sgn == 0 ? 1.0 : -1.0;
-              Vec xx = xa;
-              double tt0 = tau0, tt1 = tau0 + (t1 - t0);
-              if (c == 0) {
-                tt0 += k * step;
-                tt1 += k * step;
-              } else {
-                xx[c - 1] += k * step;
+          auto simulated = [&](double h) -> std::optional<Mat> {
+            Mat diff(chain.rows(), 1 + n0);
+            for (int c = 0; c <= n0; ++c) {
+              const double step = c == 0 ? h * Tm : h * std::max(1.0, std::abs(xa[c - 1]));
+              Vec y[2];
+              for (int sgn = 0; sgn < 2; ++sgn) {
+                const double k = sgn == 0 ? 1.0 : -1.0;
+                Vec xx = xa;
+                double tt0 = tau0, tt1 = tau0 + (t1 - t0);
+                if (c == 0) {
+                  tt0 += k * step;
+                  tt1 += k * step;
+                } else {
+                  xx[c - 1] += k * step;
+                }
+                Trajectory r;
+                try {
+                  r = run.run(m0, xx, a.p_after, TimePoint{0, tt0}.rebased(Tm),
+                              TimePoint{0, tt1}.rebased(Tm));
+                } catch (const NumericalError&) {
+                  return std::nullopt;
+                }
+                std::string got;
+                for (const auto& re : r.events)
+                  if (re.name != "start" && re.name != "end")
+                    got += (got.empty() ? "" : "+") + re.name;
+                if (got != key || r.final_mode != m1) return std::nullopt;
+                y[sgn] = extended_state(tt1, r.final_x, r.final_p);
               }
-              Trajectory r;
-              try {
-                r = run.run(m0, xx, a.p_after, TimePoint{0, tt0}.rebased(Tm),
-                            TimePoint{0, tt1}.rebased(Tm));
-              } catch (const NumericalError&) {
-                ok = false;
-                break;
-              }
-              std::string got;
-              for (const auto& re : r.events)
-                if (re.name != "start" && re.name != "end")
-                  got += (got.empty() ? "" : "+") + re.name;
-              ok = got == key && r.final_mode == m1;
-              if (ok) y[sgn] = extended_state(tt1, r.final_x, r.final_p);
+              diff.col(c) = (y[0] - y[1]) / (2 * step);
             }
-            if (ok) diff.col(c) = (y[0] - y[1]) / (2 * step);
+            return diff;
+          };
+          // The largest mismatch of the chain against differences, per column's scale.
+          auto mismatch = [&](const Mat& diff) {
+            double worst = 0;
+            for (int c = 0; c <= n0; ++c) {
+              const double scale = 1 + diff.col(c).cwiseAbs().maxCoeff();
+              for (int r = 1; r < chain.rows(); ++r)
+                worst = std::max(worst, std::abs(chain(r, c) - diff(r, c)) / scale);
+            }
+            return worst;
+          };
+          // The step: an impact at normal speed vn has an event time with derivatives
+          // d^k t / dx^k ~ (v0 / vn)^(2k - 1), so the differences' relative truncation error
+          // grows as (h (v0 / vn)^2)^2 (v0 = a omega, the wall's speed): h = 1e-5 (vn / v0)^2,
+          // at least 1e-7 (the runs' noise 1e-12 / h stays below 1e-5). Captured impacts are
+          // the slow ones (vn < capture_speed / e), where 1e-5 errs by up to 2e-2.
+          double h = 1e-5;
+          const bool impact = key.find("impact") != std::string::npos;
+          if (impact) {
+            const auto v = m.relative_velocity(m0, taue, ev[i].x_before, ev[i].p_before);
+            const double at = m.position(m0, taue, ev[i].x_before, ev[i].p_before).psi;
+            const double vn = -v.x * std::sin(at) + v.y * std::cos(at);
+            const double v0 = p.a_over_R * p.R * 2 * std::numbers::pi / Tm;
+            h = std::clamp(1e-5 * (vn / v0) * (vn / v0), 1e-7, 1e-5);
           }
-          if (!ok) continue;
+          const auto diff_h = simulated(h);
+          if (!diff_h) continue;
+          const Mat& diff = *diff_h;
           CAPTURE(key);
           CAPTURE(e);
           CAPTURE(fr);
           CAPTURE(phase);
           CAPTURE(u);
-          // Differences with relative step 1e-5 of runs to rtol 1e-12: round-off and solver
-          // noise ~1e-12 / 1e-5 = 1e-7, truncation h^2 ~1e-10, of each column's scale; the
+          CAPTURE(h);
+          // Differences with relative step h of runs to rtol 1e-12: round-off and solver
+          // noise ~1e-12 / h <= 1e-5, truncation (above) ~1e-10, of each column's scale; the
           // Jacobians' own differences (relative step 2e-4, fourth order) err ~1e-13. A wrong
           // or missing saltation term is O(1) of the column.
-          for (int c = 0; c <= n0; ++c) {
-            const double scale = 1 + diff.col(c).cwiseAbs().maxCoeff();
-            for (int r = 1; r < chain.rows(); ++r)
-              CHECK_NEAR(chain(r, c), diff(r, c), 0.0, 2e-5 * scale);
+          CHECK(mismatch(diff) <= 2e-5);
+          // Where the fixed step 1e-5 misses by more than 1e-4, that is truncation (it falls
+          // as h^2: by ~100 at 1e-6), not a wrong saltation (an h-independent error).
+          if (h < 1e-5) {
+            const auto d5 = simulated(1e-5), d6 = simulated(1e-6);
+            if (d5 && d6 && mismatch(*d5) > 1e-4) {
+              CHECK(mismatch(*d6) < mismatch(*d5) / 30);
+              ++truncation_checked;
+            }
           }
           ++checked[tally];
         }
@@ -339,7 +372,9 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
   std::string seen;
   for (const auto& [k, n] : checked) seen += k + "; ";
   CAPTURE(seen);
-  for (const char* name : {"liftoff", "slip", "stick", "reverse", "impact", "relaunch"}) {
+  CHECK(truncation_checked >= 1);
+  for (const char* name : {"liftoff", "slip", "stick", "reverse", "impact", "relaunch",
+                           "capture"}) {
     bool found = false;
     for (const auto& [k, n] : checked) found = found || k.find(name) != std::string::npos;
     CAPTURE(name);
