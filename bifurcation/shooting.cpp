@@ -39,13 +39,22 @@ Vec reduce_angles(const PoincareMap& map, const Vec& x) {
 
 namespace {
 
+/// dP/dlambda by differences where the map gives none: central, or one-sided from the side
+/// whose return keeps the signature of s (within h of a non-smooth point the other side's
+/// return jumps, and a central difference across it would be O(jump / h)); the step shrinks
+/// by 100 (up to twice) where both sides change it.
 Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
   if (s.dparam.size() == x.size()) return s.dparam;
-  const double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
+  double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
   const MapRequest plain{};
-  const Vec up = map.step(x, lambda + h, plain).x;
-  const Vec down = map.step(x, lambda - h, plain).x;
-  return angle_difference(map, up, down) / (2 * h);
+  for (int shrink = 0;; ++shrink, h *= 1e-2) {
+    const MapStep up = map.step(x, lambda + h, plain);
+    const MapStep down = map.step(x, lambda - h, plain);
+    const bool up_same = up.signature == s.signature, down_same = down.signature == s.signature;
+    if ((up_same && down_same) || shrink == 2) return angle_difference(map, up.x, down.x) / (2 * h);
+    if (up_same) return angle_difference(map, up.x, s.x) / h;
+    if (down_same) return angle_difference(map, s.x, down.x) / h;
+  }
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ struct Iterate {
   std::vector<BoundaryQuantity> boundaries;  // of the k returns, in order
 };
 
-/// Relative step of the central difference in lambda used when a map gives no dP/dlambda.
+/// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
+/// one-sided on the side that keeps the return's signature).
 inline constexpr double kParamDifferenceStep = 1e-6;
 
 Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,

@@ -11,6 +11,7 @@
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/pd_boundary.hpp"
 #include "bifurcation/shooting.hpp"
+#include "tests/bifurcation/test_maps.hpp"
 #include "tests/support/near.hpp"
 
 using namespace vibrocoat::bifurcation;
@@ -120,6 +121,64 @@ TEST_CASE("drum frozen map, mu 0.4: the period doubling is confirmed by simulati
   CHECK(sim.period_below == 1);
   CHECK(sim.period_above == 2);
   CHECK(sim.confirmed);
+}
+
+// Proves: at mu 0.4 (a/R 0.03) the period-1 orbit just above Fr 1 (it slides, reversing, then
+// lifts off) ends at a solved grazing: the lift-off guard N of its first slide touches 0 at a
+// minimum, so an earlier lift-off appears and the map jumps; the located Fr is where the
+// attractor simulated from that orbit stops having period 1 (bisection on direct iteration).
+TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1 ends at a solved grazing of "
+          "the first slide's lift-off where simulation loses period 1") {
+  DrumTabletParams p;
+  p.mu = 0.4;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  Vec x(2);
+  x << 1.4762318, 0.31909945;
+  const PeriodicOrbit start = find_periodic_orbit(map, x, 1.0015619, 1);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 1.0;
+  o.lambda_max = 1.003;
+  const Branch branch = continue_branch(map, start, o);
+  const SpecialPoint* end = testing::branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == PointType::Grazing);
+  CHECK(end->event.find("slide guard 'liftoff' touches 0 at an extremum") != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  // The quantity falls by ~10 per unit Fr: at the bracket's side at most ~1e-8.
+  CHECK(std::abs(end->boundary_residual) < 1e-7);
+  const double simulated = testing::simulated_period_switch(map, end->x, 1, 1.0018, 1.00186);
+  // The tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+}
+
+// Proves: with mu = inf and `limit`, the period-1 branch ends at a solved border collision at
+// Fr 3.60419: its landing reaches N_slide = 0 (slide or relaunch), the quantity driven to 0
+// (before the one-sided dP/dFr it was left at 1-3e-6 g by a difference straddling the jump),
+// at the Fr where the attractor simulated from that orbit jumps (from the sliding orbit at
+// phase 0.315 to the relaunching one at 0.511, both period 1).
+TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing on N_slide = 0 "
+          "where the simulated attractor jumps") {
+  DrumTabletParams p;
+  p.mu_inf_impact = vibrocoat::hybrid::models::MuInfImpact::Limit;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  const PeriodicOrbit seed = settle_on_orbit(map, rest_start(), 3.55, 200);
+  REQUIRE(seed.converged);
+  ContinuationOptions o;
+  o.lambda_min = 3.5;
+  o.lambda_max = 3.7;
+  const Branch branch = continue_branch(map, seed, o);
+  const SpecialPoint* end = testing::branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == PointType::BorderCollision);
+  CHECK(end->event.find("N_slide = 0") != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  CHECK(std::abs(end->boundary_residual) < 1e-8);  // slope ~3 per unit Fr times the bracket
+  const double simulated =
+      testing::simulated_period_switch(map, end->x, 1, 3.59, 3.62, 100, 0.05);
+  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
 }
 
 }  // TEST_SUITE

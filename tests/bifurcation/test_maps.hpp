@@ -124,11 +124,13 @@ inline bool derivative_pair(const PoincareMap& map, double phase, double lambda,
 }
 
 /// Where the attractor simulated from x0 (the map iterated `transient` times, then the period
-/// of the next 16 returns detected to 1e-9) stops having period k, bisected in lambda between
-/// `with` (period k there) and `without` to 1e-12: independent of the shooting and the
-/// continuation (it shares only the map).
+/// of the next 16 returns detected to 1e-9) stops having period k (or, with `stay_within`,
+/// stops ending within that distance of x0: a jump to another orbit of the same period),
+/// bisected in lambda between `with` (period k there) and `without` to 1e-12: independent of
+/// the shooting and the continuation (it shares only the map).
 inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int k, double with,
-                                      double without, int transient = 100) {
+                                      double without, int transient = 100,
+                                      double stay_within = HUGE_VAL) {
   auto has_period = [&](double lambda) {
     Vec x = x0;
     std::vector<Vec> states;
@@ -140,7 +142,8 @@ inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int
     } catch (const MapError&) {
       return false;
     }
-    return detect_period(map, states, 1e-9, 8) == k;
+    return detect_period(map, states, 1e-9, 8) == k &&
+           angle_difference(map, x, x0).lpNorm<Eigen::Infinity>() <= stay_within;
   };
   while (std::abs(without - with) > 1e-12) {
     const double mid = 0.5 * (with + without);
