@@ -77,6 +77,7 @@ class BranchSystem {
     Corrected r;
     r.u = guess;
     try {
+      double previous = std::numeric_limits<double>::infinity();
       for (int it = 0; it <= o_.newton_max_iterations; ++it) {
         const Eval e = eval(r.u);
         r.iterations = it;
@@ -85,10 +86,15 @@ class BranchSystem {
         Vec rhs(n_ + 1);
         rhs.head(n_) = -e.f;
         rhs[n_] = -c.dot(r.u - anchor);
-        if (res <= o_.newton_tol && std::abs(rhs[n_]) <= o_.newton_tol) {
+        // Converged; or stalled at the map's noise floor below noise_tol: a Newton step that
+        // did not lower the residual at all (a slow but converging Newton near a singular
+        // point lowers it every step).
+        const bool floor = res <= o_.noise_tol && res >= previous;
+        if ((res <= o_.newton_tol || floor) && std::abs(rhs[n_]) <= o_.newton_tol) {
           r.ok = true;
           return r;
         }
+        previous = res;
         if (it == o_.newton_max_iterations) return r;
         Mat a(n_ + 1, n_ + 1);
         a.topRows(n_) = e.j;
@@ -362,10 +368,12 @@ std::optional<EndTrial> branch_orbit_at(const BranchSystem& sys, const BranchPoi
   return t;
 }
 
-/// Locates the end of a branch at `last` (continued along `tangent`, no orbit at `ahead`) as
-/// the zero of its boundary quantity nearest 0 (continuation.hpp); false if none vanishes there.
-bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last, const Vec& tangent,
-                       double ahead, SpecialPoint& sp) {
+/// Locates the end of a branch at `last` (continued along `tangent` from `before`, no orbit at
+/// `ahead`) as the zero of its boundary quantity nearest 0 (continuation.hpp); false if none
+/// vanishes there.
+bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
+                       const BranchPoint* before, const Vec& tangent, double ahead,
+                       SpecialPoint& sp) {
   const int n = sys.n();
   const double scale = sys.options().param_scale, tol = sys.options().locate_tol;
   std::vector<BoundaryQuantity> lb;
@@ -374,16 +382,28 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last, const V
   } catch (const MapError&) {
     return false;
   }
-  if (lb.empty() || std::abs(tangent[n]) < 1e-6) return false;
-  const Vec dx_dlambda = tangent.head(n) / (tangent[n] * scale);
-  const double dir = tangent[n] > 0 ? 1.0 : -1.0;
+  if (lb.empty()) return false;
+  // The predictor dx/dlambda: the tangent's, or where the tangent stands nearly vertical (the
+  // branch reached a square-root end, e.g. a tangent landing) the chord from the point before.
+  Vec dx_dlambda;
+  double dir = tangent[n] > 0 ? 1.0 : -1.0;
+  if (std::abs(tangent[n]) >= 1e-6) {
+    dx_dlambda = tangent.head(n) / (tangent[n] * scale);
+  } else {
+    if (!before || before->lambda == last.lambda) return false;
+    dx_dlambda = angle_difference(sys.map(), last.x, before->x) / (last.lambda - before->lambda);
+    dir = last.lambda > before->lambda ? 1.0 : -1.0;
+  }
   double bad = ahead;
   if ((bad - last.lambda) * dir <= 0) bad = last.lambda + dir * 1e-9;
-  // The quantity whose zero, extrapolated from a point a little behind, comes first ahead.
-  const double back_step = std::max(4 * std::abs(bad - last.lambda), 1e-8);
-  const auto back = branch_orbit_at(sys, last, lb, dx_dlambda, kAnyQuantity,
-                                    last.lambda - dir * back_step);
+  // The quantity whose zero, extrapolated from a point a little behind, comes first ahead
+  // (farther behind where Newton cannot solve the orbit that close to a singular end).
+  double back_step = std::max(4 * std::abs(bad - last.lambda), 1e-8);
+  std::optional<EndTrial> back;
+  for (int i = 0; i < 4 && !back; ++i, back_step *= 10)
+    back = branch_orbit_at(sys, last, lb, dx_dlambda, kAnyQuantity, last.lambda - dir * back_step);
   if (!back) return false;
+  back_step = std::abs(back->lambda - last.lambda);
   std::size_t q = kAnyQuantity;
   double nearest = 100 * back_step;  // a zero farther ahead cannot explain the end
   for (std::size_t i = 0; i < lb.size(); ++i) {
@@ -538,7 +558,9 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           sp.signature_after = it.signature;
           sp.ends_branch = true;
           if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
-          if (!locate_branch_end(sys, last, *t, sys.lambda(ahead), sp))
+          const BranchPoint* before =
+              br.points.size() > 1 ? &br.points[br.points.size() - 2] : nullptr;
+          if (!locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp))
             sp.note = "branch ends: the map is discontinuous here, no orbit beyond; no boundary "
                       "quantity of the return vanishes there, so it is located as the jump only";
           br.special.push_back(sp);

@@ -2,7 +2,8 @@
 /// step-size control, test functions, location of special points and branch switching.
 ///
 /// Unknowns u = (x, lambda / param_scale). Predictor: the tangent, the null vector of
-/// [DP^k - I, dP^k/dlambda]. Corrector: Newton on {P^k(x) - x = 0, t.(u - u_pred) = 0}.
+/// [DP^k - I, dP^k/dlambda]. Corrector: Newton on {P^k(x) - x = 0, t.(u - u_pred) = 0} to
+/// newton_tol, or to the map's noise floor below noise_tol.
 /// Step control: the step grows by 1.5 after a corrector that converged in <= 3 iterations,
 /// halves on failure (no convergence, a corrected point farther than 2 ds from the last one, or
 /// a tangent turning by more than acos(min_chord_cos)), and the branch ends below ds_min.
@@ -45,6 +46,11 @@ struct ContinuationOptions {
   double param_scale = 1.0;  // lambda enters the arclength as lambda / param_scale
   int direction = +1;        // initial sign of d lambda
   double newton_tol = 1e-11;
+  // A corrector whose residual stalls (a Newton step that does not lower it) below this is
+  // accepted: the map's own noise floor, round-off amplified by a nearly tangent event of an
+  // unstable orbit (e.g. |P^k(x) - x| stalls at 2e-11 to 2e-9 on the mu 0.4 orbits of periods
+  // 2-8 above Fr 4.7), which would otherwise end the branch where nothing happens.
+  double noise_tol = 1e-8;
   int newton_max_iterations = 12;
   double locate_tol = 1e-10;  // bracket width in lambda of located special points
   double min_chord_cos = 0.5; // a step whose tangent turns more than this is retried smaller

@@ -215,4 +215,50 @@ TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump and the branch en
   CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
 }
 
+/// x' = x / 2 + lambda + 2e-10 sin(1e12 x): the fixed point 2 lambda (to 4e-10) of a map
+/// whose value carries a deterministic noise of 2e-10, above newton_tol (1e-11), as a map
+/// near a nearly tangent event does.
+class NoisyMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "noisy map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    MapStep s;
+    s.x = Vec::Constant(1, x[0] / 2 + lambda + 2e-10 * std::sin(1e12 * x[0]));
+    s.signature.push_back('N');
+    if (q.jacobian) {
+      s.jacobian = Mat::Constant(1, 1, 0.5);
+      s.dparam = Vec::Constant(1, 1.0);
+    }
+    return s;
+  }
+};
+
+// Proves: a corrector whose residual stalls at the map's noise floor (2e-10, above
+// newton_tol 1e-11, below noise_tol 1e-8) is accepted, so the branch runs over the whole range
+// instead of ending where nothing happens, and its points are the fixed points 2 lambda.
+TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise floor and "
+          "follows x = 2 lambda over the whole range") {
+  const NoisyMap map;
+  PeriodicOrbit start;
+  start.x = Vec::Constant(1, 1.0);
+  start.lambda = 0.5;
+  start.converged = true;
+  ContinuationOptions o;
+  o.lambda_min = 0;
+  o.lambda_max = 1;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  CHECK(br.special.empty());
+  REQUIRE(br.points.size() > 5);
+  // The fixed point of the noisy map lies within 2 * 2e-10 of 2 lambda; the corrector stops
+  // at the noise floor, a few noise amplitudes off.
+  for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
+  // Without the floor the same branch ends at once (the control).
+  o.noise_tol = 0;
+  const Branch strict = continue_branch(map, start, o);
+  CHECK(strict.end_reason != "left the parameter range");
+}
+
 }  // TEST_SUITE
