@@ -332,7 +332,9 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("psi_star", p.real("psi_star"));
   o.add("method", s.method);
   o.add("locate_tol", p.real("locate_tol"));
-  o.add("newton_tol", 1e-11);
+  const bif::ContinuationOptions co;
+  o.add("newton_tol", co.newton_tol);
+  o.add("noise_tol", co.noise_tol);
   return o.str(0);
 }
 
@@ -470,7 +472,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   summary.add("to", s.to);
   summary.add("section", s.section);
   summary.add("method", s.method);
-  summary.add("continuation", "pseudo-arclength, Newton corrector tol 1e-11, step " +
+  summary.add("continuation", "pseudo-arclength, Newton corrector tol 1e-11 (or a residual "
+                              "stalled below 1e-8: the map's noise floor), step " +
                                   fmt::format("{} .. {}", params.real("ds"), params.real("ds_max")) +
                                   "; special points by TOMS 748 / bisection along the branch");
   summary.add("locate_tol", params.real("locate_tol"));
