@@ -211,21 +211,12 @@ TEST_CASE("drum frozen map: the two-cycle period-1 branch ends at a solved borde
   const DrumFrozenMap map(vibrocoat::hybrid::models::DrumTabletParams{}, DrumParameter::Fr);
   const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 0.2274), 5.31, 1);
   REQUIRE(start.converged);
-  ContinuationOptions o;
-  o.lambda_min = 5.2;
-  o.lambda_max = 5.4;
-  o.direction = -1;
-  const Branch branch = continue_branch(map, start, o);
-  const SpecialPoint* end = testing::branch_end(branch);
-  REQUIRE(end != nullptr);
-  CHECK(end->converged);
-  CHECK(end->type == PointType::BorderCollision);
-  CHECK(end->event.find("N_rest = 0") != std::string::npos);
-  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
-  CHECK(std::abs(end->boundary_residual) < 1e-5);  // slope ~4e3 per unit Fr times the bracket
-  const double simulated = testing::simulated_period_switch(map, end->x, 1, 5.31, 5.30);
+  const SpecialPoint end = testing::solved_branch_end(map, start, 5.2, 5.4, -1,
+                                                     PointType::BorderCollision, "N_rest = 0");
+  CHECK(std::abs(end.boundary_residual) < 1e-5);  // slope ~4e3 per unit Fr times the bracket
+  const double simulated = testing::simulated_period_switch(map, end.x, 1, 5.31, 5.30);
   // The tangency to its bracket (1e-9), the bisection to 1e-12.
-  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
 }  // TEST_SUITE

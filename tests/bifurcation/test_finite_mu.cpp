@@ -136,21 +136,14 @@ TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1 ends at a solv
   x << 1.4762318, 0.31909945;
   const PeriodicOrbit start = find_periodic_orbit(map, x, 1.0015619, 1);
   REQUIRE(start.converged);
-  ContinuationOptions o;
-  o.lambda_min = 1.0;
-  o.lambda_max = 1.003;
-  const Branch branch = continue_branch(map, start, o);
-  const SpecialPoint* end = testing::branch_end(branch);
-  REQUIRE(end != nullptr);
-  CHECK(end->converged);
-  CHECK(end->type == PointType::Grazing);
-  CHECK(end->event.find("slide guard 'liftoff' touches 0 at an extremum") != std::string::npos);
-  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  const SpecialPoint end =
+      testing::solved_branch_end(map, start, 1.0, 1.003, +1, PointType::Grazing,
+                                 "slide guard 'liftoff' touches 0 at an extremum");
   // The quantity falls by ~10 per unit Fr: at the bracket's side at most ~1e-8.
-  CHECK(std::abs(end->boundary_residual) < 1e-7);
-  const double simulated = testing::simulated_period_switch(map, end->x, 1, 1.0018, 1.00186);
+  CHECK(std::abs(end.boundary_residual) < 1e-7);
+  const double simulated = testing::simulated_period_switch(map, end.x, 1, 1.0018, 1.00186);
   // The tangency to its bracket (1e-9), the bisection to 1e-12.
-  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
 // Proves: with mu = inf and `limit`, the period-1 branch ends at a solved border collision at
@@ -165,20 +158,11 @@ TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing 
   const DrumFrozenMap map(p, DrumParameter::Fr);
   const PeriodicOrbit seed = settle_on_orbit(map, rest_start(), 3.55, 200);
   REQUIRE(seed.converged);
-  ContinuationOptions o;
-  o.lambda_min = 3.5;
-  o.lambda_max = 3.7;
-  const Branch branch = continue_branch(map, seed, o);
-  const SpecialPoint* end = testing::branch_end(branch);
-  REQUIRE(end != nullptr);
-  CHECK(end->converged);
-  CHECK(end->type == PointType::BorderCollision);
-  CHECK(end->event.find("N_slide = 0") != std::string::npos);
-  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
-  CHECK(std::abs(end->boundary_residual) < 1e-8);  // slope ~3 per unit Fr times the bracket
-  const double simulated =
-      testing::simulated_period_switch(map, end->x, 1, 3.59, 3.62, 100, 0.05);
-  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+  const SpecialPoint end = testing::solved_branch_end(map, seed, 3.5, 3.7, +1,
+                                                     PointType::BorderCollision, "N_slide = 0");
+  CHECK(std::abs(end.boundary_residual) < 1e-8);  // slope ~3 per unit Fr times the bracket
+  const double simulated = testing::simulated_period_switch(map, end.x, 1, 3.59, 3.62, 100, 0.05);
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
 }  // TEST_SUITE

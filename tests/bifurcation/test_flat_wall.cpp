@@ -220,21 +220,13 @@ TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where
     start = find_periodic_orbit(map, map.step(start.x, 4.3, {}).x, 4.3, 2);
   REQUIRE(start.converged);
   REQUIRE(start.signature == "F0S|F0R");
-  ContinuationOptions o;
-  o.lambda_min = 4.0;
-  o.lambda_max = 5.0;
-  const Branch branch = continue_branch(map, start, o);
-  const SpecialPoint* end = testing::branch_end(branch);
-  REQUIRE(end != nullptr);
-  CHECK(end->converged);
-  CHECK(end->type == PointType::Grazing);
-  CHECK(end->event.find("tangent") != std::string::npos);
-  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
-  CHECK(std::abs(end->boundary_residual) < 1e-9);
-  CHECK(end->orbit_residual < 1e-10);
-  const double simulated = testing::simulated_period_switch(map, end->x, 2, 4.5, 4.7);
+  const SpecialPoint end =
+      testing::solved_branch_end(map, start, 4.0, 5.0, +1, PointType::Grazing, "tangent");
+  CHECK(std::abs(end.boundary_residual) < 1e-9);
+  CHECK(end.orbit_residual < 1e-10);
+  const double simulated = testing::simulated_period_switch(map, end.x, 2, 4.5, 4.7);
   // Both locate the same point: the tangency to its bracket (1e-9), the bisection to 1e-12.
-  CHECK_NEAR(end->lambda, simulated, 0.0, 2e-9);
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
 // Proves: the bouncing map's analytic Jacobian (implicit function theorem through rebound

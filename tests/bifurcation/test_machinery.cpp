@@ -202,17 +202,10 @@ TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump and the branch en
   }
   const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 1.0), 0.5, 1);
   REQUIRE(start.converged);
-  ContinuationOptions o;
-  o.lambda_min = 0;
-  o.lambda_max = 2;
-  const Branch br = continue_branch(map, start, o);
-  const SpecialPoint* end = testing::branch_end(br);
-  REQUIRE(end != nullptr);
-  CHECK(end->converged);
-  CHECK(end->event == "x + lambda reaches 3");
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 0, 2, +1, PointType::BorderCollision, "x + lambda reaches 3");
   // Located to locate_tol (1e-10) in lambda; the quantity is linear, so the secant is exact.
-  CHECK_NEAR(end->lambda, 1.0, 0.0, 1e-9);
-  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  CHECK_NEAR(end.lambda, 1.0, 0.0, 1e-9);
 }
 
 /// x' = x / 2 + lambda + 2e-10 sin(1e12 x): the fixed point 2 lambda (to 4e-10) of a map

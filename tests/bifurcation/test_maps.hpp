@@ -1,5 +1,7 @@
 /// Maps with known bifurcations that need no ODE: the test anchors of the continuation machinery.
 #pragma once
+#include <doctest/doctest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -157,6 +159,26 @@ inline const SpecialPoint* branch_end(const Branch& b) {
   for (const auto& sp : b.special)
     if (sp.ends_branch) return &sp;
   return nullptr;
+}
+
+/// The branch continued from `start` over [lo, hi] (initial direction `direction`) and the
+/// special point that ends it, checked to be a solved tangency: converged, of `type`, its event
+/// naming `event`, its bracket below 1e-9.
+inline SpecialPoint solved_branch_end(const PoincareMap& map, const PeriodicOrbit& start,
+                                      double lo, double hi, int direction, PointType type,
+                                      const std::string& event) {
+  ContinuationOptions o;
+  o.lambda_min = lo;
+  o.lambda_max = hi;
+  o.direction = direction;
+  const Branch branch = continue_branch(map, start, o);
+  const SpecialPoint* end = branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == type);
+  CHECK(end->event.find(event) != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  return *end;
 }
 
 }  // namespace vibrocoat::bifurcation::testing
