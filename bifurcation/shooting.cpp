@@ -39,10 +39,12 @@ Vec reduce_angles(const PoincareMap& map, const Vec& x) {
 
 namespace {
 
-/// dP/dlambda by differences where the map gives none: central, or one-sided from the side
-/// whose return keeps the signature of s (within h of a non-smooth point the other side's
-/// return jumps, and a central difference across it would be O(jump / h)); the step shrinks
-/// by 100 (up to twice) where both sides change it.
+/// dP/dlambda by differences where the map gives none: central, or where the map jumps within
+/// the step (a return of another signature whose image moved by more than 100 (1 + the other
+/// side's slope) h: the end of a branch, not a kink of a piecewise-smooth map, across which the
+/// central difference is kept) one-sided from the side that keeps the signature (a central
+/// difference across a jump is O(jump / h)); the step shrinks by 100 (up to twice) where both
+/// sides change it.
 Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
   if (s.dparam.size() == x.size()) return s.dparam;
   double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
@@ -51,9 +53,14 @@ Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapSt
     const MapStep up = map.step(x, lambda + h, plain);
     const MapStep down = map.step(x, lambda - h, plain);
     const bool up_same = up.signature == s.signature, down_same = down.signature == s.signature;
-    if ((up_same && down_same) || shrink == 2) return angle_difference(map, up.x, down.x) / (2 * h);
-    if (up_same) return angle_difference(map, up.x, s.x) / h;
-    if (down_same) return angle_difference(map, s.x, down.x) / h;
+    const Vec d_up = angle_difference(map, up.x, s.x) / h;
+    const Vec d_down = angle_difference(map, s.x, down.x) / h;
+    const auto jumps = [](const Vec& d, const Vec& other) {
+      return d.lpNorm<Eigen::Infinity>() > 100 * (1 + other.lpNorm<Eigen::Infinity>());
+    };
+    if (up_same && !down_same && jumps(d_down, d_up)) return d_up;
+    if (down_same && !up_same && jumps(d_up, d_down)) return d_down;
+    if (up_same || down_same || shrink == 2) return 0.5 * (d_up + d_down);
   }
 }
 

@@ -25,7 +25,7 @@ struct Iterate {
 };
 
 /// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
-/// one-sided on the side that keeps the return's signature).
+/// next to a jump of the map one-sided on the side that keeps the return's signature).
 inline constexpr double kParamDifferenceStep = 1e-6;
 
 Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
