@@ -171,7 +171,9 @@ TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1 ends at a solv
                                  "slide guard 'liftoff' touches 0 at an extremum");
   // The quantity falls by ~10 per unit Fr: at the bracket's side at most ~1e-8.
   CHECK(std::abs(end.boundary_residual) < 1e-7);
-  const double simulated = testing::simulated_period_switch(map, end.x, 1, 1.0018, 1.00186);
+  // 20 returns of transient: the multiplier 0.027 leaves 1e-31 of the start.
+  const double simulated =
+      testing::simulated_period_switch(map, end.x, 1, 1.0018, 1.00186, 20);
   // The tangency to its bracket (1e-9), the bisection to 1e-12.
   CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
