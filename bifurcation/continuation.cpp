@@ -534,7 +534,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
         // Record where the branch stops: the map jumps there (a landing that crosses the
         // upper edge of the lift-off window, or a flight that now touches the wall earlier).
         // Named by the signature change if there is one, else a grazing (same event sequence,
-        // impact jumps).
+        // impact jumps); none where the map does not jump there (the corrector failed).
         const double edge = 1e-6 * std::max(1.0, std::abs(o.lambda_max - o.lambda_min));
         const bool at_range_end = br.points.back().lambda - o.lambda_min < edge ||
                                   o.lambda_max - br.points.back().lambda < edge;
@@ -560,9 +560,26 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
           const BranchPoint* before =
               br.points.size() > 1 ? &br.points[br.points.size() - 2] : nullptr;
-          if (!locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp))
-            sp.note = "branch ends: the map is discontinuous here, no orbit beyond; no boundary "
-                      "quantity of the return vanishes there, so it is located as the jump only";
+          if (!locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp)) {
+            // A jump moves the predicted orbit point by O(1) in one return; a branch that
+            // continues moves it by O(ds_min).
+            const double miss =
+                angle_difference(map, it.x, ahead.head(n)).lpNorm<Eigen::Infinity>();
+            if (it.signature == last.signature && miss < 1e-6) {
+              sp.type = PointType::None;
+              sp.note = fmt::format(
+                  "branch stops, but not at a jump: just beyond, the return keeps signature {} "
+                  "and misses the predicted orbit point by only {:.1e}; the corrector failed on "
+                  "a continuous map (nearly singular Jacobian or noise): not a bifurcation",
+                  it.signature, miss);
+            } else {
+              sp.note = fmt::format(
+                  "branch ends at a jump of the map: just beyond, one return moves the predicted "
+                  "orbit point by {:.2g} (signature {} -> {}); no boundary quantity of the "
+                  "return vanishes there, so it is located as the jump only",
+                  miss, last.signature, it.signature);
+            }
+          }
           br.special.push_back(sp);
         } catch (const MapError&) {
         }
