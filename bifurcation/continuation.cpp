@@ -562,10 +562,12 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
               br.points.size() > 1 ? &br.points[br.points.size() - 2] : nullptr;
           if (!locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp)) {
             // A jump moves the predicted orbit point by O(1) in one return; a branch that
-            // continues moves it by O(ds_min).
+            // continues moves it by (DP - I) times the predictor's error, O(ds_min) times the
+            // largest multiplier.
             const double miss =
                 angle_difference(map, it.x, ahead.head(n)).lpNorm<Eigen::Infinity>();
-            if (it.signature == last.signature && miss < 1e-6) {
+            const double continuous = 1e-6 * (1 + max_abs(last.multipliers));
+            if (it.signature == last.signature && miss < continuous) {
               sp.type = PointType::None;
               sp.note = fmt::format(
                   "branch stops, but not at a jump: just beyond, the return keeps signature {} "

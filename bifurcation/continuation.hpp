@@ -26,8 +26,8 @@
 /// the branch's orbit], until the bracket is below locate_tol; converged if the quantity's zero
 /// (to first order) lies inside it. Where no quantity vanishes there the end stays a bracketed
 /// jump (converged = false, and the note says so), or, where one return just beyond still maps
-/// the predicted orbit point within 1e-6 of itself with the same signature, a stop of type None
-/// (the corrector failed on a continuous map: not a bifurcation). A signature change located by bisection is
+/// the predicted orbit point within 1e-6 (1 + largest |multiplier|) of itself with the same
+/// signature, a stop of type None (the corrector failed on a continuous map: not a bifurcation). A signature change located by bisection is
 /// named the same way: by the quantity on the first side that has shrunk most (by at least 1e3)
 /// from the last branch point to the located point.
 #pragma once
