@@ -25,6 +25,22 @@ Vec rest_start() {
   return x;
 }
 
+/// The first period doubling from the resting orbit at Fr 2 (Fr 1.5-6) at one a/R and mu.
+BoundaryPoint doubling_from_fr2(double a_over_R, double mu) {
+  const MapFamily family = [mu](double a_over_r) {
+    DrumTabletParams p;
+    p.a_over_R = a_over_r;
+    p.mu = mu;
+    return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
+  };
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 6;
+  const auto b = period_doubling_boundary(family, {a_over_R}, rest_start(), 2.0, 50, o);
+  REQUIRE(b.size() == 1);
+  return b[0];
+}
+
 }  // namespace
 
 TEST_SUITE("bifurcation") {
@@ -73,21 +89,11 @@ TEST_CASE("drum frozen map: near the flat wall the finite-mu period doubling doe
   const double flat = std::sqrt(4 + std::numbers::pi * std::numbers::pi);
   std::vector<double> at;
   for (double mu : {0.2, 0.9}) {
-    const MapFamily family = [mu](double a_over_r) {
-      DrumTabletParams p;
-      p.a_over_R = a_over_r;
-      p.mu = mu;
-      return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
-    };
-    ContinuationOptions o;
-    o.lambda_min = 1.5;
-    o.lambda_max = 6;
-    const auto b = period_doubling_boundary(family, {1e-3}, rest_start(), 2.0, 50, o);
-    REQUIRE(b.size() == 1);
-    REQUIRE(b[0].found);
-    at.push_back(b[0].lambda);
+    const BoundaryPoint b = doubling_from_fr2(1e-3, mu);
+    REQUIRE(b.found);
+    at.push_back(b.lambda);
     // The drum's curvature moves it by O(a/R) (1e-3 at a/R 0.01 for mu 0.4, measured).
-    CHECK_NEAR(b[0].lambda, flat, 0.0, 5e-4);
+    CHECK_NEAR(b.lambda, flat, 0.0, 5e-4);
   }
   CHECK_NEAR(at[0], at[1], 0.0, 1e-4);
 }
@@ -100,21 +106,11 @@ TEST_CASE("drum frozen map, a/R 0.03: the period doubling from Fr 2 is at Fr 3.7
           "0.2, 0.4 and 0.9") {
   std::vector<double> at;
   for (double mu : {0.2, 0.4, 0.9}) {
-    const MapFamily family = [mu](double a_over_r) {
-      DrumTabletParams p;
-      p.a_over_R = a_over_r;
-      p.mu = mu;
-      return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
-    };
-    ContinuationOptions o;
-    o.lambda_min = 1.5;
-    o.lambda_max = 6;
-    const auto b = period_doubling_boundary(family, {0.03}, rest_start(), 2.0, 50, o);
-    REQUIRE(b.size() == 1);
     CAPTURE(mu);
-    REQUIRE(b[0].found);
-    CHECK(b[0].type == PointType::PeriodDoubling);
-    at.push_back(b[0].lambda);
+    const BoundaryPoint b = doubling_from_fr2(0.03, mu);
+    REQUIRE(b.found);
+    CHECK(b.type == PointType::PeriodDoubling);
+    at.push_back(b.lambda);
   }
   // Each located to 1e-10 (locate_tol); the README prints 8 decimals.
   CHECK_NEAR(at[0], at[1], 0.0, 1e-9);
