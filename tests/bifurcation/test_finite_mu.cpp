@@ -11,6 +11,7 @@
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/pd_boundary.hpp"
 #include "bifurcation/shooting.hpp"
+#include "tests/bifurcation/test_maps.hpp"
 #include "tests/support/near.hpp"
 
 using namespace vibrocoat::bifurcation;
@@ -22,6 +23,22 @@ Vec rest_start() {
   Vec x(2);
   x << 0.5, 0.0;
   return x;
+}
+
+/// The first period doubling from the resting orbit at Fr 2 (Fr 1.5-6) at one a/R and mu.
+BoundaryPoint doubling_from_fr2(double a_over_R, double mu) {
+  const MapFamily family = [mu](double a_over_r) {
+    DrumTabletParams p;
+    p.a_over_R = a_over_r;
+    p.mu = mu;
+    return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
+  };
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 6;
+  const auto b = period_doubling_boundary(family, {a_over_R}, rest_start(), 2.0, 50, o);
+  REQUIRE(b.size() == 1);
+  return b[0];
 }
 
 }  // namespace
@@ -72,23 +89,33 @@ TEST_CASE("drum frozen map: near the flat wall the finite-mu period doubling doe
   const double flat = std::sqrt(4 + std::numbers::pi * std::numbers::pi);
   std::vector<double> at;
   for (double mu : {0.2, 0.9}) {
-    const MapFamily family = [mu](double a_over_r) {
-      DrumTabletParams p;
-      p.a_over_R = a_over_r;
-      p.mu = mu;
-      return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
-    };
-    ContinuationOptions o;
-    o.lambda_min = 1.5;
-    o.lambda_max = 6;
-    const auto b = period_doubling_boundary(family, {1e-3}, rest_start(), 2.0, 50, o);
-    REQUIRE(b.size() == 1);
-    REQUIRE(b[0].found);
-    at.push_back(b[0].lambda);
+    const BoundaryPoint b = doubling_from_fr2(1e-3, mu);
+    REQUIRE(b.found);
+    at.push_back(b.lambda);
     // The drum's curvature moves it by O(a/R) (1e-3 at a/R 0.01 for mu 0.4, measured).
-    CHECK_NEAR(b[0].lambda, flat, 0.0, 5e-4);
+    CHECK_NEAR(b.lambda, flat, 0.0, 5e-4);
   }
   CHECK_NEAR(at[0], at[1], 0.0, 1e-4);
+}
+
+// Proves: at a/R 0.03 the primary branch from the resting orbit at Fr 2 reaches its doubling
+// across the border collisions on the way (2.19, 2.62, 3.30: the PD boundary's path), and the
+// doubling does not move with mu (its orbit impacts and relaunches at once, never sliding):
+// mu 0.2, 0.4, 0.9 give one Fr, the README's 3.72826169.
+TEST_CASE("drum frozen map, a/R 0.03: the period doubling from Fr 2 is at Fr 3.72826169 for mu "
+          "0.2, 0.4 and 0.9") {
+  std::vector<double> at;
+  for (double mu : {0.2, 0.4, 0.9}) {
+    CAPTURE(mu);
+    const BoundaryPoint b = doubling_from_fr2(0.03, mu);
+    REQUIRE(b.found);
+    CHECK(b.type == PointType::PeriodDoubling);
+    at.push_back(b.lambda);
+  }
+  // Each located to 1e-10 (locate_tol); the README prints 8 decimals.
+  CHECK_NEAR(at[0], at[1], 0.0, 1e-9);
+  CHECK_NEAR(at[2], at[1], 0.0, 1e-9);
+  CHECK_NEAR(at[1], 3.72826169, 0.0, 1e-8);
 }
 
 }  // TEST_SUITE
@@ -120,6 +147,50 @@ TEST_CASE("drum frozen map, mu 0.4: the period doubling is confirmed by simulati
   CHECK(sim.period_below == 1);
   CHECK(sim.period_above == 2);
   CHECK(sim.confirmed);
+}
+
+// Proves: at mu 0.4 (a/R 0.03) the period-1 orbit just above Fr 1 (it slides, reversing, then
+// lifts off) ends at a solved grazing: the lift-off guard N of its first slide touches 0 at a
+// minimum, so an earlier lift-off appears and the map jumps; the located Fr is where the
+// attractor simulated from that orbit stops having period 1 (bisection on direct iteration).
+TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1 ends at a solved grazing of "
+          "the first slide's lift-off where simulation loses period 1") {
+  DrumTabletParams p;
+  p.mu = 0.4;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  Vec x(2);
+  x << 1.4762318, 0.31909945;
+  const PeriodicOrbit start = find_periodic_orbit(map, x, 1.0015619, 1);
+  REQUIRE(start.converged);
+  const SpecialPoint end =
+      testing::solved_branch_end(map, start, 1.0, 1.003, +1, PointType::Grazing,
+                                 "slide guard 'liftoff' touches 0 at an extremum");
+  // The quantity falls by ~10 per unit Fr: at the bracket's side at most ~1e-8.
+  CHECK(std::abs(end.boundary_residual) < 1e-7);
+  // 20 returns of transient: the multiplier 0.027 leaves 1e-31 of the start.
+  const double simulated =
+      testing::simulated_period_switch(map, end.x, 1, 1.0018, 1.00186, 20);
+  // The tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
+}
+
+// Proves: with mu = inf and `limit`, the period-1 branch ends at a solved border collision at
+// Fr 3.60419: its landing reaches N_slide = 0 (slide or relaunch), the quantity driven to 0
+// (before the one-sided dP/dFr it was left at 1-3e-6 g by a difference straddling the jump),
+// at the Fr where the attractor simulated from that orbit jumps (from the sliding orbit at
+// phase 0.315 to the relaunching one at 0.511, both period 1).
+TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing on N_slide = 0 "
+          "where the simulated attractor jumps") {
+  DrumTabletParams p;
+  p.mu_inf_impact = vibrocoat::hybrid::models::MuInfImpact::Limit;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  const PeriodicOrbit seed = settle_on_orbit(map, rest_start(), 3.55, 200);
+  REQUIRE(seed.converged);
+  const SpecialPoint end = testing::solved_branch_end(map, seed, 3.5, 3.7, +1,
+                                                     PointType::BorderCollision, "N_slide = 0");
+  CHECK(std::abs(end.boundary_residual) < 1e-8);  // slope ~3 per unit Fr times the bracket
+  const double simulated = testing::simulated_period_switch(map, end.x, 1, 3.59, 3.62, 100, 0.05);
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
 }  // TEST_SUITE

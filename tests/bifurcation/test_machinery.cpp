@@ -166,4 +166,92 @@ TEST_CASE("logistic map: repeated branch switching follows the cascade to r = 3.
   CHECK_NEAR(delta, 4.6692, 0.0, 0.02);
 }
 
+/// x' = x / 2 + lambda while x + lambda < 3 (signature A, boundary quantity 3 - x - lambda),
+/// else x' = x / 2 + lambda + 1 (B): the A orbit x* = 2 lambda ends at lambda = 1, where the map
+/// jumps by 1 and its quantity 3 - 3 lambda vanishes. dP/dlambda = 1 is left to the caller.
+class JumpMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "jump map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    MapStep s;
+    const bool a = x[0] + lambda < 3;
+    s.x = Vec::Constant(1, x[0] / 2 + lambda + (a ? 0.0 : 1.0));
+    s.signature.push_back(a ? 'A' : 'B');
+    if (q.jacobian) s.jacobian = Mat::Constant(1, 1, 0.5);
+    s.boundaries.push_back({PointType::BorderCollision, "x + lambda reaches 3",
+                            a ? 3 - x[0] - lambda : -1.0});
+    return s;
+  }
+};
+
+// Proves: next to a jump of the map (within the difference step 1e-6 of lambda) dP/dlambda is
+// the one-sided difference of the side that keeps the signature (the closed form 1, not the
+// jump / 2h = 5e5 of a central difference), so continuation runs up to the jump and the end is
+// located where the boundary quantity vanishes: lambda = 1 exactly.
+TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump and the branch end is located "
+          "at its vanishing boundary quantity, lambda = 1") {
+  const JumpMap map;
+  for (double lambda : {1 - 3e-7, 1 - 1e-9}) {
+    const Iterate it = iterate_map(map, Vec::Constant(1, 2 * lambda), lambda, 1, true);
+    CAPTURE(lambda);
+    REQUIRE(it.signature == "A");
+    // A one-sided difference of a linear map: exact to round-off / h ~ 1e-10.
+    CHECK_NEAR(it.dparam[0], 1.0, 0.0, 1e-8);
+  }
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 1.0), 0.5, 1);
+  REQUIRE(start.converged);
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 0, 2, +1, PointType::BorderCollision, "x + lambda reaches 3");
+  // Located to locate_tol (1e-10) in lambda; the quantity is linear, so the secant is exact.
+  CHECK_NEAR(end.lambda, 1.0, 0.0, 1e-9);
+}
+
+/// x' = x / 2 + lambda + 2e-10 sin(1e12 x): the fixed point 2 lambda (to 4e-10) of a map
+/// whose value carries a deterministic noise of 2e-10, above newton_tol (1e-11), as a map
+/// near a nearly tangent event does.
+class NoisyMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "noisy map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    MapStep s;
+    s.x = Vec::Constant(1, x[0] / 2 + lambda + 2e-10 * std::sin(1e12 * x[0]));
+    s.signature.push_back('N');
+    if (q.jacobian) {
+      s.jacobian = Mat::Constant(1, 1, 0.5);
+      s.dparam = Vec::Constant(1, 1.0);
+    }
+    return s;
+  }
+};
+
+// Proves: a corrector whose residual stalls at the map's noise floor (2e-10, above
+// newton_tol 1e-11, below noise_tol 1e-8) is accepted, so the branch runs over the whole range
+// instead of ending where nothing happens, and its points are the fixed points 2 lambda.
+TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise floor and "
+          "follows x = 2 lambda over the whole range") {
+  const NoisyMap map;
+  PeriodicOrbit start;
+  start.x = Vec::Constant(1, 1.0);
+  start.lambda = 0.5;
+  start.converged = true;
+  ContinuationOptions o;
+  o.lambda_min = 0;
+  o.lambda_max = 1;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  CHECK(br.special.empty());
+  REQUIRE(br.points.size() > 5);
+  // The fixed point of the noisy map lies within 2 * 2e-10 of 2 lambda; the corrector stops
+  // at the noise floor, a few noise amplitudes off.
+  for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
+  // Without the floor the same branch ends at once (the control).
+  o.noise_tol = 0;
+  const Branch strict = continue_branch(map, start, o);
+  CHECK(strict.end_reason != "left the parameter range");
+}
+
 }  // TEST_SUITE

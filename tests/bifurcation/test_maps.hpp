@@ -1,5 +1,7 @@
 /// Maps with known bifurcations that need no ODE: the test anchors of the continuation machinery.
 #pragma once
+#include <doctest/doctest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -124,11 +126,13 @@ inline bool derivative_pair(const PoincareMap& map, double phase, double lambda,
 }
 
 /// Where the attractor simulated from x0 (the map iterated `transient` times, then the period
-/// of the next 16 returns detected to 1e-9) stops having period k, bisected in lambda between
-/// `with` (period k there) and `without` to 1e-12: independent of the shooting and the
-/// continuation (it shares only the map).
+/// of the next 16 returns detected to 1e-9) stops having period k (or, with `stay_within`,
+/// stops ending within that distance of x0: a jump to another orbit of the same period),
+/// bisected in lambda between `with` (period k there) and `without` to 1e-12: independent of
+/// the shooting and the continuation (it shares only the map).
 inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int k, double with,
-                                      double without, int transient = 100) {
+                                      double without, int transient = 100,
+                                      double stay_within = HUGE_VAL) {
   auto has_period = [&](double lambda) {
     Vec x = x0;
     std::vector<Vec> states;
@@ -140,7 +144,8 @@ inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int
     } catch (const MapError&) {
       return false;
     }
-    return detect_period(map, states, 1e-9, 8) == k;
+    return detect_period(map, states, 1e-9, 8) == k &&
+           angle_difference(map, x, x0).lpNorm<Eigen::Infinity>() <= stay_within;
   };
   while (std::abs(without - with) > 1e-12) {
     const double mid = 0.5 * (with + without);
@@ -154,6 +159,26 @@ inline const SpecialPoint* branch_end(const Branch& b) {
   for (const auto& sp : b.special)
     if (sp.ends_branch) return &sp;
   return nullptr;
+}
+
+/// The branch continued from `start` over [lo, hi] (initial direction `direction`) and the
+/// special point that ends it, checked to be a solved tangency: converged, of `type`, its event
+/// naming `event`, its bracket below 1e-9.
+inline SpecialPoint solved_branch_end(const PoincareMap& map, const PeriodicOrbit& start,
+                                      double lo, double hi, int direction, PointType type,
+                                      const std::string& event) {
+  ContinuationOptions o;
+  o.lambda_min = lo;
+  o.lambda_max = hi;
+  o.direction = direction;
+  const Branch branch = continue_branch(map, start, o);
+  const SpecialPoint* end = branch_end(branch);
+  REQUIRE(end != nullptr);
+  CHECK(end->converged);
+  CHECK(end->type == type);
+  CHECK(end->event.find(event) != std::string::npos);
+  CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
+  return *end;
 }
 
 }  // namespace vibrocoat::bifurcation::testing
