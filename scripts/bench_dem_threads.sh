@@ -7,12 +7,13 @@
 # Run it with nothing else on the machine (a loaded core makes spinning threads wait for a
 # descheduled partner: the 2-thread numbers then mean nothing).
 #
-# usage: scripts/bench_dem_threads.sh [REPS]   (default 3; about 1 min per repetition)
+# usage: scripts/bench_dem_threads.sh [REPS]   (default 5, randomly interleaved: this VM has bursts
+#   ~35 % faster that a median of 3 does not reject; about 40 s per repetition)
 #   BENCH (default build/release/bench/bench_dem), VIBROCOAT_BENCH_CACHE (default
 #   out/bench_cache: the settled beds, made on the first run, ~10 min for the biconvex bed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-REPS=${1:-3}
+REPS=${1:-5}
 BENCH=${BENCH:-build/release/bench/bench_dem}
 export VIBROCOAT_BENCH_CACHE=${VIBROCOAT_BENCH_CACHE:-out/bench_cache}
 [[ -x "$BENCH" ]] || { echo "bench_dem_threads.sh: '$BENCH' not built (cmake --build build/release --target bench_dem)" >&2; exit 2; }
@@ -21,7 +22,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for pol in active passive; do
   OMP_WAIT_POLICY=$pol "$BENCH" --benchmark_filter='BM_dem_800_(cylinder|biconvex_cylinder)/[12]/' \
-    --benchmark_repetitions="$REPS" \
+    --benchmark_repetitions="$REPS" --benchmark_enable_random_interleaving=true \
     --benchmark_format=json > "$tmp/$pol.json"
 done
 python3 - "$tmp" "$REPS" <<'EOF'
