@@ -18,6 +18,7 @@
 #include "hybrid/odeint/odeint_backend.hpp"
 #include "hybrid/simulator.hpp"
 #include "tests/hybrid/backends.hpp"
+#include "tests/hybrid/dip_system.hpp"
 
 using namespace vibrocoat;
 using hybrid::models::DrumTablet;
@@ -61,19 +62,11 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 }
 
 // A toy system for the event rules: x' = 1 from x(0) = 0 (so x = t), with guards given in t.
-class Clock final : public hybrid::HybridSystem {
+class Clock final : public test::UnitClockSystem {
  public:
   explicit Clock(std::vector<hybrid::GuardSpec> specs, double (*g)(int, double))
-      : specs_(std::move(specs)), g_(g) {}
-  int mode_count() const override { return 1; }
+      : UnitClockSystem(std::move(specs)), g_(g) {}
   std::string mode_name(int) const override { return "clock"; }
-  int dimension(int) const override { return 1; }
-  void vector_field(int, double, const double*, const hybrid::Vec&, double* dxdt) const override {
-    dxdt[0] = 1.0;
-  }
-  const std::vector<hybrid::GuardSpec>& guards(int, const hybrid::Vec&) const override {
-    return specs_;
-  }
   void guard_values(int, double, const double* x, const hybrid::Vec&, double* g) const override {
     for (size_t i = 0; i < specs_.size(); ++i) g[i] = g_(static_cast<int>(i), x[0]);
   }
@@ -84,42 +77,7 @@ class Clock final : public hybrid::HybridSystem {
   double max_step(int) const override { return 0.25; }
 
  private:
-  std::vector<hybrid::GuardSpec> specs_;
   double (*g_)(int, double);
-};
-
-// x' = 1 from x(0) = 0, one guard (x - 1)^2 - d^2 that dips below zero on (1 - d, 1 + d) only,
-// sampled every 2 s: far longer than the dip, so only the dip test (the guard's rate changes
-// sign between two samples) can find it.
-class Dip final : public hybrid::HybridSystem {
- public:
-  static constexpr double kHalfWidth = 1e-3;
-  explicit Dip(bool with_rates) : with_rates_(with_rates) {}
-  int mode_count() const override { return 1; }
-  std::string mode_name(int) const override { return "dip"; }
-  int dimension(int) const override { return 1; }
-  void vector_field(int, double, const double*, const hybrid::Vec&, double* dxdt) const override {
-    dxdt[0] = 1.0;
-  }
-  const std::vector<hybrid::GuardSpec>& guards(int, const hybrid::Vec&) const override {
-    return specs_;
-  }
-  void guard_values(int, double, const double* x, const hybrid::Vec&, double* g) const override {
-    g[0] = (x[0] - 1) * (x[0] - 1) - kHalfWidth * kHalfWidth;
-  }
-  void guard_rates(int, double, const double* x, const hybrid::Vec&, double* dg) const override {
-    dg[0] = 2 * (x[0] - 1);
-  }
-  bool has_guard_rates(int) const override { return with_rates_; }
-  double sample_step(int) const override { return 2.0; }
-  hybrid::Transition reset(int, int, double, const hybrid::Vec& x,
-                           const hybrid::Vec& p) const override {
-    return {{{"dip", 0, false}}, 0, x, p, true};
-  }
-
- private:
-  bool with_rates_;
-  std::vector<hybrid::GuardSpec> specs_{{"dip", hybrid::Crossing::Falling}};
 };
 
 hybrid::Trajectory run_clock(const Clock& sys, hybrid::Backend& backend) {
@@ -307,17 +265,17 @@ TEST_SUITE("hybrid.backends") {
                      "the dip is not seen",
                      B, test::TightCvode, TightOdeint) {
     B backend;
-    const Dip dip(true);
+    const test::DipSystem dip(true, false, 2.0);  // sampled every 2 s, far longer than the dip
     hybrid::Simulator sim(dip, backend);
     const auto tr = sim.run(0, hybrid::Vec::Zero(1), hybrid::Vec(), {0, 0.0}, {0, 5.0});
     REQUIRE(tr.events.size() >= 2);
     CHECK(tr.events[1].name == "dip");
     // Root 1 - d of x = t, located to a few ulps on an exact dense output (x is linear).
-    CHECK_NEAR(tr.events[1].t.seconds(0), 1 - Dip::kHalfWidth, 0.0, 1e-14);
+    CHECK_NEAR(tr.events[1].t.seconds(0), 1 - test::DipSystem::kHalfWidth, 0.0, 1e-14);
     // The steps were long: fewer than 40 over ~1 s, so the 2e-3 s dip lay inside one of them.
     CHECK(backend.stats().steps < 40);
     B blind;
-    const Dip no_rates(false);
+    const test::DipSystem no_rates(false, false, 2.0);
     const auto missed = hybrid::Simulator(no_rates, blind)
                             .run(0, hybrid::Vec::Zero(1), hybrid::Vec(), {0, 0.0}, {0, 5.0});
     CHECK(missed.events.back().name == "end");

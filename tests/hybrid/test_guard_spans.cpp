@@ -10,6 +10,7 @@
 #include <random>
 
 #include "hybrid/event_isolation.hpp"
+#include "tests/hybrid/dip_system.hpp"
 #include "tests/hybrid/drum_helpers.hpp"
 #include "tests/support/near.hpp"
 
@@ -67,48 +68,12 @@ SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0
   return out;
 }
 
-// A guard of time only, (t - 1)^2 - d^2, which dips below zero on (1 - d, 1 + d) only, sampled
-// every 0.1; with spans on, the exact bound |g''| = 2 lets the watch skip ahead toward the dip.
-class DipInTime final : public hybrid::HybridSystem {
- public:
-  static constexpr double kHalfWidth = 1e-3;
-  explicit DipInTime(bool spans) : spans_(spans) {}
-  int mode_count() const override { return 1; }
-  std::string mode_name(int) const override { return "dip"; }
-  int dimension(int) const override { return 0; }
-  void vector_field(int, double, const double*, const Vec&, double*) const override {}
-  const std::vector<hybrid::GuardSpec>& guards(int, const Vec&) const override { return specs_; }
-  void guard_values(int, double t, const double*, const Vec&, double* g) const override {
-    g[0] = (t - 1) * (t - 1) - kHalfWidth * kHalfWidth;
-  }
-  void guard_rates(int, double t, const double*, const Vec&, double* dg) const override {
-    dg[0] = 2 * (t - 1);
-  }
-  bool has_guard_rates(int) const override { return true; }
-  bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
-                                const double* level, double* g, double* dg,
-                                double* span) const override {
-    guard_values_and_rates(mode, t, x, p, g, dg);
-    if (!spans_) return false;
-    // v + r s - s^2 (|g''| = 2) stays positive for s below its positive root.
-    const double v = g[0] + level[0], r = dg[0];
-    span[0] = v > 0 ? (r + std::sqrt(r * r + 4 * v)) / 2 * (1 - 1e-9) : 0.0;
-    return true;
-  }
-  double sample_step(int) const override { return 0.1; }
-  hybrid::Transition reset(int, int, double, const Vec& x, const Vec& p) const override {
-    return {{{"dip", 0, false}}, 0, x, p, true};
-  }
-
- private:
-  bool spans_;
-  std::vector<hybrid::GuardSpec> specs_{{"dip", hybrid::Crossing::Falling}};
-};
-
-hybrid::SegmentResult first_dip(const DipInTime& sys, hybrid::BackendStats& stats) {
+// The dip sampled every 0.1 on its exact flow x = t; with spans on, the exact bound |g''| = 2 lets
+// the watch skip ahead toward the dip.
+hybrid::SegmentResult first_dip(const DipSystem& sys, hybrid::BackendStats& stats) {
   hybrid::GuardWatch watch;
-  return hybrid::locate_first_guard(watch, sys, 0, Vec(), 0.0, 5.0,
-                                    [](double, Vec& x) { x.resize(0); }, {},
+  return hybrid::locate_first_guard(watch, sys, 0, Vec::Zero(1), 0.0, 5.0,
+                                    [](double t, Vec& x) { x.resize(1); x[0] = t; }, {},
                                     [](double, const Vec&) {}, stats);
 }
 
@@ -118,13 +83,13 @@ TEST_SUITE("hybrid.guard_spans") {
   TEST_CASE("with spans the watch still finds a dip narrower than its sample step, at the same "
             "root, with fewer guard evaluations than without") {
     hybrid::BackendStats with, without;
-    const auto a = first_dip(DipInTime(true), with);
-    const auto b = first_dip(DipInTime(false), without);
+    const auto a = first_dip(DipSystem(true, true, 0.1), with);
+    const auto b = first_dip(DipSystem(true, false, 0.1), without);
     REQUIRE(a.guard == 0);
     REQUIRE(b.guard == 0);
     // The root 1 - d to a few ulps (the refinement's bracket).
-    CHECK_NEAR(a.t, 1 - DipInTime::kHalfWidth, 0.0, 1e-15);
-    CHECK_NEAR(b.t, 1 - DipInTime::kHalfWidth, 0.0, 1e-15);
+    CHECK_NEAR(a.t, 1 - DipSystem::kHalfWidth, 0.0, 1e-15);
+    CHECK_NEAR(b.t, 1 - DipSystem::kHalfWidth, 0.0, 1e-15);
     CHECK(with.guard_evals < without.guard_evals);
   }
 
