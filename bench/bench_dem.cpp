@@ -10,6 +10,7 @@
 // kept in DIR (settled_<shape>_<wall>.bin, the checkpoint format) and reused by later runs.
 //   VIBROCOAT_BENCH_CACHE=out/bench_cache build/<preset>/bench/bench_dem --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -24,6 +25,7 @@
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/simulation.hpp"
+#include "dem_lite/spin_barrier.hpp"
 
 namespace {
 
@@ -228,8 +230,43 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   state.counters["touching_of_fine"] = double(touching) / double(fine.size());
 }
 
+/// The machine's own ceiling for the DEM's pattern of work: 800 items of fixed arithmetic per
+/// phase (about a sphere step's 55 us on one thread), split in halves between the threads, the
+/// DEM's SpinBarrier after each of two phases per step, one vibration period's 31 707 steps,
+/// and no data shared. Its 2/1 thread ratio is what this machine gives such a loop at the time:
+/// on a virtual machine whose two vCPUs do not always run at once every barrier waits for the
+/// paused one. Read the DEM's speed-up against the control's from the same run.
+void BM_two_core_control(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  constexpr int kItems = 800, kSteps = 31707, kChain = 50;
+  vibrocoat::dem::SpinBarrier barrier;
+  double sink = 0;
+  for (auto _ : state) {
+#pragma omp parallel num_threads(threads) reduction(+ : sink)
+    {
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
+      std::vector<double> mine(static_cast<size_t>(kItems * (t + 1) / team - kItems * t / team), 1.0);
+      auto phase = [&mine] {
+        for (double& x : mine)
+          for (int r = 0; r < kChain; ++r) x = x * 0.9999999 + 1e-7;  // a dependent chain per item
+      };
+      for (int s = 0; s < kSteps; ++s) {
+        phase();
+        barrier.wait(team);
+        phase();
+        barrier.wait(team);
+      }
+      for (double x : mine) sink += x;
+    }
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kSteps * kItems, benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_two_core_control)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_biconvex_detection_stages)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_dem_800_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_dem_800_plates96)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);

@@ -275,21 +275,22 @@ void split_by_weight(const std::vector<double>& w, int parts, std::vector<int>& 
 }
 }  // namespace
 
-// The expected cost of each particle's share of the pair loop and of the per-particle loops,
-// from the state at the build (relative costs measured per check: a listed pair's distance test
-// 1, a bounding-sphere overlap's cap stage and axes ~4 (biconvex) or contact law ~8 (spheres), a
-// touching biconvex pair's fine check ~300; a particle's integration 1, a wall contact 2
-// (spheres) or 5 (biconvex, the exact cylinder or plane)). The partition changes only which
-// thread does the work, never its result.
+// The expected cost of each particle's work in a step, in units of a listed pair's distance test:
+// its pairs (a bounding-sphere overlap's cap stage and axes ~4 (biconvex) or contact law ~8
+// (spheres), a touching biconvex pair's fine check ~300), its integration and gather ~16, a wall
+// contact ~16 (spheres) or ~40 (biconvex, the exact cylinder or plane). One split serves every
+// loop of the step, so a thread gathers the pair slots it wrote itself (slots written by the
+// other thread cross between the cores, which costs more than any imbalance it would fix). The
+// partition changes only which thread does the work, never its result.
 void World::balance_threads() {
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   const auto& hist = nbl_.history();
   const double near_cost = biconvex_ ? 4.0 : 8.0, touch_cost = biconvex_ ? 300.0 : 0.0;
-  const double wall_cost = biconvex_ ? 5.0 : 2.0, touch2 = touch_ * touch_;
-  std::vector<double> pair_w(n_), particle_w(n_);
+  const double wall_cost = biconvex_ ? 40.0 : 16.0, touch2 = touch_ * touch_;
+  std::vector<double> work(n_);
   for (int i = 0; i < n_; ++i) {
-    double w = 0;
+    double w = 16.0;
     for (int k = off[i]; k < off[i + 1]; ++k) {
       const int j = nbr[k];
       const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
@@ -298,13 +299,10 @@ void World::balance_threads() {
       w += 1.0 + (dx * dx + dy * dy + dz * dz < touch2 ? near_cost : 0.0) +
            (sp.x != 0 || sp.y != 0 || sp.z != 0 ? touch_cost : 0.0);
     }
-    pair_w[i] = w;
-    double v = 1.0;
-    for (const auto& slot : wall_slots_[i]) v += slot.id >= 0 ? wall_cost : 0.0;
-    particle_w[i] = v;
+    for (const auto& slot : wall_slots_[i]) w += slot.id >= 0 ? wall_cost : 0.0;
+    work[i] = w;
   }
-  split_by_weight(pair_w, threads_, pair_split_);
-  split_by_weight(particle_w, threads_, particle_split_);
+  split_by_weight(work, threads_, split_);
 }
 
 void World::index_pairs() {
@@ -345,7 +343,7 @@ void World::step() { advance(1); }
 // The steps run inside one parallel region with two barriers per step: after the drift (the
 // pair loop reads every position) and after the pair loop (the gather reads every pair's
 // slot). The gather, the closing half kick and the next step's half kick + drift are loops over
-// the same split (particle_split_, changed only inside the rebuild's `single`, between
+// the same split (split_, changed only inside the rebuild's `single`, between
 // barriers), so a thread only touches the particles it wrote itself in between.
 // The rebuild decision is the OR of per-thread flags read after the drift barrier; a thread
 // writes its flag again only in the next drift, after the pair-loop barrier, when every thread
@@ -402,7 +400,7 @@ void World::advance(std::int64_t steps) {
 #pragma omp parallel num_threads(threads_)
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
-    const std::vector<int>& split = particle_split_;  // rebuilt in place, never reallocated
+    const std::vector<int>& split = split_;  // rebuilt in place, never reallocated
     for (std::int64_t s = 1; s <= steps; ++s) {
       bool moved = false;
       for (int part = t; part < threads_; part += team)
@@ -425,7 +423,7 @@ void World::advance(std::int64_t steps) {
         moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
       }
       per_thread_[t].moved = moved ? 1 : 0;
-#pragma omp barrier
+      barrier_.wait(team);
       bool rebuild = false;
       for (int q = 0; q < team; ++q) rebuild = rebuild || per_thread_[q].moved;
       if (rebuild) {
@@ -474,7 +472,7 @@ void World::forces_in_region(std::int64_t step) {
   long contacts = 0;
   std::array<long long, 6> stages{};  // listed, bounding, cap, separated, fine, contacts
   for (int part = t; part < threads_; part += team)
-  for (int i = pair_split_[part]; i < pair_split_[part + 1]; ++i) {
+  for (int i = split_[part]; i < split_[part + 1]; ++i) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
     const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
     const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]};
@@ -560,9 +558,9 @@ void World::forces_in_region(std::int64_t step) {
   // order and adds the wall and gravity (per particle: no sharing). No barrier after it: the
   // next loop over particles (the closing half kick) has the same partition, so each thread
   // only reads forces it wrote itself.
-#pragma omp barrier
+  barrier_.wait(team);
   for (int part = t; part < threads_; part += team)
-  for (int i = particle_split_[part]; i < particle_split_[part + 1]; ++i) {
+  for (int i = split_[part]; i < split_[part + 1]; ++i) {
     double f[6] = {0, 0, 0, 0, 0, 0};
     for (int k = off[i]; k < off[i + 1]; ++k) {
       if (!touch[k]) continue;

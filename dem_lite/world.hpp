@@ -36,6 +36,7 @@
 #include "dem_lite/neighbor_list.hpp"
 #include "dem_lite/quaternion.hpp"
 #include "dem_lite/rigid_body.hpp"
+#include "dem_lite/spin_barrier.hpp"
 #include "dem_lite/walls.hpp"
 
 namespace vibrocoat::dem {
@@ -161,12 +162,13 @@ class World {
     char moved = 0;  // some particle moved more than skin / 2
   };
   std::vector<ThreadSlot> per_thread_;
-  // Thread t's particles are [split[t], split[t + 1]): one split for the pair loop, balanced by
-  // its pairs' expected work, one for the per-particle loops (gather, walls, kicks, drift),
-  // balanced by wall contacts; recomputed at each neighbour-list build (balance_threads()).
-  std::vector<int> pair_split_, particle_split_;
+  // Thread t's particles are [split_[t], split_[t + 1]) in every loop of the step (pairs by
+  // their first body, gather, walls, kicks, drift), balanced by expected work and recomputed
+  // at each neighbour-list build (balance_threads()).
+  std::vector<int> split_;
   std::int64_t step_ = 0, settle_steps_ = 0;
   int live_threads_ = 1;
+  SpinBarrier barrier_;  // the two synchronisations per step
 };
 
 }  // namespace vibrocoat::dem

@@ -3,7 +3,9 @@
 # a/R 0.03, cylinder wall, one vibration period per benchmark iteration from the settled bed),
 # spheres and biconvex tablets, with spinning (OMP_WAIT_POLICY=active, libgomp's default) and
 # passive waits: the medians of REPS repetitions of bench/bench_dem.cpp's BM_dem_800_cylinder and
-# BM_dem_800_biconvex_cylinder, the 2-thread speed-up and the biconvex/sphere ratio at one thread.
+# BM_dem_800_biconvex_cylinder, the 2-thread speed-up and the biconvex/sphere ratio at one thread,
+# and the same speed-up of BM_two_core_control (fixed arithmetic, the DEM's two barriers per
+# step, no shared data): what the machine itself gives such a loop in the same run.
 # Run it with nothing else on the machine (a loaded core makes spinning threads wait for a
 # descheduled partner: the 2-thread numbers then mean nothing).
 #
@@ -21,7 +23,7 @@ export VIBROCOAT_BENCH_CACHE=${VIBROCOAT_BENCH_CACHE:-out/bench_cache}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for pol in active passive; do
-  OMP_WAIT_POLICY=$pol "$BENCH" --benchmark_filter='BM_dem_800_(cylinder|biconvex_cylinder)/[12]/' \
+  OMP_WAIT_POLICY=$pol "$BENCH" --benchmark_filter='(BM_dem_800_(cylinder|biconvex_cylinder)|BM_two_core_control)/[12]/' \
     --benchmark_repetitions="$REPS" --benchmark_enable_random_interleaving=true \
     --benchmark_format=json > "$tmp/$pol.json"
 done
@@ -33,12 +35,12 @@ for pol in ("active", "passive"):
         if b.get("run_type") != "iteration":
             continue
         name = b["run_name"]  # BM_dem_800_<shape>/<threads>/...
-        shape = "biconvex" if "biconvex" in name else "sphere"
+        shape = "biconvex" if "biconvex" in name else "control" if "control" in name else "sphere"
         runs.setdefault((shape, pol, int(name.split("/")[1])), []).append(b["particle_steps_per_s"])
 rate = {key: statistics.median(v) for key, v in runs.items()}
 print(f"medians of {sys.argv[2]} repetitions, tablet-steps/s")
 print("shape     wait     1 thread   2 threads  speed-up")
-for shape in ("sphere", "biconvex"):
+for shape in ("sphere", "biconvex", "control"):
     for pol in ("active", "passive"):
         one, two = rate[(shape, pol, 1)], rate[(shape, pol, 2)]
         print(f"{shape:9s} {pol:8s} {one:10.3e} {two:10.3e}  {two / one:5.2f}x")
