@@ -128,7 +128,10 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   h_ = sys.sample_step(mode);
   if (!(h_ > 0)) h_ = std::numeric_limits<double>::infinity();
   a_ = t0;
-  x_ = x0;
+  const auto dim = static_cast<size_t>(x0.size());
+  if (states_.size() <= dim) states_.resize(dim + 1);
+  x_ = &states_[dim];
+  *x_ = x0;
   const size_t n = static_cast<size_t>(n_);
   buf_.resize(9 * n);
   double* b = buf_.data();
@@ -160,10 +163,10 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
 
 void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r,
                           double* span) {
-  state_at(t, x_);
+  state_at(t, *x_);
   spans_b_ = false;
-  if (rates_) spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_.data(), *p_, shift_, g, r, span);
-  else sys_->guard_values(mode_, t, x_.data(), *p_, g);
+  if (rates_) spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_->data(), *p_, shift_, g, r, span);
+  else sys_->guard_values(mode_, t, x_->data(), *p_, g);
   for (int i = 0; i < n_; ++i) g[i] += shift_[i];
   ++stats_->guard_evals;
 }
@@ -192,21 +195,21 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   }
   evaluate(b, state_at, gb_, rb_, sb_);
   auto guard_at = [&](int i, double t) {
-    state_at(t, x_);
-    sys_->guard_values(mode_, t, x_.data(), *p_, gtmp_);
+    state_at(t, *x_);
+    sys_->guard_values(mode_, t, x_->data(), *p_, gtmp_);
     ++stats_->guard_evals;
     return gtmp_[i] + shift_[i];
   };
   auto guard_and_rate_at = [&](int i, double t, double& rate) {
-    state_at(t, x_);
-    sys_->guard_values_and_rates(mode_, t, x_.data(), *p_, gtmp_, rtmp_);
+    state_at(t, *x_);
+    sys_->guard_values_and_rates(mode_, t, x_->data(), *p_, gtmp_, rtmp_);
     ++stats_->guard_evals;
     rate = rtmp_[i];
     return gtmp_[i] + shift_[i];
   };
   auto rate_at = [&](int i, double t) {
-    state_at(t, x_);
-    sys_->guard_rates(mode_, t, x_.data(), *p_, rtmp_);
+    state_at(t, *x_);
+    sys_->guard_rates(mode_, t, x_->data(), *p_, rtmp_);
     ++stats_->guard_evals;
     return rtmp_[i];
   };

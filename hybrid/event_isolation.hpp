@@ -68,7 +68,10 @@ class GuardWatch {
          *sa_ = nullptr, *sb_ = nullptr, *gtmp_ = nullptr, *rtmp_ = nullptr;
   bool spans_a_ = false, spans_b_ = false;  // whether sa_ / sb_ hold spans
   std::vector<char> armed_, from_zero_;
-  Vec x_;
+  // The state at the probed time, one buffer per dimension (segments alternate between modes,
+  // e.g. rest and flight, without reallocating); x_ points at the segment's.
+  std::vector<Vec> states_;
+  Vec* x_ = nullptr;
 };
 
 /// A whole segment of a mode whose state is a known function of time (a zero-dimensional mode,

@@ -20,14 +20,15 @@ SinCos remembered_sincos(double x) {
     if (s.x == x) return s.v;
   Slot& s = slots[older];
   older = 1 - older;
-  s = {x, {std::sin(x), std::cos(x)}};
+  s = {x, moderate_angle_sincos(x)};
   return s.v;
 }
 
 DrumKinematics::CentreChange DrumKinematics::centre_change(double t0, double tau) const {
   const SinCos launch = remembered_sincos(omega_ * t0);
   const double s0 = launch.sin, c0 = launch.cos;
-  const double sh = std::sin(0.5 * omega_ * tau), ch = std::cos(0.5 * omega_ * tau);
+  const SinCos half = moderate_angle_sincos(0.5 * omega_ * tau);
+  const double sh = half.sin, ch = half.cos;
   const double c_mid = c0 * ch - s0 * sh;                                   // cos omega (t0 + tau/2)
   const double c_end = c0 * (ch * ch - sh * sh) - s0 * (2 * sh * ch);       // cos omega (t0 + tau)
   const double theta0 = eps_ * s0, d = 2 * eps_ * c_mid * sh;

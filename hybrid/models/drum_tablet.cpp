@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace vibrocoat::hybrid::models {
 namespace {
@@ -24,6 +25,18 @@ constexpr int kUnset = -1;
 
 EventTag tag(DrumEvent e, bool ambiguous = false) {
   return {drum_event_name(e), kUnset, ambiguous, static_cast<int>(e)};
+}
+
+// An event list with room for the most one reset logs (impact, capture, relaunch): no regrowth.
+std::vector<EventTag> tags() {
+  std::vector<EventTag> v;
+  v.reserve(3);
+  return v;
+}
+std::vector<EventTag> tags(EventTag first) {
+  std::vector<EventTag> v = tags();
+  v.push_back(std::move(first));
+  return v;
 }
 
 double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
@@ -393,7 +406,7 @@ Transition DrumTablet::launch(double t, double psi, double w, double vn,
 }
 
 Transition DrumTablet::leave_wall(double t, double psi, double w, double vn) const {
-  Transition tr = launch(t, psi, w, vn, {tag(DrumEvent::Rebound)});
+  Transition tr = launch(t, psi, w, vn, tags(tag(DrumEvent::Rebound)));
   for (auto& e : tr.events) e.mode_after = tr.mode;
   return tr;
 }
@@ -479,23 +492,23 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
   const DrumGuard fired = guard_id(mode, guard, p);
   if (mode == kRest) {
     const double psi = RestConstants::of(p).psi;
-    if (fired == DrumGuard::Liftoff) tr = lift_off_from_rest(t, psi, {});
+    if (fired == DrumGuard::Liftoff) tr = lift_off_from_rest(t, psi, tags());
     else {
       const double dir = fired == DrumGuard::SlipBackward ? -1.0 : 1.0;
-      tr = slide_from(psi, 0.0, {dir, false}, {tag(DrumEvent::Slip)});
+      tr = slide_from(psi, 0.0, {dir, false}, tags(tag(DrumEvent::Slip)));
     }
   } else if (mode == kSlide) {
     const double psi = x[0], w = x[1];
     const SlideConstants c = SlideConstants::of(p);
     if (fired == DrumGuard::Liftoff) {
-      tr = launch(t, psi, w, 0.0, {tag(DrumEvent::Liftoff, c.free)});
+      tr = launch(t, psi, w, 0.0, tags(tag(DrumEvent::Liftoff, c.free)));
     } else if (fired == DrumGuard::FrictionSign) {
-      tr = contact(t, psi, 0.0, {tag(DrumEvent::Stick, true)});  // infinite friction acts again
+      tr = contact(t, psi, 0.0, tags(tag(DrumEvent::Stick, true)));  // infinite friction acts again
     } else {
       const double N = kin_.normal_rest(t, psi), F = kin_.tangential_rest(t, psi);
-      if (N < 0) tr = launch(t, psi, 0.0, 0.0, {tag(DrumEvent::Liftoff)});
-      else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, {tag(DrumEvent::Stick)});
-      else tr = slide_from(psi, 0.0, {-c.dir, false}, {tag(DrumEvent::Reverse)});
+      if (N < 0) tr = launch(t, psi, 0.0, 0.0, tags(tag(DrumEvent::Liftoff)));
+      else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, tags(tag(DrumEvent::Stick)));
+      else tr = slide_from(psi, 0.0, {-c.dir, false}, tags(tag(DrumEvent::Reverse)));
     }
   } else {
     // Impact: where the flight meets the wall, in the drum frame.
@@ -506,7 +519,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
     double w = dot(v_rel, {std::cos(psi), std::sin(psi)}) / kin_.R();
     if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
-    std::vector<EventTag> events{tag(DrumEvent::Impact)};
+    std::vector<EventTag> events = tags(tag(DrumEvent::Impact));
     if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
       // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+
       // until the friction needed to rest changes sign.
@@ -531,7 +544,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
 
 Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) const {
   if (mode == kSlide && !SlideConstants::of(p).free) {
-    Transition tr = contact(t, x[0], x[1], {});
+    Transition tr = contact(t, x[0], x[1], tags());
     for (auto& e : tr.events)
       if (e.mode_after == kUnset) e.mode_after = tr.mode;
     return tr;
@@ -543,11 +556,11 @@ Transition DrumTablet::admit(int mode, double t, const Vec& x, const Vec& p) con
   if (N < 0) {
     // Placed where the wall cannot push: it leaves at once, its gap opening at second order
     // (-N tau^2 / 2), so the third-order singular test of a lift-off does not apply.
-    tr = launch(t, psi, 0.0, 0.0, {tag(DrumEvent::Liftoff)});
+    tr = launch(t, psi, 0.0, 0.0, tags(tag(DrumEvent::Liftoff)));
   } else if (N == 0 && kin_.normal_rest_rate(t, psi) < 0) {
-    tr = lift_off_from_rest(t, psi, {});
+    tr = lift_off_from_rest(t, psi, tags());
   } else {
-    tr = contact(t, psi, 0.0, {});
+    tr = contact(t, psi, 0.0, tags());
   }
   for (auto& e : tr.events)
     if (e.mode_after == kUnset) e.mode_after = tr.mode;

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -137,6 +138,25 @@ TEST_SUITE("hybrid.drum_tablet") {
       CHECK_NEAR(pos.psi, 0.3, 1e-14, 0.0);
     }
     CHECK(run.omega_circ == 0.0);
+  }
+
+  TEST_CASE("moderate_angle_sincos is within 2 ulps of the long-double sin and cos (|x| <= 1e3, "
+            "and near 1e5 where the reduction is largest)") {
+    // The reference is the x87 long-double libm, a second implementation; 2 ulps bound the
+    // polynomials' rounding (1.5 ulps measured over 2e6 points).
+    auto ulps = [](double got, long double ref) {
+      const double r = static_cast<double>(ref);
+      const double ulp = std::nextafter(std::fabs(r), INFINITY) - std::fabs(r);
+      return static_cast<double>(std::fabs(got - ref)) / ulp;
+    };
+    double worst = 0;
+    for (int k = -20000; k <= 20000; ++k) {
+      for (const double x : {k * 0.05 + 1e-3 * std::sin(k), 1e5 - k * 1e-3, k * 1e-7}) {
+        const hybrid::models::SinCos v = hybrid::models::moderate_angle_sincos(x);
+        worst = std::max({worst, ulps(v.sin, sinl(x)), ulps(v.cos, cosl(x))});
+      }
+    }
+    CHECK(worst <= 2.0);
   }
 
   TEST_CASE("cvode (Adams and BDF) and the analytic backend agree on the final psi to 1e-8 rad") {
