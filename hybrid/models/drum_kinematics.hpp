@@ -70,6 +70,9 @@ inline SinCos moderate_angle_sincos(double x) {
   }
 }
 
+/// Counter-clockwise rotation by the angle whose sin and cos are `r`.
+inline Vec2 rotate(Vec2 a, SinCos r) { return {r.cos * a.x - r.sin * a.y, r.sin * a.x + r.cos * a.y}; }
+
 /// sin and cos of x, remembered for the last two x per thread: the rest angle psi and the
 /// launch phase omega t_launch are constant along a segment yet needed at every guard sample.
 SinCos remembered_sincos(double x);

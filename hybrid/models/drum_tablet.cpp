@@ -264,14 +264,16 @@ double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, dou
   }
   const double w = kin_.omega();
   const FlightGeometry f = flight_geometry(x, p);
-  const double R = kin_.R(), wt = w * tau;
+  // One division: 1 / tau, and the guard's scale 1 / (R (omega tau)^3) from it.
+  const double inv_tau = 1 / tau, wt_inv = inv_tau / w;
+  const double scale = wt_inv * wt_inv * wt_inv / kin_.R();
   if (rate || span) {
     const Vec2 vrel = flight_velocity(x) - f.centre_velocity;
     const double gap_rate = -dot(f.r, vrel) / f.r_len;
-    if (rate) *rate = (gap_rate * tau - 3 * f.gap) / (R * w * w * w * tau * tau * tau * tau);
+    if (rate) *rate = (gap_rate - 3 * f.gap * inv_tau) * scale;
     if (span) *span = gap_sign_span(f, vrel, gap_rate);
   }
-  return f.gap / (R * wt * wt * wt);
+  return f.gap * scale;
 }
 
 double DrumTablet::gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate) const {
@@ -392,16 +394,20 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
 
 Transition DrumTablet::launch(double t, double psi, double w, double vn,
                               std::vector<EventTag> events) const {
-  const double th = kin_.theta(t);
-  const Vec2 normal{-std::sin(psi), std::cos(psi)}, tangent{std::cos(psi), std::sin(psi)};
-  const Vec2 x_wall = rotate(kin_.wall_point(psi), th);
-  const Vec2 v = rotate(kin_.R() * w * tangent + vn * normal, th) + kin_.frame_velocity(t, x_wall);
+  // One phase sincos (motion), the wall angle's remembered, theta's by its polynomial.
+  const DrumMotion m = kin_.motion(t);
+  const SinCos wall = remembered_sincos(psi), turn = small_angle_sincos(m.theta);
+  const Vec2 normal{-wall.sin, wall.cos}, tangent{wall.cos, wall.sin};
+  const double R = kin_.R();
+  const Vec2 x_wall = rotate(Vec2{R + R * wall.sin, -R * wall.cos}, turn);  // wall_point(psi)
+  const Vec2 v = rotate(R * w * tangent + vn * normal, turn) + m.rate * perp(x_wall);
+  const Vec2 centre{R * turn.cos, R * turn.sin};
   Transition tr;
   tr.events = std::move(events);
   tr.mode = kFlight;
   tr.x = Vec(5);
   tr.x << 0.0, 0.0, v.x, v.y, 0.0;
-  tr.p = FlightConstants{t, psi, th, x_wall - kin_.centre(t), x_wall}.vec();
+  tr.p = FlightConstants{t, psi, m.theta, x_wall - centre, x_wall}.vec();
   return tr;
 }
 
@@ -415,8 +421,10 @@ Transition DrumTablet::lift_off_from_rest(double t, double psi, std::vector<Even
   if (infinite_friction()) {
     // Gap of the free parabola ~ C tau^3 with 6C = -dN/dt + 2 theta' F (the Coriolis push of the
     // sliding that the released tangential force starts). C < 0: it would re-enter at once.
-    const double F = kin_.tangential_rest(t, psi);
-    const double C6 = -kin_.normal_rest_rate(t, psi) + 2 * kin_.theta_dot(t) * F;
+    const DrumMotion m = kin_.motion(t);
+    const WallAngles a = kin_.angles(m, psi);
+    const double F = kin_.tangential_rest(m, a);
+    const double C6 = -kin_.normal_rest_rate(m, a) + 2 * m.rate * F;
     if (C6 < 0) {
       events.push_back(tag(DrumEvent::Slip, true));
       return slide_from(psi, 0.0, {sign_of(F), true}, std::move(events));
@@ -512,12 +520,14 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     }
   } else {
     // Impact: where the flight meets the wall, in the drum frame.
-    const double th = kin_.theta(t);
+    const DrumMotion m = kin_.motion(t);
+    const SinCos turn = small_angle_sincos(m.theta), back{-turn.sin, turn.cos};
     const Vec2 xi = FlightConstants::of(p).x0 + flight_displacement(x.data());
-    const double psi = kin_.psi_of(rotate(xi, -th));
-    const Vec2 v_rel = rotate(flight_velocity(x.data()) - kin_.frame_velocity(t, xi), -th);
-    const double vn = dot(v_rel, {-std::sin(psi), std::cos(psi)});  // < 0: moving outward
-    double w = dot(v_rel, {std::cos(psi), std::sin(psi)}) / kin_.R();
+    const double psi = kin_.psi_of(rotate(xi, back));
+    const Vec2 v_rel = rotate(flight_velocity(x.data()) - m.rate * perp(xi), back);
+    const SinCos wall = remembered_sincos(psi);  // the rest or launch that follows needs it too
+    const double vn = dot(v_rel, {-wall.sin, wall.cos});  // < 0: moving outward
+    double w = dot(v_rel, {wall.cos, wall.sin}) / kin_.R();
     if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
     std::vector<EventTag> events = tags(tag(DrumEvent::Impact));
     if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
