@@ -86,10 +86,11 @@ class BranchSystem {
         Vec rhs(n_ + 1);
         rhs.head(n_) = -e.f;
         rhs[n_] = -c.dot(r.u - anchor);
-        // Converged; or stalled at the map's noise floor below noise_tol: a Newton step that
-        // did not lower the residual at all (a slow but converging Newton near a singular
-        // point lowers it every step).
-        const bool floor = res <= o_.noise_tol && res >= previous;
+        // Converged; or stalled at the map's noise floor below noise_tol (1 + max |multiplier|):
+        // a Newton step that did not lower the residual at all (a slow but converging Newton
+        // near a singular point lowers it every step).
+        const double amplification = 1 + max_abs(floquet_multipliers(e.monodromy));
+        const bool floor = res <= o_.noise_tol * amplification && res >= previous;
         if ((res <= o_.newton_tol || floor) && std::abs(rhs[n_]) <= o_.newton_tol) {
           r.ok = true;
           return r;
@@ -329,6 +330,55 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
   return sp;
 }
 
+/// The signature change between a and b of a branch that crossed a kink at fixed lambda
+/// (cross_kink), bisected in lambda: at each trial the orbit by Newton shooting at fixed lambda
+/// from the chord's point (a projection orthogonal to the chord can cycle across the kink,
+/// where the extended Jacobian jumps). Converged if every trial converged and the bracket met
+/// locate_tol; x is the orbit on a's side.
+SpecialPoint locate_kink(const BranchSystem& sys, const BranchPoint& a, const BranchPoint& b) {
+  const Bracket br(sys, a, b);
+  SpecialPoint sp = br.point();
+  sp.type = sys.map().classify_change(a.signature, b.signature);
+  sp.converged = true;
+  ShootingOptions so;
+  so.max_iterations = 20;
+  so.tol = sys.options().newton_tol;
+  so.noise_tol = sys.options().noise_tol;
+  const Vec chord = angle_difference(sys.map(), b.x, a.x);
+  double lo = a.lambda, hi = b.lambda;  // a's and b's side
+  PeriodicOrbit at_lo;
+  at_lo.x = a.x;
+  for (int i = 0; i < 200 && std::abs(hi - lo) > 0.5 * sys.options().locate_tol; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const Vec guess = a.x + (mid - a.lambda) / (b.lambda - a.lambda) * chord;
+    const PeriodicOrbit orbit = find_periodic_orbit(sys.map(), guess, mid, sys.period(), so);
+    if (!orbit.converged) sp.converged = false;
+    if (orbit.converged && orbit.signature == a.signature) {
+      lo = mid;
+      at_lo = orbit;
+    } else {
+      hi = mid;
+    }
+  }
+  sp.lambda_lo = std::min(lo, hi);
+  sp.lambda_hi = std::max(lo, hi);
+  sp.lambda = 0.5 * (lo + hi);
+  sp.x = at_lo.x;
+  sp.converged = sp.converged && sp.lambda_hi - sp.lambda_lo <= 10 * sys.options().locate_tol;
+  sp.monodromy = at_lo.monodromy;
+  if (sign_change(a.test_pd, b.test_pd)) {
+    sp.jump = MultiplierJump::AcrossMinusOne;
+    sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
+  } else if (sign_change(a.test_fold, b.test_fold)) {
+    sp.jump = MultiplierJump::AcrossPlusOne;
+    sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
+  }
+  // The multiplier reported for a non-smooth point is the largest one on its far side.
+  if (!b.multipliers.empty()) sp.multiplier = b.multipliers.front();
+  name_boundary(sys, a, sp);
+  return sp;
+}
+
 /// The branch's orbit at lambda, solved by Newton shooting from the tangent's prediction, and
 /// its boundary quantity q; nullopt if there is none of the branch's kind (no convergence,
 /// another signature, far from the prediction, or q changed sign).
@@ -368,14 +418,87 @@ std::optional<EndTrial> branch_orbit_at(const BranchSystem& sys, const BranchPoi
   return t;
 }
 
+/// The branch's dx/dlambda at `last` and the direction of lambda along it, for predictions at
+/// fixed lambda: the tangent's, or where the tangent stands nearly vertical (a square-root end,
+/// e.g. a tangent landing) the chord from the point before; nullopt if neither exists.
+struct ParameterSlope {
+  Vec dx_dlambda;
+  double dir = 1;
+};
+
+std::optional<ParameterSlope> parameter_slope(const BranchSystem& sys, const BranchPoint& last,
+                                              const BranchPoint* before, const Vec& tangent) {
+  const int n = sys.n();
+  if (std::abs(tangent[n]) >= 1e-6)
+    return ParameterSlope{tangent.head(n) / (tangent[n] * sys.options().param_scale),
+                          tangent[n] > 0 ? 1.0 : -1.0};
+  if (!before || before->lambda == last.lambda) return std::nullopt;
+  return ParameterSlope{
+      angle_difference(sys.map(), last.x, before->x) / (last.lambda - before->lambda),
+      last.lambda > before->lambda ? 1.0 : -1.0};
+}
+
+/// A point of the branch beyond a kink, reached by a natural-parameter step.
+struct Crossing {
+  Vec u;
+  BranchSystem::Eval e;
+  Vec tangent;
+};
+
+/// Crosses a kink of the branch just ahead of `last` (a signature change with a continuous
+/// image, at which the one-sided tangent turns too sharply for pseudo-arclength steps) by a
+/// natural-parameter step where the branch is a graph over lambda: the orbit at
+/// lambda = last + dir d, d = 1e-7 to 1e-4 max(1, |lambda|), by Newton shooting at fixed lambda
+/// from last.x + d dx/dlambda, with no tangent through the kink. Accepted with another
+/// signature and near the prediction (within 1e-4 + 10 d (1 + |dx/dlambda|): its error is d
+/// times the change of slope, where a jump lands O(1) away); nullopt if no d gives one (the
+/// branch ends there: locate_branch_end).
+std::optional<Crossing> cross_kink(const BranchSystem& sys, const BranchPoint& last,
+                                   const Vec& tangent) {
+  const int n = sys.n();
+  // A branch standing vertical in lambda (a square-root end, e.g. a tangent landing) is no
+  // graph over lambda: nothing to cross at fixed lambda.
+  if (std::abs(tangent[n]) < 1e-6) return std::nullopt;
+  const auto slope = parameter_slope(sys, last, nullptr, tangent);
+  ShootingOptions so;
+  so.max_iterations = 20;
+  so.tol = sys.options().newton_tol;
+  so.noise_tol = sys.options().noise_tol;
+  for (double rel : {1e-7, 1e-6, 1e-5, 1e-4}) {
+    const double d = rel * std::max(1.0, std::abs(last.lambda));
+    const double lambda = last.lambda + slope->dir * d;
+    if (lambda < sys.options().lambda_min || lambda > sys.options().lambda_max) break;
+    const Vec guess = last.x + (lambda - last.lambda) * slope->dx_dlambda;
+    const PeriodicOrbit orbit = find_periodic_orbit(sys.map(), guess, lambda, sys.period(), so);
+    if (!orbit.converged || orbit.signature == last.signature) continue;
+    const double far = 1e-4 + 10 * d * (1 + slope->dx_dlambda.lpNorm<Eigen::Infinity>());
+    if (angle_difference(sys.map(), orbit.x, guess).lpNorm<Eigen::Infinity>() > far) continue;
+    Crossing c;
+    c.u.resize(n + 1);
+    c.u.head(n) = orbit.x;
+    c.u[n] = lambda / sys.options().param_scale;
+    Vec along = Vec::Zero(n + 1);
+    along[n] = slope->dir;
+    try {
+      c.e = sys.eval(c.u);
+    } catch (const MapError&) {
+      continue;
+    }
+    const auto t = sys.tangent_of(c.e, along);
+    if (!t) continue;
+    c.tangent = *t;
+    return c;
+  }
+  return std::nullopt;
+}
+
 /// Locates the end of a branch at `last` (continued along `tangent` from `before`, no orbit at
 /// `ahead`) as the zero of its boundary quantity nearest 0 (continuation.hpp); false if none
 /// vanishes there.
 bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
                        const BranchPoint* before, const Vec& tangent, double ahead,
                        SpecialPoint& sp) {
-  const int n = sys.n();
-  const double scale = sys.options().param_scale, tol = sys.options().locate_tol;
+  const double tol = sys.options().locate_tol;
   std::vector<BoundaryQuantity> lb;
   try {
     lb = iterate_map(sys.map(), last.x, last.lambda, sys.period(), false, true).boundaries;
@@ -383,17 +506,10 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
     return false;
   }
   if (lb.empty()) return false;
-  // The predictor dx/dlambda: the tangent's, or where the tangent stands nearly vertical (the
-  // branch reached a square-root end, e.g. a tangent landing) the chord from the point before.
-  Vec dx_dlambda;
-  double dir = tangent[n] > 0 ? 1.0 : -1.0;
-  if (std::abs(tangent[n]) >= 1e-6) {
-    dx_dlambda = tangent.head(n) / (tangent[n] * scale);
-  } else {
-    if (!before || before->lambda == last.lambda) return false;
-    dx_dlambda = angle_difference(sys.map(), last.x, before->x) / (last.lambda - before->lambda);
-    dir = last.lambda > before->lambda ? 1.0 : -1.0;
-  }
+  const auto predictor = parameter_slope(sys, last, before, tangent);
+  if (!predictor) return false;
+  const Vec& dx_dlambda = predictor->dx_dlambda;
+  const double dir = predictor->dir;
   double bad = ahead;
   if ((bad - last.lambda) * dir <= 0) bad = last.lambda + dir * 1e-9;
   // The quantity whose zero, extrapolated from a point a little behind, comes first ahead
@@ -525,6 +641,23 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     // where a kink of a piecewise-smooth branch is accepted).
     if (ok && (c.u - u).norm() > 2 * ds + 1e-12) ok = false;
     if (ok && tn->dot(*t) < o.min_chord_cos && ds > 10 * o.ds_min) ok = false;
+    Vec u_next = c.u;
+    int iterations = c.iterations;
+    const double edge = 1e-6 * std::max(1.0, std::abs(o.lambda_max - o.lambda_min));
+    const bool at_range_end = br.points.back().lambda - o.lambda_min < edge ||
+                              o.lambda_max - br.points.back().lambda < edge;
+    bool crossed = false;
+    if (!ok && 0.5 * ds < o.ds_min && !at_range_end) {
+      // Before the branch is given up: a kink just ahead is crossed at fixed lambda.
+      if (auto crossing = cross_kink(sys, br.points.back(), *t)) {
+        ok = crossed = true;
+        u_next = crossing->u;
+        en = crossing->e;
+        tn = crossing->tangent;
+        iterations = o.newton_max_iterations;  // no growth of the step on this one
+        ds = std::min(o.ds, std::max(100 * o.ds_min, (u_next - u).norm()));
+      }
+    }
     if (!ok) {
       ++br.corrector_failures;
       ds *= 0.5;
@@ -535,9 +668,6 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
         // upper edge of the lift-off window, or a flight that now touches the wall earlier).
         // Named by the signature change if there is one, else a grazing (same event sequence,
         // impact jumps); none where the map does not jump there (the corrector failed).
-        const double edge = 1e-6 * std::max(1.0, std::abs(o.lambda_max - o.lambda_min));
-        const bool at_range_end = br.points.back().lambda - o.lambda_min < edge ||
-                                  o.lambda_max - br.points.back().lambda < edge;
         if (!at_range_end) try {
           const Vec ahead = u + 4 * o.ds_min * (*t);
           const Iterate it = iterate_map(map, ahead.head(n), sys.lambda(ahead), start.period,
@@ -590,10 +720,11 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
       continue;
     }
     const BranchPoint prev = br.points.back();
-    const BranchPoint next = sys.point_of(c.u, en);
+    const BranchPoint next = sys.point_of(u_next, en);
     const double dlambda_next = (*tn)[n];
     if (prev.signature != next.signature) {
-      br.special.push_back(locate_signature_change(sys, prev, next));
+      br.special.push_back(crossed ? locate_kink(sys, prev, next)
+                                   : locate_signature_change(sys, prev, next));
     } else if (o.detect_smooth) {
       if (sign_change(prev.test_pd, next.test_pd))
         br.special.push_back(locate_smooth(sys, prev, next, true, dlambda_prev, dlambda_next));
@@ -602,10 +733,10 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     }
     for (auto& sp : br.special) sp.branch = br.id;
     br.points.push_back(next);
-    u = c.u;
+    u = u_next;
     t = tn;
     dlambda_prev = dlambda_next;
-    if (c.iterations <= 3) ds = std::min(1.5 * ds, o.ds_max);
+    if (iterations <= 3) ds = std::min(1.5 * ds, o.ds_max);
     if (next.lambda < o.lambda_min || next.lambda > o.lambda_max) {
       br.end_reason = "left the parameter range";
       break;

@@ -6,7 +6,12 @@
 /// newton_tol, or to the map's noise floor below noise_tol.
 /// Step control: the step grows by 1.5 after a corrector that converged in <= 3 iterations,
 /// halves on failure (no convergence, a corrected point farther than 2 ds from the last one, or
-/// a tangent turning by more than acos(min_chord_cos)), and the branch ends below ds_min.
+/// a tangent turning by more than acos(min_chord_cos)). Before the step falls below ds_min a
+/// kink just ahead (a signature change with a continuous image, where dP/dlambda, one-sided
+/// next to it, turns the tangent sharply) is crossed by a natural-parameter step: the orbit at
+/// lambda + d (d = 1e-7 to 1e-4 max(1, |lambda|)) by Newton at fixed lambda from the last
+/// point's state, with no tangent through the kink, accepted near the prediction; the kink is
+/// then bisected in lambda the same way. Otherwise the branch ends below ds_min.
 ///
 /// Along the branch (BifurcationKit / COCO practice, STYLE.md):
 ///  - det(DP^k + I) changes sign: period doubling (a multiplier through -1);
@@ -48,10 +53,12 @@ struct ContinuationOptions {
   double param_scale = 1.0;  // lambda enters the arclength as lambda / param_scale
   int direction = +1;        // initial sign of d lambda
   double newton_tol = 1e-11;
-  // A corrector whose residual stalls (a Newton step that does not lower it) below this is
-  // accepted: the map's own noise floor, round-off amplified by a nearly tangent event of an
-  // unstable orbit (e.g. |P^k(x) - x| stalls at 2e-11 to 2e-9 on the mu 0.4 orbits of periods
-  // 2-8 above Fr 4.7), which would otherwise end the branch where nothing happens.
+  // A corrector whose residual stalls (a Newton step that does not lower it) below this times
+  // (1 + the largest |multiplier|) is accepted: the map's own noise floor, the integration's
+  // error amplified by the orbit's multipliers and by nearly tangent events (e.g. |P^k(x) - x|
+  // stalls at 2e-11 to 2e-9 on the mu 0.4 orbits of periods 2-8 above Fr 4.7, at 4e-9 to 1e-8
+  // with multipliers -60 to -82 near Fr 4.748), which would otherwise end the branch where
+  // nothing happens; the orbit point is then within about noise_tol of the exact one.
   double noise_tol = 1e-8;
   int newton_max_iterations = 12;
   double locate_tol = 1e-10;  // bracket width in lambda of located special points

@@ -18,8 +18,9 @@
 /// At u = 0 where the wall can push (N >= 0) the start is at rest and dP/du is taken as 0:
 /// exact where friction holds (a slide started at |u| -> 0 stops within a time O(u) after a
 /// displacement O(u^2)); where the tablet slips at once the map is not differentiable in u
-/// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr, a/R, mu) is a central
-/// difference (kParamDifferenceStep); the tests check dP/dx against differences of the map.
+/// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr,
+/// a/R, mu) is a central difference (kParamDifferenceStep; one-sided next to a signature
+/// change, shooting.cpp); the tests check dP/dx against differences of the map.
 ///
 /// Restitution e > 0: the impact section (MODEL.md), state (phi, vn[, u]) just after an impact:
 /// its phase, the relative normal speed of the rebound (0 if the impact ended in contact: a

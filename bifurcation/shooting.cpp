@@ -39,12 +39,12 @@ Vec reduce_angles(const PoincareMap& map, const Vec& x) {
 
 namespace {
 
-/// dP/dlambda by differences where the map gives none: central, or where the map jumps within
-/// the step (a return of another signature whose image moved by more than 100 (1 + the other
-/// side's slope) h: the end of a branch, not a kink of a piecewise-smooth map, across which the
-/// central difference is kept) one-sided from the side that keeps the signature (a central
-/// difference across a jump is O(jump / h)); the step shrinks by 100 (up to twice) where both
-/// sides change it.
+/// dP/dlambda by differences where the map gives none: central, or where one side's return
+/// changes the signature (within h of a non-smooth point: a jump, across which a central
+/// difference is O(jump / h), or a kink, across which it mixes the two sides' slopes)
+/// one-sided from the side that keeps it, so the derivative always belongs to the return's own
+/// smooth piece (continuation crosses kinks by a natural-parameter step, continuation.hpp); the
+/// step shrinks by 100 (up to twice) where both sides change it.
 Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
   if (s.dparam.size() == x.size()) return s.dparam;
   double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
@@ -55,12 +55,9 @@ Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapSt
     const bool up_same = up.signature == s.signature, down_same = down.signature == s.signature;
     const Vec d_up = angle_difference(map, up.x, s.x) / h;
     const Vec d_down = angle_difference(map, s.x, down.x) / h;
-    const auto jumps = [](const Vec& d, const Vec& other) {
-      return d.lpNorm<Eigen::Infinity>() > 100 * (1 + other.lpNorm<Eigen::Infinity>());
-    };
-    if (up_same && !down_same && jumps(d_down, d_up)) return d_up;
-    if (down_same && !up_same && jumps(d_up, d_down)) return d_down;
-    if (up_same || down_same || shrink == 2) return 0.5 * (d_up + d_down);
+    if (up_same && !down_same) return d_up;
+    if (down_same && !up_same) return d_down;
+    if (up_same || shrink == 2) return 0.5 * (d_up + d_down);
   }
 }
 
@@ -149,6 +146,7 @@ PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double 
   orbit.period = period;
   const int n = map.dimension();
   try {
+    double previous = INFINITY;
     for (int iter = 0; iter <= options.max_iterations; ++iter) {
       const Iterate it = iterate_map(map, orbit.x, lambda, period, true);
       const Vec g = angle_difference(map, it.x, orbit.x);
@@ -158,7 +156,11 @@ PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double 
       orbit.signature = it.signature;
       orbit.drift = it.drift;
       orbit.cycles = it.cycles;
-      if (orbit.residual <= options.tol) {
+      const double amplification = 1 + max_abs(floquet_multipliers(it.monodromy));
+      const bool floor =
+          orbit.residual <= options.noise_tol * amplification && orbit.residual >= previous;
+      previous = orbit.residual;
+      if (orbit.residual <= options.tol || floor) {
         orbit.converged = true;
         break;
       }

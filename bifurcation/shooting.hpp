@@ -25,7 +25,7 @@ struct Iterate {
 };
 
 /// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
-/// next to a jump of the map one-sided on the side that keeps the return's signature).
+/// within the step of a signature change one-sided on the side that keeps the return's one).
 inline constexpr double kParamDifferenceStep = 1e-6;
 
 Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
@@ -42,6 +42,9 @@ double test_fold(const Mat& monodromy);
 
 struct ShootingOptions {
   double tol = 1e-12;     // on |G|_inf (rad for phases)
+  // A residual that a Newton step does not lower is accepted below this times (1 + the largest
+  // |multiplier|): the map's noise floor (ContinuationOptions::noise_tol); 0: never.
+  double noise_tol = 0;
   int max_iterations = 40;
   double max_step = 0.5;  // Newton step clipped to this infinity norm
 };

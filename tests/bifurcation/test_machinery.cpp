@@ -208,6 +208,58 @@ TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump and the branch en
   CHECK_NEAR(end.lambda, 1.0, 0.0, 1e-9);
 }
 
+/// x' = x / 2 + g(lambda) / 2 with g = 1 below lambda = 1 (signature A) and 1 + 10 (lambda - 1)
+/// above (B): a continuous map whose fixed point x* = g(lambda) has a kink at lambda = 1, where
+/// the branch turns from dx/dlambda = 0 to 10 (by 84 degrees). dP/dlambda is left to the caller.
+class KinkMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "kink map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    MapStep s;
+    const bool a = lambda < 1;
+    s.x = Vec::Constant(1, x[0] / 2 + 0.5 * (a ? 1.0 : 1 + 10 * (lambda - 1)));
+    s.signature.push_back(a ? 'A' : 'B');
+    if (q.jacobian) s.jacobian = Mat::Constant(1, 1, 0.5);
+    return s;
+  }
+};
+
+// Proves: next to a kink (a signature change with a continuous image) dP/dlambda is the
+// one-sided difference of the return's own side (0, not the central mix 2.5), and the branch
+// crosses the kink by a natural-parameter step (the pseudo-arclength step cannot: the tangent
+// turns by 84 degrees and a corrected point lies sqrt(101) ds away), so it runs on to the
+// range's end on the closed form x* = g(lambda), with the kink located at lambda = 1.
+TEST_CASE("kink map: dP/dlambda one-sided next to a kink, and the branch crosses it by a "
+          "natural-parameter step, the kink located at lambda = 1") {
+  const KinkMap map;
+  const Iterate left = iterate_map(map, Vec::Constant(1, 1.0), 1 - 1e-7, 1, true);
+  // The left side is flat in lambda: a one-sided difference is exact to round-off / h.
+  CHECK_NEAR(left.dparam[0], 0.0, 0.0, 1e-8);
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 1.0), 0.5, 1);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 0;
+  o.lambda_max = 2;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  REQUIRE(br.special.size() == 1);
+  const SpecialPoint& kink = br.special.front();
+  CHECK(kink.type == PointType::BorderCollision);
+  CHECK_FALSE(kink.ends_branch);
+  CHECK(kink.signature_before == "A");
+  CHECK(kink.signature_after == "B");
+  // Bisected to locate_tol (1e-10) in lambda.
+  CAPTURE(kink.lambda_lo);
+  CAPTURE(kink.lambda_hi);
+  CHECK(kink.converged);
+  CHECK_NEAR(kink.lambda, 1.0, 0.0, 1e-9);
+  // The fixed points of a linear map, solved to newton_tol (1e-11) with Jacobian 1/2.
+  for (const auto& p : br.points)
+    CHECK_NEAR(p.x[0], p.lambda < 1 ? 1.0 : 1 + 10 * (p.lambda - 1), 0.0, 1e-9);
+}
+
 /// x' = x / 2 + lambda + 2e-10 sin(1e12 x): the fixed point 2 lambda (to 4e-10) of a map
 /// whose value carries a deterministic noise of 2e-10, above newton_tol (1e-11), as a map
 /// near a nearly tangent event does.
