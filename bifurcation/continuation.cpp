@@ -621,6 +621,8 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
   br.points.push_back(sys.point_of(u, e));
   double ds = o.ds;
   double dlambda_prev = (*t)[n];
+  constexpr int kCrawlSteps = 100;
+  int crawl = 0;
   while (static_cast<int>(br.points.size()) < o.max_points) {
     const Vec pred = u + ds * (*t);
     const auto c = sys.correct(pred, pred, *t);
@@ -641,6 +643,14 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     // where a kink of a piecewise-smooth branch is accepted).
     if (ok && (c.u - u).norm() > 2 * ds + 1e-12) ok = false;
     if (ok && tn->dot(*t) < o.min_chord_cos && ds > 10 * o.ds_min) ok = false;
+    // A branch that crawls (kCrawlSteps accepted steps in a row below 1e3 ds_min: a corrector
+    // that converges only at the noise floor, never fast enough to grow the step) is stopped
+    // as if the step had fallen below ds_min.
+    crawl = ok && ds < 1e3 * o.ds_min ? crawl + 1 : 0;
+    if (crawl > kCrawlSteps) {
+      ok = false;
+      ds = o.ds_min;
+    }
     Vec u_next = c.u;
     int iterations = c.iterations;
     const double edge = 1e-6 * std::max(1.0, std::abs(o.lambda_max - o.lambda_min));

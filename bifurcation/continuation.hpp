@@ -11,7 +11,9 @@
 /// next to it, turns the tangent sharply) is crossed by a natural-parameter step: the orbit at
 /// lambda + d (d = 1e-7 to 1e-4 max(1, |lambda|)) by Newton at fixed lambda from the last
 /// point's state, with no tangent through the kink, accepted near the prediction; the kink is
-/// then bisected in lambda the same way. Otherwise the branch ends below ds_min.
+/// then bisected in lambda the same way. Otherwise the branch ends below ds_min, and so does one
+/// that crawls (100 accepted steps in a row below 1e3 ds_min: a corrector that converges only
+/// at the noise floor, too slowly to grow the step).
 ///
 /// Along the branch (BifurcationKit / COCO practice, STYLE.md):
 ///  - det(DP^k + I) changes sign: period doubling (a multiplier through -1);

@@ -263,21 +263,29 @@ TEST_CASE("kink map: dP/dlambda one-sided next to a kink, and the branch crosses
 /// x' = x / 2 + lambda + 2e-10 sin(1e12 x): the fixed point 2 lambda (to 4e-10) of a map
 /// whose value carries a deterministic noise of 2e-10, above newton_tol (1e-11), as a map
 /// near a nearly tangent event does.
+/// With `gain` g: x' = 2 lambda + g (x - 2 lambda) + (1 - g) 4e-10 sin(1e12 x), an orbit of
+/// multiplier g whose value carries noise 4e-10 |1 - g| (an unstable orbit amplifies it); the
+/// default g = 1/2 is the map above.
 class NoisyMap final : public PoincareMap {
  public:
+  explicit NoisyMap(double gain = 0.5) : gain_(gain) {}
   int dimension() const override { return 1; }
   std::string parameter_name() const override { return "lambda"; }
   std::string description() const override { return "noisy map"; }
   MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
     MapStep s;
-    s.x = Vec::Constant(1, x[0] / 2 + lambda + 2e-10 * std::sin(1e12 * x[0]));
+    s.x = Vec::Constant(1, 2 * lambda + gain_ * (x[0] - 2 * lambda) +
+                               (1 - gain_) * 4e-10 * std::sin(1e12 * x[0]));
     s.signature.push_back('N');
     if (q.jacobian) {
-      s.jacobian = Mat::Constant(1, 1, 0.5);
-      s.dparam = Vec::Constant(1, 1.0);
+      s.jacobian = Mat::Constant(1, 1, gain_);
+      s.dparam = Vec::Constant(1, 2 * (1 - gain_));
     }
     return s;
   }
+
+ private:
+  double gain_;
 };
 
 // Proves: a corrector whose residual stalls at the map's noise floor (2e-10, above
@@ -302,6 +310,31 @@ TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise
   for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
   // Without the floor the same branch ends at once (the control).
   o.noise_tol = 0;
+  const Branch strict = continue_branch(map, start, o);
+  CHECK(strict.end_reason != "left the parameter range");
+}
+
+// Proves: the accepted noise floor grows with the orbit's multipliers: an orbit of multiplier
+// -59 whose residual carries noise 2.4e-8 (above noise_tol 1e-8, below 60 noise_tol) is
+// followed over the whole range, on x = 2 lambda to the noise the map leaves on x (4e-10).
+TEST_CASE("noisy unstable map: the noise floor scales with 1 + |multiplier|, so an orbit of "
+          "multiplier -59 is followed over the whole range") {
+  const NoisyMap map(-59);
+  PeriodicOrbit start;
+  start.x = Vec::Constant(1, 1.0);
+  start.lambda = 0.5;
+  start.converged = true;
+  ContinuationOptions o;
+  o.lambda_min = 0;
+  o.lambda_max = 1;
+  const Branch br = continue_branch(map, start, o);
+  CHECK(br.end_reason == "left the parameter range");
+  REQUIRE(br.points.size() > 5);
+  // The residual's noise over (1 - multiplier) = 60 is the error it leaves on x: 4e-10, and
+  // the corrector stops a few of those off.
+  for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
+  // The control: a floor of 60 x 2e-10 = 1.2e-8, below the noise, ends the branch.
+  o.noise_tol = 2e-10;
   const Branch strict = continue_branch(map, start, o);
   CHECK(strict.end_reason != "left the parameter range");
 }

@@ -111,4 +111,27 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
   }
 }
 
+// Proves: with e = 0.5 (a/R 0.03, mu = inf) the period-4 chattering orbit just above Fr 1
+// (lift-off and impact, two rebounds, a capture) ends at a solved border collision: a rebound
+// leaves at the capture speed, the rebound speed minus the capture speed driven to 0 (this
+// needs dP/dFr one-sided next to the signature change: the central one left it unresolved),
+// at the Fr where the attractor simulated from that orbit stops having period 4 (bisection on
+// direct iteration of the map, sharing neither the shooting nor the continuation).
+TEST_CASE("drum impact map, e = 0.5: the period-4 chattering orbit near Fr 1 ends at a solved "
+          "rebound at the capture speed where simulation loses period 4") {
+  DrumTabletParams p;
+  p.restitution = 0.5;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  Vec x(2);
+  x << 1.6845682628, 0.0;
+  const PeriodicOrbit start = find_periodic_orbit(map, x, 1.0, 4);
+  REQUIRE(start.converged);
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 0.9999, 1.0002, +1, PointType::BorderCollision, "capture speed");
+  const double simulated =
+      testing::simulated_period_switch(map, end.x, 4, 1.00004, 1.00006, 100);
+  // The tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
+}
+
 }  // TEST_SUITE
