@@ -288,12 +288,8 @@ class NoisyMap final : public PoincareMap {
   double gain_;
 };
 
-// Proves: a corrector whose residual stalls at the map's noise floor (2e-10, above
-// newton_tol 1e-11, below noise_tol 1e-8) is accepted, so the branch runs over the whole range
-// instead of ending where nothing happens, and its points are the fixed points 2 lambda.
-TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise floor and "
-          "follows x = 2 lambda over the whole range") {
-  const NoisyMap map;
+/// The branch of a noisy map continued from x = 1 at lambda = 1/2 over [0, 1].
+Branch noisy_branch(const NoisyMap& map, double noise_tol) {
   PeriodicOrbit start;
   start.x = Vec::Constant(1, 1.0);
   start.lambda = 0.5;
@@ -301,7 +297,17 @@ TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise
   ContinuationOptions o;
   o.lambda_min = 0;
   o.lambda_max = 1;
-  const Branch br = continue_branch(map, start, o);
+  o.noise_tol = noise_tol;
+  return continue_branch(map, start, o);
+}
+
+// Proves: a corrector whose residual stalls at the map's noise floor (2e-10, above
+// newton_tol 1e-11, below noise_tol 1e-8) is accepted, so the branch runs over the whole range
+// instead of ending where nothing happens, and its points are the fixed points 2 lambda.
+TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise floor and "
+          "follows x = 2 lambda over the whole range") {
+  const NoisyMap map;
+  const Branch br = noisy_branch(map, ContinuationOptions{}.noise_tol);
   CHECK(br.end_reason == "left the parameter range");
   CHECK(br.special.empty());
   REQUIRE(br.points.size() > 5);
@@ -309,9 +315,7 @@ TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise
   // at the noise floor, a few noise amplitudes off.
   for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
   // Without the floor the same branch ends at once (the control).
-  o.noise_tol = 0;
-  const Branch strict = continue_branch(map, start, o);
-  CHECK(strict.end_reason != "left the parameter range");
+  CHECK(noisy_branch(map, 0).end_reason != "left the parameter range");
 }
 
 // Proves: the accepted noise floor grows with the orbit's multipliers: an orbit of multiplier
@@ -320,23 +324,14 @@ TEST_CASE("noisy map: continuation accepts a residual stalled at the map's noise
 TEST_CASE("noisy unstable map: the noise floor scales with 1 + |multiplier|, so an orbit of "
           "multiplier -59 is followed over the whole range") {
   const NoisyMap map(-59);
-  PeriodicOrbit start;
-  start.x = Vec::Constant(1, 1.0);
-  start.lambda = 0.5;
-  start.converged = true;
-  ContinuationOptions o;
-  o.lambda_min = 0;
-  o.lambda_max = 1;
-  const Branch br = continue_branch(map, start, o);
+  const Branch br = noisy_branch(map, ContinuationOptions{}.noise_tol);
   CHECK(br.end_reason == "left the parameter range");
   REQUIRE(br.points.size() > 5);
   // The residual's noise over (1 - multiplier) = 60 is the error it leaves on x: 4e-10, and
   // the corrector stops a few of those off.
   for (const auto& p : br.points) CHECK_NEAR(p.x[0], 2 * p.lambda, 0.0, 5e-9);
   // The control: a floor of 60 x 2e-10 = 1.2e-8, below the noise, ends the branch.
-  o.noise_tol = 2e-10;
-  const Branch strict = continue_branch(map, start, o);
-  CHECK(strict.end_reason != "left the parameter range");
+  CHECK(noisy_branch(map, 2e-10).end_reason != "left the parameter range");
 }
 
 }  // TEST_SUITE

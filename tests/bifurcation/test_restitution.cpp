@@ -119,19 +119,19 @@ TEST_CASE("drum impact map: the saltation-chain Jacobian agrees with differences
 // direct iteration of the map, sharing neither the shooting nor the continuation).
 TEST_CASE("drum impact map, e = 0.5: the period-4 chattering orbit near Fr 1 ends at a solved "
           "rebound at the capture speed where simulation loses period 4") {
-  DrumTabletParams p;
-  p.restitution = 0.5;
-  const DrumFrozenMap map(p, DrumParameter::Fr);
-  Vec x(2);
-  x << 1.6845682628, 0.0;
-  const PeriodicOrbit start = find_periodic_orbit(map, x, 1.0, 4);
-  REQUIRE(start.converged);
-  const SpecialPoint end = testing::solved_branch_end(
-      map, start, 0.9999, 1.0002, +1, PointType::BorderCollision, "capture speed");
-  const double simulated =
-      testing::simulated_period_switch(map, end.x, 4, 1.00004, 1.00006, 100);
+  DrumTabletParams bouncing;
+  bouncing.restitution = 0.5;
+  const DrumFrozenMap map(bouncing, DrumParameter::Fr);
+  // The orbit at Fr 1 (impact phase, rebound speed 0 after the capture), from a continuation.
+  const PeriodicOrbit at_fr1 =
+      find_periodic_orbit(map, (Vec(2) << 1.6845682628, 0.0).finished(), 1.0, 4);
+  REQUIRE(at_fr1.converged);
+  const double located = testing::solved_branch_end(map, at_fr1, 0.9999, 1.0002, +1,
+                                                    PointType::BorderCollision, "capture speed")
+                             .lambda;
   // The tangency to its bracket (1e-9), the bisection to 1e-12.
-  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
+  CHECK_NEAR(located, testing::simulated_period_switch(map, at_fr1.x, 4, 1.00004, 1.00006, 100),
+             0.0, 2e-9);
 }
 
 }  // TEST_SUITE
