@@ -292,6 +292,18 @@ void name_boundary(const BranchSystem& sys, const BranchPoint& a, SpecialPoint& 
   }
 }
 
+/// A signature change across which a multiplier jumps over -1 or +1: a non-smooth period
+/// doubling or fold.
+void note_multiplier_jump(const BranchPoint& a, const BranchPoint& b, SpecialPoint& sp) {
+  if (sign_change(a.test_pd, b.test_pd)) {
+    sp.jump = MultiplierJump::AcrossMinusOne;
+    sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
+  } else if (sign_change(a.test_fold, b.test_fold)) {
+    sp.jump = MultiplierJump::AcrossPlusOne;
+    sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
+  }
+}
+
 SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint& a,
                                      const BranchPoint& b) {
   const Bracket br(sys, a, b);
@@ -315,13 +327,7 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
     if (c.ok && sig == a.signature) lo = mid;
     else hi = mid;
   }
-  if (sign_change(a.test_pd, b.test_pd)) {
-    sp.jump = MultiplierJump::AcrossMinusOne;
-    sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
-  } else if (sign_change(a.test_fold, b.test_fold)) {
-    sp.jump = MultiplierJump::AcrossPlusOne;
-    sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
-  }
+  note_multiplier_jump(a, b, sp);
   finish_point(sys, ua, ub, lo, hi, std::nan(""), sp);
   // The multiplier reported for a non-smooth point is the largest one on its far side.
   const auto m = b.multipliers;
@@ -366,13 +372,7 @@ SpecialPoint locate_kink(const BranchSystem& sys, const BranchPoint& a, const Br
   sp.x = at_lo.x;
   sp.converged = sp.converged && sp.lambda_hi - sp.lambda_lo <= 10 * sys.options().locate_tol;
   sp.monodromy = at_lo.monodromy;
-  if (sign_change(a.test_pd, b.test_pd)) {
-    sp.jump = MultiplierJump::AcrossMinusOne;
-    sp.note = "a multiplier jumps across -1 here (non-smooth period doubling)";
-  } else if (sign_change(a.test_fold, b.test_fold)) {
-    sp.jump = MultiplierJump::AcrossPlusOne;
-    sp.note = "a multiplier jumps across +1 here (non-smooth fold)";
-  }
+  note_multiplier_jump(a, b, sp);
   // The multiplier reported for a non-smooth point is the largest one on its far side.
   if (!b.multipliers.empty()) sp.multiplier = b.multipliers.front();
   name_boundary(sys, a, sp);
