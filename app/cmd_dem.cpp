@@ -285,6 +285,9 @@ void write_outputs(const fs::path& dir, const ParamSet& params, const DemConfig&
 }
 
 int run_dem(ParamSet& params, const std::string& out) {
+  // From the start to the last output: a signal before the stepping loop is seen at its first
+  // check, one after the loop lets the outputs finish (exit 0); none takes the default action.
+  const InterruptScope interrupts;
   const DemConfig cfg = dem_config(params);
   std::unique_ptr<dem::Simulation> sim;
   try {
@@ -330,7 +333,6 @@ int run_dem(ParamSet& params, const std::string& out) {
   const auto t0 = std::chrono::steady_clock::now();
   double io_seconds = 0;
   bool warned = false;
-  const InterruptScope interrupts;
   while (!sim->done()) {
     const std::int64_t now = sim->world().step_count();
     std::int64_t next = std::min(total, now + 2000);

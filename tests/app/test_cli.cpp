@@ -343,7 +343,10 @@ TEST_SUITE("app.interrupt") {
       auto args = tiny_dem(part, 0.3, 0.05);
       args.insert(args.begin(), vibrocoat::testing::vibrocoat_bin());
       Process p(args);
-      const double delay = std::uniform_real_distribution<double>(0.1, 0.8)(rng) * seconds;
+      // From the moment its handler is in place (the stepping loop), which a slow start (ASan,
+      // a loaded machine) may delay past any fixed fraction of the run.
+      REQUIRE(p.wait_until_catching(sig));
+      const double delay = std::uniform_real_distribution<double>(0.0, 0.6)(rng) * seconds;
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
       p.send(sig);
       const ProcessResult r = p.wait();

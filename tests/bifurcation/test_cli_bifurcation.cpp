@@ -147,7 +147,8 @@ TEST_CASE("SIGINT during vibrocoat bifurcation: exit 130, a message naming the s
   // --mu 0.4 takes ~20 CPU-s: the signal arrives while it runs.
   vibrocoat::testing::Process p({vibrocoat::testing::vibrocoat_bin(), "bifurcation", "--mu", "0.4",
                                  "--threads", "1", "--no-plot", "--out", out.string()});
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  REQUIRE(p.wait_until_catching(SIGINT));  // its handler is in place (however slow the start)
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   p.send(SIGINT);
   const vibrocoat::testing::ProcessResult r = p.wait(300);
   CHECK_FALSE(r.timed_out);

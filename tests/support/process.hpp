@@ -51,6 +51,7 @@ class Process {
                       ("vibrocoat_proc_" + std::to_string(::getpid()) + "_" + std::to_string(serial++));
     out_path_ = base.string() + ".out";
     err_path_ = base.string() + ".err";
+    program_ = std::filesystem::canonical(argv.at(0));
     std::vector<std::string> args = argv;
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());
@@ -78,6 +79,29 @@ class Process {
   }
   pid_t pid() const { return pid_; }
   void send(int sig) const { ::kill(pid_, sig); }
+  /// Waits until the child runs the started program (not the forked test before its exec, which
+  /// has the test framework's handlers) and that program has a handler for `sig` (its SigCgt
+  /// mask in /proc/PID/status); false if it ended or `timeout_s` passed. A signal sent before the
+  /// handler exists takes its default action, which is not what a test of the handler wants.
+  bool wait_until_catching(int sig, double timeout_s = 60) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const std::string proc = "/proc/" + std::to_string(pid_);
+    while (!finished() && std::chrono::steady_clock::now() < end) {
+      std::error_code ec;
+      if (std::filesystem::read_symlink(proc + "/exe", ec) != program_) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
+      std::ifstream in(proc + "/status");
+      std::string line;
+      while (std::getline(in, line))
+        if (line.rfind("SigCgt:", 0) == 0 &&
+            (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1) & 1ULL) != 0)
+          return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
   /// True once the child has ended (reaps it).
   bool finished() {
     if (reaped_) return true;
@@ -114,6 +138,7 @@ class Process {
   bool reaped_ = false;
   int status_ = 0;
   std::string out_path_, err_path_;
+  std::filesystem::path program_;  // argv[0], canonical (what /proc/PID/exe shows after exec)
 };
 
 /// Runs `vibrocoat args...` to completion.
