@@ -88,9 +88,9 @@ class BranchSystem {
         rhs[n_] = -c.dot(r.u - anchor);
         // Converged; or stalled at the map's noise floor below noise_tol (1 + max |multiplier|):
         // a Newton step that did not lower the residual at all (a slow but converging Newton
-        // near a singular point lowers it every step).
-        const double amplification = 1 + max_abs(floquet_multipliers(e.monodromy));
-        const bool floor = res <= o_.noise_tol * amplification && res >= previous;
+        // near a singular point lowers it every step). The multipliers only for a stalled one.
+        const bool floor = res >= previous &&
+                           res <= o_.noise_tol * (1 + max_abs(floquet_multipliers(e.monodromy)));
         if ((res <= o_.newton_tol || floor) && std::abs(rhs[n_]) <= o_.newton_tol) {
           r.ok = true;
           return r;
@@ -336,6 +336,16 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
   return sp;
 }
 
+/// Newton shooting at fixed lambda for the kink crossing and its bisection: the corrector's
+/// tolerance and noise floor, at most 20 iterations.
+ShootingOptions fixed_lambda_shooting(const BranchSystem& sys) {
+  ShootingOptions so;
+  so.max_iterations = 20;
+  so.tol = sys.options().newton_tol;
+  so.noise_tol = sys.options().noise_tol;
+  return so;
+}
+
 /// The signature change between a and b of a branch that crossed a kink at fixed lambda
 /// (cross_kink), bisected in lambda: at each trial the orbit by Newton shooting at fixed lambda
 /// from the chord's point (a projection orthogonal to the chord can cycle across the kink,
@@ -346,10 +356,7 @@ SpecialPoint locate_kink(const BranchSystem& sys, const BranchPoint& a, const Br
   SpecialPoint sp = br.point();
   sp.type = sys.map().classify_change(a.signature, b.signature);
   sp.converged = true;
-  ShootingOptions so;
-  so.max_iterations = 20;
-  so.tol = sys.options().newton_tol;
-  so.noise_tol = sys.options().noise_tol;
+  const ShootingOptions so = fixed_lambda_shooting(sys);
   const Vec chord = angle_difference(sys.map(), b.x, a.x);
   double lo = a.lambda, hi = b.lambda;  // a's and b's side
   PeriodicOrbit at_lo;
@@ -457,13 +464,10 @@ std::optional<Crossing> cross_kink(const BranchSystem& sys, const BranchPoint& l
                                    const Vec& tangent) {
   const int n = sys.n();
   // A branch standing vertical in lambda (a square-root end, e.g. a tangent landing) is no
-  // graph over lambda: nothing to cross at fixed lambda.
-  if (std::abs(tangent[n]) < 1e-6) return std::nullopt;
+  // graph over lambda (no slope without the chord): nothing to cross at fixed lambda.
   const auto slope = parameter_slope(sys, last, nullptr, tangent);
-  ShootingOptions so;
-  so.max_iterations = 20;
-  so.tol = sys.options().newton_tol;
-  so.noise_tol = sys.options().noise_tol;
+  if (!slope) return std::nullopt;
+  const ShootingOptions so = fixed_lambda_shooting(sys);
   for (double rel : {1e-7, 1e-6, 1e-5, 1e-4}) {
     const double d = rel * std::max(1.0, std::abs(last.lambda));
     const double lambda = last.lambda + slope->dir * d;

@@ -156,9 +156,10 @@ PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double 
       orbit.signature = it.signature;
       orbit.drift = it.drift;
       orbit.cycles = it.cycles;
-      const double amplification = 1 + max_abs(floquet_multipliers(it.monodromy));
-      const bool floor =
-          orbit.residual <= options.noise_tol * amplification && orbit.residual >= previous;
+      // The multipliers only for a stalled residual.
+      const bool floor = options.noise_tol > 0 && orbit.residual >= previous &&
+                         orbit.residual <= options.noise_tol *
+                                               (1 + max_abs(floquet_multipliers(it.monodromy)));
       previous = orbit.residual;
       if (orbit.residual <= options.tol || floor) {
         orbit.converged = true;
