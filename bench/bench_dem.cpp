@@ -12,12 +12,14 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -75,6 +77,41 @@ const std::string& settled(WallKind wall, TabletShape shape, bool cap) {
   return s;
 }
 
+/// Cache lines that one thread writes and the other reads in a step of the current list and
+/// thread split (arrays taken as 64-byte aligned): the partner state the pair loop reads across
+/// the split (centroids of every listed pair, the rest for bounding-sphere overlaps: velocity,
+/// angular velocity and, for biconvex tablets, orientation and axis) and the crossing pairs'
+/// force slots and contact flags that the partner's owner gathers. Each such line crosses back
+/// when its owner writes it in the next step.
+double crossing_lines(const vibrocoat::dem::World& w) {
+  using vibrocoat::dem::periodic_delta;
+  const auto& split = w.thread_split();
+  const auto owner = [&split](int i) {
+    int t = 0;
+    while (i >= split[t + 1]) ++t;
+    return t;
+  };
+  const auto& p = w.particles();
+  const auto& off = w.neighbors().offsets();
+  const auto& nbr = w.neighbors().partners();
+  const double touch = w.biconvex() ? 2.0 * w.tablet().bounding_radius() : 2.0 * w.radius();
+  std::set<long> centroid, state, slot, flag;  // lines of one array (x, then v and w; slots)
+  for (int i = 0; i < w.size(); ++i)
+    for (int k = off[i]; k < off[i + 1]; ++k) {
+      const int j = nbr[k];
+      if (owner(i) == owner(j)) continue;
+      centroid.insert(j / 8);
+      flag.insert(k / 64);
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      const double dz = periodic_delta(p.z[i] - p.z[j], w.config().length);
+      if (dx * dx + dy * dy + dz * dz >= touch * touch) continue;
+      state.insert(j / 8);
+      for (long b = 72L * k / 64; b <= (72L * k + 71) / 64; ++b) slot.insert(b);
+    }
+  const double state_arrays = w.biconvex() ? 6 + 4 + 3 : 6;  // v, w (+ q, axis: 24 bytes)
+  return 3.0 * centroid.size() + state_arrays * state.size() + slot.size() + flag.size();
+}
+
 void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape::Sphere,
          bool cap = true) {
   DemConfig c = scene(wall, shape, cap);
@@ -99,6 +136,7 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * steps * c.dt, benchmark::Counter::kIsRate);
   state.counters["contacts"] = static_cast<double>(sim.world().pair_contacts());
+  if (c.threads == 2) state.counters["crossing_lines_per_step"] = crossing_lines(sim.world());
   if (shape == TabletShape::Biconvex) {
     const auto after = sim.world().stage_counts();
     const double n_steps = static_cast<double>(state.iterations()) * steps;
@@ -264,8 +302,88 @@ void BM_two_core_control(benchmark::State& state) {
       static_cast<double>(state.iterations()) * kSteps * kItems, benchmark::Counter::kIsRate);
 }
 
+/// The time a cache line takes from one core to the other and back: two threads pass a counter
+/// through two atomics (one line each). On one socket of a bare-metal x86 this is ~0.1-0.2 us.
+void BM_core_to_core_round_trip(benchmark::State& state) {
+  constexpr long kTrips = 200000;
+  struct alignas(64) Flag { std::atomic<long> v{0}; };
+  double seconds = 0;
+  for (auto _ : state) {
+    Flag ping, pong;
+    const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel num_threads(2)
+    {
+      const bool first = omp_get_thread_num() == 0;
+      if (omp_get_num_threads() == 2)
+        for (long i = 1; i <= kTrips; ++i) {
+          if (first) {
+            ping.v.store(i, std::memory_order_release);
+            while (pong.v.load(std::memory_order_acquire) != i) {}
+          } else {
+            while (ping.v.load(std::memory_order_acquire) != i) {}
+            pong.v.store(i, std::memory_order_release);
+          }
+        }
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["round_trip_ns"] = 1e9 * seconds / (static_cast<double>(state.iterations()) * kTrips);
+}
+
+/// The cost of data that crosses between the cores in the DEM's step pattern: each of two
+/// threads writes K lines of its own, SpinBarrier, reads the other thread's K lines, SpinBarrier;
+/// K = 0 and K = range(0) alternate within one iteration. range(1) = 0 reads the lines in order
+/// (the prefetcher and independent loads overlap the transfers), 1 in a chain where each line
+/// names the next (one transfer at a time: the latency). The DEM's reads lie between: its partner
+/// indices are independent loads, in no order. Counters: the step with no lines (two barriers)
+/// and the extra time per line each thread reads (the writes' invalidations included).
+void BM_two_core_crossing_lines(benchmark::State& state) {
+  const int lines = static_cast<int>(state.range(0));
+  const bool chained = state.range(1) != 0;
+  constexpr int kSteps = 20000;
+  struct alignas(64) Line { double v[8]; };
+  std::vector<Line> buffer(2 * static_cast<size_t>(lines));
+  vibrocoat::dem::SpinBarrier barrier;
+  double with = 0, without = 0, sink = 0;
+  for (auto _ : state) {
+    for (const int k : {0, lines}) {
+      const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel num_threads(2) reduction(+ : sink)
+      {
+        const int t = omp_get_thread_num(), team = omp_get_num_threads();
+        Line* mine = buffer.data() + t * lines;
+        const Line* other = buffer.data() + (1 - t) * lines;
+        for (int s = 0; s < kSteps; ++s) {
+          for (int m = 0; m < k; ++m) {
+            mine[m].v[0] = s + m;
+            mine[m].v[1] = (m * 97 + 1) % k;  // 97 is prime to 256: one cycle through all lines
+          }
+          barrier.wait(team);
+          if (chained)
+            for (int m = 0, next = 0; m < k; ++m) {
+              sink += other[next].v[0];
+              next = static_cast<int>(other[next].v[1]);
+            }
+          else
+            for (int m = 0; m < k; ++m) sink += other[m].v[0];
+          barrier.wait(team);
+        }
+      }
+      const double us = std::chrono::duration<double, std::micro>(
+                            std::chrono::steady_clock::now() - t0).count() / kSteps;
+      (k == 0 ? without : with) += us;
+    }
+  }
+  benchmark::DoNotOptimize(sink);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["step_us_no_lines"] = without / n;
+  state.counters["ns_per_line"] = 1e3 * (with - without) / n / lines;
+}
+
 }  // namespace
 
+BENCHMARK(BM_core_to_core_round_trip)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_two_core_crossing_lines)->Args({256, 0})->Args({256, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_two_core_control)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_biconvex_detection_stages)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_dem_800_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);

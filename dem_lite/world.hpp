@@ -112,6 +112,8 @@ class World {
   const NeighborList& neighbors() const { return nbl_; }
   int size() const { return n_; }
   int threads() const { return threads_; }
+  /// Thread t owns particles [thread_split()[t], thread_split()[t + 1]) until the next list build.
+  const std::vector<int>& thread_split() const { return split_; }
   std::int64_t step_count() const { return step_; }
   std::int64_t settle_steps() const { return settle_steps_; }
   double time() const { return static_cast<double>(step_) * cfg_.dt; }
