@@ -133,9 +133,9 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   x_ = &states_[dim];
   *x_ = x0;
   const size_t n = static_cast<size_t>(n_);
-  buf_.resize(9 * n);
+  buf_.resize(10 * n);
   double* b = buf_.data();
-  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &sa_, &sb_, &gtmp_, &rtmp_}) {
+  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &sa_, &sb_, &gtmp_, &rtmp_, &stmp_}) {
     *v = b;
     b += n;
   }
@@ -253,10 +253,12 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
       }
     }
     if (!bracketed) continue;
-    const double root =
+    double root =
         rates_ ? refine_with_rates([&](double t, double& rate) { return guard_and_rate_at(i, t, rate); },
                                    lo, hi, flo, fhi, rlo, rhi)
                : refine([&](double t) { return guard_at(i, t); }, lo, hi, flo, fhi);
+    if (rates_ && spans_a_ && lo == a && sa_[i] < root - a)
+      root = earliest_crossing(i, root, guard_and_rate_at, state_at);
     if (root < best.t - tie) best = {i, root};  // listed first wins a tie
   }
   if (best.guard >= 0) return best;
@@ -266,6 +268,50 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   std::swap(sa_, sb_);
   spans_a_ = spans_b_;
   return {};
+}
+
+template <class GuardAndRate>
+double GuardWatch::earliest_crossing(int i, double root, const GuardAndRate& guard_and_rate_at,
+                                     const StateOfTime& state_at) {
+  constexpr int kMaxSteps = 64;
+  const Crossing dir = (*specs_)[i].direction;
+  const double side = ga_[i];
+  auto value_and_rate = [&](double t, double& rate) { return guard_and_rate_at(i, t, rate); };
+  double t = a_, g = ga_[i], r = ra_[i], span = sa_[i];
+  // Certified up to a millionth of the interval before root (a pair of crossings closer to root
+  // than that is the same touch); a span this short means the proven stretch has closed in on a
+  // zero of the guard (or a tangency) before root.
+  const double tol = std::max(8 * kEps * std::fabs(root), 1e-6 * (root - a_));
+  for (int k = 0; k < kMaxSteps; ++k) {
+    if (t + span >= root - tol) return root;  // no sign change on [a_, root - tol]: root is first
+    double next = t + span;
+    if (span <= tol) {
+      // Stalled next to a zero before root: a Newton step (doubled until it lands past the zero,
+      // if it is a crossing, or beyond where the guard turns back) brackets it.
+      double step = r != 0 && std::signbit(r) != std::signbit(g) ? -g / r : tol;
+      for (int d = 0; d < 8; ++d, step *= 2) {
+        next = std::min(t + std::max(step, tol), root);
+        double rn = 0;
+        const double gn = guard_and_rate_at(i, next, rn);
+        if (fires(dir, side, gn))
+          return refine_with_rates(value_and_rate, t, next, g, gn, r, rn);
+        if (std::signbit(rn) == std::signbit(gn) || next == root) break;  // turned back: no crossing
+      }
+    }
+    state_at(next, *x_);
+    const bool spans =
+        sys_->guard_values_rates_spans(mode_, next, x_->data(), *p_, shift_, gtmp_, rtmp_, stmp_);
+    ++stats_->guard_evals;
+    const double gn = gtmp_[i] + shift_[i];
+    if (fires(dir, side, gn))  // a span is a proof, but round-off at its end is not
+      return refine_with_rates(value_and_rate, t, next, g, gn, r, rtmp_[i]);
+    if (!spans) return root;  // the march needs the spans all the way
+    t = next;
+    g = gn;
+    r = rtmp_[i];
+    span = stmp_[i];
+  }
+  return root;  // not certified within kMaxSteps (a guard grazing zero): the refined root
 }
 
 SegmentResult locate_first_guard(GuardWatch& watch, const HybridSystem& sys, int mode,

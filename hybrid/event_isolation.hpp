@@ -9,7 +9,10 @@
 /// sign before the next sample; between two samples a root is bracketed either by a sign change
 /// or, when the guard dips to the other side and back (a grazing lift-off), by the extremum
 /// found as a root of the guard's rate (where the system has guard_rates; skipped where a span
-/// covers the interval). Roots are refined to a bracket of a few ulps, by Newton's method inside
+/// covers the interval). Where the system has spans, a root found on a sample interval is
+/// certified to be the interval's first by marching from the interval's start by the spans
+/// (else the earlier crossing is taken); without spans (e.g. an ODE's slide) two extrema of one
+/// guard within one sample can still hide a pair of roots. Roots are refined to a bracket of a few ulps, by Newton's method inside
 /// the bracket where rates are known (TOMS 748 otherwise and for the rate's roots); the
 /// reported time is the bracket end past the crossing. A guard shifts by 16
 /// ulps of its `scale` toward the side it fires from (hybrid_system.hpp's touching rule).
@@ -49,6 +52,13 @@ class GuardWatch {
   // Values and rates at t; spans too where the system has them (spans_valid_ says).
   void evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span);
   GuardHit piece(double b, const StateOfTime& state_at);
+  /// Guard i's earliest crossing on [a_, root], root a crossing refined on a bracket that starts
+  /// at a_: where spans exist, a march from a_ by them (each a proven stretch of one sign) up to
+  /// root, so a dip to the other side and back before root (two extrema within one sample, e.g.
+  /// a landing that touches, separates and lands again) is found instead of stepped over.
+  template <class GuardAndRate>
+  double earliest_crossing(int i, double root, const GuardAndRate& guard_and_rate_at,
+                           const StateOfTime& state_at);
   /// The next sample after a_: the sample step, or longer where every guard's span covers it.
   double next_sample() const;
 
@@ -61,11 +71,11 @@ class GuardWatch {
   bool rates_ = false;
   double h_ = 0;  // sample spacing
   double a_ = 0;  // end of the interval watched so far
-  // Per guard: shift, values, rates and sign-keeping spans at a and b, scratch values and
-  // rates (9 n doubles).
+  // Per guard: shift, values, rates and sign-keeping spans at a and b, scratch values, rates
+  // and spans (10 n doubles).
   std::vector<double> buf_;
   double *shift_ = nullptr, *ga_ = nullptr, *gb_ = nullptr, *ra_ = nullptr, *rb_ = nullptr,
-         *sa_ = nullptr, *sb_ = nullptr, *gtmp_ = nullptr, *rtmp_ = nullptr;
+         *sa_ = nullptr, *sb_ = nullptr, *gtmp_ = nullptr, *rtmp_ = nullptr, *stmp_ = nullptr;
   bool spans_a_ = false, spans_b_ = false;  // whether sa_ / sb_ hold spans
   std::vector<char> armed_, from_zero_;
   // The state at the probed time, one buffer per dimension (segments alternate between modes,

@@ -64,4 +64,35 @@ class DipSystem final : public UnitClockSystem {
   double sample_step_;
 };
 
+/// One guard cos(t) + 1/2 sampled every 9 (x = t): falling through zero at 2 pi / 3, back at
+/// 4 pi / 3, falling again at 8 pi / 3, so the samples at 0 and 9 see one sign change with three
+/// crossings between them (two extrema within one sample). Spans from |g''| <= 1.
+class TripleCrossingSystem final : public UnitClockSystem {
+ public:
+  static constexpr double kSampleStep = 9.0;
+  TripleCrossingSystem() : UnitClockSystem({{"triple", hybrid::Crossing::Falling}}) {}
+  std::string mode_name(int) const override { return "triple"; }
+  void guard_values(int, double, const double* x, const hybrid::Vec&, double* g) const override {
+    g[0] = std::cos(x[0]) + 0.5;
+  }
+  void guard_rates(int, double, const double* x, const hybrid::Vec&, double* dg) const override {
+    dg[0] = -std::sin(x[0]);
+  }
+  bool has_guard_rates(int) const override { return true; }
+  bool guard_values_rates_spans(int mode, double t, const double* x, const hybrid::Vec& p,
+                                const double* level, double* g, double* dg,
+                                double* span) const override {
+    guard_values_and_rates(mode, t, x, p, g, dg);
+    // v + r s - s^2 / 2 stays positive for s below its positive root.
+    const double v = g[0] + level[0], r = dg[0];
+    span[0] = v > 0 ? (r + std::sqrt(r * r + 2 * v)) * (1 - 1e-9) : 0.0;
+    return true;
+  }
+  double sample_step(int) const override { return kSampleStep; }
+  hybrid::Transition reset(int, int, double, const hybrid::Vec& x,
+                           const hybrid::Vec& p) const override {
+    return {{{"triple", 0, false}}, 0, x, p, true};
+  }
+};
+
 }  // namespace vibrocoat::test

@@ -81,7 +81,8 @@ hybrid::SegmentResult first_dip(const DipSystem& sys, hybrid::BackendStats& stat
 
 TEST_SUITE("hybrid.guard_spans") {
   TEST_CASE("with spans the watch still finds a dip narrower than its sample step, at the same "
-            "root, with fewer guard evaluations than without") {
+            "root, with no more guard evaluations than without (the spans both skip samples and "
+            "certify the root as the interval's first)") {
     hybrid::BackendStats with, without;
     const auto a = first_dip(DipSystem(true, true, 0.1), with);
     const auto b = first_dip(DipSystem(true, false, 0.1), without);
@@ -90,7 +91,21 @@ TEST_SUITE("hybrid.guard_spans") {
     // The root 1 - d to a few ulps (the refinement's bracket).
     CHECK_NEAR(a.t, 1 - DipSystem::kHalfWidth, 0.0, 1e-15);
     CHECK_NEAR(b.t, 1 - DipSystem::kHalfWidth, 0.0, 1e-15);
-    CHECK(with.guard_evals < without.guard_evals);
+    CHECK(with.guard_evals <= without.guard_evals);
+  }
+
+  TEST_CASE("with spans the watch reports the first of three crossings inside one sample "
+            "interval (cos t + 1/2 falls at 2 pi / 3, rises at 4 pi / 3, falls at 8 pi / 3; the "
+            "samples at 0 and 9 see one sign change)") {
+    hybrid::BackendStats stats;
+    hybrid::GuardWatch watch;
+    const TripleCrossingSystem sys;
+    const auto hit = hybrid::locate_first_guard(
+        watch, sys, 0, Vec::Zero(1), 0.0, 20.0, [](double t, Vec& x) { x.resize(1); x[0] = t; },
+        {}, [](double, const Vec&) {}, stats);
+    REQUIRE(hit.guard == 0);
+    // The root 2 pi / 3 to a few ulps (the refinement's bracket), not 8 pi / 3.
+    CHECK_NEAR(hit.t, 2 * std::numbers::pi / 3, 0.0, 1e-14);
   }
 
   TEST_CASE("rest spans: N and mu N -+ F keep their sign over every claimed span (random wall "

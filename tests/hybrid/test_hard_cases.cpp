@@ -73,6 +73,47 @@ TEST_SUITE("hybrid.hard_cases") {
       CHECK(std::fabs((fa[i].second - fa[i].first) - (fb[i].second - fb[i].first)) < 1e-9);
   }
 
+  TEST_CASE("1c. a landing that touches the wall, separates and lands again within one guard "
+            "sample (0.013 cycles below the wall, mu 0.4): the analytic backend reports the first "
+            "touch, where cvode does, and the flight's exact gap is positive before it") {
+    hybrid::models::DrumTabletParams prm;
+    prm.a_over_R = 0.03;
+    prm.Fr = 4.6519792944;
+    prm.mu = 0.4;
+    const DrumTablet model(prm);
+    const double omega = model.kinematics().omega(), T = model.period();
+    // Placed sliding at psi 0 with dpsi/dt = u at this phase: relaunched at once (a
+    // frozen-position map start of the bifurcation module at this Fr).
+    hybrid::Vec x0(2), p0(2);
+    x0 << 0.0, -2.56787249317667;
+    p0 << -1.0, 0.0;
+    const hybrid::TimePoint start{0, 0.221425528060785 / omega}, end{2, 0.0};
+    Analytic a;
+    TightCvode c;
+    const hybrid::Trajectory ta = hybrid::Simulator(model, a).run(kSlide, x0, p0, start, end, {});
+    const hybrid::Trajectory tc = hybrid::Simulator(model, c).run(kSlide, x0, p0, start, end, {});
+    const auto fa = flights(ta, T), fc = flights(tc, T);
+    REQUIRE(!fa.empty());
+    REQUIRE(!fc.empty());
+    // Both resolve the touch to round-off; cvode's rtol 1e-12 puts its time within ~1e-12 s.
+    CHECK_NEAR(fa[0].second, fc[0].second, 0.0, 1e-9);
+    // The exact flight, sampled densely up to the reported impact: the gap never closes before.
+    const auto launch = std::find_if(ta.events.begin(), ta.events.end(),
+                                     [](const auto& e) { return e.name == "relaunch"; });
+    REQUIRE(launch != ta.events.end());
+    const double t0 = launch->t.seconds(T), t1 = fa[0].second;
+    hybrid::Vec x;
+    double g[1], lowest = 1.0;
+    for (int k = 1; k < 20000; ++k) {
+      const double t = t0 + (t1 - t0) * k / 20000.0;
+      model.exact_flow(kFlight, launch->t.tau, launch->x_after, launch->p_after,
+                       launch->t.tau + (t - t0), x);
+      model.guard_values(kFlight, launch->t.tau + (t - t0), x.data(), launch->p_after, g);
+      lowest = std::min(lowest, g[0]);
+    }
+    CHECK(lowest > 0);
+  }
+
   TEST_CASE("2. near Fr = 1 the exact lift-off condition decides: a/R 0.05 hops at Fr 0.999, not at 0.99 or 0.9") {
     auto liftoffs = [](double Fr) {
       const DrumTablet model(drum(0.05, Fr));
