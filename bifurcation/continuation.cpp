@@ -582,9 +582,10 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
   sp.x = good.orbit.x;
   sp.orbit_residual = good.residual;
   sp.boundary_residual = good.value;
-  // Converged: the bracket met locate_tol and the quantity's zero lies inside it to first order.
+  // Converged: the bracket met locate_tol and the quantity's zero lies inside it to first order
+  // (no absolute floor: a quantity of slope 1e-9 per unit parameter at 1e-15 is 1e-6 short).
   sp.converged = std::isfinite(slope) && width <= 10 * tol &&
-                 std::abs(good.value) <= std::abs(slope) * 10 * tol + 1e-12;
+                 std::abs(good.value) <= std::abs(slope) * 10 * tol;
   if (good.orbit.monodromy.size() > 0) {
     sp.monodromy = good.orbit.monodromy;
     sp.multiplier = good.orbit.multipliers.empty() ? 0.0 : good.orbit.multipliers.front();

@@ -120,7 +120,7 @@ std::string DrumFrozenMap::parameter_name() const {
 
 std::string DrumFrozenMap::description() const {
   const std::string rule =
-      std::isinf(base_.mu) ? (dimension_ == 1 ? "mu = inf, stick" : "mu = inf, limit")
+      std::isinf(base_.mu) ? (keeps_tangential_speed(base_) ? "mu = inf, limit" : "mu = inf, stick")
                            : (parameter_ == DrumParameter::Mu ? std::string("finite mu")
                                                               : fmt::format("mu = {}", base_.mu));
   return fmt::format(
@@ -128,7 +128,7 @@ std::string DrumFrozenMap::description() const {
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "
       "model's Jacobians (hybrid/variational: variational equations rtol 1e-11, reset and "
       "flight-guard Jacobians by fourth-order differences, relative step 2e-4); dP/d{} central "
-      "difference, one-sided next to a signature change, relative step {}",
+      "difference, one-sided next to a signature change or a jump, relative step {}",
       options_.psi_star, rule, base_.restitution,
       impact_section_ ? (dimension_ == 2 ? "impact phase, rebound normal speed (impact section)"
                                          : "impact phase, rebound normal speed, dpsi/dt (impact "

@@ -20,7 +20,7 @@
 /// displacement O(u^2)); where the tablet slips at once the map is not differentiable in u
 /// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr,
 /// a/R, mu) is a central difference (kParamDifferenceStep; one-sided next to a signature
-/// change, shooting.cpp); the tests check dP/dx against differences of the map.
+/// change or a jump, shooting.cpp); the tests check dP/dx against differences of the map.
 ///
 /// Restitution e > 0: the impact section (MODEL.md), state (phi, vn[, u]) just after an impact:
 /// its phase, the relative normal speed of the rebound (0 if the impact ended in contact: a

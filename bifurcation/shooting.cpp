@@ -40,21 +40,30 @@ Vec reduce_angles(const PoincareMap& map, const Vec& x) {
 namespace {
 
 /// dP/dlambda by differences where the map gives none: central, or where one side's return
-/// changes the signature (within h of a non-smooth point: a jump, across which a central
-/// difference is O(jump / h), or a kink, across which it mixes the two sides' slopes)
+/// changes the signature or jumps (within h of a non-smooth point: a jump, across which a
+/// central difference is O(jump / h), or a kink, across which it mixes the two sides' slopes)
 /// one-sided from the side that keeps it, so the derivative always belongs to the return's own
 /// smooth piece (continuation crosses kinks by a natural-parameter step, continuation.hpp); the
-/// step shrinks by 100 (up to twice) where both sides change it.
+/// step shrinks by 100 (up to twice) where both sides change it. A jump without a change of
+/// signature (an impact section whose flight grazes: the next impact comes a cycle earlier) is
+/// one side's image moving kJumpRatio times farther than the other's, and by more than
+/// kJumpMin: on a smooth piece the two differ by O(h^2).
 Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
   if (s.dparam.size() == x.size()) return s.dparam;
+  constexpr double kJumpRatio = 10, kJumpMin = 1e-5;
   double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
   const MapRequest plain{};
   for (int shrink = 0;; ++shrink, h *= 1e-2) {
     const MapStep up = map.step(x, lambda + h, plain);
     const MapStep down = map.step(x, lambda - h, plain);
-    const bool up_same = up.signature == s.signature, down_same = down.signature == s.signature;
     const Vec d_up = angle_difference(map, up.x, s.x) / h;
     const Vec d_down = angle_difference(map, s.x, down.x) / h;
+    const double m_up = h * d_up.lpNorm<Eigen::Infinity>(),
+                 m_down = h * d_down.lpNorm<Eigen::Infinity>();
+    const bool up_same = up.signature == s.signature &&
+                         !(m_up > kJumpRatio * m_down && m_up > kJumpMin);
+    const bool down_same = down.signature == s.signature &&
+                           !(m_down > kJumpRatio * m_up && m_down > kJumpMin);
     if (up_same && !down_same) return d_up;
     if (down_same && !up_same) return d_down;
     if (up_same || shrink == 2) return 0.5 * (d_up + d_down);
@@ -147,8 +156,8 @@ PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double 
   const int n = map.dimension();
   try {
     double previous = INFINITY;
+    Iterate it = iterate_map(map, orbit.x, lambda, period, true);
     for (int iter = 0; iter <= options.max_iterations; ++iter) {
-      const Iterate it = iterate_map(map, orbit.x, lambda, period, true);
       const Vec g = angle_difference(map, it.x, orbit.x);
       orbit.residual = g.lpNorm<Eigen::Infinity>();
       orbit.iterations = iter;
@@ -172,7 +181,25 @@ PeriodicOrbit find_periodic_orbit(const PoincareMap& map, const Vec& x0, double 
       Vec dx = lu.solve(-g);
       const double norm = dx.lpNorm<Eigen::Infinity>();
       if (norm > options.max_step) dx *= options.max_step / norm;
-      orbit.x += dx;
+      // Backtracking: a step that lands across a discontinuity of the map (a grazing that adds
+      // an impact, a landing that jumps) moves the image by O(1); halved until the residual
+      // grows less than kBacktrackGrowth, the step stays on the orbit's own piece.
+      bool accepted = false;
+      for (int half = 0; half <= options.max_backtracks && !accepted; ++half) {
+        const Vec x_try = orbit.x + dx;
+        try {
+          Iterate trial = iterate_map(map, x_try, lambda, period, true);
+          const double r = angle_difference(map, trial.x, x_try).lpNorm<Eigen::Infinity>();
+          if (r <= kBacktrackGrowth * orbit.residual) {
+            it = std::move(trial);
+            orbit.x = x_try;
+            accepted = true;
+          }
+        } catch (const MapError&) {
+        }
+        dx *= 0.5;
+      }
+      if (!accepted) break;
     }
   } catch (const MapError&) {
     orbit.converged = false;

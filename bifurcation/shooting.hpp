@@ -1,7 +1,10 @@
 /// Periodic orbits of a Poincare map by Newton shooting on G(x) = P^k(x) - x = 0 (angle components
 /// modulo 2 pi) with the dense Jacobian DP^k - I; DP^k is the chain product of the one-return
 /// Jacobians the map supplies (analytic or saltation-matrix derivatives, never differences here).
-/// Floquet multipliers are the eigenvalues of DP^k (Eigen's EigenSolver).
+/// Floquet multipliers are the eigenvalues of DP^k (Eigen's EigenSolver). A Newton step whose
+/// image residual grows tenfold is halved (backtracking): near a discontinuity of the map (a
+/// grazing that adds an impact, a landing that turns a slide into a relaunch) a full step lands
+/// on another piece, O(1) away, and plain Newton cycles there without progress.
 #pragma once
 #include <complex>
 #include <string>
@@ -25,7 +28,8 @@ struct Iterate {
 };
 
 /// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
-/// within the step of a signature change one-sided on the side that keeps the return's one).
+/// within the step of a signature change or a jump of the image one-sided on the side that keeps
+/// the return's piece).
 inline constexpr double kParamDifferenceStep = 1e-6;
 
 Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
@@ -47,7 +51,13 @@ struct ShootingOptions {
   double noise_tol = 0;
   int max_iterations = 40;
   double max_step = 0.5;  // Newton step clipped to this infinity norm
+  // Halvings of a Newton step whose image residual grows by more than kBacktrackGrowth (the
+  // step crossed a discontinuity of the map, or left the Jacobian's range of validity).
+  int max_backtracks = 30;
 };
+
+/// Growth of the residual over one Newton step above which the step is halved.
+inline constexpr double kBacktrackGrowth = 10;
 
 struct PeriodicOrbit {
   Vec x;

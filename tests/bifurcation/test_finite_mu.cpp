@@ -193,4 +193,33 @@ TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing 
   CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
+// Proves: at mu 0.4 (a/R 0.03) the period-1 branch followed down to Fr 1.01705 ends at a solved
+// border collision: its landing reaches N_slide = 0, where the slide after the impact turns into
+// an immediate relaunch (IVVL -> IR) and the map jumps (the return lasts 0.011 or 1.99 cycles
+// instead of 1); at the located orbit the directly simulated map, bisected in Fr, jumps there. Last
+// round the corrector stopped 2.7e-7 short of it: a Newton step crossed the jump (now halved).
+TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a solved landing "
+          "on N_slide = 0 where the directly simulated map jumps") {
+  DrumTabletParams p;
+  p.mu = 0.4;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  const PeriodicOrbit start =
+      find_periodic_orbit(map, (Vec(2) << 1.5014791799, 1.19560236172).finished(), 1.01710101572, 1);
+  REQUIRE(start.converged);
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 1.0169, 1.0172, -1, PointType::BorderCollision, "'liftoff' starts at 0");
+  std::string sides;
+  const double jump =
+      testing::fixed_state_switch(map, end.x, 1, end.lambda_hi, end.lambda_lo - 1e-7, &sides);
+  CAPTURE(sides);
+  // The branch side: impact, slide, two reversals, lift-off a cycle after the start; beyond,
+  // the slide the landing starts at N_slide = 0 turns into an immediate relaunch (IR) or lifts
+  // off a cycle later, depending on the side of the orbit's error.
+  CHECK(sides.rfind("IVVL (1.000000) -> ", 0) == 0);
+  CHECK(sides.find("(1.000000)", 8) == std::string::npos);
+  // The bracket (1e-9); the orbit's error (noise floor 1e-8 x 212 of multiplier) moves the
+  // border by that over the slope of N_slide (78 g per unit Fr) times dN/dx (~1).
+  CHECK_NEAR(end.lambda, jump, 0.0, 2e-8);
+}
+
 }  // TEST_SUITE

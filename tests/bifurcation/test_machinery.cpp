@@ -167,10 +167,13 @@ TEST_CASE("logistic map: repeated branch switching follows the cascade to r = 3.
 }
 
 /// x' = x / 2 + lambda while x + lambda < 3 (signature A, boundary quantity 3 - x - lambda),
-/// else x' = x / 2 + lambda + 1 (B): the A orbit x* = 2 lambda ends at lambda = 1, where the map
-/// jumps by 1 and its quantity 3 - 3 lambda vanishes. dP/dlambda = 1 is left to the caller.
+/// else x' = x / 2 + lambda + 1 (B, or A again if the jump is `unmarked`: a grazing of an impact
+/// section that adds an impact keeps the event letters): the A orbit x* = 2 lambda ends at
+/// lambda = 1, where the map jumps by 1 and its quantity 3 - 3 lambda vanishes. dP/dlambda = 1
+/// is left to the caller.
 class JumpMap final : public PoincareMap {
  public:
+  explicit JumpMap(bool unmarked = false) : unmarked_(unmarked) {}
   int dimension() const override { return 1; }
   std::string parameter_name() const override { return "lambda"; }
   std::string description() const override { return "jump map"; }
@@ -178,34 +181,41 @@ class JumpMap final : public PoincareMap {
     MapStep s;
     const bool a = x[0] + lambda < 3;
     s.x = Vec::Constant(1, x[0] / 2 + lambda + (a ? 0.0 : 1.0));
-    s.signature.push_back(a ? 'A' : 'B');
+    s.signature.push_back(a || unmarked_ ? 'A' : 'B');
     if (q.jacobian) s.jacobian = Mat::Constant(1, 1, 0.5);
     s.boundaries.push_back({PointType::BorderCollision, "x + lambda reaches 3",
                             a ? 3 - x[0] - lambda : -1.0});
     return s;
   }
+
+ private:
+  bool unmarked_;
 };
 
 // Proves: next to a jump of the map (within the difference step 1e-6 of lambda) dP/dlambda is
-// the one-sided difference of the side that keeps the signature (the closed form 1, not the
-// jump / 2h = 5e5 of a central difference), so continuation runs up to the jump and the end is
-// located where the boundary quantity vanishes: lambda = 1 exactly.
-TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump and the branch end is located "
-          "at its vanishing boundary quantity, lambda = 1") {
-  const JumpMap map;
-  for (double lambda : {1 - 3e-7, 1 - 1e-9}) {
-    const Iterate it = iterate_map(map, Vec::Constant(1, 2 * lambda), lambda, 1, true);
-    CAPTURE(lambda);
-    REQUIRE(it.signature == "A");
-    // A one-sided difference of a linear map: exact to round-off / h ~ 1e-10.
-    CHECK_NEAR(it.dparam[0], 1.0, 0.0, 1e-8);
+// the one-sided difference of the side that keeps the signature and does not jump (the closed
+// form 1, not the jump / 2h = 5e5 of a central difference), also where the event letters do
+// not change across the jump, so continuation runs up to the jump and the end is located where
+// the boundary quantity vanishes: lambda = 1 exactly.
+TEST_CASE("jump map: dP/dlambda stays one-sided next to a jump, marked by the signature or not, "
+          "and the branch end is located at its vanishing boundary quantity, lambda = 1") {
+  for (bool unmarked : {false, true}) {
+    CAPTURE(unmarked);
+    const JumpMap map(unmarked);
+    for (double lambda : {1 - 3e-7, 1 - 1e-9}) {
+      const Iterate it = iterate_map(map, Vec::Constant(1, 2 * lambda), lambda, 1, true);
+      CAPTURE(lambda);
+      REQUIRE(it.signature == "A");
+      // A one-sided difference of a linear map: exact to round-off / h ~ 1e-10.
+      CHECK_NEAR(it.dparam[0], 1.0, 0.0, 1e-8);
+    }
+    const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 1.0), 0.5, 1);
+    REQUIRE(start.converged);
+    const SpecialPoint end = testing::solved_branch_end(
+        map, start, 0, 2, +1, PointType::BorderCollision, "x + lambda reaches 3");
+    // Located to locate_tol (1e-10) in lambda; the quantity is linear, so the secant is exact.
+    CHECK_NEAR(end.lambda, 1.0, 0.0, 1e-9);
   }
-  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 1.0), 0.5, 1);
-  REQUIRE(start.converged);
-  const SpecialPoint end = testing::solved_branch_end(
-      map, start, 0, 2, +1, PointType::BorderCollision, "x + lambda reaches 3");
-  // Located to locate_tol (1e-10) in lambda; the quantity is linear, so the secant is exact.
-  CHECK_NEAR(end.lambda, 1.0, 0.0, 1e-9);
 }
 
 /// x' = x / 2 + g(lambda) / 2 with g = 1 below lambda = 1 (signature A) and 1 + 10 (lambda - 1)

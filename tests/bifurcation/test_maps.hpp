@@ -154,6 +154,36 @@ inline double simulated_period_switch(const PoincareMap& map, const Vec& x0, int
   return 0.5 * (with + without);
 }
 
+/// Where the k returns of the map from the fixed state x0 change their event signature or jump
+/// (the elapsed cycles move by more than 0.05), bisected in lambda between `with` (the returns
+/// of x0 there are the reference) and `without` to 1e-12. At the located end of a branch x0 is
+/// its orbit, so the map's own discontinuity is found there: independent of the shooting and
+/// the continuation (it shares only the map). `sides` gets the signatures on either side.
+inline double fixed_state_switch(const PoincareMap& map, const Vec& x0, int k, double with,
+                                 double without, std::string* sides = nullptr) {
+  const Iterate ref = iterate_map(map, x0, with, k, false);
+  auto same = [&](double lambda, std::string* sig) {
+    try {
+      const Iterate it = iterate_map(map, x0, lambda, k, false);
+      if (sig) *sig = it.signature + " (" + std::to_string(it.cycles) + ")";
+      return it.signature == ref.signature && std::abs(it.cycles - ref.cycles) < 0.05;
+    } catch (const MapError&) {
+      return false;
+    }
+  };
+  while (std::abs(without - with) > 1e-12) {
+    const double mid = 0.5 * (with + without);
+    (same(mid, nullptr) ? with : without) = mid;
+  }
+  if (sides) {
+    std::string a, b;
+    same(with, &a);
+    same(without, &b);
+    *sides = a + " -> " + b;
+  }
+  return 0.5 * (with + without);
+}
+
 /// The special point that ends the branch (nullptr if none).
 inline const SpecialPoint* branch_end(const Branch& b) {
   for (const auto& sp : b.special)

@@ -134,4 +134,55 @@ TEST_CASE("drum impact map, e = 0.5: the period-4 chattering orbit near Fr 1 end
              0.0, 2e-9);
 }
 
+// Proves: with e = 0.5 (a/R 0.03, mu = inf) the stable period-7 bouncing orbit ends at a solved
+// grazing at Fr 3.6756966: the gap minimum of one of its flights touches the wall (guard and
+// rate both 0), where that near miss turns into a tangent impact (captured at once, relaunched)
+// a cycle before the old landing, so the impact-section map jumps with the event sequence
+// unchanged before; the located Fr is where the attractor simulated from that orbit stops
+// having period 7 near it (bisection on direct iteration of the map). Before dP/dFr was taken
+// one-sided at such a same-signature jump, the central difference straddled it and this end
+// was an unlocated jump.
+TEST_CASE("drum impact map, e = 0.5: the stable period-7 orbit ends at a solved grazing of a "
+          "flight's gap minimum where simulation loses it") {
+  DrumTabletParams bouncing;
+  bouncing.restitution = 0.5;
+  const DrumFrozenMap map(bouncing, DrumParameter::Fr);
+  // The orbit at Fr 3.675 (impact phase, rebound speed), from a continuation.
+  const PeriodicOrbit start =
+      find_periodic_orbit(map, (Vec(2) << 5.94372292275, 0.0295993781051).finished(), 3.675, 7);
+  REQUIRE(start.converged);
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 3.674, 3.677, +1, PointType::Grazing, "'impact' touches 0 at an extremum");
+  // 308 returns (44 periods): the multiplier 0.47 per period leaves 1e-14 of the start; the
+  // attractor is then compared with the start at the same point of its period.
+  const double simulated =
+      testing::simulated_period_switch(map, start.x, 7, 3.6755, 3.6760, 292, 0.02);
+  // The tangency to its bracket (1e-9), the bisection to 1e-12.
+  CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
+}
+
+// Proves: the unstable period-2 bouncing orbit (multiplier -188) ends at a solved grazing at Fr
+// 6.06463: at the located orbit the directly simulated map, bisected in Fr, jumps there (its
+// 1.5-cycle flight gains a tangent impact at its gap minimum 1.2 cycles earlier, captured and
+// relaunched: I -> ICR), so the end is a true discontinuity of the impact-section map caused by
+// the grazing, not a corrector failure.
+TEST_CASE("drum impact map, e = 0.5: the unstable period-2 orbit ends at a solved grazing where "
+          "the directly simulated map jumps") {
+  DrumTabletParams bouncing;
+  bouncing.restitution = 0.5;
+  const DrumFrozenMap map(bouncing, DrumParameter::Fr);
+  const PeriodicOrbit start =
+      find_periodic_orbit(map, (Vec(2) << 5.10252564511, 0.260806091346).finished(), 6.0617, 2);
+  REQUIRE(start.converged);
+  const SpecialPoint end = testing::solved_branch_end(
+      map, start, 6.05, 6.07, +1, PointType::Grazing, "'impact' touches 0 at an extremum");
+  std::string sides;
+  const double jump =
+      testing::fixed_state_switch(map, end.x, 2, end.lambda_lo, end.lambda_hi + 1e-7, &sides);
+  CAPTURE(sides);
+  CHECK(sides.rfind("I|I (2.000000) -> ICR|RI (1.43", 0) == 0);
+  // The bracket (1e-9) and the orbit's error (1e-11 times the multiplier 188) in Fr.
+  CHECK_NEAR(end.lambda, jump, 0.0, 2e-9);
+}
+
 }  // TEST_SUITE
