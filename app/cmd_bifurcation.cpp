@@ -263,7 +263,11 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
   std::ostringstream out;
   out << "branch,param,period,stable,max_abs_multiplier,param_name,orbit_point,phase,"
          "multiplier_re,multiplier_im,test_pd,test_fold,signature,cycles,drift,omega_B,"
-         "unstable_multipliers,dpsi_dt\n";
+         "unstable_multipliers,dpsi_dt,rebound_speed\n";
+  // The map's state: (phase[, dpsi/dt]) on the lift-off section, (phase, rebound speed[,
+  // dpsi/dt]) on the impact section (e > 0).
+  const bool impact_section = s.tablet.restitution > 0;
+  const int dpsi_index = impact_section ? 2 : 1;
   for (const auto& b : r.branches) {
     for (const auto& pt : b.points) {
       std::vector<bif::Vec> orbit;
@@ -278,11 +282,12 @@ std::string write_branches(const Setup& s, const bif::AnalysisResult& r) {
       int unstable = 0;  // cross-check of `stable` (STYLE.md): multipliers outside the circle
       for (const auto& z : pt.multipliers) unstable += std::abs(z) > 1.0;
       for (size_t k = 0; k < orbit.size(); ++k)
-        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{:.12g}\n",
+        out << fmt::format("{},{:.12g},{},{},{:.9g},{},{},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{:.12g},{:.12g}\n",
                            b.id, pt.lambda, b.period, pt.stable ? 1 : 0, bif::max_abs(pt.multipliers),
                            s.param_name, k, bif::wrap_2pi(orbit[k][0]), m.real(), m.imag(),
                            pt.test_pd, pt.test_fold, pt.signature, pt.cycles, pt.drift, omega_b,
-                           unstable, orbit[k].size() > 1 ? orbit[k][1] : 0.0);
+                           unstable, orbit[k].size() > dpsi_index ? orbit[k][dpsi_index] : 0.0,
+                           impact_section ? orbit[k][1] : 0.0);
     }
   }
   return out.str();
