@@ -193,13 +193,14 @@ TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing 
   CHECK_NEAR(end.lambda, simulated, 0.0, 2e-9);
 }
 
-// Proves: at mu 0.4 (a/R 0.03) the period-1 branch followed down to Fr 1.01705 ends at a solved
-// border collision: its landing reaches N_slide = 0, where the slide after the impact turns into
-// an immediate relaunch (IVVL -> IR) and the map jumps (the return lasts 0.011 or 1.99 cycles
-// instead of 1); at the located orbit the directly simulated map, bisected in Fr, jumps there. Last
-// round the corrector stopped 2.7e-7 short of it: a Newton step crossed the jump (now halved).
-TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a solved landing "
-          "on N_slide = 0 where the directly simulated map jumps") {
+// Proves: at mu 0.4 (a/R 0.03) the period-1 branch followed down from Fr 1.0171 ends at a solved
+// grazing: the slide that its landing starts has its lift-off guard at 0 with zero rate (the
+// landing on N_slide = 0, approached as the lift-off's tangency), and the directly simulated map
+// at the located orbit, bisected in Fr at that fixed state, changes there: the return lasts 1.985
+// cycles instead of 1 (since the event layer certifies each root as its sample's first; it took
+// a later crossing before and read IR, 0.011 cycles, beyond the same Fr 1.0170464558).
+TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a solved grazing "
+          "of its lift-off where the directly simulated map changes its events") {
   DrumTabletParams p;
   p.mu = 0.4;
   const DrumFrozenMap map(p, DrumParameter::Fr);
@@ -207,19 +208,15 @@ TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a 
       find_periodic_orbit(map, (Vec(2) << 1.5014791799, 1.19560236172).finished(), 1.01710101572, 1);
   REQUIRE(start.converged);
   const SpecialPoint end = testing::solved_branch_end(
-      map, start, 1.0169, 1.0172, -1, PointType::BorderCollision, "'liftoff' starts at 0");
+      map, start, 1.0169, 1.0172, -1, PointType::Grazing, "'liftoff' becomes tangent");
   std::string sides;
-  const double jump =
+  const double change =
       testing::fixed_state_switch(map, end.x, 1, end.lambda_hi, end.lambda_lo - 1e-7, &sides);
   CAPTURE(sides);
-  // The branch side: impact, slide, two reversals, lift-off a cycle after the start; beyond,
-  // the slide the landing starts at N_slide = 0 turns into an immediate relaunch (IR) or lifts
-  // off a cycle later, depending on the side of the orbit's error.
-  CHECK(sides.rfind("IVVL (1.000000) -> ", 0) == 0);
-  CHECK(sides.find("(1.000000)", 8) == std::string::npos);
-  // The bracket (1e-9); the orbit's error (noise floor 1e-8 x 212 of multiplier) moves the
-  // border by that over the slope of N_slide (78 g per unit Fr) times dN/dx (~1).
-  CHECK_NEAR(end.lambda, jump, 0.0, 2e-8);
+  CHECK(sides.rfind("IVVL (1.000000) -> IVVL (1.98", 0) == 0);
+  // The bracket (3e-11); the orbit's error (noise floor 1e-8 x 212 of multiplier) moves the
+  // border by that over the slope of the quantity (7.8e3 per unit Fr) times its gradient (~1).
+  CHECK_NEAR(end.lambda, change, 0.0, 2e-8);
 }
 
 }  // TEST_SUITE
