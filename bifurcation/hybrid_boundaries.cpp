@@ -63,7 +63,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
     std::vector<std::vector<double>> g(samples + 1, std::vector<double>(ng));
     for (int k = 0; k <= samples; ++k) {
       ts[k] = a.t.tau + s * k / samples;
-      xs[k] = k == 0 ? a.x_after : flow.at(ts[k], ts[k - 1], xs[k - 1]);
+      xs[k] = k == 0 ? Vec(a.x_after) : flow.at(ts[k], ts[k - 1], xs[k - 1]);
       if (ng) sys.guard_values(mode, ts[k], xs[k].data(), a.p_after, g[k].data());
     }
     for (int q = 0; q < ng; ++q) {

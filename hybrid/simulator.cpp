@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <deque>
+#include <stdexcept>
 #include <utility>
 
 namespace vibrocoat::hybrid {
@@ -10,22 +11,43 @@ namespace vibrocoat::hybrid {
 Simulator::Simulator(const HybridSystem& system, Backend& backend, SimulatorOptions options)
     : system_(system), backend_(backend), options_(options) {}
 
+namespace {
+
+// A record keeps states and constants inline (event_log.hpp): a longer one cannot be logged.
+void check_record_capacity(const HybridSystem& sys, int mode, const Vec& x, const Vec& p) {
+  if (x.size() > kRecordCapacity || p.size() > kRecordCapacity)
+    throw std::length_error(fmt::format(
+        "mode '{}' has {} states and {} segment constants; the event log holds at most {} each "
+        "(kRecordCapacity, hybrid/event_log.hpp)", sys.mode_name(mode), x.size(), p.size(),
+        kRecordCapacity));
+}
+
+}  // namespace
+
 Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint start,
                           TimePoint t_end, const StopPredicate& stop) const {
   const double T = system_.period();
   Trajectory traj;
   TimePoint t = start.rebased(T);
   Vec x = x0, p = p0;
+  check_record_capacity(system_, mode, x, p);
   std::deque<double> recent;  // times of the last zeno_events events (s)
 
-  auto record = [&](const std::string& name, int kind, int guard, int mode_before, int mode_after,
+  auto record = [&](const char* name, int kind, int guard, int mode_before, int mode_after,
                     const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous,
                     bool continues = false) {
-    EventRecord e{t, name, kind, guard, mode_before, mode_after, {}, {}, {}, {}, ambiguous, continues};
+    EventRecord& e = traj.events.emplace_back();  // filled in place: no copy of its inline states
+    e.t = t;
+    e.name = name;
+    e.kind = kind;
+    e.guard = guard;
+    e.mode_before = mode_before;
+    e.mode_after = mode_after;
+    e.ambiguous = ambiguous;
+    e.continues = continues;
     if (options_.keep_states) {
       e.x_before = xb; e.p_before = pb; e.x_after = xa; e.p_after = pa;
     }
-    traj.events.push_back(std::move(e));
     if (static_cast<long>(traj.events.size()) > options_.max_events)
       throw NumericalError(fmt::format("more than {} events", options_.max_events), t.seconds(T));
     const double ts = t.seconds(T);
@@ -36,17 +58,18 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
       throw NumericalError(fmt::format("Zeno behaviour: {} events within {:g} s, last '{}' at "
                                        "t = {:.12g} s", options_.zeno_events,
                                        ts - recent.front(), name, ts), ts);
-    return stop && stop(traj.events.back());
+    return stop && stop(e);
   };
   // Applies a transition: logs its events, switches state (taking tr's); returns true if the run
   // must end.
   auto apply = [&](Transition& tr, int guard, const Vec& xb) {
+    check_record_capacity(system_, tr.mode, tr.x, tr.p);
     bool end = tr.stop;
     int before = mode;
     bool continues = false;
     for (const auto& tag : tr.events) {
-      end = record(tag.name, tag.kind, guard, before, tag.mode_after, xb, p, tr.x, tr.p, tag.ambiguous,
-                   continues) || end;
+      end = record(tag.name.c_str(), tag.kind, guard, before, tag.mode_after, xb, p, tr.x, tr.p,
+                   tag.ambiguous, continues) || end;
       continues = true;
       before = tag.mode_after;
     }
