@@ -299,8 +299,12 @@ void DrumTablet::exact_flow(int mode, double t0, const Vec& x0, const Vec&, doub
                             Vec& x) const {
   if (mode != kFlight) throw std::logic_error("DrumTablet: only flights have an exact flow");
   const double tau = t - t0;
-  x.resize(5);
-  x << x0[0] + x0[2] * tau, x0[1] + x0[3] * tau, x0[2], x0[3], x0[kClock] + tau;
+  x.resize(5);  // element by element: this runs at every flight sample
+  x[0] = x0[0] + x0[2] * tau;
+  x[1] = x0[1] + x0[3] * tau;
+  x[2] = x0[2];
+  x[3] = x0[3];
+  x[kClock] = x0[kClock] + tau;
 }
 
 Mat DrumTablet::vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const {

@@ -84,7 +84,11 @@ struct SlideConstants {
   double dir = 1;     // s, the sign of dpsi/dt (a label)
   bool free = false;  // the frictionless N = 0+ slide of the mu = inf singular case (a label)
   static SlideConstants of(const Vec& p) { return {p[0], p[1] != 0}; }
-  Vec vec() const { return (Vec(2) << dir, free ? 1.0 : 0.0).finished(); }
+  Vec vec() const {
+    Vec p(2);  // filled in place: one heap block (a comma initializer's finished() copies)
+    p << dir, free ? 1.0 : 0.0;
+    return p;
+  }
 };
 struct FlightConstants {
   double t_launch = 0, psi_launch = 0, theta_launch = 0;
@@ -94,7 +98,9 @@ struct FlightConstants {
     return {p[0], p[1], p[2], {p[3], p[4]}, {p[5], p[6]}};
   }
   Vec vec() const {
-    return (Vec(7) << t_launch, psi_launch, theta_launch, r0.x, r0.y, x0.x, x0.y).finished();
+    Vec p(7);
+    p << t_launch, psi_launch, theta_launch, r0.x, r0.y, x0.x, x0.y;
+    return p;
   }
 };
 
