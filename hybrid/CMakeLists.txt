@@ -5,6 +5,7 @@ add_library(vibrocoat_hybrid
   event_isolation.cpp
   cvode/cvode_handles.cpp
   cvode/cvode_backend.cpp
+  cvode/short_vector_ops.cpp
   analytic_backend.cpp
   odeint/odeint_backend.cpp
   euler/euler_backend.cpp

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybrid/cvode/short_vector_ops.hpp"
 #include "hybrid/event_isolation.hpp"
 
 namespace vibrocoat::hybrid {
@@ -67,10 +68,14 @@ CvodeBackend::Solver& CvodeBackend::solver_for(int dim) {
   SUNContext ctx = context_.get();
   s->y.reset(N_VNew_Serial(dim, ctx));
   s->dense.reset(N_VNew_Serial(dim, ctx));
+  if (!s->y || !s->dense) throw NumericalError("CVODE allocation failed", 0.0);
+  // Before CVodeInit and the nonlinear solver clone y: every vector CVODE makes inherits them.
+  cvode::use_short_vector_ops(s->y.get());
+  cvode::use_short_vector_ops(s->dense.get());
   N_VConst(0.0, s->y.get());
   const bool adams = options_.method == CvodeMethod::Adams;
   s->mem.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx));
-  if (!s->y || !s->dense || !s->mem) throw NumericalError("CVODE allocation failed", 0.0);
+  if (!s->mem) throw NumericalError("CVODE allocation failed", 0.0);
   void* mem = s->mem.get();
   cvode::check(CVodeInit(mem, rhs_trampoline, 0.0, s->y.get()), "CVodeInit", 0.0);
   cvode::check(CVodeSStolerances(mem, options_.rtol, options_.atol), "CVodeSStolerances", 0.0);
