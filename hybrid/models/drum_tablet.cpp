@@ -202,7 +202,8 @@ bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, c
   // (eps <= 1); R eps omega^2 = Fr g.
   const double psi = RestConstants::of(p).psi, w2 = kin_.omega() * kin_.omega(),
                eps = kin_.eps(), Fr = kin_.Fr(), G = kin_.g() * w2;
-  const double cos_psi = std::fabs(std::cos(psi)), one_sin = 1 + std::sin(psi);
+  const SinCos wall = remembered_sincos(psi);  // psi's, cached by guards_at above
+  const double cos_psi = std::fabs(wall.cos), one_sin = 1 + wall.sin;
   const double MN = G * (Fr * cos_psi + 2 * eps * Fr * one_sin + eps);
   span[0] = sign_kept_for(g[0] + level[0], dg[0], MN);
   if (!infinite_friction()) {
@@ -450,7 +451,10 @@ Transition DrumTablet::slide_from(double psi, double w, SlideConstants c,
 }
 
 Transition DrumTablet::contact(double t, double psi, double w, std::vector<EventTag> events) const {
-  const double N = kin_.normal_rest(t, psi);
+  // One motion and wall trigonometry for every force below (the (t, psi) forms recompute them).
+  const DrumMotion m = kin_.motion(t);
+  const WallAngles a = kin_.angles(m, psi);
+  const double N = kin_.normal_rest(m, a);
   auto rest = [&] {
     Transition tr;
     tr.events = std::move(events);
@@ -464,7 +468,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
   };
   // Leaving at the touch-down instant when the wall cannot push (N <= 0 and falling).
   auto cannot_hold = [&](double normal) {
-    return normal < 0 || (normal == 0 && kin_.normal_rest_rate(t, psi) < 0);
+    return normal < 0 || (normal == 0 && kin_.normal_rest_rate(m, a) < 0);
   };
   auto relaunch = [&](double speed) {
     events.push_back(tag(DrumEvent::Relaunch));
@@ -473,11 +477,11 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
 
   if (!infinite_friction()) {
     if (w != 0) {
-      if (kin_.normal_slide(t, psi, w) < 0) return relaunch(w);
+      if (kin_.normal_slide(m, a, w) < 0) return relaunch(w);
       return slide(w, sign_of(w));
     }
     if (cannot_hold(N)) return relaunch(0.0);
-    const double F = kin_.tangential_rest(t, psi);
+    const double F = kin_.tangential_rest(m, a);
     if (std::fabs(F) > params_.mu * N) {
       events.push_back(tag(DrumEvent::Slip));
       return slide(0.0, F > 0 ? -1.0 : 1.0);
@@ -486,7 +490,7 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
   }
   // mu = inf: `stick` callers pass w = 0; `limit` keeps w until friction or lift-off ends it.
   if (w != 0) {
-    if (kin_.normal_slide(t, psi, w) < 0) return relaunch(w);
+    if (kin_.normal_slide(m, a, w) < 0) return relaunch(w);
     if (N >= 0) {
       events.push_back(tag(DrumEvent::Stick));
       return rest();
@@ -517,7 +521,9 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
     } else if (fired == DrumGuard::FrictionSign) {
       tr = contact(t, psi, 0.0, tags(tag(DrumEvent::Stick, true)));  // infinite friction acts again
     } else {
-      const double N = kin_.normal_rest(t, psi), F = kin_.tangential_rest(t, psi);
+      const DrumMotion m = kin_.motion(t);
+      const WallAngles a = kin_.angles(m, psi);
+      const double N = kin_.normal_rest(m, a), F = kin_.tangential_rest(m, a);
       if (N < 0) tr = launch(t, psi, 0.0, 0.0, tags(tag(DrumEvent::Liftoff)));
       else if (std::fabs(F) <= params_.mu * N) tr = contact(t, psi, 0.0, tags(tag(DrumEvent::Stick)));
       else tr = slide_from(psi, 0.0, {-c.dir, false}, tags(tag(DrumEvent::Reverse)));
