@@ -5,6 +5,8 @@
 /// where the model proves a sign kept) and finds dips between samples, so the steps are as long as the tolerance allows (CVODE's own
 /// rootfinding sees guard signs at step ends only, which needed a step cap). Zero-dimensional
 /// modes integrate nothing: their guards are functions of time, located by the same layer.
+/// CVODE's vectors carry short-vector operations (hybrid/cvode/short_vector_ops.hpp), which give
+/// the serial vector's results bit for bit at a fraction of its per-call cost.
 #pragma once
 #include <map>
 #include <memory>
