@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "tests/support/near.hpp"
+#include "hybrid/analytic_backend.hpp"
 #include "hybrid/simulator.hpp"
 #include "hybrid/event_isolation.hpp"
 #include "tests/hybrid/backends.hpp"
@@ -264,6 +267,26 @@ TEST_CASE("simultaneous guards: the first listed wins") {
                                             {}, [](double, const hybrid::Vec&) {}, stats);
   CHECK(r.guard == 0);
   CHECK_NEAR(r.t, 1.0, 0.0, 1e-15);  // the guards' common root, to round-off
+}
+
+TEST_CASE("event records hold up to kRecordCapacity constants inline and refuse a longer vector, naming the mode") {
+  TwoGuards sys;
+  hybrid::AnalyticBackend backend;
+  hybrid::Simulator sim(sys, backend);
+  hybrid::Vec p = hybrid::Vec::LinSpaced(hybrid::kRecordCapacity, 0.5, 7.5);
+  const auto tr = sim.run(0, hybrid::Vec(), p, {0, 0.0}, {0, 2.0});
+  REQUIRE(!tr.events.empty());
+  CHECK(tr.events.front().p_before == p);  // kept exactly, all kRecordCapacity entries
+  CHECK(tr.segments.front().p == p);
+  p.conservativeResize(hybrid::kRecordCapacity + 1);
+  p[hybrid::kRecordCapacity] = 8.5;
+  bool named = false;
+  try {
+    sim.run(0, hybrid::Vec(), p, {0, 0.0}, {0, 2.0});
+  } catch (const std::length_error& e) {
+    named = std::string(e.what()).find("mode 'only'") != std::string::npos;
+  }
+  CHECK(named);
 }
 
 TEST_CASE("a start inside the lift-off window (N < 0) leaves at once in flight, not in the singular slide") {
