@@ -286,8 +286,10 @@ double GuardWatch::earliest_crossing(int i, double root, const GuardAndRate& gua
     if (t + span >= root - tol) return root;  // no sign change on [a_, root - tol]: root is first
     double next = t + span;
     if (span <= tol) {
-      // Stalled next to a zero before root: a Newton step (doubled until it lands past the zero,
-      // if it is a crossing, or beyond where the guard turns back) brackets it.
+      // Stalled next to a zero before root, or a span that claims nothing (0: e.g. a flight too
+      // fast for the gap's look-ahead): a Newton step, doubled until it lands past a zero or
+      // beyond where the guard turns back, brackets a crossing if there is one (a bracketed
+      // crossing is real; a pair stepped over there is not excluded).
       double step = r != 0 && std::signbit(r) != std::signbit(g) ? -g / r : tol;
       for (int d = 0; d < 8; ++d, step *= 2) {
         next = std::min(t + std::max(step, tol), root);

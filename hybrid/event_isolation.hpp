@@ -11,8 +11,9 @@
 /// found as a root of the guard's rate (where the system has guard_rates; skipped where a span
 /// covers the interval). Where the system has spans, a root found on a sample interval is
 /// certified to be the interval's first by marching from the interval's start by the spans
-/// (else the earlier crossing is taken); without spans (e.g. an ODE's slide) two extrema of one
-/// guard within one sample can still hide a pair of roots. Roots are refined to a bracket of a few ulps, by Newton's method inside
+/// (else the earlier crossing is taken; where a span claims nothing, Newton probes stand in for
+/// it); without spans (e.g. an ODE's slide) two extrema of one guard within one sample can still
+/// hide a pair of roots. Roots are refined to a bracket of a few ulps, by Newton's method inside
 /// the bracket where rates are known (TOMS 748 otherwise and for the rate's roots); the
 /// reported time is the bracket end past the crossing. A guard shifts by 16
 /// ulps of its `scale` toward the side it fires from (hybrid_system.hpp's touching rule).
