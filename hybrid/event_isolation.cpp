@@ -133,9 +133,10 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   x_ = &states_[dim];
   *x_ = x0;
   const size_t n = static_cast<size_t>(n_);
-  buf_.resize(10 * n);
+  buf_.resize(13 * n);
   double* b = buf_.data();
-  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &sa_, &sb_, &gtmp_, &rtmp_, &stmp_}) {
+  for (double** v : {&shift_, &ga_, &gb_, &ra_, &rb_, &sa_, &sb_, &ma_, &mb_, &gtmp_, &rtmp_,
+                     &stmp_, &mtmp_}) {
     *v = b;
     b += n;
   }
@@ -153,7 +154,7 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   spans_a_ = spans_b_ = false;
   if (n_ == 0) return;
   if (!rates_) std::fill(ra_, ra_ + n_, 0.0);
-  evaluate(t0, [](double, Vec&) {}, ga_, ra_, sa_);  // x_ is x0 already
+  evaluate(t0, [](double, Vec&) {}, ga_, ra_, sa_, ma_);  // x_ is x0 already
   spans_a_ = spans_b_;
   for (int i = 0; i < n_; ++i) {
     from_zero_[i] = ga_[i] == 0 && ra_[i] != 0;
@@ -162,10 +163,12 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
 }
 
 void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r,
-                          double* span) {
+                          double* span, double* monotone) {
   state_at(t, *x_);
   spans_b_ = false;
-  if (rates_) spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_->data(), *p_, shift_, g, r, span);
+  if (rates_)
+    spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_->data(), *p_, shift_, g, r, span,
+                                              monotone);
   else sys_->guard_values(mode_, t, x_->data(), *p_, g);
   for (int i = 0; i < n_; ++i) g[i] += shift_[i];
   ++stats_->guard_evals;
@@ -193,7 +196,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
     a_ = b;
     return {};
   }
-  evaluate(b, state_at, gb_, rb_, sb_);
+  evaluate(b, state_at, gb_, rb_, sb_, mb_);
   auto guard_at = [&](int i, double t) {
     state_at(t, *x_);
     sys_->guard_values(mode_, t, x_->data(), *p_, gtmp_);
@@ -257,7 +260,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
         rates_ ? refine_with_rates([&](double t, double& rate) { return guard_and_rate_at(i, t, rate); },
                                    lo, hi, flo, fhi, rlo, rhi)
                : refine([&](double t) { return guard_at(i, t); }, lo, hi, flo, fhi);
-    if (rates_ && spans_a_ && lo == a && sa_[i] < root - a)
+    if (rates_ && spans_a_ && lo == a && sa_[i] < root - a && !(ma_[i] >= root - a))
       root = earliest_crossing(i, root, guard_and_rate_at, state_at);
     if (root < best.t - tie) best = {i, root};  // listed first wins a tie
   }
@@ -266,6 +269,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
   std::swap(ga_, gb_);
   std::swap(ra_, rb_);
   std::swap(sa_, sb_);
+  std::swap(ma_, mb_);
   spans_a_ = spans_b_;
   return {};
 }
@@ -301,13 +305,14 @@ double GuardWatch::earliest_crossing(int i, double root, const GuardAndRate& gua
       }
     }
     state_at(next, *x_);
-    const bool spans =
-        sys_->guard_values_rates_spans(mode_, next, x_->data(), *p_, shift_, gtmp_, rtmp_, stmp_);
+    const bool spans = sys_->guard_values_rates_spans(mode_, next, x_->data(), *p_, shift_,
+                                                      gtmp_, rtmp_, stmp_, mtmp_);
     ++stats_->guard_evals;
     const double gn = gtmp_[i] + shift_[i];
     if (fires(dir, side, gn))  // a span is a proof, but round-off at its end is not
       return refine_with_rates(value_and_rate, t, next, g, gn, r, rtmp_[i]);
     if (!spans) return root;  // the march needs the spans all the way
+    if (mtmp_[i] >= root - next) return root;  // one crossing at most on [next, root]: root
     t = next;
     g = gn;
     r = rtmp_[i];

@@ -50,13 +50,16 @@ class GuardWatch {
   GuardHit watch(double b, const StateOfTime& state_at);
 
  private:
-  // Values and rates at t; spans too where the system has them (spans_valid_ says).
-  void evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span);
+  // Values and rates at t; spans and monotone stretches too where the system has them
+  // (spans_b_ says).
+  void evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span,
+                double* monotone);
   GuardHit piece(double b, const StateOfTime& state_at);
   /// Guard i's earliest crossing on [a_, root], root a crossing refined on a bracket that starts
-  /// at a_: where spans exist, a march from a_ by them (each a proven stretch of one sign) up to
-  /// root, so a dip to the other side and back before root (two extrema within one sample, e.g.
-  /// a landing that touches, separates and lands again) is found instead of stepped over.
+  /// at a_: where spans exist, a march from a_ by them (each a proven stretch of one sign) until
+  /// a point whose monotone stretch reaches root (or root itself), so a dip to the other side
+  /// and back before root (two extrema within one sample, e.g. a landing that touches,
+  /// separates and lands again) is found instead of stepped over.
   template <class GuardAndRate>
   double earliest_crossing(int i, double root, const GuardAndRate& guard_and_rate_at,
                            const StateOfTime& state_at);
@@ -72,11 +75,12 @@ class GuardWatch {
   bool rates_ = false;
   double h_ = 0;  // sample spacing
   double a_ = 0;  // end of the interval watched so far
-  // Per guard: shift, values, rates and sign-keeping spans at a and b, scratch values, rates
-  // and spans (10 n doubles).
+  // Per guard: shift, values, rates, sign-keeping spans and monotone stretches at a and b,
+  // scratch values, rates, spans and monotone stretches (13 n doubles).
   std::vector<double> buf_;
   double *shift_ = nullptr, *ga_ = nullptr, *gb_ = nullptr, *ra_ = nullptr, *rb_ = nullptr,
-         *sa_ = nullptr, *sb_ = nullptr, *gtmp_ = nullptr, *rtmp_ = nullptr, *stmp_ = nullptr;
+         *sa_ = nullptr, *sb_ = nullptr, *ma_ = nullptr, *mb_ = nullptr, *gtmp_ = nullptr,
+         *rtmp_ = nullptr, *stmp_ = nullptr, *mtmp_ = nullptr;
   bool spans_a_ = false, spans_b_ = false;  // whether sa_ / sb_ hold spans
   std::vector<char> armed_, from_zero_;
   // The state at the probed time, one buffer per dimension (segments alternate between modes,

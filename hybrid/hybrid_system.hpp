@@ -101,11 +101,14 @@ class HybridSystem {
   /// (0: no claim; a value at 0 has none). The event layer then samples no sooner than it must
   /// and skips the dip test where the span covers the interval. On an ODE backend's dense output
   /// the span is the exact flow's through the numerical state (the drum claims spans only where
-  /// that state is exact: rest, and flight, uniform motion for every method). Returns false
-  /// where the mode has no spans (default: values and rates only).
+  /// that state is exact: rest, and flight, uniform motion for every method). With the spans, a
+  /// monotone[i] >= 0 such that on [t, t + monotone[i]) guard i (raised by level[i]) is a positive
+  /// multiple of a monotone function (0: no claim), so it crosses zero at most once there: a root
+  /// found within it needs no search for an earlier one. Returns false where the mode has no
+  /// spans (default: values and rates only).
   virtual bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
                                         const double* /*level*/, double* g, double* dg,
-                                        double* /*span*/) const {
+                                        double* /*span*/, double* /*monotone*/) const {
     guard_values_and_rates(mode, t, x, p, g, dg);
     return false;
   }

@@ -1,6 +1,7 @@
 #include "hybrid/models/drum_tablet.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -182,18 +183,26 @@ double sign_kept_for(double value, double rate, double curvature_bound) {
   return s * (1 - 1e-9);
 }
 
+// How long a rate r keeps its sign for |guard''| <= M (r + M s or r - M s reaches 0), shortened
+// as above.
+double monotone_for(double rate, double curvature_bound) {
+  if (!(curvature_bound > 0)) return std::numeric_limits<double>::infinity();
+  return std::fabs(rate) / curvature_bound * (1 - 1e-9);
+}
+
 }  // namespace
 
 bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
                                           const double* level, double* g, double* dg,
-                                          double* span) const {
+                                          double* span, double* monotone) const {
   if (mode == kSlide) {
     guards_at(mode, t, x, p, g, dg);
     return false;
   }
   if (mode == kFlight) {
-    g[0] = flight_guard(x, p, dg, span);
-    if (level[0] != 0) span[0] = 0.0;  // the span is the gap's; a shifted guard is not its sign
+    g[0] = flight_guard(x, p, dg, span, monotone);
+    // The span and the monotone stretch are the gap's; a shifted guard is not its multiple.
+    if (level[0] != 0) span[0] = monotone[0] = 0.0;
     return true;
   }
   guards_at(mode, t, x, p, g, dg);
@@ -206,11 +215,14 @@ bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, c
   const double cos_psi = std::fabs(wall.cos), one_sin = 1 + wall.sin;
   const double MN = G * (Fr * cos_psi + 2 * eps * Fr * one_sin + eps);
   span[0] = sign_kept_for(g[0] + level[0], dg[0], MN);
+  monotone[0] = monotone_for(dg[0], MN);
   if (!infinite_friction()) {
     const double MF = G * (Fr * one_sin + 2 * eps * Fr * cos_psi + eps);
     const double M = params_.mu * MN + MF;
     span[1] = sign_kept_for(g[1] + level[1], dg[1], M);
     span[2] = sign_kept_for(g[2] + level[2], dg[2], M);
+    monotone[1] = monotone_for(dg[1], M);
+    monotone[2] = monotone_for(dg[2], M);
   }
   return true;
 }
@@ -256,11 +268,13 @@ void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, do
                  : c.dir * accel;
 }
 
-double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, double* span) const {
+double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, double* span,
+                                double* monotone) const {
   const double tau = x[kClock];
   if (tau <= kBlankingPeriods * kin_.period()) {
     if (rate) *rate = 0.0;
     if (span) *span = 0.0;
+    if (monotone) *monotone = 0.0;
     return 1.0;  // the flight has just left the wall: inside by construction
   }
   const double w = kin_.omega();
@@ -272,27 +286,30 @@ double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, dou
     const Vec2 vrel = flight_velocity(x) - f.centre_velocity;
     const double gap_rate = -dot(f.r, vrel) / f.r_len;
     if (rate) *rate = (gap_rate - 3 * f.gap * inv_tau) * scale;
-    if (span) *span = gap_sign_span(f, vrel, gap_rate);
+    if (span) *span = gap_sign_span(f, vrel, gap_rate, monotone);
   }
   return f.gap * scale;
 }
 
-double DrumTablet::gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate) const {
+double DrumTablet::gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate,
+                                 double* monotone) const {
   // r = tablet - centre: |r''| <= A = g (1 + Fr) (free fall, and the centre's |C''| = R
   // sqrt(theta''^2 + theta'^4) <= Fr g), so over s ahead |r'| <= V(s) = |r'| + A s and |r| >=
   // L(s) = |r| - |r'| s - A s^2 / 2, and |gap''| = ||r|''| <= A + V^2 / L. Any look-ahead S
   // whose bound G(S) holds gives min(S, span under G(S)); G grows with S, so S is raised to the
   // span found, once.
   const double A = kin_.g() * (1 + kin_.Fr()), v = std::sqrt(dot(vrel, vrel));
-  double S = sample_step(kFlight), best = 0.0;
+  double S = sample_step(kFlight), best = 0.0, mono = 0.0;
   for (int k = 0; k < 2; ++k) {
     const double V = v + A * S, L = f.r_len - v * S - 0.5 * A * S * S;
     if (!(L > 0)) break;
-    const double s = sign_kept_for(f.gap, gap_rate, A + V * V / L);
+    const double M = A + V * V / L, s = sign_kept_for(f.gap, gap_rate, M);
     best = std::max(best, std::min(s, S));
+    mono = std::max(mono, std::min(monotone_for(gap_rate, M), S));  // the gap's rate's sign
     if (s <= S) break;
     S = s;
   }
+  if (monotone) *monotone = mono;
   return best;
 }
 

@@ -132,10 +132,11 @@ class DrumTablet final : public HybridSystem {
                               double* dg) const override;
   /// Spans for rest (bounds of |N''| and |F''| over every t: quadratic lower bounds from the
   /// value and rate) and flight (the same on the gap, with |gap''| <= |r''| + |r'|^2 / |r| along
-  /// the look-ahead). Slides have none.
+  /// the look-ahead), and where each keeps its rate's sign (the rate over the same bound).
+  /// Slides have none.
   bool guard_values_rates_spans(int mode, double t, const double* x, const Vec& p,
-                                const double* level, double* g, double* dg,
-                                double* span) const override;
+                                const double* level, double* g, double* dg, double* span,
+                                double* monotone) const override;
   Transition reset(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   Transition admit(int mode, double t, const Vec& x, const Vec& p) const override;
   double period() const override { return kin_.period(); }
@@ -182,10 +183,12 @@ class DrumTablet final : public HybridSystem {
   };
   FlightGeometry flight_geometry(const double* x, const Vec& p) const;
   /// How long the gap provably keeps its sign, from the geometry, r' and the gap's rate.
-  double gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate) const;
+  double gap_sign_span(const FlightGeometry& f, Vec2 vrel, double gap_rate,
+                       double* monotone) const;
   /// The impact guard gap / (R (omega tau)^3) and (if rate) its time rate; (if span) how long
   /// the gap provably keeps its sign (0 inside the blanking window).
-  double flight_guard(const double* x, const Vec& p, double* rate, double* span = nullptr) const;
+  double flight_guard(const double* x, const Vec& p, double* rate, double* span = nullptr,
+                      double* monotone = nullptr) const;
   /// Puts the tablet on the wall at psi with tangential relative speed w = dpsi/dt and decides
   /// what follows (rest, slide, or an immediate relaunch). `events` gets what happened.
   Transition contact(double t, double psi, double w, std::vector<EventTag> events) const;

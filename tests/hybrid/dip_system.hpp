@@ -44,13 +44,15 @@ class DipSystem final : public UnitClockSystem {
   }
   bool has_guard_rates(int) const override { return with_rates_; }
   bool guard_values_rates_spans(int mode, double t, const double* x, const hybrid::Vec& p,
-                                const double* level, double* g, double* dg,
-                                double* span) const override {
+                                const double* level, double* g, double* dg, double* span,
+                                double* monotone) const override {
     guard_values_and_rates(mode, t, x, p, g, dg);
     if (!with_spans_) return false;
-    // v + r s - s^2 (|g''| = 2) stays positive for s below its positive root.
+    // v + r s - s^2 (|g''| = 2) stays positive for s below its positive root; r + 2 s keeps
+    // r's sign for s < |r| / 2 at least.
     const double v = g[0] + level[0], r = dg[0];
     span[0] = v > 0 ? (r + std::sqrt(r * r + 4 * v)) / 2 * (1 - 1e-9) : 0.0;
+    monotone[0] = std::fabs(r) / 2 * (1 - 1e-9);
     return true;
   }
   double sample_step(int) const override { return sample_step_; }
@@ -80,12 +82,14 @@ class TripleCrossingSystem final : public UnitClockSystem {
   }
   bool has_guard_rates(int) const override { return true; }
   bool guard_values_rates_spans(int mode, double t, const double* x, const hybrid::Vec& p,
-                                const double* level, double* g, double* dg,
-                                double* span) const override {
+                                const double* level, double* g, double* dg, double* span,
+                                double* monotone) const override {
     guard_values_and_rates(mode, t, x, p, g, dg);
-    // v + r s - s^2 / 2 stays positive for s below its positive root.
+    // v + r s - s^2 / 2 stays positive for s below its positive root; the rate keeps its sign
+    // for s < |r|.
     const double v = g[0] + level[0], r = dg[0];
     span[0] = v > 0 ? (r + std::sqrt(r * r + 2 * v)) * (1 - 1e-9) : 0.0;
+    monotone[0] = std::fabs(r) * (1 - 1e-9);
     return true;
   }
   double sample_step(int) const override { return kSampleStep; }

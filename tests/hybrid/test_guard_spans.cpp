@@ -25,23 +25,54 @@ namespace {
 constexpr int kDense = 400;  // guard samples inside each claimed span
 
 // Largest span claimed over the states; fails the test case at the first guard that changes
-// sign inside its span. `state` gives (t, x) on the segment at fraction u in [0, 1).
+// sign inside its span, or that is not monotone inside its monotone stretch (for a flight the
+// gap, of which the guard is a positive multiple).
 struct SpanCheck {
-  double longest = 0;  // longest span claimed (s)
-  long claims = 0;     // spans > 0 checked
+  double longest = 0;       // longest span claimed (s)
+  long claims = 0;          // spans > 0 checked
+  long monotone_claims = 0;  // monotone stretches > 0 checked
 };
 
 SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0, const Vec& x0,
                       double duration, int points) {
   SpanCheck out;
   const int n = static_cast<int>(model.guards(mode, p).size());
-  std::vector<double> level(n, 0.0), g(n), dg(n), span(n), gs(n);
+  std::vector<double> level(n, 0.0), g(n), dg(n), span(n), monotone(n), gs(n);
   Vec x = x0, xs;
   for (int k = 0; k < points; ++k) {
     const double t = t0 + duration * k / points;
     if (mode == kFlight) model.exact_flow(mode, t0, x0, p, t, x);
     model.guard_values_rates_spans(mode, t, x.data(), p, level.data(), g.data(), dg.data(),
-                                   span.data());
+                                   span.data(), monotone.data());
+    // The guard i (a flight's gap) at time s, from the exact flow (an independent evaluation).
+    auto value_at = [&](int i, double s) {
+      if (mode == kFlight) model.exact_flow(mode, t0, x0, p, s, xs);
+      model.guard_values(mode, s, xs.data(), p, gs.data());
+      return mode == kFlight ? model.flight_gap(xs.data(), p) : gs[i];
+    };
+    for (int i = 0; i < n; ++i) {
+      if (!(monotone[i] > 0)) continue;
+      ++out.monotone_claims;
+      // An unbounded claim (a constant rate) is checked over two periods.
+      const double m = std::min(monotone[i], 2 * model.period());
+      double before = value_at(i, t), direction = 0;
+      for (int j = 1; j <= kDense; ++j) {
+        const double now = value_at(i, t + m * j / (kDense + 1.0)), step = now - before;
+        // Round-off of the guard's formula (~1e-15 of its size) can flip a flat step's sign.
+        if (std::fabs(step) > 1e-12 * std::max(std::fabs(now), std::fabs(before))) {
+          if (direction != 0 && std::signbit(step) != std::signbit(direction)) {
+            CAPTURE(mode);
+            CAPTURE(i);
+            CAPTURE(t);
+            CAPTURE(monotone[i]);
+            FAIL_CHECK("guard turned inside its claimed monotone stretch");
+            return out;
+          }
+          direction = step;
+        }
+        before = now;
+      }
+    }
     for (int i = 0; i < n; ++i) {
       if (!(span[i] > 0)) continue;
       ++out.claims;
@@ -108,11 +139,12 @@ TEST_SUITE("hybrid.guard_spans") {
     CHECK_NEAR(hit.t, 2 * std::numbers::pi / 3, 0.0, 1e-14);
   }
 
-  TEST_CASE("rest spans: N and mu N -+ F keep their sign over every claimed span (random wall "
-            "points and phases, a/R 0.01-0.05, Fr 1-8, mu inf and 0.2-0.9)") {
+  TEST_CASE("rest spans: N and mu N -+ F keep their sign over every claimed span and are "
+            "monotone over every claimed monotone stretch (random wall points and phases, a/R "
+            "0.01-0.05, Fr 1-8, mu inf and 0.2-0.9)") {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    long claims = 0;
+    long claims = 0, monotone_claims = 0;
     for (int trial = 0; trial < 60; ++trial) {
       const double aR = 0.01 + 0.04 * u(rng), Fr = 1 + 7 * u(rng);
       const double mu = trial % 3 == 0 ? INFINITY : 0.2 + 0.7 * u(rng);
@@ -121,15 +153,18 @@ TEST_SUITE("hybrid.guard_spans") {
       const SpanCheck c = check_spans(model, kRest, DrumTablet::rest_constants(psi),
                                       model.period() * u(rng), Vec(), model.period(), 16);
       claims += c.claims;
+      monotone_claims += c.monotone_claims;
     }
     CHECK(claims > 500);  // the check saw spans (a model claiming none would pass vacuously)
+    CHECK(monotone_claims > 500);
   }
 
-  TEST_CASE("flight spans: the gap keeps its sign over every claimed span (random launches: "
-            "lift-offs at zero speed and rebounds with tangential and normal speed)") {
+  TEST_CASE("flight spans: the gap keeps its sign over every claimed span and is monotone over "
+            "every claimed monotone stretch (random launches: lift-offs at zero speed and "
+            "rebounds with tangential and normal speed)") {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    long claims = 0;
+    long claims = 0, monotone_claims = 0;
     double longest_over_T = 0;
     for (int trial = 0; trial < 60; ++trial) {
       const double aR = 0.01 + 0.04 * u(rng), Fr = 1.5 + 6.5 * u(rng);
@@ -141,9 +176,11 @@ TEST_SUITE("hybrid.guard_spans") {
       const hybrid::Transition tr = model.leave_wall(t, psi, w, vn);
       const SpanCheck c = check_spans(model, kFlight, tr.p, t, tr.x, 2 * T, 40);
       claims += c.claims;
+      monotone_claims += c.monotone_claims;
       longest_over_T = std::max(longest_over_T, c.longest / T);
     }
     CHECK(claims > 500);
+    CHECK(monotone_claims > 500);
     CHECK(longest_over_T > 1.0 / 16);  // spans beyond the fixed sample step exist
   }
 }
