@@ -154,24 +154,23 @@ void GuardWatch::begin(const HybridSystem& sys, int mode, const Vec& p, double t
   spans_a_ = spans_b_ = false;
   if (n_ == 0) return;
   if (!rates_) std::fill(ra_, ra_ + n_, 0.0);
-  evaluate(t0, [](double, Vec&) {}, ga_, ra_, sa_, ma_);  // x_ is x0 already
-  spans_a_ = spans_b_;
+  spans_a_ = evaluate(t0, [](double, Vec&) {}, ga_, ra_, sa_, ma_);  // x_ is x0 already
   for (int i = 0; i < n_; ++i) {
     from_zero_[i] = ga_[i] == 0 && ra_[i] != 0;
     armed_[i] = ga_[i] != 0 || from_zero_[i];
   }
 }
 
-void GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r,
+bool GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, double* r,
                           double* span, double* monotone) {
   state_at(t, *x_);
-  spans_b_ = false;
+  bool spans = false;
   if (rates_)
-    spans_b_ = sys_->guard_values_rates_spans(mode_, t, x_->data(), *p_, shift_, g, r, span,
-                                              monotone);
+    spans = sys_->guard_values_rates_spans(mode_, t, x_->data(), *p_, shift_, g, r, span, monotone);
   else sys_->guard_values(mode_, t, x_->data(), *p_, g);
   for (int i = 0; i < n_; ++i) g[i] += shift_[i];
   ++stats_->guard_evals;
+  return spans;
 }
 
 double GuardWatch::next_sample() const {
@@ -196,7 +195,7 @@ GuardHit GuardWatch::piece(double b, const StateOfTime& state_at) {
     a_ = b;
     return {};
   }
-  evaluate(b, state_at, gb_, rb_, sb_, mb_);
+  spans_b_ = evaluate(b, state_at, gb_, rb_, sb_, mb_);
   auto guard_at = [&](int i, double t) {
     state_at(t, *x_);
     sys_->guard_values(mode_, t, x_->data(), *p_, gtmp_);
@@ -304,11 +303,8 @@ double GuardWatch::earliest_crossing(int i, double root, const GuardAndRate& gua
         if (std::signbit(rn) == std::signbit(gn) || next == root) break;  // turned back: no crossing
       }
     }
-    state_at(next, *x_);
-    const bool spans = sys_->guard_values_rates_spans(mode_, next, x_->data(), *p_, shift_,
-                                                      gtmp_, rtmp_, stmp_, mtmp_);
-    ++stats_->guard_evals;
-    const double gn = gtmp_[i] + shift_[i];
+    const bool spans = evaluate(next, state_at, gtmp_, rtmp_, stmp_, mtmp_);
+    const double gn = gtmp_[i];
     if (fires(dir, side, gn))  // a span is a proof, but round-off at its end is not
       return refine_with_rates(value_and_rate, t, next, g, gn, r, rtmp_[i]);
     if (!spans) return root;  // the march needs the spans all the way

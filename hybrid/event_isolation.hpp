@@ -10,9 +10,10 @@
 /// or, when the guard dips to the other side and back (a grazing lift-off), by the extremum
 /// found as a root of the guard's rate (where the system has guard_rates; skipped where a span
 /// covers the interval). Where the system has spans, a root found on a sample interval is
-/// certified to be the interval's first by marching from the interval's start by the spans
-/// (else the earlier crossing is taken; where a span claims nothing, Newton probes stand in for
-/// it); without spans (e.g. an ODE's slide) two extrema of one guard within one sample can still
+/// certified to be the interval's first: at once where the system proves the guard monotone
+/// from the interval's start to the root, else by marching from the start by the spans (and an
+/// earlier crossing found on the way is taken; where a span claims nothing, Newton probes stand
+/// in for it); without spans (e.g. an ODE's slide) two extrema of one guard within one sample can still
 /// hide a pair of roots. Roots are refined to a bracket of a few ulps, by Newton's method inside
 /// the bracket where rates are known (TOMS 748 otherwise and for the rate's roots); the
 /// reported time is the bracket end past the crossing. A guard shifts by 16
@@ -50,9 +51,9 @@ class GuardWatch {
   GuardHit watch(double b, const StateOfTime& state_at);
 
  private:
-  // Values and rates at t; spans and monotone stretches too where the system has them
-  // (spans_b_ says).
-  void evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span,
+  // Values (shifted) and rates at t; spans and monotone stretches too where the system has
+  // them, which the return value says.
+  bool evaluate(double t, const StateOfTime& state_at, double* g, double* r, double* span,
                 double* monotone);
   GuardHit piece(double b, const StateOfTime& state_at);
   /// Guard i's earliest crossing on [a_, root], root a crossing refined on a bracket that starts
