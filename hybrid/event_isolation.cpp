@@ -67,7 +67,7 @@ double hermite_root(double fa, double fb, double da, double db) {
     if (v == 0) return s;
     (std::signbit(v) == std::signbit(fa) ? lo : hi) = s;
     const double next = s - v / slope;
-    if (std::fabs(next - s) < 1e-12) return next;  // far below the interpolant's own error
+    if (std::fabs(next - s) < 1e-9) return next;  // far below the interpolant's own error
     s = next > lo && next < hi ? next : 0.5 * (lo + hi);
   }
   return s;
@@ -173,16 +173,25 @@ bool GuardWatch::evaluate(double t, const StateOfTime& state_at, double* g, doub
   return spans;
 }
 
-double GuardWatch::next_sample() const {
-  if (!spans_a_) return a_ + h_;
-  double span = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n_; ++i) span = armed_[i] && !from_zero_[i] ? std::min(span, sa_[i]) : 0.0;
-  return a_ + std::max(h_, span);
+double GuardWatch::next_sample(double b) const {
+  double span = spans_a_ ? std::numeric_limits<double>::infinity() : 0.0;
+  for (int i = 0; i < n_ && spans_a_; ++i)
+    span = armed_[i] && !from_zero_[i] ? std::min(span, sa_[i]) : 0.0;
+  if (span >= h_) return std::min(a_ + span, b);
+  if (b - a_ <= h_) return b;  // a backend's step shorter than a sample: its end costs least
+  // Within a sample step of a possible crossing: land a tenth past the earliest crossing that
+  // the guards heading for zero predict by linear extrapolation, so the bracket that follows is
+  // tight (Newton then needs fewer evaluations); never past h_, never short of the span.
+  double ahead = h_;
+  for (int i = 0; i < n_; ++i)
+    if (armed_[i] && !from_zero_[i] && ra_[i] != 0 && std::signbit(ra_[i]) != std::signbit(ga_[i]))
+      ahead = std::min(ahead, -1.1 * ga_[i] / ra_[i]);
+  return a_ + std::max(span, ahead);
 }
 
 GuardHit GuardWatch::watch(double b, const StateOfTime& state_at) {
   while (a_ < b) {
-    const GuardHit hit = piece(std::min(next_sample(), b), state_at);
+    const GuardHit hit = piece(next_sample(b), state_at);
     if (hit.guard >= 0) return hit;
   }
   return {};

@@ -64,8 +64,10 @@ class GuardWatch {
   template <class GuardAndRate>
   double earliest_crossing(int i, double root, const GuardAndRate& guard_and_rate_at,
                            const StateOfTime& state_at);
-  /// The next sample after a_: the sample step, or longer where every guard's span covers it.
-  double next_sample() const;
+  /// The next sample after a_, at most b: the sample step, or longer where every guard's span
+  /// covers it, or shorter where a guard's linear extrapolation crosses zero sooner (just past
+  /// it) and b is more than a sample step away.
+  double next_sample(double b) const;
 
   const HybridSystem* sys_ = nullptr;
   int mode_ = 0;

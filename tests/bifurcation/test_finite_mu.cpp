@@ -194,8 +194,10 @@ TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing 
 }
 
 // Proves: at mu 0.4 (a/R 0.03) the period-1 branch followed down from Fr 1.0171 ends at a solved
-// grazing: the slide that its landing starts has its lift-off guard at 0 with zero rate (the
-// landing on N_slide = 0, approached as the lift-off's tangency), and the directly simulated map
+// tangency: the landing on N_slide = 0, where the slide that the landing starts has its lift-off
+// guard at 0 with zero rate (one point, two quantities: the locator names it by the one whose
+// extrapolated zero comes first, which the event times' last bits decide), and the directly
+// simulated map
 // at the located orbit, bisected in Fr at that fixed state, changes there: the return lasts 1.985
 // cycles instead of 1 (since the event layer certifies each root as its sample's first; it took
 // a later crossing before and read IR, 0.011 cycles, beyond the same Fr 1.0170464558).
@@ -208,7 +210,9 @@ TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a 
       find_periodic_orbit(map, (Vec(2) << 1.5014791799, 1.19560236172).finished(), 1.01710101572, 1);
   REQUIRE(start.converged);
   const SpecialPoint end = testing::solved_branch_end(
-      map, start, 1.0169, 1.0172, -1, PointType::Grazing, "'liftoff' becomes tangent");
+      map, start, 1.0169, 1.0172, -1,
+      {{PointType::Grazing, "'liftoff' becomes tangent"},
+       {PointType::BorderCollision, "landing where N_slide = 0"}});
   std::string sides;
   const double change =
       testing::fixed_state_switch(map, end.x, 1, end.lambda_hi, end.lambda_lo - 1e-7, &sides);

@@ -191,12 +191,18 @@ inline const SpecialPoint* branch_end(const Branch& b) {
   return nullptr;
 }
 
+/// What a located end may be: its type and a phrase its event contains.
+struct EndKind {
+  PointType type;
+  std::string event;
+};
+
 /// The branch continued from `start` over [lo, hi] (initial direction `direction`) and the
-/// special point that ends it, checked to be a solved tangency: converged, of `type`, its event
-/// naming `event`, its bracket below 1e-9.
+/// special point that ends it, checked to be a solved tangency: converged, of one of `kinds`
+/// (more than one where two quantities vanish at the same point), its bracket below 1e-9.
 inline SpecialPoint solved_branch_end(const PoincareMap& map, const PeriodicOrbit& start,
-                                      double lo, double hi, int direction, PointType type,
-                                      const std::string& event) {
+                                      double lo, double hi, int direction,
+                                      const std::vector<EndKind>& kinds) {
   ContinuationOptions o;
   o.lambda_min = lo;
   o.lambda_max = hi;
@@ -205,10 +211,18 @@ inline SpecialPoint solved_branch_end(const PoincareMap& map, const PeriodicOrbi
   const SpecialPoint* end = branch_end(branch);
   REQUIRE(end != nullptr);
   CHECK(end->converged);
-  CHECK(end->type == type);
-  CHECK(end->event.find(event) != std::string::npos);
+  CAPTURE(end->event);
+  CHECK(std::any_of(kinds.begin(), kinds.end(), [&](const EndKind& k) {
+    return end->type == k.type && end->event.find(k.event) != std::string::npos;
+  }));
   CHECK(end->lambda_hi - end->lambda_lo <= 1e-9);
   return *end;
+}
+
+inline SpecialPoint solved_branch_end(const PoincareMap& map, const PeriodicOrbit& start,
+                                      double lo, double hi, int direction, PointType type,
+                                      const std::string& event) {
+  return solved_branch_end(map, start, lo, hi, direction, {{type, event}});
 }
 
 }  // namespace vibrocoat::bifurcation::testing
