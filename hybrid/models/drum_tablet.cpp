@@ -61,7 +61,8 @@ const char* drum_event_name(DrumEvent e) {
 }
 
 DrumTablet::DrumTablet(const DrumTabletParams& params)
-    : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g) {
+    : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g),
+      inv_R_omega3_(1 / (kin_.R() * kin_.omega() * kin_.omega() * kin_.omega())) {
   // Size of the terms of N and F (for the touching test of rest guards).
   const double force_scale = params.g * (1 + 2 * params.Fr);
   const double slip_scale = (infinite_friction() ? 0.0 : params.mu + 1) * force_scale;
@@ -277,11 +278,9 @@ double DrumTablet::flight_guard(const double* x, const Vec& p, double* rate, dou
     if (monotone) *monotone = 0.0;
     return 1.0;  // the flight has just left the wall: inside by construction
   }
-  const double w = kin_.omega();
   const FlightGeometry f = flight_geometry(x, p);
   // One division: 1 / tau, and the guard's scale 1 / (R (omega tau)^3) from it.
-  const double inv_tau = 1 / tau, wt_inv = inv_tau / w;
-  const double scale = wt_inv * wt_inv * wt_inv / kin_.R();
+  const double inv_tau = 1 / tau, scale = inv_tau * inv_tau * inv_tau * inv_R_omega3_;
   if (rate || span) {
     const Vec2 vrel = flight_velocity(x) - f.centre_velocity;
     const double gap_rate = -dot(f.r, vrel) / f.r_len;

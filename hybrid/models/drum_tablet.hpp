@@ -202,6 +202,7 @@ class DrumTablet final : public HybridSystem {
 
   DrumTabletParams params_;
   DrumKinematics kin_;
+  double inv_R_omega3_;  // 1 / (R omega^3): the flight guard's scale is this over tau^3
   std::vector<GuardSpec> rest_guards_, slide_guards_, free_slide_guards_, flight_guards_;
 };
 
