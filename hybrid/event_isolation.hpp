@@ -13,7 +13,7 @@
 /// certified to be the interval's first: at once where the system proves the guard monotone
 /// from the interval's start to the root, else by marching from the start by the spans (and an
 /// earlier crossing found on the way is taken; where a span claims nothing, Newton probes stand
-/// in for it); without spans (e.g. an ODE's slide) two extrema of one guard within one sample can still
+/// in for it); without spans two extrema of one guard within one sample can still
 /// hide a pair of roots. Roots are refined to a bracket of a few ulps, by Newton's method inside
 /// the bracket where rates are known (TOMS 748 otherwise and for the rate's roots); the
 /// reported time is the bracket end past the crossing. A guard shifts by 16

@@ -100,8 +100,9 @@ class HybridSystem {
   /// level[i] (the event layer's touching shift) keeps on [t, t + span[i]) the sign it has at t
   /// (0: no claim; a value at 0 has none). The event layer then samples no sooner than it must
   /// and skips the dip test where the span covers the interval. On an ODE backend's dense output
-  /// the span is the exact flow's through the numerical state (the drum claims spans only where
-  /// that state is exact: rest, and flight, uniform motion for every method). With the spans, a
+  /// the span is the exact flow's through the numerical state (the drum's rest and flight states
+  /// are exact for every method; on a slide a claim that the dense output contradicts within
+  /// the integration error is caught at the span's end, as round-off is). With the spans, a
   /// monotone[i] >= 0 such that on [t, t + monotone[i]) guard i (raised by level[i]) is a positive
   /// multiple of a monotone function (0: no claim), so it crosses zero at most once there: a root
   /// found within it needs no search for an earlier one. Returns false where the mode has no

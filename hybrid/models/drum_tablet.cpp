@@ -62,7 +62,8 @@ const char* drum_event_name(DrumEvent e) {
 
 DrumTablet::DrumTablet(const DrumTabletParams& params)
     : params_(params), kin_(params.R, params.a_over_R, params.Fr, params.g),
-      inv_R_omega3_(1 / (kin_.R() * kin_.omega() * kin_.omega() * kin_.omega())) {
+      inv_R_omega3_(1 / (kin_.R() * kin_.omega() * kin_.omega() * kin_.omega())),
+      wall_bounds_(WallForceBounds::of(kin_)) {
   // Size of the terms of N and F (for the touching test of rest guards).
   const double force_scale = params.g * (1 + 2 * params.Fr);
   const double slip_scale = (infinite_friction() ? 0.0 : params.mu + 1) * force_scale;
@@ -198,7 +199,8 @@ bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, c
                                           double* span, double* monotone) const {
   if (mode == kSlide) {
     guards_at(mode, t, x, p, g, dg);
-    return false;
+    slide_spans(x, p, level, g, dg, span, monotone);
+    return true;
   }
   if (mode == kFlight) {
     g[0] = flight_guard(x, p, dg, span, monotone);
@@ -226,6 +228,58 @@ bool DrumTablet::guard_values_rates_spans(int mode, double t, const double* x, c
     monotone[2] = monotone_for(dg[2], M);
   }
   return true;
+}
+
+DrumTablet::WallForceBounds DrumTablet::WallForceBounds::of(const DrumKinematics& kin) {
+  // theta = eps sin(omega t): |theta^(k)| <= eps omega^k; |sin|, |cos| <= 1, 1 + sin psi <= 2.
+  const double R = kin.R(), g = kin.g(), e = kin.eps(), w = kin.omega();
+  const double T1 = e * w, T2 = T1 * w, T3 = T2 * w, T4 = T3 * w;
+  WallForceBounds b;
+  b.N = R * T2 + 2 * R * T1 * T1 + g;
+  b.F = 2 * R * T2 + R * T1 * T1 + g;
+  b.Nt = R * T3 + 4 * R * T1 * T2 + g * T1;
+  b.Ft = 2 * R * T3 + 2 * R * T1 * T2 + g * T1;
+  b.psi = R * T2 + R * T1 * T1 + g;
+  b.t_psi = R * T3 + 2 * R * T1 * T2 + g * T1;
+  b.Ntt = R * T4 + 4 * R * (T2 * T2 + T1 * T3) + g * (T2 + T1 * T1);
+  b.Ftt = 2 * R * T4 + 2 * R * (T2 * T2 + T1 * T3) + g * (T2 + T1 * T1);
+  b.theta1 = T1;
+  b.theta2 = T2;
+  b.theta3 = T3;
+  return b;
+}
+
+void DrumTablet::slide_spans(const double* x, const Vec& p, const double* level, const double* g,
+                             const double* dg, double* span, double* monotone) const {
+  const WallForceBounds& B = wall_bounds_;
+  const double R = kin_.R(), T1 = B.theta1, T2 = B.theta2, T3 = B.theta3;
+  const SlideConstants c = SlideConstants::of(p);
+  const double mu = c.free ? 0.0 : params_.mu;
+  for (int i = 0; i < 2; ++i) span[i] = monotone[i] = 0.0;
+  if (!std::isfinite(mu)) return;  // no bound on the friction: no claim
+  // |R w'| = |mu N_slide + F_rest| (friction -mu s N_slide) with N_slide = N_rest + 2 R theta' w +
+  // R w^2, for |w| <= W.
+  auto wall_push = [&](double W) { return mu * (B.N + 2 * R * T1 * W + R * W * W) + B.F; };
+  // Over one sample step S ahead (a slide's ODE steps are shorter: claims beyond S would not
+  // lengthen its samples), |w| <= W with W = |w0| + S |w'|max(W), solved by iteration and kept
+  // only if it closes with a quarter to spare.
+  const double S = sample_step(kSlide), w0 = std::fabs(x[1]), inv_R = 1 / R;
+  double W = w0;
+  for (int it = 0; it < 4; ++it) W = w0 + S * wall_push(W) * inv_R;
+  W = 1.25 * W + 1e-300;
+  const double W1 = wall_push(W) * inv_R;  // |w'|
+  if (!(w0 + S * W1 <= W && W < std::numeric_limits<double>::infinity())) return;
+  const double N1 = B.Nt + B.psi * W + 2 * R * (T2 * W + T1 * W1) + 2 * R * W * W1;  // |N_slide'|
+  const double W2 = (mu * N1 + B.Ft + B.psi * W) * inv_R;                          // |w''|
+  // |N_slide''| along the slide (chain rule through psi' = w and w'), and the second guard's:
+  // s w (|w''|), or on the frictionless slide s F_rest (|F_rest''|).
+  const double M[2] = {B.Ntt + 2 * B.t_psi * W + B.psi * W * W + B.psi * W1 + 2 * R * T3 * W +
+                           4 * R * T2 * W1 + 2 * R * T1 * W2 + 2 * R * W1 * W1 + 2 * R * W * W2,
+                       c.free ? B.Ftt + 2 * B.t_psi * W + B.psi * W * W + B.psi * W1 : W2};
+  for (int i = 0; i < 2; ++i) {
+    span[i] = std::min(sign_kept_for(g[i] + level[i], dg[i], M[i]), S);
+    monotone[i] = std::min(monotone_for(dg[i], M[i]), S);
+  }
 }
 
 void DrumTablet::guards_at(int mode, double t, const double* x, const Vec& p, double* g,

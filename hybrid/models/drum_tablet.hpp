@@ -169,6 +169,10 @@ class DrumTablet final : public HybridSystem {
  private:
   /// Guard values and (if dg) rates of a mode, sharing the trigonometry.
   void guards_at(int mode, double t, const double* x, const Vec& p, double* g, double* dg) const;
+  /// A slide's sign-keeping spans and monotone stretches of N_slide and of its second guard (the
+  /// exact slide's through the state x, from bounds of the wall's forces and their derivatives).
+  void slide_spans(const double* x, const Vec& p, const double* level, const double* g,
+                   const double* dg, double* span, double* monotone) const;
   /// d(psi')/dt on a slide.
   double slide_acceleration(const DrumMotion& m, const WallAngles& a, double w, const Vec& p) const;
   DrumGuard guard_id(int mode, int guard, const Vec& p) const {
@@ -203,6 +207,15 @@ class DrumTablet final : public HybridSystem {
   DrumTabletParams params_;
   DrumKinematics kin_;
   double inv_R_omega3_;  // 1 / (R omega^3): the flight guard's scale is this over tau^3
+  /// Bounds over every t and psi of |N_rest|, |F_rest|, their partial derivatives in t and psi
+  /// (d/dpsi and d2/dpsi2 alike for N and F, and d2/dt dpsi) and of theta's first three
+  /// derivatives: what the slide spans are made of.
+  struct WallForceBounds {
+    double N = 0, F = 0, Nt = 0, Ft = 0, psi = 0, t_psi = 0, Ntt = 0, Ftt = 0;
+    double theta1 = 0, theta2 = 0, theta3 = 0;
+    static WallForceBounds of(const DrumKinematics& kin);
+  };
+  WallForceBounds wall_bounds_;
   std::vector<GuardSpec> rest_guards_, slide_guards_, free_slide_guards_, flight_guards_;
 };
 

@@ -99,6 +99,69 @@ SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0
   return out;
 }
 
+// A slide's claims checked on the slide integrated by classical RK4 (the model's vector field,
+// 40 steps between guard samples: its error ~1e-14 of the state is far below the guard's
+// distance from zero wherever a span is claimed, since a span needs |guard| > 0 at its start).
+SpanCheck check_slide_spans(const DrumTablet& model, const Vec& p, double t0, const Vec& x0,
+                            double duration, int points) {
+  constexpr int kSub = 40;
+  SpanCheck out;
+  const int n = static_cast<int>(model.guards(hybrid::models::kSlide, p).size());
+  std::vector<double> level(n, 0.0), g(n), dg(n), span(n), monotone(n), gs(n);
+  auto rk4 = [&](double t, Vec& x, double h) {
+    double k[4][2], y[2];
+    const double c[4] = {0, 0.5, 0.5, 1};
+    for (int j = 0; j < 4; ++j) {
+      for (int d = 0; d < 2; ++d) y[d] = x[d] + (j ? c[j] * h * k[j - 1][d] : 0.0);
+      model.vector_field(hybrid::models::kSlide, t + c[j] * h, y, p, k[j]);
+    }
+    for (int d = 0; d < 2; ++d) x[d] += h / 6 * (k[0][d] + 2 * k[1][d] + 2 * k[2][d] + k[3][d]);
+  };
+  Vec x = x0;
+  double t = t0;
+  for (int k = 0; k < points; ++k) {
+    const double next = t0 + duration * k / points, h = (next - t) / kSub;
+    for (int m = 0; m < kSub && h > 0; ++m) rk4(t + m * h, x, h);
+    t = next;
+    model.guard_values_rates_spans(hybrid::models::kSlide, t, x.data(), p, level.data(), g.data(),
+                                   dg.data(), span.data(), monotone.data());
+    for (int i = 0; i < n; ++i) {
+      const double reach = std::max(span[i], monotone[i]);
+      if (!(reach > 0)) continue;
+      out.claims += span[i] > 0;
+      out.monotone_claims += monotone[i] > 0;
+      out.longest = std::max(out.longest, span[i]);
+      Vec xs = x;
+      double ts = t, before = g[i], direction = 0;
+      for (int j = 1; j <= kDense; ++j) {
+        const double target = t + reach * j / (kDense + 1.0);
+        const double h = (target - ts) / kSub;
+        for (int m = 0; m < kSub; ++m, ts += h) rk4(ts, xs, h);
+        ts = target;
+        model.guard_values(hybrid::models::kSlide, ts, xs.data(), p, gs.data());
+        const double now = gs[i], step = now - before;
+        CAPTURE(i);
+        CAPTURE(t);
+        CAPTURE(ts - t);
+        if (ts - t < span[i] && (std::signbit(now) != std::signbit(g[i]) || now == 0)) {
+          FAIL_CHECK("slide guard changed sign inside its claimed span");
+          return out;
+        }
+        // Round-off of the guard's formula (~1e-15 of its size) can flip a flat step's sign.
+        if (ts - t < monotone[i] && std::fabs(step) > 1e-12 * std::max(std::fabs(now), std::fabs(before))) {
+          if (direction != 0 && std::signbit(step) != std::signbit(direction)) {
+            FAIL_CHECK("slide guard turned inside its claimed monotone stretch");
+            return out;
+          }
+          direction = step;
+        }
+        before = now;
+      }
+    }
+  }
+  return out;
+}
+
 // The dip sampled every 0.1 on its exact flow x = t; with spans on, the exact bound |g''| = 2 lets
 // the watch skip ahead toward the dip.
 hybrid::SegmentResult first_dip(const DipSystem& sys, hybrid::BackendStats& stats) {
@@ -157,6 +220,28 @@ TEST_SUITE("hybrid.guard_spans") {
     }
     CHECK(claims > 500);  // the check saw spans (a model claiming none would pass vacuously)
     CHECK(monotone_claims > 500);
+  }
+
+  TEST_CASE("slide spans: N_slide and s w (s F_rest on the frictionless slide) keep their sign "
+            "over every claimed span and are monotone over every claimed monotone stretch "
+            "(random slides, a/R 0.01-0.05, Fr 1-8, mu 0.2-0.9 and the mu = inf free slide)") {
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long claims = 0, monotone_claims = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const double aR = 0.01 + 0.04 * u(rng), Fr = 1 + 7 * u(rng);
+      const bool free = trial % 4 == 0;
+      const DrumTablet model(drum(aR, Fr, free ? INFINITY : 0.2 + 0.7 * u(rng)));
+      const double scale = std::sqrt(model.params().g / model.params().R);  // 1/s
+      const double psi = -0.8 + 1.6 * u(rng), w = (u(rng) - 0.5) * 2 * scale;
+      const Vec p = hybrid::models::SlideConstants{w >= 0 ? 1.0 : -1.0, free}.vec();
+      const SpanCheck c = check_slide_spans(model, p, model.period() * u(rng),
+                                            (Vec(2) << psi, w).finished(), model.period(), 8);
+      claims += c.claims;
+      monotone_claims += c.monotone_claims;
+    }
+    CHECK(claims > 200);  // the check saw spans (a model claiming none would pass vacuously)
+    CHECK(monotone_claims > 100);
   }
 
   TEST_CASE("flight spans: the gap keeps its sign over every claimed span and is monotone over "
