@@ -318,8 +318,12 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
     o.add("event", sp.event);
     o.add("orbit_residual", sp.orbit_residual);
     o.add("boundary_residual", sp.boundary_residual);
-    o.add("location", "the boundary quantity driven to 0 along the branch (orbit by Newton "
-                      "shooting at each trial parameter, secant safeguarded by the bracket)");
+    o.add("location", sp.period_after > 0
+                          ? "from the near-miss side: the near-miss orbit's gap minimum driven "
+                            "to 0 along its branch (orbit by Newton shooting at each trial "
+                            "parameter, secant safeguarded by the bracket)"
+                          : "the boundary quantity driven to 0 along the branch (orbit by Newton "
+                            "shooting at each trial parameter, secant safeguarded by the bracket)");
   }
   JsonObject side;
   side.add("param_below", sim.lambda_below);
@@ -331,6 +335,14 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
                                  "recorded, period tolerance {:g}",
                                  p.integer("confirm_transient"), p.integer("record"),
                                  std::max(p.real("period_tol"), 1e-6)));
+  if (sp.period_after > 0) {
+    o.add("period_after", sp.period_after);
+    side.add("near_miss_bisected", sim.direct_lambda);
+    side.add("signature_below", sim.direct_below);
+    side.add("signature_above", sim.direct_above);
+    side.add("near_miss_method", "the map at the located orbit point, at fixed state, bisected "
+                                 "in the parameter between the near miss's signature and another");
+  }
   o.add_raw("simulated", side.str(0));
   o.add("model", s.model);
   o.add("mu_inf_impact", p.text("mu_inf_impact"));

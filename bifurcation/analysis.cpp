@@ -137,6 +137,9 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
     }
     if (sampled > 0 && 2 * known > sampled) continue;
     for (const auto& sp : b.special) {
+      // A grazing located from its near-miss side: the branch goes on as the near-miss orbit.
+      if (sp.continues.converged)
+        queue.push_front({sp.continues, sp.continues.lambda > sp.lambda ? +1 : -1});
       if (sp.type != PointType::PeriodDoubling || 2 * sp.period > o.max_switch_period) continue;
       PeriodicOrbit two = switch_at_period_doubling(*map, sp, o.switch_offset * range);
       if (two.converged) queue.push_front({two, two.lambda > sp.lambda ? +1 : -1});
@@ -173,6 +176,42 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
   return res;
 }
 
+namespace {
+
+/// A grazing located from its near-miss side, checked on the map alone: period_after returns
+/// from the located orbit point at fixed state, bisected in lambda between the signature of the
+/// near miss and any other (the flight from there touches the wall where that changes).
+void bisect_near_miss(const PoincareMap& map, const SpecialPoint& sp, SimulatedSides& s) {
+  if (sp.x.size() != map.dimension()) return;
+  auto near_miss = [&](double lambda) {
+    Vec x = sp.x;
+    std::string sig;
+    for (int i = 0; i < sp.period_after; ++i) {
+      const MapStep st = map.step(x, lambda, {});
+      sig += (i ? "|" : "") + st.signature;
+      x = st.x;
+    }
+    return sig;
+  };
+  const double d = 1e-6 * std::max(1.0, std::abs(sp.lambda));
+  double lo = sp.lambda_lo - d, hi = sp.lambda_hi + d;
+  try {
+    s.direct_below = near_miss(lo);
+    s.direct_above = near_miss(hi);
+    const bool lo_near = s.direct_below == sp.signature_after;
+    if (lo_near == (s.direct_above == sp.signature_after)) return;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(sp.lambda)); ++i) {
+      const double mid = 0.5 * (lo + hi);
+      ((near_miss(mid) == sp.signature_after) == lo_near ? lo : hi) = mid;
+    }
+  } catch (const MapError&) {
+    return;
+  }
+  s.direct_lambda = 0.5 * (lo + hi);
+}
+
+}  // namespace
+
 SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& sp,
                                    const AnalysisOptions& o) {
   SimulatedSides s;
@@ -201,6 +240,7 @@ SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& s
   const int lo = std::min(s.period_below, s.period_above), hi = std::max(s.period_below, s.period_above);
   if (sp.type == PointType::PeriodDoubling) s.confirmed = lo > 0 && hi == 2 * lo;
   else s.confirmed = s.period_below == sp.period || s.period_above == sp.period;
+  if (sp.period_after > 0) bisect_near_miss(map, sp, s);
   return s;
 }
 

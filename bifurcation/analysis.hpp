@@ -5,6 +5,7 @@
 /// What `vibrocoat bifurcation` runs.
 #pragma once
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ struct SimulatedSides {
   /// subcritical); other types: the point's period k is seen on at least one side (an
   /// unstable orbit is not seen by simulation, so false does not refute the point).
   bool confirmed = false;
+  /// A grazing located from its near-miss side (SpecialPoint::period_after > 0): where the map
+  /// at the located orbit point, at fixed state, changes between the near miss's signature and
+  /// another (bisected to 1e-15 relative; NaN if the two ends do not differ so), and the
+  /// signatures of period_after returns 1e-6 (relative) outside the bracket on both sides.
+  double direct_lambda = std::numeric_limits<double>::quiet_NaN();
+  std::string direct_below, direct_above;
 };
 
 struct AnalysisResult {

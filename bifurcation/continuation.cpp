@@ -398,15 +398,19 @@ constexpr std::size_t kAnyQuantity = static_cast<std::size_t>(-1);
 
 std::optional<EndTrial> branch_orbit_at(const BranchSystem& sys, const BranchPoint& last,
                                         const std::vector<BoundaryQuantity>& last_boundaries,
-                                        const Vec& dx_dlambda, std::size_t q, double lambda) {
-  const Vec guess = last.x + (lambda - last.lambda) * dx_dlambda;
+                                        const Vec& dx_dlambda, std::size_t q, double lambda,
+                                        const EndTrial* from = nullptr) {
+  // Predicted from `from` (a trial of the branch nearer lambda) where given, else from last.
+  const Vec& base = from ? from->orbit.x : last.x;
+  const double base_lambda = from ? from->lambda : last.lambda;
+  const Vec guess = base + (lambda - base_lambda) * dx_dlambda;
   ShootingOptions so;
   so.max_iterations = 20;
   so.tol = sys.options().newton_tol;
   PeriodicOrbit orbit = find_periodic_orbit(sys.map(), guess, lambda, sys.period(), so);
   if (!orbit.converged || orbit.signature != last.signature) return std::nullopt;
   // The prediction's error is O(dlambda^2) on a smooth branch; another orbit lies O(1) away.
-  const double far = 1e-4 + 10 * std::abs(lambda - last.lambda) *
+  const double far = 1e-4 + 10 * std::abs(lambda - base_lambda) *
                                 (1 + dx_dlambda.lpNorm<Eigen::Infinity>());
   if (angle_difference(sys.map(), orbit.x, guess).lpNorm<Eigen::Infinity>() > far)
     return std::nullopt;
@@ -551,7 +555,26 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
   EndTrial other = *back;
   other.value = back->boundaries[q].value;
   bool secant_failed = false;
-  for (int i = 0; i < 100 && std::abs(bad - good.lambda) > tol; ++i) {
+  int rechecks = 0;
+  for (int i = 0; i < 100; ++i) {
+    if (std::abs(bad - good.lambda) <= tol) {
+      // `bad` was tried from a prediction far behind: where the quantity's zero lies beyond it,
+      // try it again from the orbit next to it (Newton from far may miss a narrow piece) and
+      // move the bracket on if the branch is there.
+      const double s_good = (good.value - other.value) / (good.lambda - other.lambda);
+      const double beyond = (good.lambda - good.value / s_good - bad) * dir;
+      if (!(beyond > tol) || ++rechecks > 10) break;
+      const Vec chord = angle_difference(sys.map(), good.orbit.x, other.orbit.x) /
+                        (good.lambda - other.lambda);
+      const auto t = branch_orbit_at(sys, last, lb, chord.allFinite() ? chord : dx_dlambda, q,
+                                     bad, &good);
+      if (!t) break;
+      other = good;
+      good = *t;
+      bad = good.lambda + dir * 2 * beyond;
+      secant_failed = false;
+      continue;
+    }
     const double slope = (good.value - other.value) / (good.lambda - other.lambda);
     double next = good.lambda - good.value / slope;
     // Progress by at least tol / 4; bisect after a secant step that left the branch.
@@ -561,7 +584,12 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
         std::isfinite(next) && (next - good.lambda) * dir > 0 && (bad - next) * dir > 0;
     const bool secant = inside && !secant_failed;
     if (!secant) next = 0.5 * (good.lambda + (inside ? next : bad));
-    const auto t = branch_orbit_at(sys, last, lb, dx_dlambda, q, next);
+    // Predicted from the nearest orbit found along the chord of the last two: near a grazing
+    // the orbit's smooth piece narrows with the quantity, below the tangent's error from last.
+    const Vec chord = angle_difference(sys.map(), good.orbit.x, other.orbit.x) /
+                      (good.lambda - other.lambda);
+    const auto t = branch_orbit_at(sys, last, lb, chord.allFinite() ? chord : dx_dlambda, q,
+                                   next, &good);
     if (t) {
       other = good;
       good = *t;
@@ -595,6 +623,156 @@ bool locate_branch_end(const BranchSystem& sys, const BranchPoint& last,
                         sp.event, sp.converged ? "tangency solved" : "tangency not resolved",
                         good.value, slope, sys.map().parameter_name(), good.residual);
   return true;
+}
+
+/// The orbit points and each return's boundary quantities of the period-k orbit through x0.
+struct Returns {
+  std::vector<Vec> points;                                // x_0 .. x_{k-1}
+  std::vector<std::vector<BoundaryQuantity>> boundaries;  // of return r: x_r -> x_{r+1}
+};
+
+std::optional<Returns> returns_of(const PoincareMap& map, const Vec& x0, double lambda, int k) {
+  Returns r;
+  Vec x = x0;
+  try {
+    for (int i = 0; i < k; ++i) {
+      r.points.push_back(x);
+      MapStep s = map.step(x, lambda, MapRequest{.boundaries = true});
+      r.boundaries.push_back(std::move(s.boundaries));
+      x = s.x;
+    }
+  } catch (const MapError&) {
+    return std::nullopt;
+  }
+  return r;
+}
+
+/// The least positive quantity of an event that appears at a touching extremum (+inf if none).
+double least_touch(const std::vector<BoundaryQuantity>& b) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const auto& q : b)
+    if (q.tangency == Tangency::ExtremumTouch && q.value > 0) least = std::min(least, q.value);
+  return least;
+}
+
+/// The end of a branch at `last` where an event becomes tangent, located from the near-miss
+/// side of the grazing (continuation.hpp). Fills sp and returns true where a near-miss orbit is
+/// found and its gap minimum is driven to 0; sp is left alone otherwise.
+bool locate_grazing_from_near_miss(const BranchSystem& sys, const BranchPoint& last,
+                                   const BranchPoint* before, SpecialPoint& sp) {
+  if (!before || before->lambda == last.lambda) return false;
+  const PoincareMap& map = sys.map();
+  const int k = sys.period();
+  const auto at = returns_of(map, last.x, last.lambda, k);
+  const auto back = returns_of(map, before->x, before->lambda, k);
+  if (!at || !back) return false;
+  const double dl = last.lambda - before->lambda, dir = dl > 0 ? 1.0 : -1.0;
+  const double scale = std::max(1.0, std::abs(last.lambda));
+  // The event rate's zero nearest ahead, linear in lambda (the quantity is its square).
+  int ret = -1;
+  std::string tangent_event;
+  double ahead = std::max(100 * std::abs(dl), 1e-5 * scale);  // farther cannot explain the end
+  for (int r = 0; r < k; ++r) {
+    const auto& qa = at->boundaries[r];
+    const auto& qb = back->boundaries[r];
+    if (qa.size() != qb.size()) continue;
+    for (std::size_t i = 0; i < qa.size(); ++i) {
+      if (qa[i].tangency != Tangency::EventTangent) continue;
+      const double s = std::sqrt(qa[i].value), s0 = std::sqrt(qb[i].value);
+      if (!std::isfinite(s) || !std::isfinite(s0) || !(s0 > s)) continue;
+      const double by = s * std::abs(dl) / (s0 - s);
+      if (by < ahead) {
+        ahead = by;
+        ret = r;
+        tangent_event = qa[i].event;
+      }
+    }
+  }
+  if (ret < 0) return false;
+  const double zero = last.lambda + dir * ahead;
+  // Near-miss candidates: the crossing ending return `ret` dropped (period k - 1, seeded by the
+  // point after it), or no crossing dropped (period k).
+  std::vector<std::pair<int, int>> candidates;  // (period, seed index)
+  if (k > 1) candidates.emplace_back(k - 1, (ret + 2) % k);
+  candidates.emplace_back(k, 0);
+  // No noise floor: right at the grazing a stalled Newton (its steps cross onto the impacting
+  // piece) is no orbit. Far from it first, where the near miss's smooth piece is widest.
+  ShootingOptions so = fixed_lambda_shooting(sys);
+  so.noise_tol = 0;
+  const ContinuationOptions& o = sys.options();
+  for (const auto& [p, j] : candidates) {
+    const Vec slope = angle_difference(map, at->points[j], back->points[j]) / dl;
+    for (double side : {+1.0, -1.0}) {
+      for (double rel : {1e-5, 1e-6, 1e-7, 1e-8}) {
+        const double d = rel * scale, lambda = zero + side * dir * d;
+        if (lambda < o.lambda_min || lambda > o.lambda_max) continue;
+        const Vec guess = at->points[j] + (lambda - last.lambda) * slope;
+        const PeriodicOrbit near = find_periodic_orbit(map, guess, lambda, p, so);
+        if (!near.converged || (p == k && near.signature == last.signature)) continue;
+        // At the grazing the two orbits coincide: the near miss lies close to the impacting one.
+        if (angle_difference(map, near.x, guess).lpNorm<Eigen::Infinity>() > 1e-3) continue;
+        std::vector<BoundaryQuantity> nb;
+        try {
+          nb = iterate_map(map, near.x, lambda, p, false, true).boundaries;
+        } catch (const MapError&) {
+          continue;
+        }
+        if (!(least_touch(nb) < 1e-3)) continue;
+        // A second near-miss point farther from the grazing (predicted along the near-miss
+        // branch's tangent), then that branch's end toward the grazing.
+        const BranchSystem ns(map, p, o);
+        const double lambda2 = lambda + 2 * (lambda - zero);
+        Vec u1(ns.n() + 1), u2(ns.n() + 1), away = Vec::Zero(ns.n() + 1);
+        u1 << near.x, lambda / o.param_scale;
+        away[ns.n()] = lambda2 > lambda ? 1.0 : -1.0;
+        BranchPoint b1, b2;
+        std::optional<Vec> toward;
+        try {
+          const auto t1 = ns.tangent(u1, away);
+          if (!t1 || std::abs((*t1)[ns.n()]) < 1e-6) continue;
+          const Vec dx = t1->head(ns.n()) / ((*t1)[ns.n()] * o.param_scale);
+          const PeriodicOrbit far =
+              find_periodic_orbit(map, Vec(near.x + (lambda2 - lambda) * dx), lambda2, p, so);
+          if (!far.converged || far.signature != near.signature) continue;
+          u2 << far.x, lambda2 / o.param_scale;
+          b1 = ns.point(u1);
+          b2 = ns.point(u2);
+          toward = ns.tangent(u1, Vec((u1 - u2).normalized()));
+        } catch (const MapError&) {
+          continue;
+        }
+        if (!toward) continue;
+        SpecialPoint g = sp;
+        if (!locate_branch_end(ns, b1, &b2, *toward, zero - side * dir * d, g)) continue;
+        // The near miss's grazing must be the impacting orbit's: near the extrapolated zero.
+        if (std::abs(g.lambda - zero) > 2 * d) continue;
+        sp.type = PointType::Grazing;
+        sp.lambda = g.lambda;
+        sp.lambda_lo = g.lambda_lo;
+        sp.lambda_hi = g.lambda_hi;
+        sp.converged = g.converged;
+        sp.x = g.x;
+        sp.monodromy = g.monodromy;
+        sp.multiplier = g.multiplier;
+        sp.event = g.event;
+        sp.orbit_residual = g.orbit_residual;
+        sp.boundary_residual = g.boundary_residual;
+        sp.signature_after = near.signature;
+        sp.period_after = p;
+        sp.continues = near;
+        sp.ends_branch = side < 0;
+        sp.note = fmt::format(
+            "grazing: on this branch (period {}) '{}' (its rate's zero extrapolated to {:.10f}); "
+            "located from the near-miss side (period {}, {}): {}; {}",
+            k, tangent_event, zero, p, near.signature, g.note,
+            side > 0 ? "beyond it the branch goes on as the near-miss orbit"
+                     : "the near-miss orbit is real on the impacting side too: both orbits end "
+                       "here (a non-smooth fold)");
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -705,7 +883,10 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           if (!last.multipliers.empty()) sp.multiplier = last.multipliers.front();
           const BranchPoint* before =
               br.points.size() > 1 ? &br.points[br.points.size() - 2] : nullptr;
-          if (!locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp)) {
+          const bool located = locate_branch_end(sys, last, before, *t, sys.lambda(ahead), sp);
+          const bool near_miss =
+              !(located && sp.converged) && locate_grazing_from_near_miss(sys, last, before, sp);
+          if (!located && !near_miss) {
             // A jump moves the predicted orbit point by O(1) in one return; a branch that
             // continues moves it by (DP - I) times the predictor's error, O(ds_min) times the
             // largest multiplier.

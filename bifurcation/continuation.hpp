@@ -37,6 +37,17 @@
 /// signature, a stop of type None (the corrector failed on a continuous map: not a bifurcation). A signature change located by bisection is
 /// named the same way: by the quantity on the first side that has shrunk most (by at least 1e3)
 /// from the last branch point to the located point.
+/// An end where an event becomes tangent (a Tangency::EventTangent quantity, the squared rate of
+/// an impact, falls to 0: the map is singular there, multiplier ~ 1 / rate, and Newton cannot
+/// reach the tangency) is located from the other side of the grazing, where the map is smooth:
+/// the zero of the event's rate is extrapolated linearly from the last two branch points; the
+/// near-miss orbit is the impacting one with that event's section crossing dropped (period k - 1,
+/// seeded by each orbit point after the crossing, or period k if the event crossed no section),
+/// solved by Newton at fixed lambda just beyond that zero (or, if it is not real there, just
+/// before it: both orbits on one side annihilate at the grazing, a non-smooth fold), accepted
+/// where its least Tangency::ExtremumTouch quantity (the near miss's gap minimum) is positive and
+/// below 1e-3; that quantity is then driven to 0 along the near-miss branch by the end locator
+/// above. The branch goes on as the near-miss orbit (SpecialPoint::continues).
 #pragma once
 #include <limits>
 #include <string>
@@ -101,6 +112,12 @@ struct SpecialPoint {
   std::string event;
   double orbit_residual = std::numeric_limits<double>::quiet_NaN();     // |P^k(x) - x|_inf
   double boundary_residual = std::numeric_limits<double>::quiet_NaN();  // the quantity there
+  // A grazing located from the near-miss side (period_after > 0): the near-miss orbit's period
+  // on the section, and that orbit a little beyond the grazing, where the branch goes on
+  // (`continues`, converged; analyse continues it) unless it is real on the impacting side
+  // too (a non-smooth fold: ends_branch).
+  int period_after = 0;
+  PeriodicOrbit continues;
 };
 
 struct Branch {

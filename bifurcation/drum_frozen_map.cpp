@@ -69,14 +69,15 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
     if (!keeps_w || std::isinf(par.mu))
       out.push_back({PointType::BorderCollision, "landing where N_rest = 0 (contact or relaunch)",
-                     kin.normal_rest(tau, psi) / kin.g()});
+                     kin.normal_rest(tau, psi) / kin.g(), Tangency::None});
     if (keeps_w)
       out.push_back({PointType::BorderCollision, "landing where N_slide = 0 (slide or relaunch)",
-                     kin.normal_slide(tau, psi, w) / kin.g()});
+                     kin.normal_slide(tau, psi, w) / kin.g(), Tangency::None});
     if (par.restitution > 0)
       out.push_back({PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
                      (-par.restitution * vn - par.capture_speed) /
-                         (kin.eps() * kin.R() * kin.omega())});
+                         (kin.eps() * kin.R() * kin.omega()),
+                     Tangency::None});
   }
   return out;
 }

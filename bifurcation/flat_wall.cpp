@@ -158,12 +158,12 @@ MapStep FlatWallMap::step(const Vec& x, double gamma, const MapRequest& request)
   s.signature = fmt::format("F{}{}", flight.near_misses, land.waited ? "S" : "R");
   if (request.boundaries)
     s.boundaries = {{PointType::Grazing, "impact at a gap minimum (the closest near miss touches)",
-                   flight.closest_miss},
+                   flight.closest_miss, Tangency::ExtremumTouch},
                   // squared: near a tangent landing the speed goes as a square root
                   {PointType::Grazing, "impact at zero speed (the landing is tangent)",
-                   flight.impact_speed * flight.impact_speed},
+                   flight.impact_speed * flight.impact_speed, Tangency::EventTangent},
                   {PointType::BorderCollision, "landing at an edge of the lift-off window (N = 0)",
-                   1 - gamma * std::sin(phi1)}};
+                   1 - gamma * std::sin(phi1), Tangency::None}};
   if (request.jacobian) {
     const double dphi1 = (1 + flight.d_duration_d_phi0) * start.d_phase;
     const double dphi1_dg =
@@ -250,11 +250,12 @@ MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& reques
   }
   if (request.boundaries)
     s.boundaries = {{PointType::Grazing, "impact at a gap minimum (the closest near miss touches)",
-                     f.closest_miss},
+                     f.closest_miss, Tangency::ExtremumTouch},
                     // squared: near a tangent landing the speed goes as a square root
-                    {PointType::Grazing, "impact at zero speed (the landing is tangent)", speed * speed},
+                    {PointType::Grazing, "impact at zero speed (the landing is tangent)", speed * speed,
+                     Tangency::EventTangent},
                     {PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
-                     e_ * speed - capture_}};
+                     e_ * speed - capture_, Tangency::None}};
   return s;
 }
 

@@ -87,7 +87,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
       out.push_back({PointType::Grazing,
                      fmt::format("{} guard '{}' touches 0 at an extremum (guard and rate both 0)",
                                  sys.mode_name(mode), specs[q].name),
-                     nearest / scale});
+                     nearest / scale, Tangency::ExtremumTouch});
     }
     // The guards at the segment's start: one that starts at 0 (e.g. a slide that starts at zero
     // speed) turns its event on or off there.
@@ -96,7 +96,8 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
       out.push_back({PointType::BorderCollision,
                      fmt::format("{} guard '{}' starts at 0 (after event '{}')",
                                  sys.mode_name(mode), specs[q].name, a.name),
-                     sign * g[0][q] / (specs[q].scale > 0 ? specs[q].scale : 1.0)});
+                     sign * g[0][q] / (specs[q].scale > 0 ? specs[q].scale : 1.0),
+                     Tangency::None});
     }
     // The other guards at the segment's end: one that reaches 0 there too changes the order
     // of events (e.g. a slide that stops exactly as it lifts off).
@@ -108,7 +109,8 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
       out.push_back({PointType::BorderCollision,
                      fmt::format("{} guard '{}' reaches 0 at event '{}' (simultaneous events)",
                                  sys.mode_name(mode), specs[q].name, b.name),
-                     sign * ge[q] / (specs[q].scale > 0 ? specs[q].scale : 1.0)});
+                     sign * ge[q] / (specs[q].scale > 0 ? specs[q].scale : 1.0),
+                     Tangency::None});
     }
     // The firing guard's rate at the event.
     const int mb = b.mode_before;
@@ -120,7 +122,7 @@ std::vector<BoundaryQuantity> guard_boundaries(const hybrid::HybridSystem& sys,
     out.push_back({PointType::Grazing,
                    fmt::format("event '{}' becomes tangent (the rate of guard '{}' reaches 0)",
                                b.name, spec.name),
-                   rate * rate / (rate_scale * rate_scale)});
+                   rate * rate / (rate_scale * rate_scale), Tangency::EventTangent});
   }
   return out;
 }

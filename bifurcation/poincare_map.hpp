@@ -65,10 +65,20 @@ struct MapRequest {
 /// branch that ends (or changes its signature) where one of them reaches 0 is located as that
 /// tangency (continuation.hpp). Each is scaled by the map to order 1 and listed in the same
 /// order for every return of one signature.
+/// Which side of a grazing a quantity sees (continuation decides by this, never by `event`).
+enum class Tangency {
+  None,           // not the two sides of one grazing (e.g. a border collision)
+  EventTangent,   // the squared rate of an event that happens: 0 where it becomes tangent and
+                  // disappears (seen from the impacting side, where the map is singular)
+  ExtremumTouch,  // a guard's extremum on its armed side: 0 where it touches and an event
+                  // appears (seen from the near-miss side, where the map is smooth)
+};
+
 struct BoundaryQuantity {
   PointType kind = PointType::BorderCollision;  // Grazing: a guard and its rate both 0
   std::string event;  // what appears or disappears there, e.g. "impact at a gap minimum"
   double value = 0;   // +inf: no such point in this return (e.g. a flight without a gap minimum)
+  Tangency tangency = Tangency::None;
 };
 
 struct MapStep {
