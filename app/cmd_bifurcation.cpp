@@ -340,6 +340,7 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
     side.add("near_miss_bisected", sim.direct_lambda);
     side.add("signature_below", sim.direct_below);
     side.add("signature_above", sim.direct_above);
+    side.add("near_miss_confirmed", sim.direct_confirmed);
     side.add("near_miss_method", "the map at the located orbit point, at fixed state, bisected "
                                  "in the parameter between the near miss's signature and another");
   }

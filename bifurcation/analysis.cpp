@@ -208,6 +208,8 @@ void bisect_near_miss(const PoincareMap& map, const SpecialPoint& sp, SimulatedS
     return;
   }
   s.direct_lambda = 0.5 * (lo + hi);
+  s.direct_confirmed =
+      std::abs(s.direct_lambda - sp.lambda) <= 1e-9 * std::max(1.0, std::abs(sp.lambda));
 }
 
 }  // namespace

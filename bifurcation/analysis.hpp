@@ -62,6 +62,7 @@ struct SimulatedSides {
   /// signatures of period_after returns 1e-6 (relative) outside the bracket on both sides.
   double direct_lambda = std::numeric_limits<double>::quiet_NaN();
   std::string direct_below, direct_above;
+  bool direct_confirmed = false;  // direct_lambda within 1e-9 max(1, |lambda|) of the point
 };
 
 struct AnalysisResult {

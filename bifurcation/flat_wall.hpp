@@ -22,7 +22,8 @@
 ///    lift-off window).
 ///  - Boundary quantities of a return (MapStep::boundaries): the least gap at a near miss, the
 ///    squared impact speed, and N = 1 - Gamma sin(phi) at the landing; each vanishes at one kind of
-///    non-smooth point (a near miss that touches, a tangent landing, a landing at a window edge).
+///    non-smooth point (a near miss that touches, a tangent landing, a landing at a window edge);
+///    the first two are the two sides of one grazing (Tangency::ExtremumTouch, EventTangent).
 /// Flights first last a whole period at Gamma = sqrt(1 + pi^2); the period-1 orbit of 2 pi
 /// flights, phi* = acos(pi / Gamma), has the multiplier 1 - sqrt(Gamma^2 - pi^2).
 #pragma once

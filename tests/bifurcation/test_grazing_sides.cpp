@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "tests/support/near.hpp"
+#include "bifurcation/analysis.hpp"
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/flat_wall.hpp"
 #include "bifurcation/shooting.hpp"
@@ -131,4 +132,12 @@ TEST_CASE("flat wall e = 0.5: the period-3 orbit's tangent landing is located fr
   MESSAGE(fmt::format("scratch ball's fixed-state zero {:.10f} ({:.2g} from the located Fr)", f1,
                       f1 - sp.lambda));
   CHECK_NEAR(f1, sp.lambda, 0.0, 1e-9);
+
+  // The confirmation recorded in bifurcations.json (the map at fixed state, bisected in Fr)
+  // finds the same zero as the scratch ball, to the same 1e-9.
+  const SimulatedSides sim = simulate_both_sides(map, sp, AnalysisOptions{});
+  CHECK(sim.direct_confirmed);
+  CHECK_NEAR(sim.direct_lambda, f1, 0.0, 1e-9);
+  // At fixed state one side touches the plate: the near miss on one side only.
+  CHECK((sim.direct_below == sp.signature_after) != (sim.direct_above == sp.signature_after));
 }
