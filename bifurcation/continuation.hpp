@@ -28,10 +28,12 @@
 /// is below locate_tol.
 /// A branch that ends (no orbit beyond: the map jumps) is located as a tangency: of the map's
 /// boundary quantities (poincare_map.hpp) the one nearest 0 at the last point is driven to 0
-/// along the branch, each trial parameter's orbit solved by Newton shooting from the branch's
-/// tangent, by a secant safeguarded by the bracket [last orbit found, first parameter without
-/// the branch's orbit], until the bracket is below locate_tol; converged if the quantity's zero
-/// (to first order) lies inside it. Where no quantity vanishes there the end stays a bracketed
+/// along the branch, each trial parameter's orbit solved by Newton shooting predicted from the
+/// nearest orbit found along the chord of the last two (the branch's tangent at first), by a
+/// secant safeguarded by the bracket [last orbit found, first parameter without the branch's
+/// orbit] (that side tried again from the orbit next to it where the quantity's zero lies
+/// beyond it), until the bracket is below locate_tol; converged if the quantity's zero (to
+/// first order) lies inside it. Where no quantity vanishes there the end stays a bracketed
 /// jump (converged = false, and the note says so), or, where one return just beyond still maps
 /// the predicted orbit point within 1e-6 (1 + largest |multiplier|) of itself with the same
 /// signature, a stop of type None (the corrector failed on a continuous map: not a bifurcation). A signature change located by bisection is
