@@ -13,6 +13,10 @@
 namespace vibrocoat::bifurcation {
 namespace {
 
+/// |d lambda| component of the unit tangent above which a branch counts as a graph over lambda
+/// for the corrector at fixed lambda (continue_branch).
+constexpr double kNaturalSlope = 1e-3;
+
 /// The extended system of one branch: F(u) = P^k(x) - x with u = (x, lambda / scale).
 class BranchSystem {
  public:
@@ -28,6 +32,7 @@ class BranchSystem {
     Mat monodromy;
     std::string signature;
     double drift = 0, cycles = 0;
+    bool dparam_resolved = true;  // Iterate::dparam_resolved
   };
 
   Eval eval(const Vec& u) const {
@@ -42,6 +47,7 @@ class BranchSystem {
     e.signature = it.signature;
     e.drift = it.drift;
     e.cycles = it.cycles;
+    e.dparam_resolved = it.dparam_resolved;
     return e;
   }
 
@@ -628,16 +634,32 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
   double dlambda_prev = (*t)[n];
   constexpr int kCrawlSteps = 100;
   int crawl = 0;
+  bool resolved = e.dparam_resolved;  // dP/dlambda at u
+  Vec along_lambda = Vec::Zero(n + 1);
+  along_lambda[n] = 1;
   while (static_cast<int>(br.points.size()) < o.max_points) {
     const Vec pred = u + ds * (*t);
-    const auto c = sys.correct(pred, pred, *t);
+    // Where dP/dlambda is not resolved (a grazing closer than the smallest difference step) its
+    // column would make the pseudo-arclength Newton linear at best: the corrector then holds
+    // lambda at the prediction's (the column drops out; DP^k is the model's own) wherever the
+    // branch is a graph over lambda, and falls back to the arclength where that fails.
+    const bool natural = !resolved && std::abs((*t)[n]) >= kNaturalSlope;
+    auto c = sys.correct(pred, pred, natural ? along_lambda : *t);
+    if (natural && !c.ok) c = sys.correct(pred, pred, *t);
     std::optional<Vec> tn;
     BranchSystem::Eval en;
     bool ok = c.ok;
     if (ok) {
       try {
         en = sys.eval(c.u);
-        tn = sys.tangent_of(en, *t);
+        // An unresolved dP/dlambda tilts the tangent (mu 0.4, Fr 4.75099, multiplier 9.5e3:
+        // |dx/dFr| 55 against the chord's 25): the chord from the last point stands in.
+        if (en.dparam_resolved) {
+          tn = sys.tangent_of(en, *t);
+        } else if ((c.u - u).norm() > 0) {
+          tn = (c.u - u).normalized();
+          if (tn->dot(*t) < 0) *tn = -*tn;
+        }
       } catch (const MapError&) {
         ok = false;
       }
@@ -750,6 +772,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     br.points.push_back(next);
     u = u_next;
     t = tn;
+    resolved = en.dparam_resolved;
     dlambda_prev = dlambda_next;
     if (iterations <= 3) ds = std::min(1.5 * ds, o.ds_max);
     if (next.lambda < o.lambda_min || next.lambda > o.lambda_max) {

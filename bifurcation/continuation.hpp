@@ -3,7 +3,11 @@
 ///
 /// Unknowns u = (x, lambda / param_scale). Predictor: the tangent, the null vector of
 /// [DP^k - I, dP^k/dlambda]. Corrector: Newton on {P^k(x) - x = 0, t.(u - u_pred) = 0} to
-/// newton_tol, or to the map's noise floor below noise_tol.
+/// newton_tol, or to the map's noise floor below noise_tol. Where dP^k/dlambda, a difference
+/// (shooting.hpp), is not resolved (a grazing closer than its smallest step: the image goes as
+/// the square root of the distance, and a wrong column makes Newton linear) the corrector holds
+/// lambda at the prediction's instead, on the branch's graph over lambda (|t_lambda| >= 1e-3;
+/// the arclength where that fails), and the chord from the last point replaces the tangent.
 /// Step control: the step grows by 1.5 after a corrector that converged in <= 3 iterations,
 /// halves on failure (no convergence, a corrected point farther than 2 ds from the last one, or
 /// a tangent turning by more than acos(min_chord_cos)). Before the step falls below ds_min a
@@ -58,9 +62,9 @@ struct ContinuationOptions {
   // A corrector whose residual stalls (a Newton step that does not lower it) below this times
   // (1 + the largest |multiplier|) is accepted: the map's own noise floor, the integration's
   // error amplified by the orbit's multipliers and by nearly tangent events (e.g. |P^k(x) - x|
-  // stalls at 2e-11 to 2e-9 on the mu 0.4 orbits of periods 2-8 above Fr 4.7, at 4e-9 to 1e-8
-  // with multipliers -60 to -82 near Fr 4.748), which would otherwise end the branch where
-  // nothing happens; the orbit point is then within about noise_tol of the exact one.
+  // at fixed Fr scatters over 5e-11 to 1e-8 with multiplier -60 at mu 0.4, Fr 4.7497, and over
+  // 1e-8 to 2e-7 with -9.5e3 at 4.75099), which would otherwise end the branch where nothing
+  // happens; the orbit point is then within about noise_tol of the exact one.
   double noise_tol = 1e-8;
   int newton_max_iterations = 12;
   double locate_tol = 1e-10;  // bracket width in lambda of located special points

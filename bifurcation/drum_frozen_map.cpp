@@ -128,7 +128,8 @@ std::string DrumFrozenMap::description() const {
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "
       "model's Jacobians (hybrid/variational: variational equations rtol 1e-11, reset and "
       "flight-guard Jacobians by fourth-order differences, relative step 2e-4); dP/d{} central "
-      "difference, one-sided next to a signature change or a jump, relative step {}",
+      "difference, one-sided next to a signature change or a jump, relative step {} (down to "
+      "1e-4 of it where the return is curved on its scale)",
       options_.psi_star, rule, base_.restitution,
       impact_section_ ? (dimension_ == 2 ? "impact phase, rebound normal speed (impact section)"
                                          : "impact phase, rebound normal speed, dpsi/dt (impact "

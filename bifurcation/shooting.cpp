@@ -43,30 +43,74 @@ namespace {
 /// changes the signature or jumps (within h of a non-smooth point: a jump, across which a
 /// central difference is O(jump / h), or a kink, across which it mixes the two sides' slopes)
 /// one-sided from the side that keeps it, so the derivative always belongs to the return's own
-/// smooth piece (continuation crosses kinks by a natural-parameter step, continuation.hpp); the
-/// step shrinks by 100 (up to twice) where both sides change it. A jump without a change of
-/// signature (an impact section whose flight grazes: the next impact comes a cycle earlier) is
-/// one side's image moving kJumpRatio times farther than the other's, and by more than
-/// kJumpMin: on a smooth piece the two differ by O(h^2).
-Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s) {
+/// smooth piece (continuation crosses kinks by a natural-parameter step, continuation.hpp). A
+/// jump without a change of signature (an impact section whose flight grazes: the next impact
+/// comes a cycle earlier) is one side's image moving kJumpRatio times farther than the other's,
+/// and by more than kJumpMin: on a smooth piece the two differ by O(h^2).
+/// The step shrinks by 10 (kParamStepShrinks times at most) where both sides change the
+/// signature, and where the return is curved on the scale of h: the two one-sided differences
+/// differ by h |P''|, more than kParamCurvature of their size (a central difference then errs by
+/// about that squared), or a one-sided one moves by more than that when h halves. Near a
+/// grazing an event's time goes as the square root of the distance, so P'' grows as the
+/// distance to the power -3/2 while P' grows as -1/2: a fixed h that is fine far away errs by
+/// O(1) there (mu 0.4's orbits near Fr 4.7497: 10 % at h = 4.7e-6, the corrector then only
+/// linear, 0.37 per iteration). `resolved` turns false where the last step still fails the test
+/// (closer to a grazing than kParamDifferenceStep 10^-kParamStepShrinks).
+Vec step_dparam(const PoincareMap& map, const Vec& x, double lambda, const MapStep& s,
+                bool& resolved) {
   if (s.dparam.size() == x.size()) return s.dparam;
   constexpr double kJumpRatio = 10, kJumpMin = 1e-5;
   double h = kParamDifferenceStep * std::max(1.0, std::abs(lambda));
   const MapRequest plain{};
-  for (int shrink = 0;; ++shrink, h *= 1e-2) {
+  auto same_piece = [&](const MapStep& side, double moved, double other_moved) {
+    return side.signature == s.signature &&
+           !(moved > kJumpRatio * other_moved && moved > kJumpMin);
+  };
+  for (int shrink = 0;; ++shrink, h *= 0.1) {
+    const bool last = shrink == kParamStepShrinks;
     const MapStep up = map.step(x, lambda + h, plain);
     const MapStep down = map.step(x, lambda - h, plain);
     const Vec d_up = angle_difference(map, up.x, s.x) / h;
     const Vec d_down = angle_difference(map, s.x, down.x) / h;
     const double m_up = h * d_up.lpNorm<Eigen::Infinity>(),
                  m_down = h * d_down.lpNorm<Eigen::Infinity>();
-    const bool up_same = up.signature == s.signature &&
-                         !(m_up > kJumpRatio * m_down && m_up > kJumpMin);
-    const bool down_same = down.signature == s.signature &&
-                           !(m_down > kJumpRatio * m_up && m_down > kJumpMin);
-    if (up_same && !down_same) return d_up;
-    if (down_same && !up_same) return d_down;
-    if (up_same || shrink == 2) return 0.5 * (d_up + d_down);
+    const bool up_same = same_piece(up, m_up, m_down);
+    const bool down_same = same_piece(down, m_down, m_up);
+    if (up_same && down_same) {
+      const Vec central = 0.5 * (d_up + d_down);
+      const bool smooth = (d_up - d_down).lpNorm<Eigen::Infinity>() <=
+                          kParamCurvature * central.lpNorm<Eigen::Infinity>();
+      if (smooth || last) {
+        resolved = resolved && smooth;
+        return central;
+      }
+      continue;
+    }
+    if (up_same == down_same) {  // both sides leave the piece
+      if (last) {
+        resolved = false;
+        return 0.5 * (d_up + d_down);
+      }
+      continue;
+    }
+    // One-sided: O(h P''), checked against the same side at h / 2 (Richardson's estimate).
+    const double side = up_same ? 1.0 : -1.0;
+    const Vec& d1 = up_same ? d_up : d_down;
+    const MapStep half = map.step(x, lambda + 0.5 * side * h, plain);
+    if (half.signature != s.signature) {
+      if (last) {
+        resolved = false;
+        return d1;
+      }
+      continue;
+    }
+    const Vec d_half = side * angle_difference(map, half.x, s.x) / (0.5 * h);
+    const bool smooth = (d1 - d_half).lpNorm<Eigen::Infinity>() <=
+                        0.5 * kParamCurvature * d_half.lpNorm<Eigen::Infinity>();
+    if (smooth || last) {
+      resolved = resolved && smooth;
+      return 2 * d_half - d1;
+    }
   }
 }
 
@@ -89,7 +133,7 @@ Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k,
     MapStep s = map.step(it.x, lambda, request);
     if (jacobian) {
       // d x_{i+1} = J dx_i + b dlambda: chain both.
-      const Vec b = step_dparam(map, it.x, lambda, s);
+      const Vec b = step_dparam(map, it.x, lambda, s, it.dparam_resolved);
       it.dparam = s.jacobian * it.dparam + b;
       it.monodromy = s.jacobian * it.monodromy;
     }

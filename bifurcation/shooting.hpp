@@ -21,6 +21,9 @@ struct Iterate {
   Vec x;            // P^k(x0), angles reduced
   Mat monodromy;    // DP^k
   Vec dparam;       // dP^k / dlambda
+  // false where a difference in lambda did not resolve the returns' curvature (a grazing
+  // closer than the smallest step, kParamStepShrinks): dparam may then be off by O(1)
+  bool dparam_resolved = true;
   std::string signature;  // the k one-return signatures joined by '|'
   double drift = 0, cycles = 0;
   std::vector<Vec> orbit;  // x0, P(x0), ..., P^(k-1)(x0)
@@ -29,8 +32,13 @@ struct Iterate {
 
 /// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
 /// within the step of a signature change or a jump of the image one-sided on the side that keeps
-/// the return's piece).
+/// the return's piece, with Richardson's correction). It shrinks by 10, up to kParamStepShrinks
+/// times, where the return is curved on its scale: where the two one-sided differences differ by
+/// more than kParamCurvature of their size (the central difference's error is then about
+/// kParamCurvature^2 of it), or where both sides leave the piece.
 inline constexpr double kParamDifferenceStep = 1e-6;
+inline constexpr int kParamStepShrinks = 4;
+inline constexpr double kParamCurvature = 1e-2;
 
 Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k, bool jacobian,
                     bool boundaries = false);

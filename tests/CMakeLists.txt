@@ -43,7 +43,7 @@ vibrocoat_test(test_bifurcation
   SOURCES bifurcation/test_machinery.cpp bifurcation/test_flat_wall.cpp
           bifurcation/test_drum_map.cpp bifurcation/test_cli_bifurcation.cpp
           bifurcation/test_saltation.cpp bifurcation/test_finite_mu.cpp
-          bifurcation/test_restitution.cpp
+          bifurcation/test_restitution.cpp bifurcation/test_corrector.cpp
   LIBS vibrocoat_bifurcation)
 vibrocoat_test(test_dem_lite
   SOURCES dem_lite/test_contact.cpp dem_lite/test_neighbor.cpp dem_lite/test_world.cpp
