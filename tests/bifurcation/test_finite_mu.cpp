@@ -195,7 +195,8 @@ TEST_CASE("drum frozen map, limit: the period-1 branch ends at a solved landing 
 
 // Proves: at mu 0.4 (a/R 0.03) the period-1 branch followed down from Fr 1.0171 ends at a solved
 // tangency: the landing on N_slide = 0, where the slide that the landing starts has its lift-off
-// guard at 0 with zero rate (one point, two quantities: the locator names it by the one whose
+// guard at 0 with zero rate (one point, three quantities: the landing's N_slide, the slide's
+// lift-off guard at its start, that guard's tangency; the locator names it by the one whose
 // extrapolated zero comes first, which the event times' last bits decide), and the directly
 // simulated map
 // at the located orbit, bisected in Fr at that fixed state, changes there: the return lasts 1.985
@@ -212,7 +213,8 @@ TEST_CASE("drum frozen map, mu 0.4: the period-1 branch near Fr 1.017 ends at a 
   const SpecialPoint end = testing::solved_branch_end(
       map, start, 1.0169, 1.0172, -1,
       {{PointType::Grazing, "'liftoff' becomes tangent"},
-       {PointType::BorderCollision, "landing where N_slide = 0"}});
+       {PointType::BorderCollision, "landing where N_slide = 0"},
+       {PointType::BorderCollision, "guard 'liftoff' starts at 0"}});
   std::string sides;
   const double change =
       testing::fixed_state_switch(map, end.x, 1, end.lambda_hi, end.lambda_lo - 1e-7, &sides);
