@@ -456,8 +456,7 @@ Vec DrumTablet::guard_gradient(int mode, int guard, double t, const Vec& x, cons
   const Vec2 c_now = kin_.centre_velocity(t_launch + tau), c_launch = kin_.centre_velocity(t_launch);
   const Vec2 dd_ds = Vec2{0.0, -kin_.g() * tau} - c_now;
   const Vec2 dd_dtl = -1.0 * (c_now - c_launch);
-  const double w3 = kin_.omega() * kin_.omega() * kin_.omega();
-  const double scale = 1.0 / (R * w3 * tau * tau * tau);
+  const double scale = inv_R_omega3_ / (tau * tau * tau);  // the guard's, as in flight_guard
   grad[1] = dgap_dd.x * scale;
   grad[2] = dgap_dd.y * scale;
   grad[5] = dot(dgap_dd, dd_ds) * scale - 3 * gap * scale / tau;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -33,23 +34,26 @@ struct SpanCheck {
   long monotone_claims = 0;  // monotone stretches > 0 checked
 };
 
-SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0, const Vec& x0,
-                      double duration, int points) {
+// The state of the mode at any time of the check (an empty one at rest).
+using StateAt = std::function<void(double s, Vec& x)>;
+
+SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0,
+                      double duration, int points, const StateAt& state_at) {
   SpanCheck out;
   const int n = static_cast<int>(model.guards(mode, p).size());
   std::vector<double> level(n, 0.0), g(n), dg(n), span(n), monotone(n), gs(n);
-  Vec x = x0, xs;
+  Vec x, xs;
+  // The guard i (a flight's gap, of which the guard is a positive multiple) at time s.
+  auto value_at = [&](int i, double s) {
+    state_at(s, xs);
+    model.guard_values(mode, s, xs.data(), p, gs.data());
+    return mode == kFlight ? model.flight_gap(xs.data(), p) : gs[i];
+  };
   for (int k = 0; k < points; ++k) {
     const double t = t0 + duration * k / points;
-    if (mode == kFlight) model.exact_flow(mode, t0, x0, p, t, x);
+    state_at(t, x);
     model.guard_values_rates_spans(mode, t, x.data(), p, level.data(), g.data(), dg.data(),
                                    span.data(), monotone.data());
-    // The guard i (a flight's gap) at time s, from the exact flow (an independent evaluation).
-    auto value_at = [&](int i, double s) {
-      if (mode == kFlight) model.exact_flow(mode, t0, x0, p, s, xs);
-      model.guard_values(mode, s, xs.data(), p, gs.data());
-      return mode == kFlight ? model.flight_gap(xs.data(), p) : gs[i];
-    };
     for (int i = 0; i < n; ++i) {
       if (!(monotone[i] > 0)) continue;
       ++out.monotone_claims;
@@ -77,13 +81,9 @@ SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0
       if (!(span[i] > 0)) continue;
       ++out.claims;
       out.longest = std::max(out.longest, span[i]);
+      const double then = value_at(i, t);
       for (int j = 1; j <= kDense; ++j) {
-        const double s = t + span[i] * j / (kDense + 1.0);
-        if (mode == kFlight) model.exact_flow(mode, t0, x0, p, s, xs);
-        model.guard_values(mode, s, xs.data(), p, gs.data());
-        // For a flight the sign is the gap's (the guard is gap / (R (omega tau)^3)).
-        const double now = mode == kFlight ? model.flight_gap(xs.data(), p) : gs[i];
-        const double then = mode == kFlight ? model.flight_gap(x.data(), p) : g[i];
+        const double s = t + span[i] * j / (kDense + 1.0), now = value_at(i, s);
         if (std::signbit(now) != std::signbit(then) || now == 0) {
           CAPTURE(mode);
           CAPTURE(i);
@@ -99,68 +99,40 @@ SpanCheck check_spans(const DrumTablet& model, int mode, const Vec& p, double t0
   return out;
 }
 
-// A slide's claims checked on the slide integrated by classical RK4 (the model's vector field,
-// 40 steps between guard samples: its error ~1e-14 of the state is far below the guard's
-// distance from zero wherever a span is claimed, since a span needs |guard| > 0 at its start).
-SpanCheck check_slide_spans(const DrumTablet& model, const Vec& p, double t0, const Vec& x0,
-                            double duration, int points) {
-  constexpr int kSub = 40;
-  SpanCheck out;
-  const int n = static_cast<int>(model.guards(hybrid::models::kSlide, p).size());
-  std::vector<double> level(n, 0.0), g(n), dg(n), span(n), monotone(n), gs(n);
-  auto rk4 = [&](double t, Vec& x, double h) {
+// A slide integrated by classical RK4 on the model's vector field with step T / 32000 (its error
+// ~1e-14 of the state is far below the guard's distance from zero wherever a span is claimed,
+// since a span needs |guard| > 0 at its start), stored, and read at any time by one partial step
+// from the stored state before it.
+class Rk4Slide {
+ public:
+  Rk4Slide(const DrumTablet& model, const Vec& p, double t0, const Vec& x0, double duration)
+      : model_(model), p_(p), t0_(t0), h_(model.period() / 32000) {
+    states_.push_back(x0);
+    for (double t = t0; t < t0 + duration; t += h_) states_.push_back(step(t, states_.back(), h_));
+  }
+  void operator()(double s, Vec& x) const {
+    const auto k = std::min(static_cast<std::size_t>((s - t0_) / h_), states_.size() - 1);
+    const double tk = t0_ + static_cast<double>(k) * h_;
+    x = step(tk, states_[k], s - tk);
+  }
+
+ private:
+  Vec step(double t, const Vec& x, double h) const {
     double k[4][2], y[2];
     const double c[4] = {0, 0.5, 0.5, 1};
     for (int j = 0; j < 4; ++j) {
       for (int d = 0; d < 2; ++d) y[d] = x[d] + (j ? c[j] * h * k[j - 1][d] : 0.0);
-      model.vector_field(hybrid::models::kSlide, t + c[j] * h, y, p, k[j]);
+      model_.vector_field(hybrid::models::kSlide, t + c[j] * h, y, p_, k[j]);
     }
-    for (int d = 0; d < 2; ++d) x[d] += h / 6 * (k[0][d] + 2 * k[1][d] + 2 * k[2][d] + k[3][d]);
-  };
-  Vec x = x0;
-  double t = t0;
-  for (int k = 0; k < points; ++k) {
-    const double next = t0 + duration * k / points, h = (next - t) / kSub;
-    for (int m = 0; m < kSub && h > 0; ++m) rk4(t + m * h, x, h);
-    t = next;
-    model.guard_values_rates_spans(hybrid::models::kSlide, t, x.data(), p, level.data(), g.data(),
-                                   dg.data(), span.data(), monotone.data());
-    for (int i = 0; i < n; ++i) {
-      const double reach = std::max(span[i], monotone[i]);
-      if (!(reach > 0)) continue;
-      out.claims += span[i] > 0;
-      out.monotone_claims += monotone[i] > 0;
-      out.longest = std::max(out.longest, span[i]);
-      Vec xs = x;
-      double ts = t, before = g[i], direction = 0;
-      for (int j = 1; j <= kDense; ++j) {
-        const double target = t + reach * j / (kDense + 1.0);
-        const double h = (target - ts) / kSub;
-        for (int m = 0; m < kSub; ++m, ts += h) rk4(ts, xs, h);
-        ts = target;
-        model.guard_values(hybrid::models::kSlide, ts, xs.data(), p, gs.data());
-        const double now = gs[i], step = now - before;
-        CAPTURE(i);
-        CAPTURE(t);
-        CAPTURE(ts - t);
-        if (ts - t < span[i] && (std::signbit(now) != std::signbit(g[i]) || now == 0)) {
-          FAIL_CHECK("slide guard changed sign inside its claimed span");
-          return out;
-        }
-        // Round-off of the guard's formula (~1e-15 of its size) can flip a flat step's sign.
-        if (ts - t < monotone[i] && std::fabs(step) > 1e-12 * std::max(std::fabs(now), std::fabs(before))) {
-          if (direction != 0 && std::signbit(step) != std::signbit(direction)) {
-            FAIL_CHECK("slide guard turned inside its claimed monotone stretch");
-            return out;
-          }
-          direction = step;
-        }
-        before = now;
-      }
-    }
+    Vec out(2);
+    for (int d = 0; d < 2; ++d) out[d] = x[d] + h / 6 * (k[0][d] + 2 * k[1][d] + 2 * k[2][d] + k[3][d]);
+    return out;
   }
-  return out;
-}
+  const DrumTablet& model_;
+  Vec p_;
+  double t0_, h_;
+  std::vector<Vec> states_;
+};
 
 // The dip sampled every 0.1 on its exact flow x = t; with spans on, the exact bound |g''| = 2 lets
 // the watch skip ahead toward the dip.
@@ -214,7 +186,8 @@ TEST_SUITE("hybrid.guard_spans") {
       const DrumTablet model(drum(aR, Fr, mu));
       const double psi = -std::numbers::pi / 2 + 1.5 * std::numbers::pi * u(rng);
       const SpanCheck c = check_spans(model, kRest, DrumTablet::rest_constants(psi),
-                                      model.period() * u(rng), Vec(), model.period(), 16);
+                                      model.period() * u(rng), model.period(), 16,
+                                      [](double, Vec& x) { x.resize(0); });
       claims += c.claims;
       monotone_claims += c.monotone_claims;
     }
@@ -235,8 +208,11 @@ TEST_SUITE("hybrid.guard_spans") {
       const double scale = std::sqrt(model.params().g / model.params().R);  // 1/s
       const double psi = -0.8 + 1.6 * u(rng), w = (u(rng) - 0.5) * 2 * scale;
       const Vec p = hybrid::models::SlideConstants{w >= 0 ? 1.0 : -1.0, free}.vec();
-      const SpanCheck c = check_slide_spans(model, p, model.period() * u(rng),
-                                            (Vec(2) << psi, w).finished(), model.period(), 8);
+      const double t0 = model.period() * u(rng);
+      // Claims reach one sample step (T / 16) past the last of the 8 points.
+      const Rk4Slide slide(model, p, t0, (Vec(2) << psi, w).finished(), 1.1 * model.period());
+      const SpanCheck c = check_spans(model, hybrid::models::kSlide, p, t0, model.period(), 8,
+                                      std::cref(slide));
       claims += c.claims;
       monotone_claims += c.monotone_claims;
     }
@@ -259,7 +235,9 @@ TEST_SUITE("hybrid.guard_spans") {
       const double w = trial % 2 ? 0.0 : (u(rng) - 0.5) * scale / model.params().R;
       const double vn = trial % 2 ? 0.0 : 0.3 * scale * u(rng);
       const hybrid::Transition tr = model.leave_wall(t, psi, w, vn);
-      const SpanCheck c = check_spans(model, kFlight, tr.p, t, tr.x, 2 * T, 40);
+      const SpanCheck c = check_spans(model, kFlight, tr.p, t, 2 * T, 40, [&](double s, Vec& x) {
+        model.exact_flow(kFlight, t, tr.x, tr.p, s, x);
+      });
       claims += c.claims;
       monotone_claims += c.monotone_claims;
       longest_over_T = std::max(longest_over_T, c.longest / T);
