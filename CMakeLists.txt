@@ -33,6 +33,7 @@ add_subdirectory(hybrid)
 add_subdirectory(bifurcation)
 add_subdirectory(dem_lite)
 add_subdirectory(coating)
+add_subdirectory(params)
 add_subdirectory(app)
 
 enable_testing()

@@ -1,10 +1,10 @@
-# The CLI's shared pieces (parameter schema, scene loading, output writers) as a library so that
+# The CLI's shared pieces (the schema's flags, output writers, interrupts) as a library so that
 # tests can drive them; one cmd_*.cpp per subcommand.
-add_library(vibrocoat_app_core parameters.cpp output.cpp interrupt.cpp)
+add_library(vibrocoat_app_core schema_flags.cpp output.cpp interrupt.cpp)
 target_include_directories(vibrocoat_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vibrocoat_app_core PRIVATE
   VIBROCOAT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(vibrocoat_app_core PUBLIC CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
+target_link_libraries(vibrocoat_app_core PUBLIC vibrocoat_params CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json PRIVATE vibrocoat_warnings)
 
 add_executable(vibrocoat
@@ -16,7 +16,6 @@ add_executable(vibrocoat
   cmd_bench.cpp
   tablet_scene.cpp
   cmd_dem.cpp
-  dem_scene.cpp
   coating_output.cpp
   cmd_crosscheck.cpp
   cmd_contact.cpp)

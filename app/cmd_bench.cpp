@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 #include "app/output.hpp"
 #include "hybrid/models/work_precision.hpp"
 

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 #include "app/output.hpp"
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/sphere_contact.hpp"

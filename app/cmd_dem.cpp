@@ -17,14 +17,13 @@
 
 #include "app/coating_output.hpp"
 #include "app/commands.hpp"
-#include "app/dem_scene.hpp"
-#include "app/input_error.hpp"
 #include "app/interrupt.hpp"
 #include "app/output.hpp"
-#include "app/parameters.hpp"
+#include "app/schema_flags.hpp"
 #include "dem_lite/simulation.hpp"
 #include "dem_lite/vtk.hpp"
 #include "dem_lite/watchdog.hpp"
+#include "params/dem_keys.hpp"
 
 namespace vibrocoat::app {
 namespace {

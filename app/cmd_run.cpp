@@ -7,7 +7,6 @@
 #include <map>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 
 namespace vibrocoat::app {
 namespace {

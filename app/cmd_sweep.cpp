@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 #include "app/tablet_scene.hpp"
 
 namespace vibrocoat::app {

@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 #include "app/tablet_scene.hpp"
 
 namespace vibrocoat::app {

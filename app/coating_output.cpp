@@ -7,7 +7,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "app/dem_scene.hpp"
+#include "params/dem_keys.hpp"
 #include "app/output.hpp"
 #include "coating/renewal.hpp"
 
@@ -17,24 +17,6 @@ namespace {
 
 constexpr int kBootstrap = 1000;
 constexpr std::uint64_t kBootstrapSeed = 20261215;
-
-coating::SprayConfig spray_config(const ParamSet& p) {
-  coating::SprayConfig s;
-  s.method =
-      p.text("spray_method") == "zone" ? coating::SprayMethod::Zone : coating::SprayMethod::Rays;
-  s.nozzle = {p.real("spray_x"), p.real("spray_y"), p.has("spray_z") ? p.real("spray_z") : -1.0};
-  s.direction = {p.real("spray_dir_x"), p.real("spray_dir_y"), p.real("spray_dir_z")};
-  s.cone_angle = p.real("spray_cone_angle");
-  s.rate = p.real("spray_rate");
-  s.rays = static_cast<int>(p.integer("spray_rays"));
-  s.interval = p.real("spray_interval");
-  s.start = p.real("spray_start");
-  s.gap = p.real("spray_gap");
-  s.zone_bottom = p.real("spray_zone_bottom");
-  s.seed = static_cast<std::uint64_t>(p.integer("spray_seed"));
-  s.production_time = p.real("spray_production_time");
-  return s;
-}
 
 std::string estimate_json(const coating::Estimate& e) {
   JsonObject j;

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/parameters.hpp"
+#include "app/schema_flags.hpp"
 #include "coating/coating_observer.hpp"
 #include "dem_lite/simulation.hpp"
 

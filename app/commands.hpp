@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "app/parameters.hpp"
+#include "app/schema_flags.hpp"
 
 namespace CLI { class App; }
 

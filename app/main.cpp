@@ -6,7 +6,6 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
 #include "app/interrupt.hpp"
 
 int main(int argc, char** argv) {

@@ -8,90 +8,11 @@
 #include <map>
 #include <numbers>
 
-#include "app/input_error.hpp"
-#include "hybrid/analytic_backend.hpp"
-#include "hybrid/cvode/cvode_backend.hpp"
-#include "hybrid/euler/euler_backend.hpp"
-#include "hybrid/odeint/odeint_backend.hpp"
 
 namespace vibrocoat::app {
 
 using hybrid::models::DrumTablet;
 using hybrid::models::DrumTabletParams;
-
-std::vector<ParamSpec> tablet_model_schema() {
-  return {
-      {"a_over_R", ParamKind::Real, "0.03", "peak amplitude at the drum centre over drum radius", 0, 0.5, true, true},
-      {"Fr", ParamKind::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false},
-      {"mu", ParamKind::RealOrInf, "inf", "tablet-wall Coulomb friction (inf: never slides)", 0, 1e300},
-      {"mu_inf_impact", ParamKind::Choice, "stick", "impact rule when mu = inf (MODEL.md)", 0, 0, false, false, {"stick", "limit"}},
-      {"restitution", ParamKind::Real, "0", "normal restitution at impact", 0, 1, false, true},
-      {"R", ParamKind::Real, "0.1", "drum radius (m)", 0, 1e300, true},
-      {"g", ParamKind::Real, "9.81", "gravity (m/s^2)", 0, 1e300, true},
-      {"capture_speed", ParamKind::Real, "1e-6", "Zeno policy: rebounds slower than this (m/s) are captured", 0, 1e300},
-  };
-}
-
-std::vector<ParamSpec> backend_schema() {
-  return {
-      {"backend", ParamKind::Choice, "cvode", "integrator", 0, 0, false, false, {"cvode", "odeint", "euler", "analytic"}},
-      {"method", ParamKind::Choice, "adams", "CVODE linear multistep method", 0, 0, false, false, {"adams", "bdf"}},
-      {"rtol", ParamKind::Real, "1e-10", "relative tolerance (cvode, odeint)", 0, 1e300, true},
-      {"atol", ParamKind::Real, "1e-12", "absolute tolerance (cvode, odeint)", 0, 1e300, true},
-      {"dt", ParamKind::Real, "1e-4", "fixed step of euler (s)", 0, 1e300, true},
-  };
-}
-
-std::vector<ParamSpec> tablet_run_schema() {
-  const double half_pi = std::numbers::pi / 2;
-  return {
-      {"psi0", ParamKind::Real, "0", "start position on the wall (rad, 0 = bottom), at rest", -half_pi, half_pi, true, true},
-      {"t_end", ParamKind::Real, "0.5", "simulated time (s)", 0, 1e7, true},
-      {"samples_per_period", ParamKind::Integer, "64", "dense output samples per vibration period (0: none)", 0, 100000},
-  };
-}
-
-std::vector<ParamSpec> tablet_schema() {
-  std::vector<ParamSpec> all = tablet_model_schema();
-  for (auto& s : backend_schema()) all.push_back(s);
-  for (auto& s : tablet_run_schema()) all.push_back(s);
-  return all;
-}
-
-DrumTabletParams tablet_params(const ParamSet& p) {
-  DrumTabletParams d;
-  d.a_over_R = p.real("a_over_R");
-  d.Fr = p.real("Fr");
-  d.mu = p.real("mu");
-  d.mu_inf_impact = p.text("mu_inf_impact") == "limit" ? hybrid::models::MuInfImpact::Limit
-                                                        : hybrid::models::MuInfImpact::Stick;
-  d.restitution = p.real("restitution");
-  d.R = p.real("R");
-  d.g = p.real("g");
-  d.capture_speed = p.real("capture_speed");
-  return d;
-}
-
-std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& p) {
-  hybrid::CvodeOptions o;
-  o.rtol = p.real("rtol");
-  o.atol = p.real("atol");
-  o.method = p.text("method") == "bdf" ? hybrid::CvodeMethod::BDF : hybrid::CvodeMethod::Adams;
-  const std::string& name = p.text("backend");
-  if (name == "cvode") return std::make_unique<hybrid::CvodeBackend>(o);
-  if (name == "analytic") return std::make_unique<hybrid::AnalyticBackend>(o);
-  if (name == "odeint") return std::make_unique<hybrid::OdeintBackend>(hybrid::OdeintOptions{o.rtol, o.atol});
-  if (name == "euler") return std::make_unique<hybrid::EulerBackend>(hybrid::EulerOptions{p.real("dt")});
-  throw InputError(fmt::format("{}: key 'backend': value '{}' is not allowed (allowed: {})",
-                               p.origin("backend"), name, allowed_range(p.spec("backend"))));
-}
-
-hybrid::SimulatorOptions simulator_options(const ParamSet& p, const DrumTablet& model) {
-  hybrid::SimulatorOptions o;
-  const long n = p.integer("samples_per_period");
-  o.sample_dt = n > 0 ? model.period() / static_cast<double>(n) : 0.0;
-  return o;
-}
 
 TimedTabletRun run_timed(const DrumTablet& model, hybrid::Backend& backend, const ParamSet& p,
                          int repeat) {

@@ -1,6 +1,5 @@
-/// The single-tablet parameters as a schema (INTERFACE.md's parameter table; flags and scene
-/// keys alike), and what they build: the DrumTablet model, the backend, the simulator options,
-/// and the per-run output writers (events.csv, trajectory.csv, summary.json, trajectory.png).
+/// One timed single-tablet run from its resolved keys (params/tablet_keys.hpp) and its output
+/// writers (events.csv, trajectory.csv, summary.json, trajectory.png).
 #pragma once
 #include <filesystem>
 #include <memory>
@@ -8,25 +7,12 @@
 #include <vector>
 
 #include "app/output.hpp"
-#include "app/parameters.hpp"
+#include "app/schema_flags.hpp"
 #include "hybrid/backend.hpp"
+#include "params/tablet_keys.hpp"
 #include "hybrid/models/tablet_run.hpp"
 
 namespace vibrocoat::app {
-
-/// a_over_R, Fr, mu, mu_inf_impact, restitution, R, g, capture_speed.
-std::vector<ParamSpec> tablet_model_schema();
-/// backend, method, rtol, atol, dt.
-std::vector<ParamSpec> backend_schema();
-/// psi0, t_end, samples_per_period.
-std::vector<ParamSpec> tablet_run_schema();
-/// All of the above.
-std::vector<ParamSpec> tablet_schema();
-
-hybrid::models::DrumTabletParams tablet_params(const ParamSet& params);
-std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& params);
-hybrid::SimulatorOptions simulator_options(const ParamSet& params,
-                                           const hybrid::models::DrumTablet& model);
 
 /// One run with its timing; `repeat` runs the same trajectory that many times (outputs from the
 /// last run) and reports the median wall time per run.

@@ -14,8 +14,8 @@
 
 #include <unistd.h>
 
-#include "app/input_error.hpp"
-#include "app/parameters.hpp"
+#include "params/input_error.hpp"
+#include "app/schema_flags.hpp"
 #include "tests/support/process.hpp"
 
 namespace {

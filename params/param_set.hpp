@@ -1,4 +1,4 @@
-/// The parameter schema shared by command-line flags and TOML scene files.
+/// The parameter schema shared by the command line, TOML scene files and the Python package.
 ///
 /// One ParamSpec per key (scene key `a_over_R` is flag `--a-over-R`): its type, allowed range and
 /// default. A ParamSet holds the resolved values and, for each, where it came from
@@ -11,9 +11,7 @@
 #include <variant>
 #include <vector>
 
-namespace CLI { class App; }
-
-namespace vibrocoat::app {
+namespace vibrocoat::params {
 
 enum class ParamKind { Real, RealOrInf, Integer, Choice, Flag, Text };
 
@@ -64,13 +62,6 @@ std::string allowed_range(const ParamSpec& spec);
 /// Flag name of a key: "a_over_R" -> "--a-over-R".
 std::string flag_name(const std::string& key);
 
-/// Registers one string option per schema key on `cmd`; the strings land in `raw` and are
-/// applied by apply_flags after parsing (so errors carry the flag name). Flags of kind Flag are
-/// plain switches.
-void add_schema_flags(CLI::App& cmd, const std::vector<ParamSpec>& schema,
-                      std::map<std::string, std::string>& raw);
-void apply_flags(ParamSet& params, const std::map<std::string, std::string>& raw);
-
 /// Loads a TOML scene into `params` (every key must be in the schema; tables are not allowed
 /// except those named in `ignored_tables`). Throws InputError "file:line: ...".
 void load_scene(ParamSet& params, const std::string& path,
@@ -79,4 +70,4 @@ void load_scene(ParamSet& params, const std::string& path,
 /// Applies "--set KEY=VALUE" overrides.
 void apply_overrides(ParamSet& params, const std::vector<std::string>& overrides);
 
-}  // namespace vibrocoat::app
+}  // namespace vibrocoat::params

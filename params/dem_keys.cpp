@@ -1,10 +1,10 @@
-#include "app/dem_scene.hpp"
+#include "params/dem_keys.hpp"
 
 #include <string>
 
-#include "app/input_error.hpp"
+#include "params/input_error.hpp"
 
-namespace vibrocoat::app {
+namespace vibrocoat::params {
 
 using dem::DemConfig;
 
@@ -139,10 +139,28 @@ DemConfig dem_config(const ParamSet& p) {
   return c;
 }
 
+coating::SprayConfig spray_config(const ParamSet& p) {
+  coating::SprayConfig s;
+  s.method =
+      p.text("spray_method") == "zone" ? coating::SprayMethod::Zone : coating::SprayMethod::Rays;
+  s.nozzle = {p.real("spray_x"), p.real("spray_y"), p.has("spray_z") ? p.real("spray_z") : -1.0};
+  s.direction = {p.real("spray_dir_x"), p.real("spray_dir_y"), p.real("spray_dir_z")};
+  s.cone_angle = p.real("spray_cone_angle");
+  s.rate = p.real("spray_rate");
+  s.rays = static_cast<int>(p.integer("spray_rays"));
+  s.interval = p.real("spray_interval");
+  s.start = p.real("spray_start");
+  s.gap = p.real("spray_gap");
+  s.zone_bottom = p.real("spray_zone_bottom");
+  s.seed = static_cast<std::uint64_t>(p.integer("spray_seed"));
+  s.production_time = p.real("spray_production_time");
+  return s;
+}
+
 /// Re-raises a library range error as an InputError at the source of the offending key.
 [[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e) {
   const std::string origin = p.has(e.key()) ? p.origin(e.key()) : "parameters";
   throw InputError(origin + ": " + e.what());
 }
 
-}  // namespace vibrocoat::app
+}  // namespace vibrocoat::params

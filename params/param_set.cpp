@@ -1,6 +1,5 @@
-#include "app/parameters.hpp"
+#include "params/param_set.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -9,9 +8,9 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "app/input_error.hpp"
+#include "params/input_error.hpp"
 
-namespace vibrocoat::app {
+namespace vibrocoat::params {
 namespace {
 
 std::string format_number(double x) { return fmt::format("{}", x); }
@@ -181,25 +180,6 @@ std::vector<std::pair<std::string, std::string>> ParamSet::as_text() const {
   return out;
 }
 
-void add_schema_flags(CLI::App& cmd, const std::vector<ParamSpec>& schema,
-                      std::map<std::string, std::string>& raw) {
-  for (const auto& s : schema) {
-    const std::string name = flag_name(s.key);
-    std::string help = s.help + " [" + allowed_range(s) + "]";
-    if (!s.default_text.empty()) help += " (default " + s.default_text + ")";
-    if (s.kind == ParamKind::Flag) {
-      cmd.add_flag_callback(name, [&raw, key = s.key] { raw[key] = "true"; }, help);
-    } else {
-      cmd.add_option_function<std::string>(
-          name, [&raw, key = s.key](const std::string& v) { raw[key] = v; }, help);
-    }
-  }
-}
-
-void apply_flags(ParamSet& params, const std::map<std::string, std::string>& raw) {
-  for (const auto& [key, text] : raw) params.set_text(key, text, "flag " + flag_name(key));
-}
-
 void apply_overrides(ParamSet& params, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
@@ -274,4 +254,4 @@ void load_scene(ParamSet& params, const std::string& path,
   }
 }
 
-}  // namespace vibrocoat::app
+}  // namespace vibrocoat::params

@@ -1,0 +1,29 @@
+/// The single-tablet keys (INTERFACE.md's parameter table; flags, scene keys and Python keywords
+/// alike) and what they build: the DrumTablet model's parameters, the backend and the simulator
+/// options.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "hybrid/backend.hpp"
+#include "hybrid/models/drum_tablet.hpp"
+#include "hybrid/simulator.hpp"
+#include "params/param_set.hpp"
+
+namespace vibrocoat::params {
+
+/// a_over_R, Fr, mu, mu_inf_impact, restitution, R, g, capture_speed.
+std::vector<ParamSpec> tablet_model_schema();
+/// backend, method, rtol, atol, dt.
+std::vector<ParamSpec> backend_schema();
+/// psi0, t_end, samples_per_period.
+std::vector<ParamSpec> tablet_run_schema();
+/// All of the above.
+std::vector<ParamSpec> tablet_schema();
+
+hybrid::models::DrumTabletParams tablet_params(const ParamSet& params);
+std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& params);
+hybrid::SimulatorOptions simulator_options(const ParamSet& params,
+                                           const hybrid::models::DrumTablet& model);
+
+}  // namespace vibrocoat::params
