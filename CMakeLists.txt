@@ -34,6 +34,7 @@ add_subdirectory(bifurcation)
 add_subdirectory(dem_lite)
 add_subdirectory(coating)
 add_subdirectory(params)
+add_subdirectory(runs)
 add_subdirectory(app)
 
 enable_testing()

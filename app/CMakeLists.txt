@@ -4,7 +4,7 @@ add_library(vibrocoat_app_core schema_flags.cpp output.cpp interrupt.cpp)
 target_include_directories(vibrocoat_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vibrocoat_app_core PRIVATE
   VIBROCOAT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(vibrocoat_app_core PUBLIC vibrocoat_params CLI11::CLI11 fmt::fmt
+target_link_libraries(vibrocoat_app_core PUBLIC vibrocoat_params vibrocoat_runs CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json PRIVATE vibrocoat_warnings)
 
 add_executable(vibrocoat

@@ -36,20 +36,6 @@ coating::Estimate scaled(coating::Estimate e, double f) {
 
 }  // namespace
 
-std::unique_ptr<coating::CoatingObserver> attach_coating(const ParamSet& params,
-                                                         dem::Simulation& sim) {
-  if (!params.flag("spray")) return nullptr;
-  const coating::SprayConfig spray = spray_config(params);
-  try {
-    spray.validate(sim.world().config().R);
-  } catch (const dem::ConfigError& e) {
-    rethrow_config_error(params, e);
-  }
-  auto obs = std::make_unique<coating::CoatingObserver>(spray, sim.world());
-  sim.attach(obs.get());
-  return obs;
-}
-
 void write_coating_outputs(const std::filesystem::path& dir, const coating::CoatingObserver& obs,
                            const dem::Simulation& sim, double wall_seconds, bool plot) {
   const coating::SprayConfig& sp = obs.spray();

@@ -1,5 +1,5 @@
-/// `vibrocoat dem --spray`: the coating spray's parameters (the spray_* keys of dem_schema) and
-/// its output files: coating.csv (one row per tablet), passes.csv, cov_vs_time.csv,
+/// `vibrocoat dem --spray`: the coating output files (the spray observer itself is attached by
+/// runs/dem_job.hpp): coating.csv (one row per tablet), passes.csv, cov_vs_time.csv,
 /// coating_summary.json and the plots of scripts/plot_coating.py.
 #pragma once
 #include <filesystem>
@@ -10,11 +10,6 @@
 #include "dem_lite/simulation.hpp"
 
 namespace vibrocoat::app {
-
-/// The spray observer attached to `sim` when --spray is set (nullptr otherwise); bad spray keys
-/// throw InputError at their source. Call before start() or restore().
-std::unique_ptr<coating::CoatingObserver> attach_coating(const ParamSet& params,
-                                                         dem::Simulation& sim);
 
 /// Writes the coating files into dir; `wall_seconds` is this run's DEM wall time (for the share
 /// spent in the spray).

@@ -7,105 +7,10 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
 #include <iostream>
-#include <stdexcept>
 
 namespace vibrocoat::app {
-
-void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
-  std::error_code ec;
-  if (path.has_parent_path()) {
-    std::filesystem::create_directories(path.parent_path(), ec);
-    if (ec)
-      throw std::runtime_error(fmt::format("cannot create directory {}: {}",
-                                           path.parent_path().string(), ec.message()));
-  }
-  const std::filesystem::path tmp =
-      path.parent_path() / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error(
-          fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
-    out << content;
-    out.flush();
-    if (!out) {
-      const int err = errno;  // ENOSPC on a full disk
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(
-          fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), why));
-  }
-}
-
-namespace {
-
-using ojson = nlohmann::ordered_json;
-
-ojson number_value(double x) {
-  if (std::isnan(x)) return nullptr;
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  return x;
-}
-
-std::string dump(const ojson& j, int indent) {
-  return j.dump(indent > 0 ? indent : -1, ' ', false, ojson::error_handler_t::replace);
-}
-
-}  // namespace
-
-std::string json_escape(const std::string& s) { return dump(ojson(s), 0); }
-
-std::string json_number(double x) { return dump(number_value(x), 0); }
-
-JsonObject& JsonObject::add(const std::string& key, double value) {
-  json_[key] = number_value(value);
-  return *this;
-}
-JsonObject& JsonObject::add(const std::string& key, long value) {
-  json_[key] = value;
-  return *this;
-}
-JsonObject& JsonObject::add(const std::string& key, bool value) {
-  json_[key] = value;
-  return *this;
-}
-JsonObject& JsonObject::add(const std::string& key, const std::string& value) {
-  json_[key] = value;
-  return *this;
-}
-JsonObject& JsonObject::add_json(const std::string& key, const ojson& value) {
-  json_[key] = value;
-  return *this;
-}
-JsonObject& JsonObject::add_raw(const std::string& key, const std::string& json) {
-  try {
-    json_[key] = ojson::parse(json);
-  } catch (const ojson::parse_error& e) {
-    throw std::invalid_argument("JsonObject::add_raw: '" + key + "' is not JSON: " + e.what());
-  }
-  return *this;
-}
-
-std::string JsonObject::str(int indent) const {
-  if (indent > 0) return dump(json_, indent);
-  // One line, keeping the `"key": value` spacing of the multi-line form (readers grep for it).
-  std::string out = "{";
-  for (const auto& [key, value] : json_.items())
-    out += (out.size() > 1 ? ", " : "") + json_escape(key) + ": " + dump(value, 0);
-  return out + "}";
-}
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   const char* env = std::getenv("VIBROCOAT_SCRIPTS");

@@ -60,3 +60,4 @@ vibrocoat_test(test_coating
           coating/test_observer.cpp coating/test_cli_spray.cpp
   LIBS vibrocoat_coating)
 vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
+vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp LIBS vibrocoat_runs)

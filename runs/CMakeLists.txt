@@ -1,0 +1,13 @@
+# The jobs both the CLI (app/) and the Python package drive: a single-tablet run and a DEM run from
+# their resolved keys (params/), with their summary.json fields, checkpoints and snapshots, and the
+# result-file conventions (atomic writes, JSON). Never links app/.
+add_library(vibrocoat_runs
+  json.cpp
+  atomic_file.cpp
+  tablet_job.cpp
+  dem_job.cpp)
+target_include_directories(vibrocoat_runs PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vibrocoat_runs
+  PUBLIC vibrocoat_params vibrocoat_hybrid vibrocoat_dem_lite vibrocoat_coating
+         nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt vibrocoat_warnings)

@@ -1,0 +1,128 @@
+/// The DEM job shared by `vibrocoat dem` and the Python package: a dem_lite run built from its
+/// resolved keys (params/dem_keys.hpp), with the coating spray attached when `spray` is set,
+/// stepped in chunks between which it writes VTK snapshots and checkpoints, reports progress and
+/// asks whether to stop; and the fields of its summary.json.
+///
+/// Files under the output directory `dir` (all written atomically, runs/atomic_file.hpp):
+///   checkpoints/checkpoint_v<version>_<step>.bin  the newest two are kept; one is always written
+///                                                 at the end and at a stop, so --resume continues
+///   snapshots/{snapshot,wall,tablets}_<step>.vtp   every snapshot_interval (s), with
+///   snapshots.pvd                                  the ParaView time series, at the end
+/// The measurement files (omega_samples.csv, centroid.csv, summary.json, the coating files) are
+/// the caller's: the job only returns the summary as JSON.
+///
+/// Typical use:
+///   runs::DemJob job(params);                 // throws params::InputError on bad keys
+///   if (resume) job.resume_latest(dir); else job.start();
+///   runs::DemJobOptions opt{.dir = dir, ...};
+///   const runs::DemJobResult r = job.run(opt);
+///   if (!r.interrupted) write(runs::json_text(job.summary(r)));
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "coating/coating_observer.hpp"
+#include "dem_lite/contact_law.hpp"
+#include "dem_lite/simulation.hpp"
+#include "params/param_set.hpp"
+
+namespace vibrocoat::runs {
+
+/// Where the run is, passed to DemJobOptions::on_progress.
+struct DemProgress {
+  std::int64_t step = 0;   // steps done (including those before a resume)
+  std::int64_t total = 0;  // steps of the whole run (settling + vibration)
+  std::int64_t start = 0;  // step this run started from (0, or the resumed checkpoint's)
+  double time = 0;         // simulated time reached (s)
+  double end_time = 0;     // simulated time at the end (s)
+  bool final = false;      // the last call, after the last step
+};
+
+struct DemJobOptions {
+  std::filesystem::path dir;            // output directory: checkpoints/, snapshots/
+  double snapshot_interval = 0;         // simulated s between VTK snapshots; 0: none
+  double checkpoint_interval = 0;       // simulated s between checkpoints; 0: only the last
+  std::int64_t chunk_steps = 2000;      // progress and stop checks at least every this many steps
+  /// Called after every chunk (and once more with final = true at the end).
+  std::function<void(const DemProgress&)> on_progress;
+  /// Checked after every chunk: a signal number (SIGINT, SIGTERM, ...) stops the run, 0 goes on.
+  /// The CLI passes its signal flag, Python its KeyboardInterrupt check.
+  std::function<int()> stop_requested;
+  /// Called after each VTK snapshot is written (the simulation at that step).
+  std::function<void(const dem::Simulation&)> on_snapshot;
+  /// Called once with a warning (dt coarse for the impact speeds seen so far).
+  std::function<void(const std::string&)> on_warning;
+};
+
+struct DemJobResult {
+  bool interrupted = false;            // stopped by stop_requested before the end
+  int signal = 0;                      // its return value
+  std::int64_t steps_run = 0;          // steps of this run (after a resume: since the checkpoint)
+  double wall_seconds = 0;             // stepping wall time, snapshot and checkpoint I/O excluded
+  std::filesystem::path checkpoint;    // the last checkpoint written (at the end or at the stop)
+};
+
+/// summary.json's bookkeeping beyond dem::RunSummary (what a run, ours or another engine's,
+/// reports about itself).
+struct DemRunInfo {
+  long steps = 0;            // total steps done
+  long steps_this_run = 0;
+  double simulated_time = 0; // s
+  double wall_seconds = 0;
+  int threads = 1;
+  dem::ContactLaw tablet_law, wall_law;  // the calibrated laws (restitution_vs_speed)
+};
+
+/// summary.json of a DEM run, in its key order (docs/dem.md): omega_circ statistics, samples,
+/// steps and timing, bimodality, subharmonic, cycle alternation, the dt check, restitution
+/// against impact speed, wall, method, parameters (as text, plus diameter_used) and the shape
+/// entries (packing; biconvex detection stages and face share). Doubles follow runs/json.hpp.
+nlohmann::ordered_json dem_summary(const params::ParamSet& params, const dem::DemConfig& cfg,
+                                   const dem::RunSummary& summary, const DemRunInfo& info);
+
+class DemJob {
+ public:
+  /// Builds and validates the configuration and the simulation (and the spray observer when the
+  /// key `spray` is set); bad keys throw params::InputError at their source.
+  explicit DemJob(const params::ParamSet& params);
+  ~DemJob();
+  DemJob(const DemJob&) = delete;
+  DemJob& operator=(const DemJob&) = delete;
+
+  /// Inserts the particles (a fresh run).
+  void start();
+  /// Restores the newest checkpoint of the current version in dir/checkpoints and returns its
+  /// path; none, or a damaged or mismatched one, throws params::InputError.
+  std::filesystem::path resume_latest(const std::filesystem::path& dir);
+
+  /// Steps to the end or to a stop request (see DemJobOptions). A stop writes a checkpoint and
+  /// returns interrupted = true; a non-finite state throws std::runtime_error naming the particle
+  /// and the last good checkpoint.
+  DemJobResult run(const DemJobOptions& options);
+
+  /// summary.json of the run so far, `result` being what run() returned.
+  nlohmann::ordered_json summary(const DemJobResult& result) const;
+
+  const dem::DemConfig& config() const { return cfg_; }
+  const dem::Simulation& simulation() const { return *sim_; }
+  /// The spray observer, nullptr without `spray`.
+  const coating::CoatingObserver* coating() const { return coat_.get(); }
+
+ private:
+  params::ParamSet params_;
+  dem::DemConfig cfg_;
+  std::unique_ptr<dem::Simulation> sim_;
+  std::unique_ptr<coating::CoatingObserver> coat_;
+};
+
+/// Checkpoints of the current format version in dir/checkpoints, oldest first.
+std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path& dir);
+/// Writes the simulation's checkpoint into dir/checkpoints (keeping the newest two); its path.
+std::filesystem::path write_checkpoint(const std::filesystem::path& dir, const dem::Simulation& sim);
+
+}  // namespace vibrocoat::runs

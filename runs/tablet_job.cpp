@@ -1,0 +1,79 @@
+#include "runs/tablet_job.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <vector>
+
+#include "params/tablet_keys.hpp"
+#include "runs/json.hpp"
+
+namespace vibrocoat::runs {
+
+using hybrid::models::DrumTablet;
+using params::ParamSet;
+
+TimedTabletRun run_timed(const DrumTablet& model, hybrid::Backend& backend, const ParamSet& p,
+                         int repeat) {
+  TimedTabletRun timed;
+  timed.repeats = std::max(1, repeat);
+  const hybrid::SimulatorOptions options = params::simulator_options(p, model);
+  std::vector<double> seconds;
+  for (int i = 0; i < timed.repeats; ++i) {
+    backend.reset_stats();
+    const auto t0 = std::chrono::steady_clock::now();
+    timed.run = hybrid::models::run_tablet(model, backend, p.real("psi0"), p.real("t_end"), options);
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  timed.stats = backend.stats();
+  for (double s : seconds) timed.wall_seconds += s;
+  std::sort(seconds.begin(), seconds.end());
+  const size_t m = seconds.size();
+  timed.median_seconds_per_run = m % 2 ? seconds[m / 2] : 0.5 * (seconds[m / 2 - 1] + seconds[m / 2]);
+  return timed;
+}
+
+nlohmann::ordered_json tablet_summary(const DrumTablet& model, const hybrid::Backend& backend,
+                                      const ParamSet& p, const TimedTabletRun& timed) {
+  const auto& run = timed.run;
+  const auto& ev = run.trajectory.events;
+  std::map<std::string, long> counts;  // sorted by name
+  long ambiguous = 0;
+  for (const auto& e : ev) {
+    ++counts[e.name];
+    ambiguous += e.ambiguous ? 1 : 0;
+  }
+  nlohmann::ordered_json count_json = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : counts) count_json[k] = v;
+  nlohmann::ordered_json params_json = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : p.as_text()) params_json[k] = v;
+
+  JsonObject j;
+  j.add("omega_circ", run.omega_circ)
+      .add("omega_circ_normalized", run.omega_circ_normalized)
+      .add("omega_circ_definition", "A: (psi(t_end) - psi(0)) / t_end, start at rest, drum level at t = 0")
+      .add("psi0", run.psi0)
+      .add("psi_end", run.psi_end)
+      .add("t_end", run.t_end)
+      .add("events", static_cast<long>(ev.size()))
+      .add_json("event_counts", count_json)
+      .add("ambiguous_events", ambiguous)
+      .add("backend", backend.name())
+      .add("method", backend.description());
+  const std::string& name = p.text("backend");
+  if (name == "euler") j.add("dt", p.real("dt"));
+  else j.add("rtol", p.real("rtol")).add("atol", p.real("atol"));
+  j.add("omega", model.kinematics().omega())
+      .add("period", model.period())
+      .add("mu_inf_impact_rule", model.infinite_friction() ? p.text("mu_inf_impact") : std::string("n/a"))
+      .add("wall_seconds", timed.wall_seconds)
+      .add("repeats", static_cast<long>(timed.repeats))
+      .add("median_seconds_per_run", timed.median_seconds_per_run)
+      .add("steps", timed.stats.steps)
+      .add("rhs_evals", timed.stats.rhs_evals)
+      .add("guard_evals", timed.stats.guard_evals)
+      .add_json("parameters", params_json);
+  return j.json();
+}
+
+}  // namespace vibrocoat::runs
