@@ -29,6 +29,7 @@ struct BenchArgs {
   double budget = 0.2;  // s of timed runs per point
   int max_repeats = 201;
   bool no_plot = false;
+  std::string impact_friction = "coulomb";  // the finite-mu scenes' tangential impact rule
 };
 
 struct Timed {
@@ -134,7 +135,8 @@ int run_work_precision(const BenchArgs& args) {
   std::vector<Row> rows;
   JsonObject goals;
   nlohmann::ordered_json reference_checks = nlohmann::ordered_json::array();
-  for (const auto& scene : wp::reference_scenes()) {
+  const auto rule = args.impact_friction == "kept" ? wp::ImpactFriction::Kept : wp::ImpactFriction::Coulomb;
+  for (const auto& scene : wp::reference_scenes(rule)) {
     const wp::DrumTablet model(scene.params);
     const double T = model.period();
     // The reference (analytic), checked against cvode at the tightest tolerance of the sweep.
@@ -196,7 +198,7 @@ int run_work_precision(const BenchArgs& args) {
 
   // The goals, per scene.
   nlohmann::ordered_json goals_list = nlohmann::ordered_json::array();
-  for (const auto& scene : wp::reference_scenes()) {
+  for (const auto& scene : wp::reference_scenes(rule)) {
     auto pick = [&](const std::string& b, const std::string& m) {
       std::vector<const Row*> out;
       for (const Row& r : rows)
@@ -247,6 +249,7 @@ int run_work_precision(const BenchArgs& args) {
       .add("error_measure", "err_psi: |psi(t_end) - psi_ref(t_end)| (rad)")
       .add("reference", "analytic backend (slides by CVODE Adams rtol 1e-13, atol 1e-15)")
       .add("time_measure", "goals use cpu_seconds_per_run (median thread CPU time)")
+      .add("impact_friction_rule", std::string(wp::impact_friction_name(rule)) + " (the finite-mu scenes)")
       .add_json("reference_checks", reference_checks)
       .add_json("goals", goals_list);
 
@@ -274,6 +277,9 @@ void add_bench_command(CLI::App& root) {
   cmd->add_option("--max-repeats", args->max_repeats, "most repeats per point (default 201)")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--no-plot", args->no_plot, "do not draw work_precision.png");
+  cmd->add_option("--impact-friction", args->impact_friction,
+                  "tangential impact rule of the finite-mu scenes: coulomb (default) or kept")
+      ->check(CLI::IsMember({"coulomb", "kept"}));
   cmd->callback([args] {
     const int rc = run_work_precision(*args);
     if (rc) throw CLI::RuntimeError(rc);

@@ -98,6 +98,12 @@ void check_used_keys(const ParamSet& p, const Setup& s) {
     for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "R", "g", "capture_speed",
                             "psi_star", "boundary_from", "boundary_to", "boundary_param"})
       reject_if_set(p, key, why);
+    // The flat wall has no tangential motion: no rule, even the default one, may be asked for.
+    if (p.origin("impact_friction") != "default")
+      throw InputError(fmt::format("{}: key 'impact_friction': value '{}' is not used by model "
+                                   "flat (the ball on a plate has no tangential motion; allowed: "
+                                   "leave it unset)",
+                                   p.origin("impact_friction"), p.text("impact_friction")));
     if (s.tablet.restitution >= 1)
       throw InputError(fmt::format("{}: key 'restitution': value '{}' is not allowed with model "
                                    "flat (allowed: 0 <= X < 1)",
@@ -132,7 +138,7 @@ Setup make_setup(const ParamSet& p) {
   Setup s;
   s.model = p.text("model");
   s.param = p.text("param");
-  s.tablet = tablet_params(p);
+  s.tablet = tablet_params(p, s.param == "mu");
   s.section = p.has("section") ? p.text("section")
                                : (s.model == "drum" ? "frozen"
                                   : s.tablet.restitution > 0 ? "impact" : "liftoff");
@@ -184,6 +190,13 @@ Setup make_setup(const ParamSet& p) {
   }
   s.method = s.factory()->description();
   return s;
+}
+
+/// The tangential impact rule of results at finite mu (the swept mu, the PD boundary in mu, or a
+/// finite mu key); "n/a" where no finite mu is used.
+std::string impact_friction_rule(const Setup& s, const ParamSet& p, bool finite_mu) {
+  if (s.model == "flat") return "n/a (model flat)";
+  return finite_mu || !std::isinf(s.tablet.mu) ? p.text("impact_friction") : "n/a (mu = inf)";
 }
 
 bif::SectionKind section_kind(const std::string& section) {
@@ -308,6 +321,7 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add_raw("simulated", side.str(0));
   o.add("model", s.model);
   o.add("mu_inf_impact", p.text("mu_inf_impact"));
+  o.add("impact_friction_rule", impact_friction_rule(s, p, s.param == "mu"));
   o.add("psi_star", p.real("psi_star"));
   o.add("method", s.method);
   o.add("locate_tol", p.real("locate_tol"));
@@ -451,6 +465,8 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   summary.add("to", s.to);
   summary.add("section", s.section);
   summary.add("method", s.method);
+  summary.add("impact_friction_rule",
+              impact_friction_rule(s, params, s.param == "mu" || (s.boundary_param == "mu" && nb > 0)));
   summary.add("continuation", "pseudo-arclength, Newton corrector tol 1e-11 (or a residual "
                               "stalled below 1e-8: the map's noise floor), step " +
                                   fmt::format("{} .. {}", params.real("ds"), params.real("ds_max")) +

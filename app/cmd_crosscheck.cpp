@@ -142,6 +142,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
            std::string("single tablet: the frozen-map attractor spans more than 1.5 forcing "
                        "periods; DEM: ") + dem::kPeriod2Rule)
       .add("single_tablet_mu", params.real("mu"))
+      .add("impact_friction_rule", std::isinf(params.real("mu")) ? std::string("n/a") : params.text("impact_friction"))
       .add("single_tablet_mu_source",
            mu_from_dem ? "the DEM's tablet-wall friction mu_wall (default; --mu inf for the "
                          "mu = inf model)"

@@ -122,8 +122,10 @@ std::string DrumFrozenMap::parameter_name() const {
 std::string DrumFrozenMap::description() const {
   const std::string rule =
       std::isinf(base_.mu) ? (keeps_tangential_speed(base_) ? "mu = inf, limit" : "mu = inf, stick")
-                           : (parameter_ == DrumParameter::Mu ? std::string("finite mu")
-                                                              : fmt::format("mu = {}", base_.mu));
+                           : fmt::format("{}, {} impact friction",
+                                         parameter_ == DrumParameter::Mu ? std::string("finite mu")
+                                                                         : fmt::format("mu = {}", base_.mu),
+                                         hybrid::models::impact_friction_name(base_.impact_friction));
   return fmt::format(
       "drum frozen-position map at psi* = {} rad ({}, e = {}; state: {}), hybrid::Simulator with "
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "params/input_error.hpp"
@@ -21,6 +22,7 @@ std::vector<ParamSpec> tablet_model_schema() {
       {"Fr", ParamKind::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false},
       {"mu", ParamKind::RealOrInf, "inf", "tablet-wall Coulomb friction (inf: never slides)", 0, 1e300},
       {"mu_inf_impact", ParamKind::Choice, "stick", "impact rule when mu = inf (MODEL.md)", 0, 0, false, false, {"stick", "limit"}},
+      {"impact_friction", ParamKind::Choice, "coulomb", "tangential impact rule at finite mu: coulomb (friction of the normal impulse) or kept (the article's); at mu = inf mu_inf_impact decides (MODEL.md)", 0, 0, false, false, {"coulomb", "kept"}},
       {"restitution", ParamKind::Real, "0", "normal restitution at impact", 0, 1, false, true},
       {"R", ParamKind::Real, "0.1", "drum radius (m)", 0, 1e300, true},
       {"g", ParamKind::Real, "9.81", "gravity (m/s^2)", 0, 1e300, true},
@@ -54,13 +56,30 @@ std::vector<ParamSpec> tablet_schema() {
   return all;
 }
 
-DrumTabletParams tablet_params(const ParamSet& p) {
+void check_impact_rules(const ParamSet& p) {
+  if (!std::isinf(p.real("mu")) || p.origin("impact_friction") == "default") return;
+  // stick is coulomb's mu -> inf limit, limit is kept's.
+  const std::string& rule = p.text("impact_friction");
+  const std::string& at_inf = p.text("mu_inf_impact");
+  const std::string agrees = rule == "kept" ? "limit" : "stick";
+  if (at_inf == agrees) return;
+  throw InputError(fmt::format(
+      "{}: key 'impact_friction': value '{}' disagrees with key 'mu_inf_impact' = '{}' ({}): at "
+      "mu = inf mu_inf_impact decides, and {}'s limit is {} (allowed: impact_friction unset, or "
+      "coulomb with mu_inf_impact stick, kept with limit)",
+      p.origin("impact_friction"), rule, at_inf, p.origin("mu_inf_impact"), rule, agrees));
+}
+
+DrumTabletParams tablet_params(const ParamSet& p, bool mu_is_swept) {
+  if (!mu_is_swept) check_impact_rules(p);
   DrumTabletParams d;
   d.a_over_R = p.real("a_over_R");
   d.Fr = p.real("Fr");
   d.mu = p.real("mu");
   d.mu_inf_impact = p.text("mu_inf_impact") == "limit" ? hybrid::models::MuInfImpact::Limit
                                                         : hybrid::models::MuInfImpact::Stick;
+  d.impact_friction = p.text("impact_friction") == "kept" ? hybrid::models::ImpactFriction::Kept
+                                                           : hybrid::models::ImpactFriction::Coulomb;
   d.restitution = p.real("restitution");
   d.R = p.real("R");
   d.g = p.real("g");

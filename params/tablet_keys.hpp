@@ -12,7 +12,7 @@
 
 namespace vibrocoat::params {
 
-/// a_over_R, Fr, mu, mu_inf_impact, restitution, R, g, capture_speed.
+/// a_over_R, Fr, mu, mu_inf_impact, impact_friction, restitution, R, g, capture_speed.
 std::vector<ParamSpec> tablet_model_schema();
 /// backend, method, rtol, atol, dt.
 std::vector<ParamSpec> backend_schema();
@@ -21,7 +21,12 @@ std::vector<ParamSpec> tablet_run_schema();
 /// All of the above.
 std::vector<ParamSpec> tablet_schema();
 
-hybrid::models::DrumTabletParams tablet_params(const ParamSet& params);
+/// The model's parameters. At mu = inf an impact_friction given explicitly (not by default) must
+/// agree with mu_inf_impact (coulomb with stick, kept with limit), else InputError naming both;
+/// `mu_is_swept` (mu comes from a range, not from the key) skips that check.
+hybrid::models::DrumTabletParams tablet_params(const ParamSet& params, bool mu_is_swept = false);
+/// That check alone.
+void check_impact_rules(const ParamSet& params);
 std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& params);
 hybrid::SimulatorOptions simulator_options(const ParamSet& params,
                                            const hybrid::models::DrumTablet& model);

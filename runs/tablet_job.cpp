@@ -66,6 +66,7 @@ nlohmann::ordered_json tablet_summary(const DrumTablet& model, const hybrid::Bac
   j.add("omega", model.kinematics().omega())
       .add("period", model.period())
       .add("mu_inf_impact_rule", model.infinite_friction() ? p.text("mu_inf_impact") : std::string("n/a"))
+      .add("impact_friction_rule", model.infinite_friction() ? std::string("n/a") : p.text("impact_friction"))
       .add("wall_seconds", timed.wall_seconds)
       .add("repeats", static_cast<long>(timed.repeats))
       .add("median_seconds_per_run", timed.median_seconds_per_run)

@@ -35,7 +35,7 @@ endfunction()
 vibrocoat_test(test_hybrid
   SOURCES hybrid/test_time_point.cpp hybrid/test_bouncing_ball.cpp hybrid/test_drum_tablet.cpp
           hybrid/test_hard_cases.cpp hybrid/test_backends.cpp hybrid/test_slide_oracle.cpp
-          hybrid/test_guard_spans.cpp hybrid/test_short_vector_ops.cpp
+          hybrid/test_guard_spans.cpp hybrid/test_short_vector_ops.cpp hybrid/test_impact_friction.cpp
   LIBS vibrocoat_hybrid SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)
 vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_fuzz.cpp app/test_cli_contact.cpp
   LIBS vibrocoat_app_core fmt::fmt)

@@ -23,6 +23,8 @@ constexpr int kClock = 4;  // flight state: time since launch
 constexpr double kReentryPeriods = 1e-6;
 
 constexpr int kUnset = -1;
+// Kind of the marker event of reset_jacobian's sticking side (no DrumEvent has it).
+constexpr int kImpactSticks = -100;
 
 EventTag tag(DrumEvent e, bool ambiguous = false) {
   return {drum_event_name(e), kUnset, ambiguous, static_cast<int>(e)};
@@ -45,6 +47,16 @@ double sign_of(double v) { return v > 0 ? 1.0 : -1.0; }
 int id(DrumGuard g) { return static_cast<int>(g); }
 
 }  // namespace
+
+const char* impact_friction_name(ImpactFriction rule) {
+  return rule == ImpactFriction::Kept ? "kept" : "coulomb";
+}
+
+double coulomb_impact(double v_t, double P, double mu) {
+  const double dv = mu * P;  // finite: mu = inf never reaches here (it is mu_inf_impact's)
+  if (!(std::fabs(v_t) > dv)) return 0.0;
+  return v_t > 0 ? v_t - dv : v_t + dv;
+}
 
 const char* drum_event_name(DrumEvent e) {
   switch (e) {
@@ -572,6 +584,39 @@ Transition DrumTablet::contact(double t, double psi, double w, std::vector<Event
   return rest();
 }
 
+ImpactState DrumTablet::impact_state(double t, const Vec& x, const Vec& p) const {
+  // Where the flight meets the wall, in the drum frame.
+  const DrumMotion m = kin_.motion(t);
+  const SinCos turn = small_angle_sincos(m.theta), back{-turn.sin, turn.cos};
+  const Vec2 xi = FlightConstants::of(p).x0 + flight_displacement(x.data());
+  ImpactState hit;
+  hit.psi = kin_.psi_of(rotate(xi, back));
+  const Vec2 v_rel = rotate(flight_velocity(x.data()) - m.rate * perp(xi), back);
+  const SinCos wall = remembered_sincos(hit.psi);  // the rest or launch that follows needs it too
+  hit.v_n = -dot(v_rel, {-wall.sin, wall.cos});
+  hit.v_t = dot(v_rel, {wall.cos, wall.sin});
+  hit.rebound = params_.restitution * hit.v_n;
+  if (!(hit.rebound > params_.capture_speed)) hit.rebound = 0.0;  // captured: e = 0
+  hit.P = hit.v_n + hit.rebound;
+  return hit;
+}
+
+double DrumTablet::impact_slip_margin(double t, const Vec& x, const Vec& p) const {
+  if (!coulomb_impacts()) return std::numeric_limits<double>::infinity();
+  const ImpactState hit = impact_state(t, x, p);
+  return std::fabs(hit.v_t) - params_.mu * hit.P;
+}
+
+Mat DrumTablet::reset_jacobian(int mode, int guard, double t, const Vec& x, const Vec& p) const {
+  if (mode != kFlight || !coulomb_impacts()) return HybridSystem::reset_jacobian(mode, guard, t, x, p);
+  // A marker event on the sticking side makes the two sides different outcomes.
+  return transition_jacobian(*this, mode, t, x, p, [&](double ts, const Vec& xs, const Vec& ps) {
+    Transition tr = reset(mode, guard, ts, xs, ps);
+    if (impact_slip_margin(ts, xs, ps) <= 0) tr.events.push_back({"", kUnset, false, kImpactSticks});
+    return tr;
+  });
+}
+
 Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const Vec& p) const {
   Transition tr;
   const DrumGuard fired = guard_id(mode, guard, p);
@@ -598,16 +643,11 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
       else tr = slide_from(psi, 0.0, {-c.dir, false}, tags(tag(DrumEvent::Reverse)));
     }
   } else {
-    // Impact: where the flight meets the wall, in the drum frame.
-    const DrumMotion m = kin_.motion(t);
-    const SinCos turn = small_angle_sincos(m.theta), back{-turn.sin, turn.cos};
-    const Vec2 xi = FlightConstants::of(p).x0 + flight_displacement(x.data());
-    const double psi = kin_.psi_of(rotate(xi, back));
-    const Vec2 v_rel = rotate(flight_velocity(x.data()) - m.rate * perp(xi), back);
-    const SinCos wall = remembered_sincos(psi);  // the rest or launch that follows needs it too
-    const double vn = dot(v_rel, {-wall.sin, wall.cos});  // < 0: moving outward
-    double w = dot(v_rel, {wall.cos, wall.sin}) / kin_.R();
+    const ImpactState hit = impact_state(t, x, p);
+    const double psi = hit.psi;
+    double w = hit.v_t / kin_.R();
     if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
+    if (coulomb_impacts()) w = coulomb_impact(hit.v_t, hit.P, params_.mu) / kin_.R();
     std::vector<EventTag> events = tags(tag(DrumEvent::Impact));
     if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
       // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+
@@ -618,9 +658,8 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
         if (e.mode_after == kUnset) e.mode_after = tr.mode;
       return tr;
     }
-    const double rebound = -params_.restitution * vn;
-    if (rebound > params_.capture_speed) {
-      tr = launch(t, psi, w, rebound, std::move(events));
+    if (hit.rebound > 0) {
+      tr = launch(t, psi, w, hit.rebound, std::move(events));
     } else {
       if (params_.restitution > 0) events.push_back(tag(DrumEvent::Capture));
       tr = contact(t, psi, w, std::move(events));

@@ -16,8 +16,10 @@
 /// leaves at once if N_slide < 0, else it slides (or rests, if w = 0 and friction holds).
 ///
 /// Rules taken here (MODEL.md):
-///  - Impact: relative normal velocity -> -e times itself; tangential kept (finite mu, and
-///    mu = inf with `limit`), or zeroed (mu = inf with `stick`). With e = 0 (or after capture)
+///  - Impact: relative normal velocity -> -e times itself. Tangential, at finite mu: `coulomb`
+///    (impact_friction) takes off the friction of the normal impulse P = v_n + rebound (per unit
+///    mass; (1 + e) v_n, or v_n when captured): v_t' = v_t - sign(v_t) min(|v_t|, mu P); `kept`
+///    keeps v_t. At mu = inf: kept (`limit`) or zeroed (`stick`). With e = 0 (or after capture)
 ///    the contact is then admitted: N < 0 at once means an immediate `relaunch`.
 ///  - Zeno policy for e > 0: a rebound slower than `capture_speed` (relative normal, m/s) is
 ///    captured: treated as e = 0 and logged as `capture`.
@@ -50,6 +52,15 @@
 namespace vibrocoat::hybrid::models {
 
 enum class MuInfImpact { Stick, Limit };
+/// The tangential impact rule at finite mu (MODEL.md "Impact friction"): Coulomb friction of the
+/// normal impulse, or the article's kept tangential velocity. Their mu = inf limits are
+/// MuInfImpact's Stick and Limit.
+enum class ImpactFriction { Coulomb, Kept };
+const char* impact_friction_name(ImpactFriction rule);
+
+/// The relative tangential velocity after a Coulomb impact: v_t - sign(v_t) min(|v_t|, mu P),
+/// for a normal impulse per unit mass P >= 0 and a finite mu >= 0 (any unit of velocity).
+double coulomb_impact(double v_t, double P, double mu);
 
 struct DrumTabletParams {
   double R = 0.1;          // drum radius (m)
@@ -58,6 +69,7 @@ struct DrumTabletParams {
   double g = 9.81;         // m/s^2
   double mu = std::numeric_limits<double>::infinity();  // tablet-wall Coulomb friction
   MuInfImpact mu_inf_impact = MuInfImpact::Stick;
+  ImpactFriction impact_friction = ImpactFriction::Coulomb;  // finite mu only
   double restitution = 0.0;
   double capture_speed = 1e-6;  // m/s, Zeno policy for restitution > 0
 };
@@ -104,6 +116,15 @@ struct FlightConstants {
   }
 };
 
+/// A flight's impact, where its guard fires: the wall point and the relative velocity there.
+struct ImpactState {
+  double psi = 0;  // wall point (rad)
+  double v_n = 0;  // relative normal speed into the wall (m/s, > 0 at a landing)
+  double v_t = 0;  // relative tangential velocity along increasing psi (m/s)
+  double rebound = 0;  // e v_n, or 0 if that is below the capture speed (m/s)
+  double P = 0;        // normal impulse per unit mass v_n + rebound (m/s)
+};
+
 /// Where the tablet is, whatever the mode.
 struct TabletPosition {
   double psi = 0;       // polar angle about the centre, drum frame (rad)
@@ -145,11 +166,25 @@ class DrumTablet final : public HybridSystem {
   bool has_exact_flow(int mode) const override { return mode == kFlight; }
   void exact_flow(int mode, double t0, const Vec& x0, const Vec& p, double t,
                   Vec& x) const override;
-  /// Analytic for every mode (fields and guards); the resets use the differenced defaults.
+  /// Analytic for every mode (fields and guards); the resets use the differenced defaults, the
+  /// impact's on the side of |v_t| = mu P its state is on (reset_jacobian).
   Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const override;
   Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
+  /// The differenced default, except at a `coulomb` impact: |v_t| = mu P is a switching surface
+  /// where the reset has a kink (sticks on one side, slips through on the other) whatever
+  /// follows, so the difference is taken on the side the state is on (one-sided near it).
+  Mat reset_jacobian(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   /// The slide's constants {s, free} are labels.
   bool is_label(int mode, int) const override { return mode == kSlide; }
+
+  /// The impact of a flight state (x, p) at t (where its impact guard fires).
+  ImpactState impact_state(double t, const Vec& x, const Vec& p) const;
+  /// |v_t| - mu P at that impact (m/s): > 0 slips through the impact, <= 0 sticks in it under
+  /// `coulomb`; the switching surface of the maps. Infinite at mu = inf or with `kept`.
+  double impact_slip_margin(double t, const Vec& x, const Vec& p) const;
+  bool coulomb_impacts() const {
+    return !infinite_friction() && params_.impact_friction == ImpactFriction::Coulomb;
+  }
 
   /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
   static Vec rest_constants(double psi);

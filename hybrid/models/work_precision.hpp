@@ -17,8 +17,8 @@ struct WorkPrecisionScene {
 };
 
 /// a/R 0.03 with Fr 2, 3, 5 and mu = inf (stick rule); the realistic sliding scene a/R 0.03,
-/// Fr 3, mu 0.4; a/R 0.02, Fr 2, mu 0.4 (last).
-std::vector<WorkPrecisionScene> reference_scenes();
+/// Fr 3, mu 0.4; a/R 0.02, Fr 2, mu 0.4 (last); the finite-mu ones with impact rule `rule`.
+std::vector<WorkPrecisionScene> reference_scenes(ImpactFriction rule = ImpactFriction::Coulomb);
 
 enum class WpMethod { CvodeAdams, CvodeBdf, Odeint, Euler, Analytic };
 

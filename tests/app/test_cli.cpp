@@ -106,6 +106,40 @@ TEST_SUITE("app.cli") {
     CHECK(r.err.find("stick, limit") != std::string::npos);
   }
 
+  TEST_CASE("at mu = inf an explicit impact_friction that disagrees with mu_inf_impact exits 2 "
+            "naming both keys; agreeing or unset ones run, and summary.json records the rule") {
+    Result r = run("trajectory --mu inf --impact-friction kept --t-end 0.01 --no-plot --out " +
+                   (scratch() / "if1").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--impact-friction") != std::string::npos);
+    CHECK(r.err.find("'mu_inf_impact'") != std::string::npos);
+    const auto s = scene("impact_rules.toml", "kind = \"trajectory\"\nmu = \"inf\"\n"
+                                               "mu_inf_impact = \"limit\"\nimpact_friction = \"coulomb\"\n");
+    r = run("run " + s.string() + " --out " + (scratch() / "if2").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("impact_rules.toml:4") != std::string::npos);
+    CHECK(r.err.find("'impact_friction'") != std::string::npos);
+    CHECK(r.err.find("'mu_inf_impact'") != std::string::npos);
+    for (const char* ok : {"--mu inf --impact-friction kept --mu-inf-impact limit",
+                           "--mu inf --mu-inf-impact limit", "--mu 0.4 --impact-friction kept",
+                           "--mu 0.4"}) {
+      CAPTURE(ok);
+      const fs::path out = scratch() / "if_ok";
+      r = run(std::string("trajectory ") + ok + " --t-end 0.01 --no-plot --out " + out.string());
+      CHECK(r.status == 0);
+      std::ifstream in(out / "summary.json");
+      const auto j = nlohmann::json::parse(in);
+      const std::string rule = std::string(ok).find("0.4") == std::string::npos ? "n/a"
+                               : std::string(ok).find("kept") != std::string::npos ? "kept" : "coulomb";
+      CHECK(j.at("impact_friction_rule") == rule);
+    }
+    // The flat wall has no tangential motion: any explicit rule is refused.
+    r = run("bifurcation --model flat --impact-friction coulomb --no-plot --out " +
+            (scratch() / "if3").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("model flat") != std::string::npos);
+  }
+
   TEST_CASE("a missing scene file exits 2 naming the file") {
     const Result r = run("run /nonexistent/scene.toml");
     CHECK(r.status == 2);

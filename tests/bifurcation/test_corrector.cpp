@@ -126,6 +126,7 @@ TEST_CASE("drum frozen map, mu 0.4: the period-2 branch passes the former correc
           "4.7497448 toward the tangency of its impact") {
   DrumTabletParams p;
   p.mu = 0.4;
+  p.impact_friction = vibrocoat::hybrid::models::ImpactFriction::Kept;  // the branch was measured with the article's rule
   const DrumFrozenMap map(p, DrumParameter::Fr);
   ShootingOptions so;
   so.noise_tol = ContinuationOptions{}.noise_tol;

@@ -16,6 +16,7 @@
 
 using namespace vibrocoat::bifurcation;
 using vibrocoat::hybrid::models::DrumTabletParams;
+using vibrocoat::hybrid::models::ImpactFriction;
 
 namespace {
 
@@ -31,6 +32,7 @@ BoundaryPoint doubling_from_fr2(double a_over_R, double mu) {
     DrumTabletParams p;
     p.a_over_R = a_over_r;
     p.mu = mu;
+    p.impact_friction = ImpactFriction::Kept;  // the reference was measured with the article's rule
     return std::unique_ptr<PoincareMap>(new DrumFrozenMap(p, DrumParameter::Fr));
   };
   ContinuationOptions o;
@@ -128,6 +130,7 @@ TEST_CASE("drum frozen map, mu 0.4: the period doubling is confirmed by simulati
           "sides") {
   DrumTabletParams p;
   p.mu = 0.4;
+  p.impact_friction = ImpactFriction::Kept;  // the reference was measured with the article's rule
   DrumFrozenMap map(p, DrumParameter::Fr);
   const PeriodicOrbit start = settle_on_orbit(map, rest_start(), 3.5, 50);
   REQUIRE(start.converged);

@@ -133,7 +133,8 @@ TEST_SUITE("hybrid.backends") {
   TEST_CASE("euler converges at first order in dt, impact detection included: log error against "
             "log dt (dt = 1e-4 ... 3e-6 s) has slope 1 +- 0.25 in event times and final psi") {
     const std::vector<double> dts{1e-4, 3e-5, 1e-5, 3e-6};
-    for (const auto& scene : wp::reference_scenes()) {
+    // The slide counts and cancellations below were measured with the article's kept rule.
+    for (const auto& scene : wp::reference_scenes(wp::ImpactFriction::Kept)) {
       CAPTURE(scene.name);
       const DrumTablet model(scene.params);
       const TabletRun ref = reference_run(model);

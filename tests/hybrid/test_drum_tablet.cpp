@@ -184,8 +184,13 @@ TEST_SUITE("hybrid.drum_tablet") {
     for (size_t i = 0; i < ra.trajectory.events.size(); ++i)
       CHECK(ra.trajectory.events[i].name == rc.trajectory.events[i].name);
     const double T = model.period();
-    for (size_t i = 1; i < ra.trajectory.events.size(); ++i)
-      CHECK(ra.trajectory.events[i].t.seconds(T) > ra.trajectory.events[i - 1].t.seconds(T));
+    // One reset may log two events at one instant: an impact whose friction stops the tablet
+    // where static friction cannot hold it is followed by a slip (or, where N < 0, a relaunch).
+    for (size_t i = 1; i < ra.trajectory.events.size(); ++i) {
+      const auto& e = ra.trajectory.events[i];
+      if (e.continues) CHECK(e.t.seconds(T) == ra.trajectory.events[i - 1].t.seconds(T));
+      else CHECK(e.t.seconds(T) > ra.trajectory.events[i - 1].t.seconds(T));
+    }
   }
 
   TEST_CASE("every recorded event's kind names it: start/end kinds at the ends, the model's events between") {
