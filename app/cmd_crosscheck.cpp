@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -57,17 +59,112 @@ dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, co
   }
 }
 
+// The DEM columns of crosscheck.csv, as text (a fresh run's, or an earlier table's as written).
+const std::vector<std::string> kDemColumns = {
+    "dem_omega_normalized_mean", "dem_omega_normalized_std", "dem_samples",
+    "dem_bimodal", "dem_bimodality_value", "dem_subharmonic_ratio",
+    "dem_strobe_alternation", "dem_period_doubled", "dem_period2_decided"};
+using DemRow = std::map<std::string, std::string>;
+
+/// An earlier crosscheck.csv (or a table in its columns; '#' lines are comments): its DEM columns
+/// by (a_over_R, Fr, dem_shape, mu_wall), numbers compared as numbers; a table without a mu_wall
+/// column holds the mu_wall of the run reading it.
+struct DemTable {
+  std::string path;
+  std::vector<std::pair<std::vector<double>, DemRow>> rows;  // key (a/R, Fr, mu_wall or NaN)
+
+  static DemTable read(const std::string& path, const std::string& origin) {
+    std::ifstream in(path);
+    if (!in)
+      throw InputError(fmt::format("{}: key 'dem_results': file '{}' not found", origin, path));
+    DemTable t;
+    t.path = path;
+    std::vector<std::string> header;
+    auto split = [](const std::string& line) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      if (!line.empty() && line.back() == ',') f.emplace_back();
+      return f;
+    };
+    int line_no = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      if (line.empty() || line[0] == '#') continue;
+      if (header.empty()) {
+        header = split(line);
+        for (const char* need : {"a_over_R", "Fr", "dem_shape", "dem_omega_normalized_mean"})
+          if (std::find(header.begin(), header.end(), need) == header.end())
+            throw InputError(fmt::format("{}:{}: key 'dem_results': no column '{}'", path, line_no, need));
+        continue;
+      }
+      const auto f = split(line);
+      DemRow row;
+      for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+      try {
+        const double mu = row.count("mu_wall") && !row["mu_wall"].empty() ? std::stod(row["mu_wall"]) : NAN;
+        t.rows.push_back({{std::stod(row.at("a_over_R")), std::stod(row.at("Fr")), mu}, row});
+      } catch (const std::exception&) {
+        throw InputError(fmt::format("{}:{}: key 'dem_results': a_over_R, Fr or mu_wall is not a number", path, line_no));
+      }
+    }
+    return t;
+  }
+
+  const DemRow* find(double a_over_R, double Fr, double mu_wall, const std::string& shape) const {
+    for (const auto& [k, row] : rows)
+      if (k[0] == a_over_R && k[1] == Fr && (std::isnan(k[2]) || k[2] == mu_wall) && row.at("dem_shape") == shape)
+        return &row;
+    return nullptr;
+  }
+};
+
+DemRow dem_row(const dem::RunSummary& d, double sqrt_g_R) {
+  const dem::Period2Verdict pd = dem::period2_verdict(d.subharmonic);
+  return {{"dem_omega_normalized_mean", fmt::format("{:.6g}", d.omega_normalized_mean)},
+          {"dem_omega_normalized_std", fmt::format("{:.6g}", d.omega_std / sqrt_g_R)},
+          {"dem_samples", fmt::format("{}", d.samples)},
+          {"dem_bimodal", fmt::format("{}", d.bimodality.bimodal)},
+          {"dem_bimodality_value", fmt::format("{:.4g}", d.bimodality.value)},
+          {"dem_subharmonic_ratio", fmt::format("{:.4g}", d.subharmonic.ratio)},
+          {"dem_strobe_alternation", fmt::format("{:.4g}", d.subharmonic.strobe_alternation)},
+          {"dem_period_doubled", fmt::format("{}", pd.doubled)},
+          {"dem_period2_decided", fmt::format("{}", pd.decided)}};
+}
+
+/// The single tablet's definitions A and B under one tangential impact rule.
+struct SingleTablet {
+  double omega_A = 0, omega_B = 0, cycles_per_orbit = 0;
+  int period = 0;
+  bool period_doubled = false;
+};
+
+SingleTablet single_tablet(const ParamSet& p, hybrid::models::DrumTabletParams prm, double sqrt_g_R) {
+  const hybrid::models::DrumTablet model(prm);
+  auto backend = make_backend(p);
+  const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
+  const bifurcation::LocalCirculation b =
+      bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
+  return {run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.cycles_per_orbit, b.period,
+          b.period_doubled};
+}
+
 int run_crosscheck(ParamSet& params, const std::string& out_dir) {
   const std::filesystem::path out(out_dir);
-  // Like with like: unless mu is given, the single tablet has the DEM's wall friction.
+  // Like with like: unless mu is given, the single tablet has the DEM's wall friction (each
+  // mu_wall of the list).
   const bool mu_from_dem = params.origin("mu") == "default";
-  if (mu_from_dem) params.set_text("mu", fmt::format("{}", params.real("mu_wall")), "mu_wall");
+  check_impact_rules(params);
   const double sqrt_g_R = std::sqrt(params.real("g") / params.real("R"));
+  const std::string rule = params.text("impact_friction");
   std::string table =
       "a_over_R,Fr,omega_A_normalized,omega_B_normalized,map_period,cycles_per_orbit,dem_omega_normalized_mean,"
       "dem_omega_normalized_std,dem_samples,dem_bimodal,dem_bimodality_value,"
       "dem_subharmonic_ratio,dem_strobe_alternation,single_tablet_period_doubled,dem_period_doubled,"
-      "dem_period2_decided,dem_shape\n";
+      "dem_period2_decided,dem_shape,mu_wall,single_tablet_mu,omega_A_normalized_kept,"
+      "omega_A_normalized_coulomb,omega_B_normalized_kept,omega_B_normalized_coulomb,map_period_kept,"
+      "map_period_coulomb,single_tablet_period_doubled_kept,single_tablet_period_doubled_coulomb,"
+      "dem_source\n";
   const InterruptScope interrupts;
   std::vector<std::string> shapes;
   {
@@ -80,72 +177,117 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       shapes.push_back(item);
     }
   }
+  const bool reuse = params.has("dem_results") && !params.text("dem_results").empty();
+  const DemTable earlier = reuse ? DemTable::read(params.text("dem_results"), params.origin("dem_results")) : DemTable{};
+  long dem_runs = 0, dem_reused = 0;
+  for (const auto& mv : values_of(params, "mu_wall_values", "mu_wall")) {
   for (const auto& av : values_of(params, "a_over_R_values", "a_over_R")) {
     for (const auto& fv : values_of(params, "Fr_values", "Fr")) {
       ParamSet p = params;
       p.set_text("a_over_R", av, params.has("a_over_R_values") ? params.origin("a_over_R_values") : "a_over_R");
       p.set_text("Fr", fv, params.has("Fr_values") ? params.origin("Fr_values") : "Fr");
-      const auto prm = tablet_params(p);
-      const hybrid::models::DrumTablet model(prm);
-      auto backend = make_backend(p);
-      const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
-      const bifurcation::LocalCirculation b =
-          bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
+      p.set_text("mu_wall", mv, params.has("mu_wall_values") ? params.origin("mu_wall_values") : params.origin("mu_wall"));
+      if (mu_from_dem) p.set_text("mu", mv, "mu_wall");
+      // Both rules side by side; at mu = inf their limits (kept: limit, coulomb: stick).
+      auto prm = tablet_params(p, true);
+      using hybrid::models::ImpactFriction;
+      using hybrid::models::MuInfImpact;
+      auto kept = prm, coulomb = prm;
+      kept.impact_friction = ImpactFriction::Kept;
+      coulomb.impact_friction = ImpactFriction::Coulomb;
+      if (std::isinf(prm.mu)) {
+        kept.mu_inf_impact = MuInfImpact::Limit;
+        coulomb.mu_inf_impact = MuInfImpact::Stick;
+      }
+      const SingleTablet sk = single_tablet(p, kept, sqrt_g_R), sc = single_tablet(p, coulomb, sqrt_g_R);
+      // The unsuffixed columns: the rule of the keys (at mu = inf, mu_inf_impact's).
+      const bool key_is_kept = std::isinf(prm.mu) ? prm.mu_inf_impact == MuInfImpact::Limit
+                                                  : prm.impact_friction == ImpactFriction::Kept;
+      const SingleTablet& s = key_is_kept ? sk : sc;
 
       for (const auto& shape : shapes) {
-        dem::Simulation sim(dem_config_for(p, av, fv, shape));
-        sim.start();
-        const auto t0 = std::chrono::steady_clock::now();
-        while (!sim.done()) {
-          sim.advance(20000);
-          if (const int sig = interrupt_requested()) {
-            // No checkpoints here: keep the finished rows and say so.
-            write_file_atomic(out / "crosscheck_partial.csv", table);
-            throw Interrupted(sig, fmt::format(
-                "interrupted by {} during the DEM at a/R {} Fr {}; the finished rows are in {}; "
-                "crosscheck has no checkpoints: run it again (e.g. with the remaining values)",
-                signal_name(sig), av, fv, (out / "crosscheck_partial.csv").string()));
+        DemRow d;
+        std::string source;
+        if (reuse) {
+          const DemRow* row = earlier.find(p.real("a_over_R"), p.real("Fr"), p.real("mu_wall"), shape);
+          if (!row)
+            throw InputError(fmt::format("{}: key 'dem_results': '{}' has no {} row at a/R {}, Fr {}, "
+                                         "mu_wall {} (allowed: a table holding every row asked for)",
+                                         params.origin("dem_results"), earlier.path, shape, av, fv, mv));
+          d = *row;
+          source = "reused";
+          ++dem_reused;
+        } else {
+          dem::Simulation sim(dem_config_for(p, av, fv, shape));
+          sim.start();
+          const auto t0 = std::chrono::steady_clock::now();
+          while (!sim.done()) {
+            sim.advance(20000);
+            if (const int sig = interrupt_requested()) {
+              // No checkpoints here: keep the finished rows and say so.
+              write_file_atomic(out / "crosscheck_partial.csv", table);
+              throw Interrupted(sig, fmt::format(
+                  "interrupted by {} during the DEM at a/R {} Fr {}; the finished rows are in {}; "
+                  "crosscheck has no checkpoints: run it again (e.g. with the remaining values)",
+                  signal_name(sig), av, fv, (out / "crosscheck_partial.csv").string()));
+            }
+            const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
+            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,
+                                     100 * frac, frac > 0 ? el * (1 - frac) / frac : 0.0) << std::flush;
           }
-          const double frac = static_cast<double>(sim.world().step_count()) / static_cast<double>(sim.total_steps());
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::cerr << fmt::format("\rcrosscheck a/R {} Fr {}: DEM {:5.1f}%  ETA {:6.0f} s", av, fv,
-                                   100 * frac, frac > 0 ? el * (1 - frac) / frac : 0.0) << std::flush;
+          std::cerr << "\n";
+          d = dem_row(sim.summarize(), sqrt_g_R);
+          source = "run";
+          ++dem_runs;
         }
-        std::cerr << "\n";
-        const dem::RunSummary d = sim.summarize();
+        auto col = [&](const std::string& k) { return d.count(k) ? d.at(k) : std::string(); };
         // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
         // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
-        const bool tablet_pd = b.period_doubled;
-        const dem::Period2Verdict dem_pd = dem::period2_verdict(d.subharmonic);
-        table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{:.6g},{:.6g},{},{},{:.4g},{:.4g},{:.4g},{},{},{},{}\n",
-                             av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.period,
-                             b.cycles_per_orbit,
-                             d.omega_normalized_mean, d.omega_std / sqrt_g_R, d.samples,
-                             d.bimodality.bimodal, d.bimodality.value, d.subharmonic.ratio,
-                             d.subharmonic.strobe_alternation, tablet_pd, dem_pd.doubled,
-                             dem_pd.decided, shape);
-        std::cout << fmt::format("a/R {} Fr {}: single tablet A {:.4f}, B {:.4f} (map period {}), "
-                                 "DEM {} {:.4f} +- {:.4f} sqrt(g/R) ({} samples, bimodal {}, "
-                                 "subharmonic {:.3f}, period 2: {})\n",
-                                 av, fv, run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R,
-                                 b.period, shape, d.omega_normalized_mean, d.omega_std / sqrt_g_R,
-                                 d.samples, d.bimodality.bimodal, d.subharmonic.ratio,
-                                 dem_pd.decided ? (dem_pd.doubled ? "yes" : "no") : "undecided");
+        table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{}\n",
+                             av, fv, s.omega_A, s.omega_B, s.period, s.cycles_per_orbit,
+                             col("dem_omega_normalized_mean"), col("dem_omega_normalized_std"),
+                             col("dem_samples"), col("dem_bimodal"), col("dem_bimodality_value"),
+                             col("dem_subharmonic_ratio"), col("dem_strobe_alternation"),
+                             s.period_doubled, col("dem_period_doubled"), col("dem_period2_decided"),
+                             shape, mv, std::isinf(p.real("mu")) ? "inf" : fmt::format("{}", p.real("mu")),
+                             sk.omega_A, sc.omega_A, sk.omega_B, sc.omega_B, sk.period, sc.period,
+                             sk.period_doubled, sc.period_doubled, source);
+        std::cout << fmt::format("a/R {} Fr {} mu_wall {}: single tablet A {:.4f} kept / {:.4f} "
+                                 "coulomb, B {:.4f} / {:.4f} (map period {} / {}), DEM {} {} +- {} "
+                                 "sqrt(g/R) ({} samples, {}, period 2: {})\n",
+                                 av, fv, mv, sk.omega_A, sc.omega_A, sk.omega_B, sc.omega_B,
+                                 sk.period, sc.period, shape, col("dem_omega_normalized_mean"),
+                                 col("dem_omega_normalized_std"),
+                                 col("dem_samples").empty() ? "n/a" : col("dem_samples"), source,
+                                 col("dem_period2_decided") == "true"
+                                     ? (col("dem_period_doubled") == "true" ? "yes" : "no")
+                                     : "undecided");
       }
     }
   }
+  }
   write_file_atomic(out / "crosscheck.csv", table);
   JsonObject j;
+  if (mu_from_dem && params.has("mu_wall_values")) j.add("single_tablet_mu", "mu_wall of each row");
+  else j.add("single_tablet_mu", mu_from_dem ? params.real("mu_wall") : params.real("mu"));
   j.add("single_tablet_method", "definition A: " + make_backend(params)->description())
       .add("definition_b_method", "frozen-position map at psi_star, drift over the attractor")
       .add("period_doubling_verdict",
            std::string("single tablet: the frozen-map attractor spans more than 1.5 forcing "
                        "periods; DEM: ") + dem::kPeriod2Rule)
-      .add("single_tablet_mu", params.real("mu"))
-      .add("impact_friction_rule", std::isinf(params.real("mu")) ? std::string("n/a") : params.text("impact_friction"))
+      .add("impact_friction_rule",
+           std::string("unsuffixed columns: ") + rule +
+               " (the key; at mu = inf mu_inf_impact's); _kept and _coulomb columns: both rules at "
+               "finite mu, their limits limit and stick at mu = inf")
+      .add("dem_source", reuse ? "DEM columns reused from " + params.text("dem_results") +
+                                     " (its DEM settings, not this run's dem keys)"
+                               : std::string("DEM run here"))
+      .add("dem_rows_run", dem_runs)
+      .add("dem_rows_reused", dem_reused)
       .add("single_tablet_mu_source",
-           mu_from_dem ? "the DEM's tablet-wall friction mu_wall (default; --mu inf for the "
-                         "mu = inf model)"
+           mu_from_dem ? "the DEM's tablet-wall friction mu_wall of each row (column mu_wall; "
+                         "default; --mu inf for the mu = inf model)"
                        : "the mu key")
       .add("dem_dt", params.real("dem_dt"))
       .add("dem_lag", "one vibration period");

@@ -38,6 +38,8 @@ std::vector<ParamSpec> crosscheck_schema() {
       dem_spec("dem_dt", "dt", "DEM time step (s)"),
       dem_spec("threads", "threads", "DEM OpenMP threads (0: automatic, 1 for spheres, all for biconvex)"),
       dem_spec("seed", "seed", "DEM insertion seed"),
+      {"mu_wall_values", ParamKind::Text, "", "list of mu_wall (default: mu_wall); the single tablet takes each unless mu is given"},
+      {"dem_results", ParamKind::Text, "", "reuse the DEM columns of an earlier crosscheck.csv (rows matched by a/R, Fr, shape, mu_wall) instead of running the DEM"},
       {"dem_shapes", ParamKind::Text, "sphere", "DEM tablet models, comma-separated: sphere, biconvex (one row each)"},
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
   };

@@ -196,6 +196,41 @@ TEST_SUITE("app.crosscheck") {
     CHECK(field(fr6, 13) == "true");
     CHECK(std::stod(field(fr3, 2)) > 0.2);  // definition A, sqrt(g/R) units
   }
+
+  TEST_CASE("crosscheck: both impact rules side by side (the unsuffixed columns are the key's rule), "
+            "the DEM columns reused verbatim from an earlier table, and a missing row exits 2") {
+    const auto table = scene("dem_rows.csv",
+                             "# a hand-made DEM table\n"
+                             "a_over_R,Fr,mu_wall,dem_shape,dem_omega_normalized_mean,dem_omega_normalized_std\n"
+                             "0.03,3,0.9,biconvex,0.2125,0.0567\n0.03,3,0.4,biconvex,0.1,0.02\n");
+    const fs::path out = scratch() / "cc_rules";
+    Result r = run("crosscheck --Fr 3 --mu-wall 0.9 --dem-shapes biconvex --map-iterations 40 "
+                   "--no-plot --dem-results " + table.string() + " --out " + out.string());
+    REQUIRE(r.status == 0);
+    std::ifstream in(out / "crosscheck.csv");
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    std::map<std::string, std::string> f;
+    {
+      std::stringstream hs(header), rs(row);
+      for (std::string h, v; std::getline(hs, h, ',') && std::getline(rs, v, ',');) f[h] = v;
+    }
+    CHECK(f["dem_omega_normalized_mean"] == "0.2125");
+    CHECK(f["dem_omega_normalized_std"] == "0.0567");
+    CHECK(f["dem_source"] == "reused");
+    CHECK(f["mu_wall"] == "0.9");
+    CHECK(f["omega_A_normalized"] == f["omega_A_normalized_coulomb"]);
+    // At mu 0.9, Fr 3 the kept tablet swings back down the wall, the coulomb one circulates
+    // (definition A: -0.045 against 0.178 sqrt(g/R), data/crosscheck/crosscheck_rules_fr2-5.csv).
+    CHECK(std::stod(f["omega_A_normalized_kept"]) < 0);
+    CHECK(std::stod(f["omega_A_normalized_coulomb"]) > 0.1);
+    r = run("crosscheck --Fr 3 --mu-wall 0.2 --dem-shapes biconvex --no-plot --dem-results " +
+            table.string() + " --out " + (scratch() / "cc_rules2").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("dem_rows.csv") != std::string::npos);
+    CHECK(r.err.find("mu_wall 0.2") != std::string::npos);
+  }
 }
 
 namespace {
