@@ -107,7 +107,7 @@ TEST_SUITE("app.cli") {
   }
 
   TEST_CASE("at mu = inf an explicit impact_friction that disagrees with mu_inf_impact exits 2 "
-            "naming both keys; agreeing or unset ones run, and summary.json records the rule") {
+            "naming both keys, agreeing or unset ones run, and summary.json records the rule") {
     Result r = run("trajectory --mu inf --impact-friction kept --t-end 0.01 --no-plot --out " +
                    (scratch() / "if1").string());
     CHECK(r.status == 2);

@@ -281,7 +281,7 @@ TEST_SUITE("hybrid.impact_friction") {
     CHECK_NEAR(after_reset(model, t, 0.1, out).first, 0.05, 1e-12, 1e-14);
   }
 
-  TEST_CASE("limits: coulomb at mu 1e-12 equals kept to 1e-9 rad; at mu 1e3 and 1e6 it approaches "
+  TEST_CASE("limits: coulomb at mu 1e-12 equals kept to 1e-9 rad, and at mu 1e3 and 1e6 it approaches "
             "stick on the Fig. 8 grid (a/R 0.01-0.05, Fr 1-4, definition A) like 1 / mu: within "
             "1e-3 and 1e-6 sqrt(g/R)") {
     for (auto [aR, Fr] : {std::pair{0.03, 3.0}, std::pair{0.02, 2.0}, std::pair{0.03, 5.0}}) {
