@@ -16,6 +16,11 @@ std::map<std::string, SceneRunner>& registry() {
   return kinds;
 }
 
+std::map<std::string, SchemaFactory>& schema_registry() {
+  static std::map<std::string, SchemaFactory> schemas;
+  return schemas;
+}
+
 struct RunArgs {
   std::string scene, out;
   std::vector<std::string> overrides;
@@ -52,7 +57,13 @@ struct SceneCommandArgs {
 
 }  // namespace
 
+const SchemaFactory* find_scene_schema(const std::string& kind) {
+  auto it = schema_registry().find(kind);
+  return it == schema_registry().end() ? nullptr : &it->second;
+}
+
 void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner runner) {
+  schema_registry()[kind] = schema;
   register_scene_kind(kind, [schema, runner](const std::string& scene,
                                              const std::vector<std::string>& sets,
                                              const std::string& out) {

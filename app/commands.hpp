@@ -30,6 +30,8 @@ void add_scene_command(CLI::App& root, const std::string& name, const std::strin
                        SchemaFactory schema, ParamRunner runner);
 /// Registers only the scene kind (for kinds that have no subcommand of their own).
 void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner runner);
+/// The schema of a registered scene kind, or nullptr.
+const SchemaFactory* find_scene_schema(const std::string& kind);
 
 void add_run_command(CLI::App& root);
 void add_trajectory_command(CLI::App& root);
@@ -39,6 +41,9 @@ void add_dem_command(CLI::App& root);
 void add_crosscheck_command(CLI::App& root);
 void add_bench_command(CLI::App& root);
 void add_contact_command(CLI::App& root);
+/// `vibrocoat keys COMMAND...`: the command's options and scene keys as a markdown table (the
+/// manual's key tables, docs/commands/, are this output). Register it last.
+void add_keys_command(CLI::App& root);
 
 /// Default output directory "out/<stem of scene or command name>".
 std::string default_out_dir(const std::string& name);

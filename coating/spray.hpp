@@ -14,7 +14,7 @@
 ///
 /// Defaults: for the article's 200 mm drum with 800 tablets the settled bed's top tablets have
 /// their centres at y ~ -0.016 m in the drum frame (its free surface near -0.012 m; measured after
-/// the 0.3 s settling, README "Coating variability"); the nozzle sits at y = 0.06 m, ~72 mm above
+/// the 0.3 s settling, docs/coating.md); the nozzle sits at y = 0.06 m, ~72 mm above
 /// it on the drum's vertical centre line, aimed straight down with a 40 degree full cone, so the
 /// spray covers a spot of ~52 mm diameter (about a quarter of the bed's 190 mm width); the zone
 /// method's zone is the cone above y = -0.03 m (the top ~1.5 tablet layers).

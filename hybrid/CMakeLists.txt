@@ -22,7 +22,7 @@ target_link_libraries(vibrocoat_hybrid
 
 # These files' loops run over a few guards, states, events or vector entries (1-5): GCC's
 # vectorized versions only add alias checks and remainder loops there (-3 to -5 % instructions per
-# trajectory under callgrind, results bit-identical; README "Accuracy and cost").
+# trajectory under callgrind, results bit-identical).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(event_isolation.cpp simulator.cpp models/drum_tablet.cpp
                               cvode/short_vector_ops.cpp

@@ -71,7 +71,7 @@ std::vector<ParamSpec> dem_schema() {
       spec("resume", K::Flag, "", "continue from the newest checkpoint in the output directory"),
       spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
       spec("quiet", K::Flag, "", "no progress bar"),
-      // The coating spray (coating/, README "Coating variability"); drum frame, SI units.
+      // The coating spray (coating/, docs/coating.md); drum frame, SI units.
       spec("spray", K::Flag, "", "switch on the coating spray (writes coating.csv, passes.csv, coating_summary.json)"),
       spec("spray_method", K::Choice, "rays", "exposure: ray casting from the nozzle or a spray zone", -1e300, 1e300, false, false, {"rays", "zone"}),
       spec("spray_x", K::Real, "0.1", "nozzle x, drum frame (m; drum centre at x = R)", -inf, inf),

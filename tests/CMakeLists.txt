@@ -38,6 +38,7 @@ vibrocoat_test(test_hybrid
           hybrid/test_guard_spans.cpp hybrid/test_short_vector_ops.cpp hybrid/test_impact_friction.cpp
   LIBS vibrocoat_hybrid SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)
 vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_fuzz.cpp app/test_cli_contact.cpp
+          app/test_docs.cpp
   LIBS vibrocoat_app_core fmt::fmt)
 vibrocoat_test(test_bifurcation
   SOURCES bifurcation/test_machinery.cpp bifurcation/test_flat_wall.cpp

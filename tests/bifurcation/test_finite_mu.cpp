@@ -103,7 +103,7 @@ TEST_CASE("drum frozen map: near the flat wall the finite-mu period doubling doe
 // Proves: at a/R 0.03 the primary branch from the resting orbit at Fr 2 reaches its doubling
 // across the border collisions on the way (2.19, 2.62, 3.30: the PD boundary's path), and the
 // doubling does not move with mu (its orbit impacts and relaunches at once, never sliding):
-// mu 0.2, 0.4, 0.9 give one Fr, the README's 3.72826169.
+// mu 0.2, 0.4, 0.9 give one Fr, docs/bifurcation.md's 3.72826169.
 TEST_CASE("drum frozen map, a/R 0.03: the period doubling from Fr 2 is at Fr 3.72826169 for mu "
           "0.2, 0.4 and 0.9") {
   std::vector<double> at;
@@ -114,7 +114,7 @@ TEST_CASE("drum frozen map, a/R 0.03: the period doubling from Fr 2 is at Fr 3.7
     CHECK(b.type == PointType::PeriodDoubling);
     at.push_back(b.lambda);
   }
-  // Each located to 1e-10 (locate_tol); the README prints 8 decimals.
+  // Each located to 1e-10 (locate_tol); docs/bifurcation.md prints 8 decimals.
   CHECK_NEAR(at[0], at[1], 0.0, 1e-9);
   CHECK_NEAR(at[2], at[1], 0.0, 1e-9);
   CHECK_NEAR(at[1], 3.72826169, 0.0, 1e-8);

@@ -91,7 +91,7 @@ TEST_CASE("drum tablet: analytic vector-field and guard Jacobians agree with the
 }
 
 // Proves: the mu = inf, stick frozen map, now a section plus projection over the saltation
-// chain, still puts the period doublings where the hand-derived derivative put them (README
+// chain, still puts the period doublings where the hand-derived derivative put them (docs/bifurcation.md
 // table, 10 digits, located to 1e-10 in Fr).
 TEST_CASE("drum frozen map: mu = inf period doublings unchanged at Fr 4.0572660 / 4.2416074 / "
           "4.4387503 for a/R 0.02 / 0.03 / 0.04") {
@@ -109,7 +109,7 @@ TEST_CASE("drum frozen map: mu = inf period doublings unchanged at Fr 4.0572660 
   const double ref[] = {4.0572660489, 4.2416074370, 4.4387502978};
   for (int i = 0; i < 3; ++i) {
     REQUIRE(b[i].found);
-    // The README values carry 10 decimals; the location bracket is 1e-10.
+    // docs/bifurcation.md's values carry 10 decimals; the location bracket is 1e-10.
     CHECK_NEAR(b[i].lambda, ref[i], 0.0, 2e-9);
   }
 }

@@ -226,7 +226,7 @@ TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an
 
 }  // TEST_SUITE
 
-TEST_CASE("threads = 0 picks one thread for spheres and every core for biconvex tablets (README)") {
+TEST_CASE("threads = 0 picks one thread for spheres and every core for biconvex tablets (docs/dem.md)") {
   DemConfig c = testing::small_config(10);
   c.threads = 0;
   CHECK(World(c).threads() == 1);

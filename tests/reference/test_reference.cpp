@@ -1,7 +1,8 @@
-// The README's headline numbers, kept with their provenance in data/reference/readme_headline.json:
-// the single-tablet ones are recomputed here, the flat-wall period doubling is also found by a
-// direct impact-by-impact simulation written in this file (no map or continuation code), and the
-// README (and dem_lite/RESULTS.md) must still print exactly the recorded values.
+// The user documents' headline numbers, kept with their provenance in
+// data/reference/headline_numbers.json: the single-tablet ones are recomputed here, the flat-wall
+// period doubling is also found by a direct impact-by-impact simulation written in this file (no
+// map or continuation code), and the pages that print them (README.md, docs/bifurcation.md,
+// docs/dem.md, dem_lite/RESULTS.md) must still print exactly the recorded values.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -41,7 +42,7 @@ std::string read(const std::filesystem::path& p) {
   return ss.str();
 }
 
-json reference() { return json::parse(read(source_dir() / "data/reference/readme_headline.json")); }
+json reference() { return json::parse(read(source_dir() / "data/reference/headline_numbers.json")); }
 
 using LD = long double;
 
@@ -104,7 +105,7 @@ TEST_SUITE("reference") {
     CHECK(flat_period(pd + 0.005L) == 2);
   }
 
-  TEST_CASE("drum frozen map: the period-doubling Fr at a/R 0.02, 0.03, 0.04 is the README's, to the "
+  TEST_CASE("drum frozen map: the period-doubling Fr at a/R 0.02, 0.03, 0.04 is the recorded one, to the "
             "locator's tolerance") {
     const json ref = reference();
     std::vector<double> a;
@@ -136,7 +137,7 @@ TEST_SUITE("reference") {
   }
 
   TEST_CASE("definition A omega_circ / sqrt(g/R) at a/R 0.03 and Fr 2, 3, 4 (mu = inf) is the "
-            "README's 0.210, 0.304, 0.318, recomputed with the closed-form backend") {
+            "recorded 0.210, 0.304, 0.318, recomputed with the closed-form backend") {
     const json ref = reference();  // a named value: the range must not refer into a temporary
     for (const auto& r : ref["omega_circ_definition_a"]) {
       hybrid::models::DrumTabletParams p;
@@ -151,18 +152,21 @@ TEST_SUITE("reference") {
     }
   }
 
-  TEST_CASE("README.md prints every recorded value, and dem_lite/RESULTS.md the DEM table's") {
+  TEST_CASE("each page named in the reference file prints its recorded values, and dem_lite/RESULTS.md the DEM table's") {
     const json ref = reference();
-    const std::string readme = read(source_dir() / "README.md");
     const std::string results = read(source_dir() / "dem_lite/RESULTS.md");
+    auto page = [](const json& name) { return read(source_dir() / name.get<std::string>()); };
     auto in = [](const std::string& text, const std::string& what) {
       CAPTURE(what);
       CHECK(text.find(what) != std::string::npos);
     };
-    for (const auto& r : ref["period_doubling"]) in(readme, r["readme"].get<std::string>());
-    for (const auto& r : ref["omega_circ_definition_a"]) in(readme, r["readme"].get<std::string>());
+    const std::string pd = page(ref["period_doubling_page"]);
+    for (const auto& r : ref["period_doubling"]) in(pd, r["text"].get<std::string>());
+    const std::string omega = page(ref["omega_circ_definition_a_page"]);
+    for (const auto& r : ref["omega_circ_definition_a"]) in(omega, r["text"].get<std::string>());
+    const std::string dem = page(ref["dem_table"]["page"]);
     for (const auto& r : ref["dem_table"]["rows"]) {
-      in(readme, r["readme"].get<std::string>());
+      in(dem, r["text"].get<std::string>());
       in(results, r["results"].get<std::string>());
     }
   }
