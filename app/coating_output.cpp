@@ -107,7 +107,7 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
       .add("pass_gap", sp.gap)
       .add("zone_bottom_y", sp.zone_bottom)
       .add("seed", static_cast<long>(sp.seed))
-      .add("frame", "drum frame (MODEL.md): pivot at the origin, drum centre at (R, 0)");
+      .add("frame", "drum frame (docs/model.md): pivot at the origin, drum centre at (R, 0)");
   JsonObject prod;
   prod.add("production_time", sp.production_time)
       .add_raw("cov_inter_direct", estimate_json(scaled(direct, to_production)))

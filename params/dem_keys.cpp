@@ -33,7 +33,7 @@ std::vector<ParamSpec> dem_schema() {
   const double inf = 1e300;
   using K = ParamKind;
   return {
-      spec("particles", K::Integer, "800", "number of tablets (spheres of the tablet's volume)", 1, 1e7),
+      spec("particles", K::Integer, "800", "number of tablets", 1, 1e7),
       spec("a_over_R", K::Real, "0.03", "peak amplitude at the drum centre over drum radius", 0, 0.5, true, true),
       spec("Fr", K::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false),
       spec("R", K::Real, "0.1", "drum radius (m)", 0, inf, true),
