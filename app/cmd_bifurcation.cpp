@@ -286,18 +286,25 @@ std::string special_json(const Setup& s, const ParamSet& p, const bif::SpecialPo
   o.add("signature_before", sp.signature_before);
   o.add("signature_after", sp.signature_after);
   o.add("smooth", bif::is_smooth(sp.type));
+  o.add("ends_branch", sp.ends_branch);
   o.add("note", sp.note);
   // Non-smooth points located as tangencies: what appears or disappears, and the residuals.
   if (!sp.event.empty()) {
     o.add("event", sp.event);
     o.add("orbit_residual", sp.orbit_residual);
     o.add("boundary_residual", sp.boundary_residual);
-    o.add("location", sp.period_after > 0
-                          ? "from the near-miss side: the near-miss orbit's gap minimum driven "
-                            "to 0 along its branch (orbit by Newton shooting at each trial "
-                            "parameter, secant safeguarded by the bracket)"
-                          : "the boundary quantity driven to 0 along the branch (orbit by Newton "
-                            "shooting at each trial parameter, secant safeguarded by the bracket)");
+    const bool through = !sp.ends_branch && sp.signature_before == sp.signature_after;
+    o.add("location",
+          sp.period_after > 0
+              ? "from the near-miss side: the near-miss orbit's gap minimum driven to 0 along its "
+                "branch (orbit by Newton shooting at each trial parameter, secant safeguarded by "
+                "the bracket)"
+          : through
+              ? "a continuous border collision (one signature on both sides): bisection on the "
+                "sign of the map's decision quantity along the branch, each point projected on "
+                "it by Newton; the branch goes on through it"
+              : "the boundary quantity driven to 0 along the branch (orbit by Newton shooting at "
+                "each trial parameter, secant safeguarded by the bracket)");
   }
   JsonObject side;
   side.add("param_below", sim.lambda_below);

@@ -140,6 +140,11 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
       // A grazing located from its near-miss side: the branch goes on as the near-miss orbit.
       if (sp.continues.converged)
         queue.push_front({sp.continues, sp.continues.lambda > sp.lambda ? +1 : -1});
+      // A branch end: the orbit the map jumps onto just beyond it.
+      if (sp.ends_branch && sp.beyond != 0) {
+        PeriodicOrbit next = attractor_beyond(*map, sp, o);
+        if (next.converged) queue.push_back({next, 0});
+      }
       if (sp.type != PointType::PeriodDoubling || 2 * sp.period > o.max_switch_period) continue;
       PeriodicOrbit two = switch_at_period_doubling(*map, sp, o.switch_offset * range);
       if (two.converged) queue.push_front({two, two.lambda > sp.lambda ? +1 : -1});
@@ -212,7 +217,39 @@ void bisect_near_miss(const PoincareMap& map, const SpecialPoint& sp, SimulatedS
       std::abs(s.direct_lambda - sp.lambda) <= 1e-9 * std::max(1.0, std::abs(sp.lambda));
 }
 
+/// The `record` states after `transient` returns of the map iterated from x at lambda (empty
+/// where the map fails).
+std::vector<Vec> settled_states(const PoincareMap& map, Vec x, double lambda, int transient,
+                                int record) {
+  std::vector<Vec> states;
+  try {
+    for (int i = 0; i < transient + record; ++i) {
+      x = map.step(x, lambda, {}).x;
+      if (i >= transient) states.push_back(x);
+    }
+  } catch (const MapError&) {
+    states.clear();
+  }
+  return states;
+}
+
 }  // namespace
+
+PeriodicOrbit attractor_beyond(const PoincareMap& map, const SpecialPoint& sp,
+                               const AnalysisOptions& o) {
+  PeriodicOrbit none;
+  none.converged = false;
+  if (sp.x.size() != map.dimension() || sp.beyond == 0) return none;
+  const double d = o.jump_offset * std::max(1.0, std::abs(sp.lambda));
+  const double lambda = sp.beyond > 0 ? std::max(sp.lambda_lo, sp.lambda_hi) + d
+                                      : std::min(sp.lambda_lo, sp.lambda_hi) - d;
+  if (lambda < std::min(o.from, o.to) || lambda > std::max(o.from, o.to)) return none;
+  const std::vector<Vec> states = settled_states(map, sp.x, lambda, o.transient, o.record);
+  if (states.empty()) return none;
+  const int period = detect_period(map, states, std::max(o.period_tol, 1e-6), o.max_period);
+  if (period <= 0 || period > o.max_seed_period) return none;
+  return find_periodic_orbit(map, states.back(), lambda, period);
+}
 
 SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& sp,
                                    const AnalysisOptions& o) {
@@ -226,16 +263,8 @@ SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& s
     if (sp.x.size() != map.dimension()) return 0;
     Vec x = sp.x;
     x[0] += 1e-6;  // off an unstable orbit
-    std::vector<Vec> states;
-    try {
-      for (int i = 0; i < o.confirm_transient + o.record; ++i) {
-        x = map.step(x, lambda, {}).x;
-        if (i >= o.confirm_transient) states.push_back(x);
-      }
-    } catch (const MapError&) {
-      return 0;
-    }
-    return detect_period(map, states, tol, o.max_period);
+    const std::vector<Vec> states = settled_states(map, x, lambda, o.confirm_transient, o.record);
+    return states.empty() ? 0 : detect_period(map, states, tol, o.max_period);
   };
   s.period_below = period_at(s.lambda_below);
   s.period_above = period_at(s.lambda_above);

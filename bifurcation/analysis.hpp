@@ -2,6 +2,12 @@
 /// diagram, then every distinct periodic orbit the diagram shows continued in both directions
 /// (seeded by Newton from the diagram's states), with branch switching at each period doubling
 /// onto the doubled branch (up to max_switch_period); orbits given as seeds are continued too.
+/// At each end of a branch (the map jumps there, or the orbit ends) the jump is followed: the
+/// map iterated from the end's orbit point just beyond it (jump_offset max(1, |lambda|) past
+/// the bracket, `transient` returns dropped) settles on an attractor whose orbit, solved by
+/// Newton, is continued like the diagram's (where it is new and of period <= max_seed_period):
+/// the orbit the system jumps onto, which may coexist with the ended one (hysteresis) and
+/// which the diagram from one start can miss.
 /// What `vibrocoat bifurcation` runs.
 #pragma once
 #include <functional>
@@ -26,6 +32,7 @@ struct AnalysisOptions {
   int max_switch_period = 8;   // branch switching at period doublings up to this period
   int max_branches = 24;
   double switch_offset = 1e-4; // parameter offset of the doubled-branch seed (times the range)
+  double jump_offset = 1e-4;   // where a branch end's jump is followed (times max(1, |lambda|))
   Vec x0;
   /// Guesses of orbits to continue besides the diagram's (x, lambda, period; e.g. closed-form
   /// orbits the diagram's start does not reach), Newton-solved and continued first.
@@ -75,6 +82,13 @@ struct AnalysisResult {
 };
 
 AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& options);
+
+/// The attractor just beyond the end `sp` of a branch (sp.ends_branch, sp.beyond != 0): the map
+/// iterated from sp's orbit point at jump_offset max(1, |lambda|) past the bracket, `transient`
+/// returns dropped, its period detected over `record` returns and its orbit solved by Newton
+/// (converged = false if none of period 1..max_seed_period, or outside [from, to]).
+PeriodicOrbit attractor_beyond(const PoincareMap& map, const SpecialPoint& sp,
+                               const AnalysisOptions& options);
 
 /// Iterates the map on both sides of `sp` from its orbit point and detects the periods.
 SimulatedSides simulate_both_sides(const PoincareMap& map, const SpecialPoint& sp,

@@ -33,6 +33,7 @@ class BranchSystem {
     std::string signature;
     double drift = 0, cycles = 0;
     bool dparam_resolved = true;  // Iterate::dparam_resolved
+    std::vector<BoundaryQuantity> decisions;
   };
 
   Eval eval(const Vec& u) const {
@@ -48,6 +49,7 @@ class BranchSystem {
     e.drift = it.drift;
     e.cycles = it.cycles;
     e.dparam_resolved = it.dparam_resolved;
+    e.decisions = it.decisions;
     return e;
   }
 
@@ -134,6 +136,7 @@ class BranchSystem {
     p.drift = e.drift;
     p.cycles = e.cycles;
     p.stable = max_abs(p.multipliers) < 1.0;
+    p.decisions = e.decisions;
     return p;
   }
 
@@ -342,6 +345,71 @@ SpecialPoint locate_signature_change(const BranchSystem& sys, const BranchPoint&
   return sp;
 }
 
+constexpr std::size_t kNoDecision = static_cast<std::size_t>(-1);
+
+/// The first decision quantity (MapStep::decisions) with opposite finite, nonzero signs in two
+/// returns of one signature (kNoDecision: none): a continuous border collision between them.
+std::size_t decision_crossing(const std::string& sig_a, const std::vector<BoundaryQuantity>& a,
+                              const std::string& sig_b, const std::vector<BoundaryQuantity>& b) {
+  if (sig_a != sig_b || a.size() != b.size()) return kNoDecision;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double va = a[i].value, vb = b[i].value;
+    if (std::isfinite(va) && std::isfinite(vb) && va != 0 && vb != 0 && (va > 0) != (vb > 0))
+      return i;
+  }
+  return kNoDecision;
+}
+
+/// The continuous border collision between a and b where decision quantity q changes sign
+/// (continuation.hpp), bisected in the chord fraction on the sign of q at the projected point.
+SpecialPoint locate_decision(const BranchSystem& sys, const BranchPoint& a, const BranchPoint& b,
+                             std::size_t q) {
+  const Bracket br(sys, a, b);
+  SpecialPoint sp = br.point();
+  sp.type = PointType::BorderCollision;
+  sp.converged = true;
+  const bool positive = a.decisions[q].value > 0;
+  double lo = 0, hi = 1;
+  double value = a.decisions[q].value, residual = 0;
+  for (int i = 0; i < 200 && (hi - lo) * br.span > 0.5 * sys.options().locate_tol; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const auto c = sys.project(br.ua, br.ub, mid);
+    std::optional<BranchSystem::Eval> e;
+    if (c.ok) {
+      try {
+        e = sys.eval(c.u);
+      } catch (const MapError&) {
+      }
+    }
+    if (!e || e->signature != a.signature || e->decisions.size() != a.decisions.size() ||
+        !std::isfinite(e->decisions[q].value)) {
+      sp.converged = false;  // the branch between a and b is not one smooth piece and a kink
+      hi = mid;
+      continue;
+    }
+    if ((e->decisions[q].value > 0) == positive) {
+      lo = mid;
+      value = e->decisions[q].value;
+      residual = e->f.lpNorm<Eigen::Infinity>();
+    } else {
+      hi = mid;
+    }
+  }
+  note_multiplier_jump(a, b, sp);
+  finish_point(sys, br.ua, br.ub, lo, hi, std::nan(""), sp);
+  if (!b.multipliers.empty()) sp.multiplier = b.multipliers.front();
+  sp.event = a.decisions[q].event;
+  sp.boundary_residual = value;
+  sp.orbit_residual = residual;
+  const double before = max_abs(a.multipliers), after = max_abs(b.multipliers);
+  sp.note = fmt::format(
+      "continuous border collision: {} (signature {} on both sides; the map is continuous, its "
+      "Jacobian jumps: largest |multiplier| {:.6g} before, {:.6g} after){}; the branch goes on "
+      "through it",
+      sp.event, a.signature, before, after, sp.note.empty() ? "" : "; " + sp.note);
+  return sp;
+}
+
 /// Newton shooting at fixed lambda for the kink crossing and its bisection: the corrector's
 /// tolerance and noise floor, at most 20 iterations.
 ShootingOptions fixed_lambda_shooting(const BranchSystem& sys) {
@@ -484,7 +552,7 @@ std::optional<Crossing> cross_kink(const BranchSystem& sys, const BranchPoint& l
     if (lambda < sys.options().lambda_min || lambda > sys.options().lambda_max) break;
     const Vec guess = last.x + (lambda - last.lambda) * slope->dx_dlambda;
     const PeriodicOrbit orbit = find_periodic_orbit(sys.map(), guess, lambda, sys.period(), so);
-    if (!orbit.converged || orbit.signature == last.signature) continue;
+    if (!orbit.converged) continue;
     const double far = 1e-4 + 10 * d * (1 + slope->dx_dlambda.lpNorm<Eigen::Infinity>());
     if (angle_difference(sys.map(), orbit.x, guess).lpNorm<Eigen::Infinity>() > far) continue;
     Crossing c;
@@ -498,6 +566,11 @@ std::optional<Crossing> cross_kink(const BranchSystem& sys, const BranchPoint& l
     } catch (const MapError&) {
       continue;
     }
+    // Beyond a kink: another signature, or the same one past a decision's zero.
+    if (orbit.signature == last.signature &&
+        decision_crossing(last.signature, last.decisions, c.e.signature, c.e.decisions) ==
+            kNoDecision)
+      continue;
     const auto t = sys.tangent_of(c.e, along);
     if (!t) continue;
     c.tangent = *t;
@@ -892,6 +965,7 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
           sp.type = it.signature != last.signature
                         ? map.classify_change(last.signature, it.signature)
                         : PointType::Grazing;
+          sp.beyond = sys.lambda(ahead) > last.lambda ? +1 : -1;
           sp.branch = br.id;
           sp.period = start.period;
           sp.lambda = last.lambda;
@@ -940,9 +1014,13 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
     const BranchPoint prev = br.points.back();
     const BranchPoint next = sys.point_of(u_next, en);
     const double dlambda_next = (*tn)[n];
+    const std::size_t decision =
+        decision_crossing(prev.signature, prev.decisions, next.signature, next.decisions);
     if (prev.signature != next.signature) {
       br.special.push_back(crossed ? locate_kink(sys, prev, next)
                                    : locate_signature_change(sys, prev, next));
+    } else if (decision != kNoDecision) {
+      br.special.push_back(locate_decision(sys, prev, next, decision));
     } else if (o.detect_smooth) {
       if (sign_change(prev.test_pd, next.test_pd))
         br.special.push_back(locate_smooth(sys, prev, next, true, dlambda_prev, dlambda_next));

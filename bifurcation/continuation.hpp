@@ -24,7 +24,14 @@
 ///  - det(DP^k - I) changes sign: fold if lambda turns back there, else a branch point;
 ///  - the signature changes: a non-smooth bifurcation (border collision or grazing, named by the
 ///    map). Test functions are compared only between points of equal signature: across a
-///    signature change the multipliers jump, which is noted on the non-smooth point.
+///    signature change the multipliers jump, which is noted on the non-smooth point;
+///  - a decision quantity of the map (MapStep::decisions) changes sign while the signature stays:
+///    a continuous border collision (the map is continuous there, its Jacobian jumps), located by
+///    bisection on that quantity's sign along the chord (projected on the branch as below) and
+///    recorded as a border_collision that the branch goes on through; the test functions are
+///    not compared across it (the multipliers jump, noted as above). A kink the corrector cannot
+///    step over is crossed at fixed lambda as below, accepted where the signature changes or a
+///    decision quantity changes sign.
 /// Special points are located on the branch: a point between two bracketing branch points is
 /// parametrised by its position theta in [0, 1] along their chord and projected onto the branch
 /// orthogonally to the chord (Newton); the test function of theta is solved by TOMS 748 (smooth
@@ -93,6 +100,7 @@ struct BranchPoint {
   std::string signature;
   double drift = 0, cycles = 0;
   bool stable = false;
+  std::vector<BoundaryQuantity> decisions;  // Iterate::decisions of the point's k returns
 };
 
 /// How the multipliers pass the unit circle at a non-smooth point (a jump, not a smooth passage).
@@ -111,6 +119,7 @@ struct SpecialPoint {
   std::string signature_before, signature_after;
   MultiplierJump jump = MultiplierJump::None;  // what `note` says in words, for decisions
   bool ends_branch = false;  // no orbit continues the branch beyond this point
+  int beyond = 0;            // at a branch end: the sign of d lambda past it (+-1; 0 elsewhere)
   std::string note;
   // Non-smooth points located as tangencies (converged: the boundary quantity vanishes inside
   // the bracket): the event that appears or disappears and the residuals at the bracket's end

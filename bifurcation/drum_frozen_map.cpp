@@ -50,8 +50,10 @@ bool is_liftoff(const hybrid::EventRecord& e) {
 
 /// The landing decisions of the run's impacts 0..last (boundary quantities, units g): the
 /// normal force that decides between contact and an immediate relaunch, N_rest, or N_slide(w)
-/// where the tangential speed w is kept (both for `limit`, which may also rest); with e > 0 the
-/// rebound speed above the capture speed (units a omega).
+/// where the tangential speed w is kept; `limit` (mu = inf, w kept) has both: N_slide(w) < 0
+/// relaunches with w, else N_rest decides between rest and the relaunch at the friction stop's
+/// w* (so N_rest is +inf, no decision, where N_slide(w) < 0); both +inf at a rebound; with
+/// e > 0 the rebound speed above the capture speed (units a omega).
 std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
                                                  const hybrid::Trajectory& tr, std::size_t last,
                                                  bool keeps_w) {
@@ -67,12 +69,18 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
         model.relative_velocity(hybrid::models::kFlight, tau, imp.x_before, imp.p_before);
     const double vn = dot(v, Vec2{-std::sin(psi), std::cos(psi)});
     const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
+    // A rebound decides nothing by the normal force: those quantities are +inf there.
+    constexpr double none = std::numeric_limits<double>::infinity();
+    const bool contact = !(-par.restitution * vn > par.capture_speed);
+    const double n_slide = contact ? kin.normal_slide(tau, psi, w) / kin.g() : none;
     if (!keeps_w || std::isinf(par.mu))
       out.push_back({PointType::BorderCollision, "landing where N_rest = 0 (contact or relaunch)",
-                     kin.normal_rest(tau, psi) / kin.g(), Tangency::None});
+                     !contact || (keeps_w && n_slide < 0) ? none
+                                                          : kin.normal_rest(tau, psi) / kin.g(),
+                     Tangency::None});
     if (keeps_w)
       out.push_back({PointType::BorderCollision, "landing where N_slide = 0 (slide or relaunch)",
-                     kin.normal_slide(tau, psi, w) / kin.g(), Tangency::None});
+                     n_slide, Tangency::None});
     if (par.restitution > 0)
       out.push_back({PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
                      (-par.restitution * vn - par.capture_speed) /
@@ -82,15 +90,41 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
   return out;
 }
 
-/// Every boundary quantity of the run up to event `last`: the guards' (generic) and the
-/// landing decisions (this model's).
-std::vector<BoundaryQuantity> run_boundaries(const DrumTablet& model, hybrid::Backend& backend,
-                                             const hybrid::Trajectory& tr, std::size_t last,
-                                             bool keeps_w) {
-  auto out = guard_boundaries(model, backend, tr, last);
-  const auto landing = landing_boundaries(model, tr, last, keeps_w);
-  out.insert(out.end(), landing.begin(), landing.end());
+/// The admission's decisions at the start of a return (units g): a tablet placed on the wall at
+/// psi* with dpsi/dt = u at tau (u = 0: at rest) waits or slides where N_slide(u) >= 0 (N_rest
+/// at u = 0) and leaves at once where it is < 0; with `limit` (mu = inf) N_rest then decides
+/// between rest and the relaunch at the friction stop's w* (+inf where N_slide(u) < 0 or u = 0).
+/// Both +inf (no decision) for a start that is a rebound (`placed` false).
+std::vector<BoundaryQuantity> admission_boundaries(const DrumTablet& model, double tau,
+                                                   double psi, double u, bool placed) {
+  const auto& kin = model.kinematics();
+  constexpr double none = std::numeric_limits<double>::infinity();
+  const double n_slide = placed ? kin.normal_slide(tau, psi, u) / kin.g() : none;
+  std::vector<BoundaryQuantity> out{
+      {PointType::BorderCollision,
+       "start at psi* where N_slide = 0 (rest or slide, or an immediate lift-off)", n_slide,
+       Tangency::None}};
+  if (model.infinite_friction() && model.params().mu_inf_impact == hybrid::models::MuInfImpact::Limit)
+    out.push_back({PointType::BorderCollision,
+                   "start at psi* where N_rest = 0 (rest, or a relaunch at the friction stop)",
+                   placed && u != 0 && n_slide >= 0 ? kin.normal_rest(tau, psi) / kin.g() : none,
+                   Tangency::None});
   return out;
+}
+
+/// The decisions (MapStep::decisions: the admission's, then the landings') and, if requested,
+/// every boundary quantity of the run up to event `last`: the guards' (generic) and the
+/// decisions (this model's).
+void fill_boundaries(const DrumTablet& model, hybrid::Backend& backend,
+                     const hybrid::Trajectory& tr, std::size_t last, bool keeps_w,
+                     std::vector<BoundaryQuantity> admission, const MapRequest& request,
+                     MapStep& s) {
+  s.decisions = std::move(admission);
+  const auto landing = landing_boundaries(model, tr, last, keeps_w);
+  s.decisions.insert(s.decisions.end(), landing.begin(), landing.end());
+  if (!request.boundaries) return;
+  s.boundaries = guard_boundaries(model, backend, tr, last);
+  s.boundaries.insert(s.boundaries.end(), s.decisions.begin(), s.decisions.end());
 }
 
 }  // namespace
@@ -251,8 +285,8 @@ MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& reque
   } else {
     s.signature = letters + (ambiguous ? "A" : "");
   }
-  if (request.boundaries)
-    s.boundaries = run_boundaries(model, *backend_, tr, last, keeps_tangential_speed(base_));
+  fill_boundaries(model, *backend_, tr, last, keeps_tangential_speed(base_),
+                  admission_boundaries(model, start.tau, psi_star, u, true), request, s);
   if (request.records) {
     s.records.push_back({SectionKind::Liftoff, wrap_2pi(omega * launch->t.tau), s.drift});
     s.records.push_back({SectionKind::Impact, wrap_2pi(omega * impact->t.tau), s.drift});
@@ -408,7 +442,9 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
     if (e.kind != hybrid::kEndEvent && !is(e, DrumEvent::Rebound)) s.signature += event_letter(e);
   }
   if (ambiguous) s.signature += 'A';
-  if (request.boundaries) s.boundaries = run_boundaries(model, *backend_, tr, last, with_u);
+  fill_boundaries(model, *backend_, tr, last, with_u,
+                  admission_boundaries(model, start.tau, psi_star, u, mode0 != models::kFlight),
+                  request, s);
   if (request.records) {
     s.records.push_back({SectionKind::Impact, s.x[0], s.drift});
     for (const auto& e : tr.events)

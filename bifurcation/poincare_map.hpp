@@ -90,6 +90,12 @@ struct MapStep {
   double cycles = 0;  // forcing periods elapsed during the return
   std::vector<SectionRecord> records;
   std::vector<BoundaryQuantity> boundaries;  // of this return (filled by maps that know them)
+  /// The border-collision quantities of the model's own decisions in this return (e.g. a
+  /// landing's N_slide: slide or relaunch), always filled by maps that have them (they cost no
+  /// integration; also listed in `boundaries`). Where one changes sign the event sequence may
+  /// keep its signature while the Jacobian jumps (a continuous border collision):
+  /// continuation compares their signs between branch points. +inf: no such decision here.
+  std::vector<BoundaryQuantity> decisions;
 };
 
 /// The map cannot be evaluated there (no lift-off, no landing within the search horizon, solver

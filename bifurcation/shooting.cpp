@@ -141,6 +141,7 @@ Iterate iterate_map(const PoincareMap& map, const Vec& x0, double lambda, int k,
     it.drift += s.drift;
     it.cycles += s.cycles;
     it.boundaries.insert(it.boundaries.end(), s.boundaries.begin(), s.boundaries.end());
+    it.decisions.insert(it.decisions.end(), s.decisions.begin(), s.decisions.end());
     it.x = s.x;
   }
   return it;

@@ -28,6 +28,7 @@ struct Iterate {
   double drift = 0, cycles = 0;
   std::vector<Vec> orbit;  // x0, P(x0), ..., P^(k-1)(x0)
   std::vector<BoundaryQuantity> boundaries;  // of the k returns, in order
+  std::vector<BoundaryQuantity> decisions;   // MapStep::decisions of the k returns, in order
 };
 
 /// Relative step of the difference in lambda used when a map gives no dP/dlambda (central, or
