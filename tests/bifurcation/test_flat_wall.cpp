@@ -232,7 +232,7 @@ TEST_CASE("flat wall: the period-2 branch ends at a solved tangent landing where
 // Proves: the bouncing map's analytic Jacobian (implicit function theorem through rebound
 // flights, waits at rest and lift-offs) equals central differences of the map, and its
 // closed-form period-1 orbit is a fixed point.
-TEST_CASE("flat impact map: analytic Jacobian against differences; the closed-form bouncing orbit "
+TEST_CASE("flat impact map: analytic Jacobian against differences, the closed-form bouncing orbit "
           "is a fixed point") {
   const FlatImpactMap map(0.5);
   int compared = 0;

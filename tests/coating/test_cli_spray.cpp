@@ -56,7 +56,7 @@ const std::string kSmall =
 
 TEST_SUITE("coating cli") {
   TEST_CASE(
-      "dem --spray writes the coating files; resuming from a checkpoint gives the same masses") {
+      "dem --spray writes the coating files, resuming from a checkpoint gives the same masses") {
     const fs::path a = scratch() / "full", b = scratch() / "split";
     fs::remove_all(a);
     fs::remove_all(b);

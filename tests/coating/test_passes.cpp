@@ -13,7 +13,7 @@ using namespace vibrocoat::coating;
 
 TEST_SUITE("coating passes") {
   TEST_CASE(
-      "flicker shorter than the gap is one pass; a longer hole splits; censored ends are marked") {
+      "flicker shorter than the gap is one pass, a longer hole splits, censored ends are marked") {
     const double dt = 0.01;  // the evaluation interval
     const int K = 100;       // evaluations k = 0..99 cover [k dt, (k + 1) dt)
     // Exposed intervals per tablet (unit mass each).

@@ -72,7 +72,7 @@ TEST_SUITE("coating ray casting") {
   }
 
   TEST_CASE(
-      "biconvex tablet: face-on it shows pi r_b^2, all cap; edge-on its silhouette, band = 4 r_b "
+      "biconvex tablet: face-on it shows pi r_b^2, all cap, edge-on its silhouette, band = 4 r_b "
       "h_b") {
     const BiconvexGeometry g;
     const std::vector<double> x{0.0}, y{0.0}, z{0.0};

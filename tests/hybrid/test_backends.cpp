@@ -240,7 +240,7 @@ TEST_SUITE("hybrid.backends") {
   }
 
   TEST_CASE("odeint: a guard starting at zero is armed once it leaves zero, then fires at its "
-            "next crossing in its direction; a crossing in the other direction does not fire") {
+            "next crossing in its direction, a crossing in the other direction does not fire") {
     // g = t (t - 1)(t - 2): 0 at the start, positive on (0, 1), falls through 0 at t = 1 (not
     // its direction) and rises through 0 at t = 2.
     const Clock rising({{"rise", hybrid::Crossing::Rising}},
@@ -262,7 +262,7 @@ TEST_SUITE("hybrid.backends") {
   }
 
   TEST_CASE_TEMPLATE("cvode and odeint find a guard that dips below zero and back within one "
-                     "step and one sample (the dip test on the dense output); without guard rates "
+                     "step and one sample (the dip test on the dense output), without guard rates "
                      "the dip is not seen",
                      B, test::TightCvode, TightOdeint) {
     B backend;

@@ -161,7 +161,7 @@ TEST_SUITE("hybrid.guard_spans") {
   }
 
   TEST_CASE("with spans the watch reports the first of three crossings inside one sample "
-            "interval (cos t + 1/2 falls at 2 pi / 3, rises at 4 pi / 3, falls at 8 pi / 3; the "
+            "interval (cos t + 1/2 falls at 2 pi / 3, rises at 4 pi / 3, falls at 8 pi / 3, the "
             "samples at 0 and 9 see one sign change)") {
     hybrid::BackendStats stats;
     hybrid::GuardWatch watch;
