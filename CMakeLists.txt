@@ -35,6 +35,7 @@ add_subdirectory(dem_lite)
 add_subdirectory(coating)
 add_subdirectory(params)
 add_subdirectory(runs)
+add_subdirectory(sweep)
 add_subdirectory(app)
 
 enable_testing()

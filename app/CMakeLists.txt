@@ -25,4 +25,5 @@ target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibr
 target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_coating)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_bifurcation)
+target_link_libraries(vibrocoat PRIVATE vibrocoat_sweep)
 set_target_properties(vibrocoat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,9 +16,9 @@ std::map<std::string, SceneRunner>& registry() {
   return kinds;
 }
 
-std::map<std::string, SchemaFactory>& schema_registry() {
-  static std::map<std::string, SchemaFactory> schemas;
-  return schemas;
+std::map<std::string, SceneJob>& jobs() {
+  static std::map<std::string, SceneJob> kinds;
+  return kinds;
 }
 
 struct RunArgs {
@@ -43,6 +43,31 @@ std::string scene_kinds() {
   return out;
 }
 
+const SceneJob* find_scene_job(const std::string& kind) {
+  auto it = jobs().find(kind);
+  return it == jobs().end() ? nullptr : &it->second;
+}
+
+std::string scene_kind(const std::string& scene) {
+  if (!std::filesystem::exists(scene))
+    throw InputError(fmt::format("{}: scene file not found", scene));
+  toml::table table;
+  try {
+    table = toml::parse_file(scene);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", scene, e.source().begin.line,
+                                 e.description()));
+  }
+  const auto kind = table["kind"].value<std::string>();
+  if (!kind)
+    throw InputError(fmt::format("{}:1: key 'kind' is missing (allowed: {})", scene, scene_kinds()));
+  if (!find_scene_kind(*kind))
+    throw InputError(fmt::format("{}:{}: key 'kind': value '{}' is not allowed (allowed: {})",
+                                 scene, table["kind"].node()->source().begin.line, *kind,
+                                 scene_kinds()));
+  return *kind;
+}
+
 std::string default_out_dir(const std::string& name) {
   return (std::filesystem::path("out") / std::filesystem::path(name).stem()).string();
 }
@@ -58,12 +83,12 @@ struct SceneCommandArgs {
 }  // namespace
 
 const SchemaFactory* find_scene_schema(const std::string& kind) {
-  auto it = schema_registry().find(kind);
-  return it == schema_registry().end() ? nullptr : &it->second;
+  const SceneJob* job = find_scene_job(kind);
+  return job ? &job->schema : nullptr;
 }
 
 void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner runner) {
-  schema_registry()[kind] = schema;
+  jobs()[kind] = {schema, runner};
   register_scene_kind(kind, [schema, runner](const std::string& scene,
                                              const std::vector<std::string>& sets,
                                              const std::string& out) {
@@ -108,24 +133,7 @@ void add_run_command(CLI::App& root) {
   cmd->add_option("--out", args->out, "output directory (default out/<scene name>)");
   cmd->add_option("--set", args->overrides, "override a scene key: --set KEY=VALUE (repeatable)");
   cmd->callback([args] {
-    if (!std::filesystem::exists(args->scene))
-      throw InputError(fmt::format("{}: scene file not found", args->scene));
-    toml::table table;
-    try {
-      table = toml::parse_file(args->scene);
-    } catch (const toml::parse_error& e) {
-      throw InputError(fmt::format("{}:{}: TOML syntax error: {}", args->scene,
-                                   e.source().begin.line, e.description()));
-    }
-    const auto kind = table["kind"].value<std::string>();
-    if (!kind)
-      throw InputError(fmt::format("{}:1: key 'kind' is missing (allowed: {})", args->scene,
-                                   scene_kinds()));
-    const SceneRunner* runner = find_scene_kind(*kind);
-    if (!runner)
-      throw InputError(fmt::format("{}:{}: key 'kind': value '{}' is not allowed (allowed: {})",
-                                   args->scene, table["kind"].node()->source().begin.line, *kind,
-                                   scene_kinds()));
+    const SceneRunner* runner = find_scene_kind(scene_kind(args->scene));
     const std::string out = args->out.empty() ? default_out_dir(args->scene) : args->out;
     const int rc = (*runner)(args->scene, args->overrides, out);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -33,6 +33,18 @@ void add_scene_kind(const std::string& kind, SchemaFactory schema, ParamRunner r
 /// The schema of a registered scene kind, or nullptr.
 const SchemaFactory* find_scene_schema(const std::string& kind);
 
+/// A scene kind's schema and body (what `vibrocoat sweep` runs at each grid point); nullptr for
+/// an unknown kind.
+struct SceneJob {
+  SchemaFactory schema;
+  ParamRunner runner;
+};
+const SceneJob* find_scene_job(const std::string& kind);
+
+/// The `kind` key of a scene file; throws InputError (file:line) when the file is missing, is not
+/// TOML, has no kind or names an unknown one.
+std::string scene_kind(const std::string& scene_path);
+
 void add_run_command(CLI::App& root);
 void add_trajectory_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);

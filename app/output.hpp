@@ -15,6 +15,7 @@ namespace vibrocoat::app {
 using runs::json_escape;
 using runs::json_number;
 using runs::JsonObject;
+using runs::read_file_text;
 using runs::write_file_atomic;
 
 /// Runs `python3 scripts/<script> args...` to draw a figure: spawned with an argument vector

@@ -6,9 +6,19 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace vibrocoat::runs {
+
+std::string read_file_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw std::runtime_error(fmt::format("cannot read {}: {}", path.string(), std::strerror(errno)));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 std::filesystem::path temporary_path(const std::filesystem::path& path) {
   return path.parent_path() / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());

@@ -11,6 +11,9 @@ namespace vibrocoat::runs {
 /// Throws std::runtime_error naming the path and the system's reason (ENOSPC on a full disk).
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
+/// The whole content of `path`; throws std::runtime_error naming the path when it cannot be read.
+std::string read_file_text(const std::filesystem::path& path);
+
 /// The temporary name write_file_atomic uses for `path` in this process.
 std::filesystem::path temporary_path(const std::filesystem::path& path);
 

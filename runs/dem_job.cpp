@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "dem_lite/vtk.hpp"
@@ -30,13 +28,6 @@ constexpr const char* kCheckpointPrefix = "checkpoint_v";
 fs::path checkpoint_path(const fs::path& dir, std::int64_t step) {
   return dir / "checkpoints" /
          fmt::format("{}{}_{:012}.bin", kCheckpointPrefix, dem::kCheckpointVersion, step);
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string snapshot_name(std::int64_t step) { return fmt::format("snapshot_{:012}.vtp", step); }
@@ -255,7 +246,7 @@ fs::path DemJob::resume_latest(const fs::path& dir) {
                                          params_.origin("resume"), kCheckpointPrefix,
                                          dem::kCheckpointVersion, (dir / "checkpoints").string()));
   try {
-    sim_->restore(read_file(cps.back()));
+    sim_->restore(read_file_text(cps.back()));
   } catch (const std::runtime_error& e) {
     throw params::InputError(fmt::format("{}: cannot resume: {}", cps.back().string(), e.what()));
   }

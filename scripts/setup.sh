@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs exactly the Debian packages vibrocoat needs that are missing (run as root).
+# Installs exactly the Debian packages vibrocoat needs that are missing (run as root); with
+# arguments, those packages instead (scripts/setup_slurm.sh).
 set -euo pipefail
-packages=(build-essential cmake ccache libsundials-dev libeigen3-dev libboost-dev libfmt-dev
+packages=("$@")
+((${#packages[@]})) || packages=(build-essential cmake ccache libsundials-dev libeigen3-dev libboost-dev libfmt-dev
           doctest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libbenchmark-dev libomp-dev
           python3 python3-matplotlib python3-numpy)
 missing=()

@@ -62,3 +62,14 @@ vibrocoat_test(test_coating
   LIBS vibrocoat_coating)
 vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp LIBS vibrocoat_runs)
+vibrocoat_test(test_sweep SOURCES sweep/test_grid.cpp sweep/test_cli_sweep.cpp
+  LIBS vibrocoat_sweep vibrocoat_params)
+# The real Slurm test starts its own one-node cluster; exit 77 (skip) where slurm-wlm is absent.
+add_executable(test_slurm sweep/test_slurm.cpp)
+target_link_libraries(test_slurm PRIVATE doctest::doctest fmt::fmt vibrocoat_warnings)
+target_include_directories(test_slurm PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME "test_slurm: a 6-point sweep as a Slurm job array merges to the local run's table"
+         COMMAND test_slurm)
+set_tests_properties("test_slurm: a 6-point sweep as a Slurm job array merges to the local run's table"
+  PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300
+  ENVIRONMENT "VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}")

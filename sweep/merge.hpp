@@ -1,0 +1,43 @@
+/// Joining a sweep's points (sweep/sweep.hpp) into tables.
+///
+/// merged.csv: one row per finished point, in point order: `point`, the grid keys, then every
+/// number of the point's summary.json but its `parameters` (the inputs, which sweep.json and the
+/// grid columns hold) (nested objects flattened as `outer.inner`; booleans as
+/// true/false; "inf" and null (NaN) kept) in the order the keys first appear. Numbers that say how
+/// a run went rather than what it computed (keys ending in `_seconds` or `_per_second`,
+/// `median_seconds_per_run`, `threads`) and every path, host and time go to runs.csv instead, so
+/// merged.csv is identical byte for byte however the sweep was split or where it ran.
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vibrocoat::sweep {
+
+/// A CSV table as text cells.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::string csv() const;
+};
+
+struct Merged {
+  Table merged;  // DIR/merged.csv
+  Table runs;    // DIR/runs.csv: point, dir, host, pid, shard, Slurm ids, start, wall seconds, ...
+  std::size_t total = 0;
+  std::vector<std::size_t> missing;  // points without a finished directory
+};
+
+/// Reads DIR (sweep.json, points.csv, points/*/summary.json and run.json). Throws
+/// params::InputError when DIR is not a sweep directory, std::runtime_error on an unreadable
+/// summary.
+Merged merge(const std::filesystem::path& dir);
+
+/// merge(), then writes DIR/merged.csv and DIR/runs.csv (atomically).
+Merged merge_and_write(const std::filesystem::path& dir);
+
+/// True for the summary keys that go to runs.csv (how the run went, not what it computed).
+bool is_run_key(const std::string& leaf_key);
+
+}  // namespace vibrocoat::sweep
