@@ -138,6 +138,11 @@ sweep::RunReport run_plan(const sweep::Plan& plan, const std::filesystem::path& 
                                                          describe(plan.grid, k), status);
                               }};
   const sweep::RunReport r = sweep::run(plan, options);
+  if (const int sig = interrupt_requested())  // before the failures: a stopped point is one
+    throw Interrupted(sig, fmt::format("sweep stopped by {}: {} of {} points of shard {}/{} done; "
+                                       "run the same command again to continue ({})",
+                                       signal_name(sig), r.ran + r.skipped, r.selected,
+                                       shard.index, shard.count, out.string()));
   if (!r.failed.empty()) {
     std::string what;
     bool all_input = true;
@@ -151,12 +156,6 @@ sweep::RunReport run_plan(const sweep::Plan& plan, const std::filesystem::path& 
     if (all_input) throw InputError(msg);
     throw std::runtime_error(msg);
   }
-  if (r.stopped)
-    throw Interrupted(interrupt_requested() ? interrupt_requested() : SIGINT,
-                      fmt::format("sweep stopped: {} of {} points of shard {}/{} done; run the "
-                                  "same command again to continue ({})",
-                                  r.ran + r.skipped, r.selected, shard.index, shard.count,
-                                  out.string()));
   return r;
 }
 

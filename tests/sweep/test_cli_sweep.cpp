@@ -124,7 +124,7 @@ TEST_SUITE("sweep.cli") {
     CHECK(column(runs[0], "wall_seconds") > 0);
   }
 
-  TEST_CASE("a rerun skips finished points and runs only the missing one; stale temporaries go") {
+  TEST_CASE("a rerun skips finished points and runs only the missing one, and stale temporaries go") {
     const fs::path scene = trajectory_scene();
     const fs::path out = scratch("resume");
     REQUIRE(run_vibrocoat(sweep_args(scene, out)).status == 0);

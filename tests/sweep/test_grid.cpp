@@ -97,7 +97,7 @@ TEST_SUITE("sweep.grid") {
     CHECK(sw::shard_points(2, {4, 5}).empty());  // more shards than points: some have none
   }
 
-  TEST_CASE("--shard I/N needs 0 <= I < N; a Slurm array task's shard is ID - MIN of COUNT") {
+  TEST_CASE("--shard I/N needs 0 <= I < N, and a Slurm array task's shard is ID - MIN of COUNT") {
     const auto s = sw::parse_shard("2/3");
     CHECK(s.index == 2);
     CHECK(s.count == 3);

@@ -102,6 +102,11 @@ TEST_CASE("a 6-point sweep run as a Slurm job array on a one-node cluster merges
       g_skipped = true;
       return;
     }
+  if (::geteuid() != 0) {  // the generated slurm.conf runs the daemons and the jobs as root
+    std::cout << "SKIPPED: the one-node cluster runs as root (SlurmUser=root); run as root\n";
+    g_skipped = true;
+    return;
+  }
   const fs::path tmp = fs::temp_directory_path() / ("vibrocoat_slurm_" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   struct RemoveAtEnd {  // declared before the daemons: runs after they have stopped
