@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -147,6 +148,36 @@ SingleTablet single_tablet(const ParamSet& p, hybrid::models::DrumTabletParams p
       bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
   return {run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.cycles_per_orbit, b.period,
           b.period_doubled};
+}
+
+/// The rows of crosscheck.csv as JSON objects (numbers and booleans typed, as written), so that
+/// summary.json carries the results too (a sweep's merged.csv reads them there).
+nlohmann::ordered_json csv_rows(const std::string& csv) {
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+    return out;
+  };
+  std::stringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  const auto header = cells(line);
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  while (std::getline(lines, line)) {
+    const auto values = cells(line);
+    nlohmann::ordered_json row = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      const std::string v = i < values.size() ? values[i] : std::string();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v == "true" || v == "false") row[header[i]] = v == "true";
+      else if (!v.empty() && *end == '\0' && std::isfinite(x)) row[header[i]] = x;
+      else row[header[i]] = v;
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 int run_crosscheck(ParamSet& params, const std::string& out_dir) {
@@ -290,7 +321,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
                          "default; --mu inf for the mu = inf model)"
                        : "the mu key")
       .add("dem_dt", params.real("dem_dt"))
-      .add("dem_lag", "one vibration period");
+      .add("dem_lag", "one vibration period")
+      .add_json("results", csv_rows(table));
   write_file_atomic(out / "summary.json", j.str() + "\n");
   if (!params.flag("no_plot"))
     run_plot_script("plot_crosscheck.py", {(out / "crosscheck.csv").string(), (out / "crosscheck.png").string()});

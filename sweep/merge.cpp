@@ -35,19 +35,21 @@ std::optional<std::string> number_cell(const ojson& v) {
   return std::nullopt;
 }
 
-// Appends the numbers of `j` (flattened with '.') to `cells`, split into results and run keys.
-void flatten(const ojson& j, const std::string& prefix,
+// Appends the numbers in `value` (objects and arrays flattened as name.key and name.index) to
+// `results`, or to `run` where the leaf key says how the run went.
+void flatten(const ojson& value, const std::string& name, const std::string& leaf,
              std::vector<std::pair<std::string, std::string>>& results,
              std::vector<std::pair<std::string, std::string>>& run) {
-  for (const auto& [key, value] : j.items()) {
-    if (prefix.empty() && key == "parameters") continue;  // the inputs: sweep.json and the grid
-    const std::string name = prefix.empty() ? key : prefix + "." + key;
-    if (value.is_object()) {
-      flatten(value, name, results, run);
-      continue;
+  if (value.is_object() || value.is_array()) {
+    std::size_t i = 0;
+    for (const auto& [key, item] : value.items()) {
+      const std::string k = value.is_array() ? std::to_string(i++) : key;
+      if (name.empty() && k == "parameters") continue;  // the inputs: sweep.json and the grid
+      flatten(item, name.empty() ? k : name + "." + k, value.is_array() ? leaf : k, results, run);
     }
-    if (auto cell = number_cell(value)) (is_run_key(key) ? run : results).emplace_back(name, *cell);
+    return;
   }
+  if (auto cell = number_cell(value)) (is_run_key(leaf) ? run : results).emplace_back(name, *cell);
 }
 
 // Collects rows whose columns are the union in first-appearance order.
@@ -138,7 +140,7 @@ Merged merge(const fs::path& dir) {
     std::vector<std::pair<std::string, std::string>> cells{{"point", std::to_string(k)}};
     for (const auto& kv : point_values(grid, k)) cells.push_back(kv);
     std::vector<std::pair<std::string, std::string>> results, run_keys;
-    flatten(read_json(pdir / "summary.json"), "", results, run_keys);
+    flatten(read_json(pdir / "summary.json"), "", "", results, run_keys);
     cells.insert(cells.end(), results.begin(), results.end());
     merged.add(cells);
 

@@ -2,7 +2,7 @@
 ///
 /// merged.csv: one row per finished point, in point order: `point`, the grid keys, then every
 /// number of the point's summary.json but its `parameters` (the inputs, which sweep.json and the
-/// grid columns hold) (nested objects flattened as `outer.inner`; booleans as
+/// grid columns hold) (nested objects and arrays flattened as `outer.inner` and `list.0`; booleans as
 /// true/false; "inf" and null (NaN) kept) in the order the keys first appear. Numbers that say how
 /// a run went rather than what it computed (keys ending in `_seconds` or `_per_second`,
 /// `median_seconds_per_run`, `threads`) and every path, host and time go to runs.csv instead, so

@@ -201,3 +201,25 @@ TEST_SUITE("sweep.cli") {
     CHECK(read_csv(swept / "merged.csv").size() == 5);
   }
 }
+
+TEST_SUITE("sweep.cli") {
+  TEST_CASE("a crosscheck grid merges each point's single-tablet and DEM results, equal to the point's own crosscheck.csv") {
+    const fs::path scene = scratch("crosscheck.toml");
+    std::ofstream(scene) << "kind = \"crosscheck\"\nparticles = 30\nsettle = 0.05\ndem_t_end = 0.1\n"
+                            "skip = 0.02\ndem_dt = 1e-5\nt_end = 0.2\nmap_iterations = 16\n";
+    const fs::path out = scratch("crosscheck");
+    const auto r = run_vibrocoat({"sweep", scene.string(), "--grid", "Fr=2,3", "--out", out.string()});
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const auto merged = read_csv(out / "merged.csv");
+    REQUIRE(merged.size() == 3);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto own = read_csv(out / "points" / ("000" + std::to_string(k)) / "crosscheck.csv");
+      REQUIRE(own.size() == 2);
+      for (const char* name : {"omega_A_normalized", "dem_omega_normalized_mean", "dem_subharmonic_ratio"}) {
+        const double full = std::stod(merged[k + 1][column(merged[0], std::string("results.0.") + name)]);
+        const double shown = std::stod(own[1][column(own[0], name)]);  // 6 or 4 digits
+        CHECK_NEAR(full, shown, 5e-4, 1e-12);
+      }
+    }
+  }
+}
