@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -44,11 +45,13 @@ std::string table(const CLI::App* cmd, const std::vector<ParamSpec>& schema) {
     for (const auto& s : schema) out += spec_row(s, false);
     return out;
   }
+  std::vector<const ParamSpec*> shown_keys;
   for (const CLI::Option* opt : cmd->get_options()) {
     const std::string name = opt->get_name();
     if (name.empty() || name == "--help") continue;
     if (const ParamSpec* s = find_spec(schema, name)) {
       out += spec_row(*s, true);
+      shown_keys.push_back(s);
       continue;
     }
     std::string shown = opt->get_positional() ? opt->get_name(true) : name;
@@ -59,6 +62,9 @@ std::string table(const CLI::App* cmd, const std::vector<ParamSpec>& schema) {
     out += fmt::format("| `{}` | - | {} | - | {} |\n", shown, cell(allowed.empty() ? "-" : allowed),
                        cell(opt->get_description()));
   }
+  // A scene kind that shares its name with a command of other options (sweep): its keys follow.
+  for (const auto& s : schema)
+    if (std::find(shown_keys.begin(), shown_keys.end(), &s) == shown_keys.end()) out += spec_row(s, false);
   return out;
 }
 
