@@ -52,8 +52,10 @@ bool is_liftoff(const hybrid::EventRecord& e) {
 /// normal force that decides between contact and an immediate relaunch, N_rest, or N_slide(w)
 /// where the tangential speed w is kept; `limit` (mu = inf, w kept) has both: N_slide(w) < 0
 /// relaunches with w, else N_rest decides between rest and the relaunch at the friction stop's
-/// w* (so N_rest is +inf, no decision, where N_slide(w) < 0); both +inf at a rebound; with
-/// e > 0 the rebound speed above the capture speed (units a omega).
+/// w* (so N_rest is +inf, no decision, where N_slide(w) < 0); both +inf at a rebound; w is the
+/// tangential speed after the impact (`coulomb`: v_t - sign(v_t) min(|v_t|, mu P)). With
+/// `coulomb`, the slip margin |v_t| - mu P (units a omega): sticks in the impact (<= 0) or slips
+/// through; with e > 0 the rebound speed above the capture speed (units a omega).
 std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
                                                  const hybrid::Trajectory& tr, std::size_t last,
                                                  bool keeps_w) {
@@ -64,11 +66,13 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     const hybrid::EventRecord& imp = tr.events[j];
     if (!is(imp, DrumEvent::Impact)) continue;
     const double tau = imp.t.tau;
-    const double psi = model.position(hybrid::models::kFlight, tau, imp.x_before, imp.p_before).psi;
-    const Vec2 v =
-        model.relative_velocity(hybrid::models::kFlight, tau, imp.x_before, imp.p_before);
-    const double vn = dot(v, Vec2{-std::sin(psi), std::cos(psi)});
-    const double w = dot(v, Vec2{std::cos(psi), std::sin(psi)}) / kin.R();
+    const hybrid::models::ImpactState hit = model.impact_state(tau, imp.x_before, imp.p_before);
+    const double psi = hit.psi, vn = -hit.v_n;  // vn < 0: moving outward
+    // The tangential speed the contact decisions see: after the impact's friction (coulomb).
+    const double w = (model.coulomb_impacts()
+                          ? hybrid::models::coulomb_impact(hit.v_t, hit.P, par.mu)
+                          : hit.v_t) /
+                     kin.R();
     // A rebound decides nothing by the normal force: those quantities are +inf there.
     constexpr double none = std::numeric_limits<double>::infinity();
     const bool contact = !(-par.restitution * vn > par.capture_speed);
@@ -81,6 +85,13 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     if (keeps_w)
       out.push_back({PointType::BorderCollision, "landing where N_slide = 0 (slide or relaunch)",
                      n_slide, Tangency::None});
+    // coulomb: |v_t| = mu P, where the impact stops the tangential slip or lets it through.
+    if (model.coulomb_impacts())
+      out.push_back({PointType::BorderCollision,
+                     "impact where |v_t| = mu P (sticks in the impact or slips through)",
+                     model.impact_slip_margin(tau, imp.x_before, imp.p_before) /
+                         (kin.eps() * kin.R() * kin.omega()),
+                     Tangency::None});
     if (par.restitution > 0)
       out.push_back({PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
                      (-par.restitution * vn - par.capture_speed) /

@@ -51,6 +51,31 @@ class KinkMap final : public PoincareMap {
   double a_, b_;
 };
 
+/// A scratch map with the Coulomb impact reset at its heart: x' = x / 2 + c(lambda - x) / 4 with
+/// c = coulomb_impact(v_t, P = 1, mu = 1/2) (the model's own function), signature "S" where the
+/// impact sticks (|v_t| <= mu P) and "P" where it slips through, decision |v_t| - mu P. Closed
+/// form: x* = 0 (multiplier 1/2) for lambda <= 1/2, x* = (lambda - 1/2) / 3 (multiplier 1/4)
+/// beyond; the border collision at lambda = 1/2.
+class CoulombScratchMap final : public PoincareMap {
+ public:
+  int dimension() const override { return 1; }
+  std::string parameter_name() const override { return "lambda"; }
+  std::string description() const override { return "Coulomb impact scratch map"; }
+  MapStep step(const Vec& x, double lambda, const MapRequest& q) const override {
+    const double v_t = lambda - x[0], margin = std::abs(v_t) - 0.5;
+    MapStep s;
+    s.x = Vec::Constant(1, 0.5 * x[0] + 0.25 * vibrocoat::hybrid::models::coulomb_impact(v_t, 1, 0.5));
+    s.signature.push_back(margin <= 0 ? 'S' : 'P');
+    s.decisions = {{PointType::BorderCollision, "impact where |v_t| = mu P", margin, Tangency::None}};
+    if (q.boundaries) s.boundaries = s.decisions;
+    if (q.jacobian) {
+      s.jacobian = Mat::Constant(1, 1, margin <= 0 ? 0.5 : 0.25);
+      s.dparam = Vec::Constant(1, margin <= 0 ? 0.0 : 0.25);
+    }
+    return s;
+  }
+};
+
 DrumTabletParams limit_rule() {
   DrumTabletParams p;  // a/R 0.03, psi* = 0, e = 0
   p.mu_inf_impact = MuInfImpact::Limit;
@@ -203,6 +228,40 @@ TEST_CASE("drum frozen map, limit: the orbit beyond the jump at Fr 3.6042 is con
   CHECK(low->converged);
   CHECK(low->event.find("start at psi* where N_slide = 0") != std::string::npos);
   CHECK_NEAR(low->lambda, 3.2975087782, 0.0, 1e-9);
+}
+
+// Proves: on a scratch map whose only non-smoothness is the model's Coulomb impact reset, the
+// stick/slip surface |v_t| = mu P is located at its closed form lambda = 1/2 (to 1e-9) as a
+// border collision named by that quantity, the branch goes through it (not an end), and the
+// points beyond lie on the slipping side's closed-form fixed point.
+TEST_CASE("continuation locates the stick/slip surface of a Coulomb impact on a scratch map at "
+          "its closed form and goes through it") {
+  const CoulombScratchMap map;
+  const PeriodicOrbit start = find_periodic_orbit(map, Vec::Constant(1, 0.1), 0.0, 1);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 0.0;
+  o.lambda_max = 1.5;
+  const Branch br = continue_branch(map, start, o);
+  CAPTURE(br.end_reason);
+  CHECK(br.end_reason == "left the parameter range");
+  REQUIRE(br.special.size() == 1);
+  const SpecialPoint& bc = br.special.front();
+  CHECK(bc.type == PointType::BorderCollision);
+  CHECK_FALSE(bc.ends_branch);
+  CHECK(bc.converged);
+  CHECK(bc.signature_before == "S");
+  CHECK(bc.signature_after == "P");
+  CHECK(bc.event == "impact where |v_t| = mu P");
+  CHECK_NEAR(bc.lambda, 0.5, 0.0, 1e-9);
+  int beyond = 0;
+  for (const auto& p : br.points) {
+    if (p.lambda <= 0.51) continue;
+    ++beyond;
+    CHECK_NEAR(p.x[0], (p.lambda - 0.5) / 3.0, 0.0, 1e-12);
+    CHECK_NEAR(p.multipliers.front().real(), 0.25, 0.0, 1e-12);
+  }
+  CHECK(beyond >= 3);
 }
 
 }  // TEST_SUITE
