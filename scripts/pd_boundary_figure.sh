@@ -24,8 +24,10 @@ run() {
   nice "$bin" "${common[@]}" "$@" --out "$out/$name" > "$out/$name.log"
 }
 run stick "${a_over_r[@]}"
-run mu0.4 --mu 0.4 "${a_over_r[@]}"
-run mu0.9 --mu 0.9 "${a_over_r[@]}"
-run by_mu --mu 0.4 --boundary-param mu --boundary-from 0.05 --boundary-to 2 --boundary-points 14
+# The finite-mu curves are the article's rule (`kept`, pinned: the committed CSV was made with it);
+# both rules in (mu, Fr): scripts/plot_pd_boundary_mu.py (docs/bifurcation.md).
+run mu0.4 --mu 0.4 --impact-friction kept "${a_over_r[@]}"
+run mu0.9 --mu 0.9 --impact-friction kept "${a_over_r[@]}"
+run by_mu --mu 0.4 --impact-friction kept --boundary-param mu --boundary-from 0.05 --boundary-to 2 --boundary-points 14
 "${PYTHON:-/usr/bin/python3}" "$root/scripts/plot_pd_boundary.py" "$out" "$root/data/bifurcation/pd_boundary.csv" \
   "$root/data/figures/pd_boundary.png"

@@ -17,9 +17,9 @@ from plot_common import plt, read_csv
 
 CURVES = [  # directory, label, colour
     ("stick", "mu = inf, stick (v_t zeroed at impact)", "tab:red"),
-    ("mu0.4", "mu = 0.4", "tab:blue"),
-    ("mu0.9", "mu = 0.9", "tab:cyan"),
-    ("by_mu", "a/R = 0.03, mu varied", "tab:blue"),
+    ("mu0.4", "mu = 0.4 (kept)", "tab:blue"),
+    ("mu0.9", "mu = 0.9 (kept)", "tab:cyan"),
+    ("by_mu", "a/R = 0.03, mu varied (kept)", "tab:blue"),
 ]
 FIELDS = ["curve", "a_over_R", "mu", "mu_inf_impact", "Fr", "converged", "type", "Fr_one_parameter",
           "converged_one_parameter", "type_one_parameter", "method"]

@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""The (mu, Fr) period-doubling boundary at a/R 0.03 under both impact-friction rules.
+
+Reads DIR/by_mu_kept/pd_boundary.csv and DIR/by_mu_coulomb*/pd_boundary.csv (runs of
+`vibrocoat bifurcation --mu 0.4 --impact-friction RULE --boundary-param mu ...`, see
+docs/bifurcation.md), writes one CSV (impact_friction, mu, Fr, converged, Fr_one_parameter,
+converged_one_parameter, run) and a PNG with both rules and the mu = inf `stick` value.
+usage: plot_pd_boundary_mu.py DIR OUT.csv OUT.png
+"""
+import csv
+import glob
+import math
+import os
+import sys
+
+from plot_common import plt, read_csv
+
+STICK_003 = 4.24160744  # mu = inf, stick, a/R 0.03 (docs/bifurcation.md)
+FLAT = math.sqrt(4 + math.pi ** 2)
+
+
+def main(d, out_csv, out_png):
+    rows = []
+    for rule in ("kept", "coulomb"):
+        for run in sorted(glob.glob(os.path.join(d, f"by_mu_{rule}*"))):
+            if not os.path.isdir(run):
+                continue
+            for r in read_csv(os.path.join(run, "pd_boundary.csv")):
+                rows.append({"impact_friction": rule, "mu": r["mu"], "Fr": r["Fr"],
+                             "converged": r["converged"], "Fr_one_parameter": r["Fr_one_parameter"],
+                             "converged_one_parameter": r["converged_one_parameter"],
+                             "run": os.path.basename(run)})
+    rows.sort(key=lambda r: (r["impact_friction"], float(r["mu"])))
+    tmp = out_csv + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, out_csv)
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for rule, colour in (("kept", "tab:blue"), ("coulomb", "tab:orange")):
+        pts = [r for r in rows if r["impact_friction"] == rule and r["converged"] == "1"]
+        ax.plot([float(r["mu"]) for r in pts], [float(r["Fr"]) for r in pts], "o-", color=colour,
+                ms=4, label=f"{rule} (two-parameter continuation)")
+    ax.axhline(STICK_003, color="tab:red", lw=1, ls="--", label=f"mu = inf, stick: {STICK_003}")
+    ax.axhline(FLAT, color="0.3", ls=":", label=f"flat wall sqrt(4 + pi^2) = {FLAT:.4f}")
+    ax.set_xscale("log")
+    ax.set_xlabel("wall friction mu")
+    ax.set_ylabel("Fr at the period doubling")
+    ax.set_title("a/R 0.03, psi* = 0, e = 0: period-1 orbit doubles")
+    ax.legend(fontsize=7, loc="center right")
+    fig.tight_layout()
+    tmp = out_png + ".tmp.png"
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, out_png)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    main(*sys.argv[1:])
