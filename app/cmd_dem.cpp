@@ -98,7 +98,8 @@ int run_dem(ParamSet& params, const std::string& out) {
     std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", from.string(),
                              job.simulation().world().time());
   } else {
-    job.start();
+    if (job.start())
+      std::cerr << fmt::format("settled bed from {}\n", job.settled_cache_file());
   }
   const dem::Simulation& sim = job.simulation();
   ProgressBar bar(!params.flag("quiet"), sim.world().step_count(), sim.total_steps());

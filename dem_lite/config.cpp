@@ -98,6 +98,16 @@ std::string DemConfig::physics_key() const {
   return key;
 }
 
+std::string DemConfig::settling_key() const {
+  DemConfig c = *this;
+  c.Fr = 1;  // not read before tau > 0
+  c.skip = 0;
+  c.lag = 0;
+  c.samples_per_lag = 1;
+  c.centroid_per_period = 1;
+  return "settling " + c.physics_key();
+}
+
 std::string DemConfig::method() const {
   char dt_text[32];
   std::snprintf(dt_text, sizeof dt_text, "%.3g", dt);

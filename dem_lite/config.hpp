@@ -88,6 +88,11 @@ struct DemConfig {
   /// A text key of every field that changes the trajectory (not t_end or threads): checkpoints
   /// refuse to resume a run whose key differs.
   std::string physics_key() const;
+  /// The keys the settled bed (the state when the vibration starts) depends on: physics_key()
+  /// without Fr, skip, lag and the sampling keys. The drum is at rest until tau > 0, so Fr
+  /// enters no force before; a/R stays (the neighbour grid's box spans the amplitude, and the
+  /// grid fixes the order of the pair sums, so another a/R may differ in the last bits).
+  std::string settling_key() const;
   /// The method that produces a run of this configuration (shape, contact detection and law,
   /// integrator, time step), recorded with every result.
   std::string method() const;

@@ -2,7 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "dem_lite/binary_io.hpp"
 #include "dem_lite/checkpoint_container.hpp"
@@ -14,7 +20,66 @@ Simulation::Simulation(const DemConfig& cfg)
   total_steps_ = world_.settle_steps() + std::llround(cfg.t_end / cfg.dt);
 }
 
-void Simulation::start() { world_.insert(); }
+std::string Simulation::settled_cache_file(const std::string& settled_cache) const {
+  char name[64];
+  std::snprintf(name, sizeof name, "settled_%016llx.bin",
+                static_cast<unsigned long long>(fnv1a64(cfg_.settling_key())));
+  return (std::filesystem::path(settled_cache) / name).string();
+}
+
+namespace {
+// The container version of a cached settled bed: follows the checkpoint format (the world's state).
+constexpr std::uint32_t kSettledVersion = 1000 + kCheckpointVersion;
+}
+
+bool Simulation::start(const std::string& settled_cache) {
+  world_.insert();
+  if (settled_cache.empty() || world_.settle_steps() == 0) return false;
+  const std::string file = settled_cache_file(settled_cache);
+  std::ifstream in(file, std::ios::binary);
+  if (in) {
+    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string payload;
+    size_t pos = 0;
+    try {
+      payload = unwrap_checkpoint(data, kSettledVersion);
+    } catch (const std::runtime_error&) {
+      payload.clear();  // damaged or of another format: settle and overwrite it
+    }
+    if (!payload.empty() && bin::get_str(payload, pos) == cfg_.settling_key()) {
+      world_.load(payload, pos);
+      if (pos != payload.size() || world_.step_count() != world_.settle_steps())
+        throw std::runtime_error(file + ": not a settled bed of this scene");
+      after_chunk();  // what the run does when its settling chunk ends
+      return true;
+    }
+  }
+  settled_out_ = file;
+  return false;
+}
+
+void Simulation::after_chunk() {
+  meas_.observe(world_);
+  if (world_.step_count() == world_.settle_steps() && !bed_.measured) {
+    bed_ = bed_packing(world_);
+    if (!settled_out_.empty()) {
+      std::string payload;
+      bin::put_str(payload, cfg_.settling_key());
+      world_.save(payload);
+      const std::string tmp = settled_out_ + ".tmp" + std::to_string(::getpid());
+      {
+        std::ofstream out(tmp, std::ios::binary);
+        const std::string data = wrap_checkpoint(payload, kSettledVersion);
+        out.write(data.data(), static_cast<std::streamsize>(data.size()));
+      }
+      std::error_code ec;  // a cache that cannot be written only costs the next run its time
+      std::filesystem::rename(tmp, settled_out_, ec);
+      if (ec) std::filesystem::remove(tmp, ec);
+      settled_out_.clear();
+    }
+  }
+  for (Observer* o : observers_) o->observe(world_);
+}
 
 std::int64_t Simulation::advance(std::int64_t max_steps) {
   std::int64_t k = 0;
@@ -26,9 +91,7 @@ std::int64_t Simulation::advance(std::int64_t max_steps) {
     for (const Observer* o : observers_) chunk = std::min(chunk, o->steps_to_next_sample(now));
     if (now < world_.settle_steps()) chunk = std::min(chunk, world_.settle_steps() - now);
     world_.advance(chunk);
-    meas_.observe(world_);
-    if (world_.step_count() == world_.settle_steps() && !bed_.measured) bed_ = bed_packing(world_);
-    for (Observer* o : observers_) o->observe(world_);
+    after_chunk();
     k += chunk;
   }
   return k;

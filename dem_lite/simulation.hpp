@@ -54,8 +54,16 @@ class Observer {
 class Simulation {
  public:
   explicit Simulation(const DemConfig& cfg);
-  /// Inserts the particles (seeded).
-  void start();
+  /// Inserts the particles (seeded). With a `settled_cache` directory the settled bed (the
+  /// world when the vibration starts) is taken from DIR/settled_<hash of settling_key()>.bin if
+  /// a run of the same settling keys left it there (returns true: the run continues from the
+  /// vibration's start, settling skipped), else it is written there (to a temporary name, then
+  /// renamed) when this run's settling ends. A cached start equals the uncached run bit for bit
+  /// (the file holds the world's checkpoint state; tested); a damaged or foreign file is ignored
+  /// and overwritten.
+  bool start(const std::string& settled_cache = "");
+  /// The file start() reads and writes in `settled_cache`.
+  std::string settled_cache_file(const std::string& settled_cache) const;
   /// Runs at most `max_steps` steps (fewer at the end); returns the steps run.
   std::int64_t advance(std::int64_t max_steps);
   bool done() const { return world_.step_count() >= total_steps_; }
@@ -83,6 +91,8 @@ class Simulation {
   std::int64_t total_steps_ = 0;
   std::vector<Observer*> observers_;
   BedPacking bed_;
+  std::string settled_out_;  // where to write the settled bed when the settling ends ("": no)
+  void after_chunk();
 };
 
 }  // namespace vibrocoat::dem

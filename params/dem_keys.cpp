@@ -69,6 +69,7 @@ std::vector<ParamSpec> dem_schema() {
       spec("snapshot_interval", K::Real, "0.1", "simulated time between VTK snapshots (s); 0: none", 0, inf),
       spec("checkpoint_interval", K::Real, "0.25", "simulated time between checkpoints (s); 0: only at the end", 0, inf),
       spec("resume", K::Flag, "", "continue from the newest checkpoint in the output directory"),
+      spec("settled_cache", K::Text, "", "directory of settled beds: reuse the bed settled by a run of the same settling keys (bit-identical), else store this run's there"),
       spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
       spec("quiet", K::Flag, "", "no progress bar"),
       // The coating spray (coating/, docs/coating.md); drum frame, SI units.

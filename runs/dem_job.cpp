@@ -231,12 +231,20 @@ DemJob::DemJob(const ParamSet& params) : params_(params), cfg_(params::dem_confi
 
 DemJob::~DemJob() = default;
 
-void DemJob::start() {
+bool DemJob::start() {
   try {
-    sim_->start();
+    return sim_->start(settled_cache());
   } catch (const dem::ConfigError& e) {
     params::rethrow_config_error(params_, e);
   }
+}
+
+std::string DemJob::settled_cache() const {
+  return params_.has("settled_cache") ? params_.text("settled_cache") : "";
+}
+
+std::string DemJob::settled_cache_file() const {
+  return sim_->settled_cache_file(settled_cache());
 }
 
 fs::path DemJob::resume_latest(const fs::path& dir) {

@@ -94,8 +94,13 @@ class DemJob {
   DemJob(const DemJob&) = delete;
   DemJob& operator=(const DemJob&) = delete;
 
-  /// Inserts the particles (a fresh run).
-  void start();
+  /// Inserts the particles (a fresh run). With the key settled_cache = DIR the settled bed is
+  /// taken from DIR when a run of the same settling keys left it there (returns true; the run
+  /// is bit-identical to one that settles), else stored there when the settling ends
+  /// (dem::Simulation::start).
+  bool start();
+  /// The settled-bed file of this scene in settled_cache ("" without the key).
+  std::string settled_cache_file() const;
   /// Restores the newest checkpoint of the current version in dir/checkpoints and returns its
   /// path; none, or a damaged or mismatched one, throws params::InputError.
   std::filesystem::path resume_latest(const std::filesystem::path& dir);
@@ -114,6 +119,7 @@ class DemJob {
   const coating::CoatingObserver* coating() const { return coat_.get(); }
 
  private:
+  std::string settled_cache() const;  // the key settled_cache, "" when unset
   params::ParamSet params_;
   dem::DemConfig cfg_;
   std::unique_ptr<dem::Simulation> sim_;

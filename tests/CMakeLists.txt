@@ -51,7 +51,7 @@ vibrocoat_test(test_dem_lite
   SOURCES dem_lite/test_contact.cpp dem_lite/test_neighbor.cpp dem_lite/test_world.cpp
           dem_lite/test_measurements.cpp dem_lite/test_biconvex_mass.cpp
           dem_lite/test_biconvex_contact.cpp dem_lite/test_robustness.cpp
-          dem_lite/test_spin_barrier.cpp
+          dem_lite/test_spin_barrier.cpp dem_lite/test_settled_cache.cpp
   LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_reference SOURCES reference/test_reference.cpp
