@@ -1,0 +1,173 @@
+// The coating estimators on a synthetic renewal process (no DEM): tablets enter the spray at the
+// epochs of a renewal process with known cycle- and residence-time distributions, receive mass at
+// a uniform flux while inside, and are seen through the same chain as in a DEM run (evaluations
+// every interval -> PassTracker -> cov_direct / cov_renewal). As passes accumulate, the direct
+// CoV_inter must converge to the closed form of Eq. 2 (from the distributions' exact moments) and
+// to the renewal prediction from the measured passes, each within the other's 95 % bootstrap
+// interval. At two passes per tablet the renewal estimate is still low: the window truncates the
+// long cycles (a cycle longer than the time sprayed so far cannot be observed). A short DEM spray
+// run checks the wiring from the DEM to the same estimators.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "coating/coating_observer.hpp"
+#include "coating/passes.hpp"
+#include "dem_lite/simulation.hpp"
+#include "coating/renewal.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::coating;
+
+namespace {
+
+// Residence T ~ uniform [0.1, 0.5] s; cycle C = 0.55 s + gamma(k 2, scale 0.225 s), independent
+// of T and always longer (off-time >= 0.05 s > the pass gap), as Eq. 2's derivation assumes.
+constexpr double kTlo = 0.1, kThi = 0.5, kCmin = 0.55, kShape = 2.0, kScale = 0.225;
+const double kMuT = 0.5 * (kTlo + kThi), kSdT = (kThi - kTlo) / std::sqrt(12.0);
+const double kMuC = kCmin + kShape * kScale, kSdC = std::sqrt(kShape) * kScale;
+
+struct Tablet {
+  double enter = 0, leave = 0;  // the current or next pass
+};
+
+struct Synthetic {
+  int n;
+  double h;  // evaluation interval (s)
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> residence{kTlo, kThi};
+  std::gamma_distribution<double> off{kShape, kScale};
+  std::vector<Tablet> tab;
+  std::vector<double> mass;  // cumulative per tablet (the direct CoV's input)
+  PassTracker tracker;
+  std::vector<char> exposed;
+  std::vector<double> received;
+  std::int64_t evaluations = 0;
+
+  Synthetic(int tablets, double interval, std::uint64_t seed)
+      : n(tablets), h(interval), rng(seed), tab(tablets), mass(tablets, 0),
+        tracker(tablets, interval, 2 * interval), exposed(tablets), received(tablets) {
+    // First entries spread uniformly over one mean cycle (the start's bias decays as mu_C / t).
+    std::uniform_real_distribution<double> first(0, kMuC);
+    for (auto& t : tab) {
+      t.enter = first(rng);
+      t.leave = t.enter + residence(rng);
+    }
+  }
+  /// Advances to coating time t (a multiple of h): the flux is 1 kg/s per tablet in the spray.
+  void run_to(double t) {
+    while ((evaluations + 1) * h <= t + 1e-9 * h) {
+      const double b = static_cast<double>(evaluations) * h, e = b + h;
+      for (int i = 0; i < n; ++i) {
+        double got = 0;
+        for (Tablet& p = tab[i]; p.enter < e;) {
+          got += std::max(0.0, std::min(e, p.leave) - std::max(b, p.enter));
+          if (p.leave > e) break;
+          const double next = p.enter + kCmin + off(rng);  // the next entry, one cycle on
+          p = {next, next + residence(rng)};
+        }
+        exposed[i] = got > 0;
+        received[i] = got;
+        mass[i] += got;
+      }
+      ++evaluations;
+      tracker.record(static_cast<double>(evaluations) * h, exposed, received);
+    }
+  }
+};
+
+}  // namespace
+
+TEST_SUITE("coating renewal convergence") {
+  TEST_CASE("synthetic renewal process: the direct CoV and the renewal estimate converge to Eq. 2 within the bootstrap intervals as passes accumulate") {
+    // 1500 tablets: the direct CoV's 95 % interval is about +-1.96 / sqrt(2 n) = +-3.6 %; Eq. 2's
+    // asymptotic error is O(mu_C / t) (0.7 % at 150 cycles). Six comparisons with the direct
+    // interval: each allows twice its half-width (~3.9 sigma) so that the verdict does not hang on
+    // the seed (a 95 % interval misses one time in twenty; at 1x, 2 of seeds 1-9 miss once; at 2x seeds 1-16 pass). The
+    // renewal estimate pools every pass (its interval is +-0.7 % wide) and carries two known
+    // biases: each measured residence is one 2 ms interval too long on average (-0.4 % in CoV)
+    // and the cycle straddling t is dropped (sigma_C low by O(1 / passes); seeds 1-12: -1.7 % at
+    // worst at 15 passes, -0.5 % at 150): 2.5 % from 15 passes on.
+    Synthetic s(1500, 2e-3, 7);
+    struct Row {
+      double t, closed;
+      Estimate direct, renewal;
+    };
+    std::vector<Row> rows;
+    for (double t : {2.0, 5.0, 15.0, 50.0, 150.0}) {
+      s.run_to(t);
+      const std::vector<Pass> passes = s.tracker.passes(true);
+      rows.push_back({t, renewal_cov(kMuC, kSdC, kMuT, kSdT, t), cov_direct(s.mass, 400, 11),
+                      cov_renewal(passes, s.n, t, false, 400, 12)});
+      const Row& w = rows.back();
+      MESSAGE("t " << t << " s, " << static_cast<double>(passes.size()) / s.n
+                   << " passes/tablet: Eq. 2 " << w.closed << ", direct " << w.direct.value << " ["
+                   << w.direct.lo << ", " << w.direct.hi << "], renewal " << w.renewal.value
+                   << " [" << w.renewal.lo << ", " << w.renewal.hi << "]");
+    }
+    const auto in_direct = [](const Estimate& d, double x) {
+      const double mid = 0.5 * (d.lo + d.hi), half = d.hi - d.lo;  // twice the half-width
+      return std::abs(x - mid) <= half;
+    };
+    for (const Row& w : rows) {
+      if (w.t < 15) continue;
+      CAPTURE(w.t);
+      CHECK(in_direct(w.direct, w.closed));
+      CHECK(in_direct(w.direct, w.renewal.value));
+      CHECK_NEAR(w.renewal.value, w.closed, 0.025, 0);
+    }
+    // Early: the renewal estimate's whole interval lies below Eq. 2 at two passes per tablet
+    // (measured -12 %, seeds 1-9: intervals end at most at 0.322 against 0.353), and its error
+    // shrinks as passes accumulate.
+    CHECK(rows[0].renewal.hi < rows[0].closed);
+    const auto err = [](const Row& w) { return std::abs(w.renewal.value / w.closed - 1); };
+    CHECK(err(rows[1]) < err(rows[0]));
+    CHECK(err(rows[4]) < err(rows[1]));
+  }
+
+  TEST_CASE("a short DEM spray run: the passes partition each tablet's mass and both CoV paths agree") {
+    // 150 spheres, 0.3 s of coating at 1 ms intervals with a 10 ms pass gap: passes close and
+    // repeat. Sums of a few hundred terms: round-off far below 1e-12 relative.
+    vibrocoat::dem::DemConfig cfg;
+    cfg.particles = 150;
+    cfg.settle = 0.05;
+    cfg.t_end = 0.3;
+    cfg.skip = 0;
+    cfg.threads = 1;
+    SprayConfig spray;
+    spray.start = 0;
+    spray.interval = 1e-3;
+    spray.gap = 1e-2;
+    spray.rays = 500;
+    spray.nozzle = {0.1, 0.0, -1};
+    spray.cone_angle = 90;
+    vibrocoat::dem::Simulation sim(cfg);
+    CoatingObserver obs(spray, sim.world());
+    sim.attach(&obs);
+    sim.start();
+    sim.advance(sim.total_steps());
+    const std::vector<Pass> passes = obs.passes().passes(true);
+    std::vector<double> by_pass(cfg.particles, 0.0);
+    for (const Pass& p : passes) by_pass[p.tablet] += p.mass;
+    for (int i = 0; i < cfg.particles; ++i) CHECK_NEAR(by_pass[i], obs.mass()[i], 1e-12, 1e-20);
+    REQUIRE(!obs.cov_series().empty());
+    CHECK_NEAR(obs.cov_series().back().t, obs.coating_time(), 1e-12, 0);
+    CHECK_NEAR(obs.cov_series().back().cov, cov(obs.mass()), 1e-12, 0);
+    CHECK_NEAR(cov_direct(obs.mass(), 50, 1).value, cov(obs.mass()), 1e-15, 0);
+    // The renewal estimate equals Eq. 2 evaluated on pass_statistics' moments (a second path
+    // through the passes: per-pass lists instead of per-tablet sums).
+    const PassStatistics st = pass_statistics(passes);
+    REQUIRE(st.cycle_m.n >= 10);
+    const double t = obs.coating_time();
+    const Estimate e = cov_renewal(passes, cfg.particles, t, false, 50, 2);
+    CHECK_NEAR(e.value, renewal_cov(st.cycle_m.mean, st.cycle_m.std, st.residence_m.mean,
+                                    st.residence_m.std, t), 1e-10, 0);
+    CHECK(e.lo <= e.value);
+    CHECK(e.value <= e.hi);
+    MESSAGE(passes.size() << " passes, " << st.cycle_m.n << " cycles: CoV direct " << cov(obs.mass())
+                          << ", renewal " << e.value);
+  }
+}
