@@ -26,6 +26,8 @@
 
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_filter.hpp"
+#include "dem_lite/biconvex_mass.hpp"
+#include "dem_lite/rigid_body.hpp"
 #include "dem_lite/simulation.hpp"
 #include "dem_lite/spin_barrier.hpp"
 
@@ -157,6 +159,57 @@ void BM_dem_800_biconvex_cylinder(benchmark::State& s) {
 }
 void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
   run(s, WallKind::Cylinder, TabletShape::Biconvex, false);
+}
+
+/// Cost per tablet of the symmetric top's rotation step (the drift's free rotation, the new axis
+/// and omega; what World::advance does per tablet and step), on 800 tablets with random
+/// orientations and angular momenta of the bed's size (|omega| ~ 20 rad/s). Arg 1: the step as
+/// the World runs it (omega from the kept axis, two dot products); arg 0: the form before it,
+/// omega = q (I^-1 (q* L q)) q* and the spin rate from the body-frame L (two quaternion
+/// rotations each), for the before/after comparison in one run.
+void BM_top_rotation_step(benchmark::State& state) {
+  using namespace vibrocoat::dem;
+  const bool axis_form = state.range(0) == 1;
+  const BiconvexMass bm = biconvex_mass(BiconvexGeometry{}, 1210);
+  const TopInertia in(bm.i_transverse, bm.i_axial);
+  const int n = 800;
+  std::vector<Quat> q(n);
+  std::vector<Vec3> L(n), axis(n), w(n);
+  std::uint64_t x = 12345;
+  auto u = [&x] {  // splitmix64 in [-1, 1)
+    std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return 2.0 * static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53 - 1.0;
+  };
+  for (int i = 0; i < n; ++i) {
+    q[i] = normalized(Quat{u(), u(), u(), u()});
+    axis[i] = body_z(q[i]);
+    L[i] = (20.0 * bm.i_transverse) * Vec3{u(), u(), u()};
+  }
+  const double dt = 2e-6;
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) {
+      if (axis_form) {
+        q[i] = top_free_rotation(q[i], axis[i], L[i], dt, in);
+        axis[i] = body_z(q[i]);
+        w[i] = top_angular_velocity(axis[i], L[i], in);
+      } else {
+        const double spin = rotate_inverse(q[i], L[i]).z * (in.inv_axial - in.inv_transverse) * dt;
+        const double k = 0.5 * dt * in.inv_transverse, x2 = dot(L[i], L[i]) * k * k;
+        const double sc = k * step_sinc(x2);
+        q[i] = renormalized(Quat{step_cos(x2), sc * L[i].x, sc * L[i].y, sc * L[i].z} * q[i] *
+                            step_axis_angle({0, 0, 1}, spin));
+        axis[i] = body_z(q[i]);
+        const Vec3 lb = rotate_inverse(q[i], L[i]);
+        w[i] = rotate(q[i], {lb.x * in.inv_transverse, lb.y * in.inv_transverse, lb.z * in.inv_axial});
+      }
+    }
+    benchmark::DoNotOptimize(w.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["s_per_tablet"] = benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// The settled biconvex bed's listed pairs (16 states over one vibration period) through the
@@ -385,6 +438,7 @@ void BM_two_core_crossing_lines(benchmark::State& state) {
 BENCHMARK(BM_core_to_core_round_trip)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
 BENCHMARK(BM_two_core_crossing_lines)->Args({256, 0})->Args({256, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_two_core_control)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_top_rotation_step)->Arg(0)->Arg(1)->MinTime(0.5);
 BENCHMARK(BM_biconvex_detection_stages)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_dem_800_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_dem_800_plates96)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);

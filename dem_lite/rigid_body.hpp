@@ -35,10 +35,16 @@ struct TopInertia {
       : transverse(i1), axial(i3), inv_transverse(1.0 / i1), inv_axial(1.0 / i3) {}
 };
 
-/// World-frame angular velocity of a symmetric top: omega = q (I^-1 (q* L q)) q*.
+/// World-frame angular velocity of a symmetric top with unit symmetry axis `axis` (world frame):
+/// the inverse inertia tensor is (1 / I1)(1 - a a^T) + (1 / I3) a a^T, so
+///   omega = L / I1 + (1 / I3 - 1 / I1) (L . a) a,
+/// the same as q (I^-1 (q* L q)) q* with a = body_z(q), in two dot products instead of two
+/// quaternion rotations (the step keeps each tablet's axis).
+inline Vec3 top_angular_velocity(const Vec3& axis, const Vec3& L, const TopInertia& in) {
+  return in.inv_transverse * L + ((in.inv_axial - in.inv_transverse) * dot(L, axis)) * axis;
+}
 inline Vec3 top_angular_velocity(const Quat& q, const Vec3& L, const TopInertia& in) {
-  const Vec3 lb = rotate_inverse(q, L);
-  return rotate(q, {lb.x * in.inv_transverse, lb.y * in.inv_transverse, lb.z * in.inv_axial});
+  return top_angular_velocity(body_z(q), L, in);
 }
 
 /// The per-step rotations' angles are tiny (|omega| dt ~ 1e-4): below |angle / 2| = x = 1e-2
@@ -67,13 +73,14 @@ inline Quat renormalized(const Quat& q) {
   return {s * q.w, s * q.x, s * q.y, s * q.z};
 }
 
-/// The exact torque-free motion of the symmetric top over `dt` at constant L (renormalised).
-/// The precession quaternion is (cos x, sin(x) / x * k L) with x = k |L|, k = dt / (2 I1): no
-/// square root or division at the per-step angles.
-inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, const TopInertia& in) {
+/// The exact torque-free motion of the symmetric top over `dt` at constant L (renormalised), from
+/// orientation q with unit axis `axis` = body_z(q). The precession quaternion is
+/// (cos x, sin(x) / x * k L) with x = k |L|, k = dt / (2 I1): no square root or division at the
+/// per-step angles; the body-frame spin rate L_z^body (1/I3 - 1/I1) takes L_z^body = L . axis.
+inline Quat top_free_rotation(const Quat& q, const Vec3& axis, const Vec3& L, double dt,
+                              const TopInertia& in) {
   const double k = 0.5 * dt * in.inv_transverse, x2 = dot(L, L) * k * k;
   if (x2 == 0) return q;
-  const double lz_body = rotate_inverse(q, L).z;
   Quat precess;
   if (x2 < 1e-4) {
     const double s = k * step_sinc(x2);
@@ -82,7 +89,8 @@ inline Quat top_free_rotation(const Quat& q, const Vec3& L, double dt, const Top
     const double l = norm(L);
     precess = axis_angle((1.0 / l) * L, 2.0 * k * l);
   }
-  const Quat spin = step_axis_angle({0, 0, 1}, lz_body * (in.inv_axial - in.inv_transverse) * dt);
+  const Quat spin =
+      step_axis_angle({0, 0, 1}, dot(L, axis) * (in.inv_axial - in.inv_transverse) * dt);
   return renormalized(precess * q * spin);  // a product of unit quaternions
 }
 

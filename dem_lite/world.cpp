@@ -364,7 +364,7 @@ void World::advance(std::int64_t steps) {
   // `spin`: derive omega from the new L. Inside a run only the closing half kick of the last
   // step needs it (the drift derives omega at the new orientation for the forces; the opening
   // kick's would be overwritten unread), so omega is up to date whenever advance() returns.
-  auto half_kick = [&p, h, im, ii, top, in](int i, bool spin) {
+  auto half_kick = [&p, &axis, h, im, ii, top, in](int i, bool spin) {
     p.vx[i] += h * im * p.fx[i];
     p.vy[i] += h * im * p.fy[i];
     p.vz[i] += h * im * p.fz[i];
@@ -373,8 +373,7 @@ void World::advance(std::int64_t steps) {
       p.ly[i] += h * p.ty[i];
       p.lz[i] += h * p.tz[i];
       if (!spin) return;
-      const Vec3 w = top_angular_velocity({p.qw[i], p.qx[i], p.qy[i], p.qz[i]},
-                                          {p.lx[i], p.ly[i], p.lz[i]}, in);
+      const Vec3 w = top_angular_velocity(axis[i], {p.lx[i], p.ly[i], p.lz[i]}, in);
       p.wx[i] = w.x;
       p.wy[i] = w.y;
       p.wz[i] = w.z;
@@ -384,15 +383,16 @@ void World::advance(std::int64_t steps) {
       p.wz[i] += h * ii * p.tz[i];
     }
   };
-  // The exact free rotation over dt at constant L, then omega at the new orientation.
-  auto rotate_drift = [&p, dt, in](int i) {
+  // The exact free rotation over dt at constant L, the new axis, then omega from it.
+  auto rotate_drift = [&p, &axis, dt, in](int i) {
     const Vec3 L{p.lx[i], p.ly[i], p.lz[i]};
-    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, L, dt, in);
+    const Quat q = top_free_rotation({p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, axis[i], L, dt, in);
     p.qw[i] = q.w;
     p.qx[i] = q.x;
     p.qy[i] = q.y;
     p.qz[i] = q.z;
-    const Vec3 w = top_angular_velocity(q, L, in);
+    axis[i] = body_z(q);
+    const Vec3 w = top_angular_velocity(axis[i], L, in);
     p.wx[i] = w.x;
     p.wy[i] = w.y;
     p.wz[i] = w.z;
@@ -412,10 +412,7 @@ void World::advance(std::int64_t steps) {
         if (z >= length) z -= length;
         else if (z < 0) z += length;
         p.z[i] = z;
-        if (top) {
-          rotate_drift(i);
-          axis[i] = body_z({p.qw[i], p.qx[i], p.qy[i], p.qz[i]});
-        }
+        if (top) rotate_drift(i);
         // Neighbour update test: moved more than skin / 2 since the last build (the bounding
         // sphere is centred on the centroid, so rotation never invalidates the list).
         const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];

@@ -115,6 +115,41 @@ TEST_CASE("a torque-free symmetric top precesses about L at |L| / I1 with energy
   CHECK(std::fabs(l * t / i1) > 10.0);  // the test covers more than 1.5 precession turns
 }
 
+TEST_CASE("the axis form of the free-top step equals the quaternion form: energy, axis and omega agree to round-off over 20000 steps") {
+  // The reference: the previous form of the step, omega = q (I^-1 (q* L q)) q* and the spin rate
+  // from (q* L q)_z, written out here with quaternion rotations only.
+  const BiconvexMass bm = biconvex_mass(BiconvexGeometry{}, 1210);
+  const TopInertia in(bm.i_transverse, bm.i_axial);
+  const auto omega_ref = [&](const Quat& q, const Vec3& L) {
+    const Vec3 lb = rotate_inverse(q, L);
+    return rotate(q, {lb.x * in.inv_transverse, lb.y * in.inv_transverse, lb.z * in.inv_axial});
+  };
+  const Vec3 L = bm.i_transverse * Vec3{3.0, -2.0, 0} + bm.i_axial * Vec3{0, 0, 40.0};
+  const double dt = 2e-6;
+  Quat qa = axis_angle((1 / std::sqrt(2.0)) * Vec3{1, 1, 0}, 0.7), qr = qa;
+  const double e_ref0 = 0.5 * dot(L, omega_ref(qr, L));
+  double worst_e = 0, worst_axis = 0, worst_w = 0;
+  for (int k = 0; k < 20000; ++k) {
+    qa = top_free_rotation(qa, body_z(qa), L, dt, in);
+    // The reference step: the same precession, the spin angle from the body-frame L_z.
+    const double spin = rotate_inverse(qr, L).z * (in.inv_axial - in.inv_transverse) * dt;
+    const double kk = 0.5 * dt * in.inv_transverse, x2 = dot(L, L) * kk * kk;
+    const double sc = kk * step_sinc(x2);
+    qr = renormalized(Quat{step_cos(x2), sc * L.x, sc * L.y, sc * L.z} * qr *
+                      step_axis_angle({0, 0, 1}, spin));
+    const Vec3 wa = top_angular_velocity(body_z(qa), L, in), wr = omega_ref(qr, L);
+    worst_e = std::fmax(worst_e, std::fabs(0.5 * dot(L, wa) / e_ref0 - 1));
+    worst_axis = std::fmax(worst_axis, norm(body_z(qa) - body_z(qr)));
+    worst_w = std::fmax(worst_w, norm(wa - wr) / norm(wr));
+  }
+  MESSAGE("axis form against quaternion form, 20000 steps: energy " << worst_e << ", axis "
+          << worst_axis << ", omega " << worst_w);
+  // Both are the exact free flow; they differ only in rounding (~1e-16 per step, a random walk).
+  CHECK(worst_e < 1e-12);
+  CHECK(worst_axis < 1e-12);
+  CHECK(worst_w < 1e-12);
+}
+
 TEST_CASE("the curvature-scaled Kuwabara-Kono law keeps the calibrated restitution for every R*") {
   World w(biconvex(impact_config(2e-6)));
   const BiconvexGeometry g;
