@@ -12,7 +12,8 @@ add_library(vibrocoat_dem_lite
   biconvex_mass.cpp
   biconvex_contact.cpp
   checkpoint_container.cpp
-  watchdog.cpp)
+  watchdog.cpp
+  topology.cpp)
 target_include_directories(vibrocoat_dem_lite PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_dem_lite PUBLIC OpenMP::OpenMP_CXX PRIVATE vibrocoat_warnings)
 # sqrt without the errno branch (results are the same IEEE values; errno is never read).

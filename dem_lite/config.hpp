@@ -70,7 +70,7 @@ struct DemConfig {
   double skin = 0.1;           // Verlet skin as a fraction of the diameter
   int samples_per_lag = 8;     // omega_circ samples per lag (phases sampled within a lag)
   int centroid_per_period = 32;  // bed-centroid samples per vibration period
-  int threads = 0;             // OpenMP threads; 0 = automatic: 1 for spheres, all for biconvex
+  int threads = 0;             // OpenMP threads; 0 = one per physical core (topology.hpp)
   std::uint64_t seed = 1;
 
   double amplitude() const { return a_over_R * R; }

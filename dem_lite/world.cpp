@@ -11,6 +11,7 @@
 #include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/binary_io.hpp"
 #include "dem_lite/rigid_body.hpp"
+#include "dem_lite/topology.hpp"
 
 namespace vibrocoat::dem {
 namespace {
@@ -113,9 +114,8 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   cfg_.validate();
   wall_ = make_wall(cfg_);
   biconvex_ = cfg_.shape == TabletShape::Biconvex;
-  // Automatic: spheres on one thread (two were measured slower, 0.73x: RESULTS.md), biconvex
-  // tablets on every core (1.5x on two).
-  threads_ = cfg_.threads > 0 ? cfg_.threads : biconvex_ ? omp_get_max_threads() : 1;
+  // Automatic: one thread per physical core, for both shapes (dem_lite/topology.hpp says why).
+  threads_ = cfg_.threads > 0 ? cfg_.threads : default_threads();
   radius_ = cfg_.radius();
   mass_ = cfg_.mass();
   inertia_ = inertia_axial_ = 0.4 * mass_ * radius_ * radius_;

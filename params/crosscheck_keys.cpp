@@ -36,7 +36,7 @@ std::vector<ParamSpec> crosscheck_schema() {
       dem_spec("settle", "settle", "DEM settling time (s)"),
       dem_spec("skip", "skip", "DEM start-up time left out of the statistics (s)"),
       dem_spec("dem_dt", "dt", "DEM time step (s)"),
-      dem_spec("threads", "threads", "DEM OpenMP threads (0: automatic, 1 for spheres, all for biconvex)"),
+      dem_spec("threads", "threads", "DEM OpenMP threads (0: one per physical core, within OMP_NUM_THREADS)"),
       dem_spec("seed", "seed", "DEM insertion seed"),
       {"mu_wall_values", ParamKind::Text, "", "list of mu_wall (default: mu_wall); the single tablet takes each unless mu is given"},
       {"dem_results", ParamKind::Text, "", "reuse the DEM columns of an earlier crosscheck.csv (rows matched by a/R, Fr, shape, mu_wall) instead of running the DEM"},

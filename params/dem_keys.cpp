@@ -64,7 +64,7 @@ std::vector<ParamSpec> dem_schema() {
       spec("lag", K::Real, "", "the Delta t of Eq. 40 (s); default one vibration period", 0, inf, true),
       spec("samples_per_lag", K::Integer, "8", "omega_circ sampling phases per lag", 1, 1e6),
       spec("skin", K::Real, "0.1", "Verlet skin as a fraction of the diameter", 0, 1, true, false),
-      spec("threads", K::Integer, "0", "OpenMP threads (0: automatic, 1 for spheres, all cores for biconvex)", 0, 1024),
+      spec("threads", K::Integer, "0", "OpenMP threads (0: one per physical core, within OMP_NUM_THREADS)", 0, 1024),
       spec("seed", K::Integer, "1", "insertion seed", 0, 9e15),
       spec("snapshot_interval", K::Real, "0.1", "simulated time between VTK snapshots (s); 0: none", 0, inf),
       spec("checkpoint_interval", K::Real, "0.25", "simulated time between checkpoints (s); 0: only at the end", 0, inf),

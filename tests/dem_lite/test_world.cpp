@@ -4,12 +4,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "dem_lite/topology.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
 
 using namespace vibrocoat::dem;
@@ -226,12 +228,16 @@ TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an
 
 }  // TEST_SUITE
 
-TEST_CASE("threads = 0 picks one thread for spheres and every core for biconvex tablets (docs/dem.md)") {
+TEST_CASE("threads = 0 picks one thread per physical core (within OpenMP's limit) for both shapes") {
+  const int cores = physical_cores();
+  CHECK(cores >= 1);
+  CHECK(cores <= omp_get_num_procs());
   DemConfig c = testing::small_config(10);
   c.threads = 0;
-  CHECK(World(c).threads() == 1);
+  const int expected = std::min(cores, omp_get_max_threads());
+  CHECK(World(c).threads() == expected);
   c.shape = TabletShape::Biconvex;
-  CHECK(World(c).threads() == omp_get_max_threads());
+  CHECK(World(c).threads() == expected);
   c.threads = 2;  // an explicit count is kept for either shape
   CHECK(World(c).threads() == 2);
 }
