@@ -2,6 +2,8 @@
 // parameter validation.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <omp.h>
 
 #include <algorithm>
@@ -171,7 +173,8 @@ TEST_CASE("out-of-range parameters are rejected with the key and the allowed ran
 
 TEST_CASE("vibrocoat dem rejects bad values with exit status 2 naming the source") {
   const std::string bin = cli_binary();
-  const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_badinput";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vibrocoat_dem_badinput_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto scene = dir / "bad.toml";
   std::ofstream(scene) << "kind = \"dem\"\nparticles = 10\nmu_wall = -0.5\n";
@@ -202,7 +205,8 @@ TEST_SUITE("dem_lite cli") {
 
 TEST_CASE("vibrocoat dem --resume from a checkpoint gives the same outputs as an uninterrupted run") {
   const std::string bin = cli_binary();
-  const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_dem_resume";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vibrocoat_dem_resume_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const std::string common = bin +
                              " dem --particles 100 --settle 0.02 --skip 0 --threads 1 --no-plot "

@@ -2,6 +2,8 @@
 // event times, and convergence at each method's expected order.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -299,7 +301,8 @@ TEST_SUITE("hybrid.backends") {
     const char* bin = std::getenv("VIBROCOAT_BIN");
     REQUIRE_MESSAGE((bin != nullptr && std::filesystem::exists(bin)),
                     "VIBROCOAT_BIN not set or not built (run through ctest)");
-    const auto dir = std::filesystem::temp_directory_path() / "vibrocoat_test_work_precision";
+    const auto dir = std::filesystem::temp_directory_path() /
+                   ("vibrocoat_test_work_precision_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     const std::string cmd = std::string(bin) + " bench work-precision --budget 0.001 " +
                             "--max-repeats 1 --out '" + dir.string() + "' > /dev/null";
