@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/output.hpp"
 #include "hybrid/models/work_precision.hpp"
 
@@ -134,9 +135,13 @@ int run_work_precision(const BenchArgs& args) {
   const std::filesystem::path dir = args.out.empty() ? default_out_dir("work_precision") : args.out;
   std::vector<Row> rows;
   JsonObject goals;
+  // A signal ends the study after the point being timed; the points done are written.
+  const InterruptScope interrupts;
+  int stopped_by = 0;
   nlohmann::ordered_json reference_checks = nlohmann::ordered_json::array();
   const auto rule = args.impact_friction == "kept" ? wp::ImpactFriction::Kept : wp::ImpactFriction::Coulomb;
   for (const auto& scene : wp::reference_scenes(rule)) {
+    if ((stopped_by = interrupt_requested())) break;
     const wp::DrumTablet model(scene.params);
     const double T = model.period();
     // The reference (analytic), checked against cvode at the tightest tolerance of the sweep.
@@ -169,6 +174,7 @@ int run_work_precision(const BenchArgs& args) {
     const wp::TabletRun& reference = ref_timed.run;
     rows.push_back(ref);
     for (const wp::WpConfig& c : wp::default_sweep()) {
+      if ((stopped_by = interrupt_requested())) break;
       const auto [name, method] = backend_and_method(c.method);
       Row row{name, method, scene.name, c.tolerance};
       auto backend = wp::make_study_backend(c);
@@ -245,7 +251,9 @@ int run_work_precision(const BenchArgs& args) {
         .add("error_reaches_1e-10", cvode_min_err <= 1e-10);
     goals_list.push_back(g.json());
   }
-  goals.add("t_end", kTEnd)
+  goals.add("interrupted", stopped_by != 0)
+      .add("points_done", static_cast<long>(rows.size()))
+      .add("t_end", kTEnd)
       .add("error_measure", "err_psi: |psi(t_end) - psi_ref(t_end)| (rad)")
       .add("reference", "analytic backend (slides by CVODE Adams rtol 1e-13, atol 1e-15)")
       .add("time_measure", "goals use cpu_seconds_per_run (median thread CPU time)")
@@ -255,6 +263,11 @@ int run_work_precision(const BenchArgs& args) {
 
   write_file_atomic(dir / "work_precision.csv", csv);
   write_file_atomic(dir / "work_precision_goals.json", goals.str() + "\n");
+  if (stopped_by)
+    throw Interrupted(stopped_by, fmt::format(
+        "interrupted by {} after {} points; work_precision.csv and work_precision_goals.json "
+        "(\"interrupted\": true) hold them -> {}", signal_name(stopped_by), rows.size(),
+        dir.string()));
   if (!args.no_plot)
     run_plot_script("plot_work_precision.py",
                     {(dir / "work_precision.csv").string(), (dir / "work_precision.png").string()});

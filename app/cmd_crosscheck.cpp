@@ -143,7 +143,10 @@ struct SingleTablet {
 SingleTablet single_tablet(const ParamSet& p, hybrid::models::DrumTabletParams prm, double sqrt_g_R) {
   const hybrid::models::DrumTablet model(prm);
   auto backend = make_backend(p);
-  const auto run_a = hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"));
+  hybrid::SimulatorOptions bounded;
+  bounded.keep_trajectory = false;  // omega_circ needs only the final state
+  const auto run_a =
+      hybrid::models::run_tablet(model, *backend, p.real("psi0"), p.real("t_end"), bounded);
   const bifurcation::LocalCirculation b =
       bifurcation::local_circulation(prm, p.real("psi_star"), p.integer("map_iterations"));
   return {run_a.omega_circ_normalized, b.omega_circ / sqrt_g_R, b.cycles_per_orbit, b.period,

@@ -69,15 +69,14 @@ int run_compare(ParamSet& params, const std::string& out_dir) {
     const ParamSet p = with_value(params, key, value, "series");
     const hybrid::models::DrumTablet model(tablet_params(p));
     auto backend = make_backend(p);
-    const TimedTabletRun timed = run_timed(model, *backend, p, 1);
     const std::filesystem::path dir = out / fmt::format("{}={}", key, value);
-    write_tablet_outputs(dir, model, *backend, p, timed, false);
+    const TimedTabletRun timed = run_tablet_to_files(dir, model, *backend, p, 1, false);
     table += fmt::format("{},{:.12g},{:.12g},{},{}\n", value, timed.run.omega_circ,
-                         timed.run.omega_circ_normalized, timed.run.trajectory.events.size(), dir.string());
+                         timed.run.omega_circ_normalized, timed.tally.events, dir.string());
     plot_args.push_back((dir / "trajectory.csv").string());
     plot_args.push_back(fmt::format("{} = {}", key, value));
     std::cout << fmt::format("{} = {}: omega_circ = {:.6g} sqrt(g/R), {} events\n", key, value,
-                             timed.run.omega_circ_normalized, timed.run.trajectory.events.size());
+                             timed.run.omega_circ_normalized, timed.tally.events);
   }
   write_file_atomic(out / "compare.csv", table);
   if (!params.flag("no_plot")) run_plot_script("plot_compare.py", plot_args);

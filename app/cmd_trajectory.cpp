@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
+#include "app/output_space.hpp"
 #include "app/tablet_scene.hpp"
 
 namespace vibrocoat::app {
@@ -21,13 +23,23 @@ std::vector<ParamSpec> trajectory_schema() {
 int run_trajectory(ParamSet& params, const std::string& out_dir) {
   const hybrid::models::DrumTablet model(tablet_params(params));
   auto backend = make_backend(params);
-  const TimedTabletRun timed = run_timed(model, *backend, params, static_cast<int>(params.integer("repeat")));
-  write_tablet_outputs(out_dir, model, *backend, params, timed, !params.flag("no_plot"));
+  check_output_space(out_dir, estimate_tablet_output(model, params));
+  // A signal finishes the current event; the files so far and the summary are written.
+  const InterruptScope interrupts;
+  const TimedTabletRun timed =
+      run_tablet_to_files(out_dir, model, *backend, params, static_cast<int>(params.integer("repeat")),
+                          !params.flag("no_plot"), [] { return interrupt_requested(); });
+  if (timed.interrupted)
+    throw Interrupted(timed.signal, fmt::format(
+        "interrupted by {} at t = {:.9g} s of {:g} s after {} events; events.csv, trajectory.csv "
+        "and summary.json (\"interrupted\": true) hold the run so far -> {}",
+        signal_name(timed.signal), timed.run.t_reached, params.real("t_end"), timed.tally.events,
+        out_dir));
   std::cout << fmt::format("omega_circ = {:.9g} rad/s ({:.9g} sqrt(g/R)), {} events, {} backend, "
                            "median {:.3g} s per run -> {}\n",
                            timed.run.omega_circ, timed.run.omega_circ_normalized,
-                           timed.run.trajectory.events.size(), backend->name(),
-                           timed.median_seconds_per_run, out_dir);
+                           timed.tally.events, backend->name(), timed.median_seconds_per_run,
+                           out_dir);
   return 0;
 }
 

@@ -8,7 +8,6 @@
 namespace vibrocoat::app {
 
 using hybrid::models::DrumTablet;
-using hybrid::models::DrumTabletParams;
 
 namespace {
 
@@ -21,46 +20,86 @@ double phase_of(const DrumTablet& model, const hybrid::TimePoint& t) {
   return r;
 }
 
-std::string mode_label(const DrumTablet& model, int mode) { return model.mode_name(mode); }
-
 }  // namespace
 
-void write_tablet_outputs(const std::filesystem::path& dir, const DrumTablet& model,
-                          const hybrid::Backend& backend, const ParamSet& p,
-                          const TimedTabletRun& timed, bool plot) {
-  const auto& traj = timed.run.trajectory;
-  const double T = model.period();
-  std::string events = "t,event,mode,psi,phase,xd,yd,ambiguous,cycle\n";
-  for (const auto& e : traj.events) {
-    const auto pos = model.position(e.mode_after, e.t.tau, e.x_after, e.p_after);
-    events += fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", e.t.seconds(T),
-                          e.name, mode_label(model, e.mode_after), pos.psi, phase_of(model, e.t),
-                          pos.drum.x, pos.drum.y, e.ambiguous ? 1 : 0, e.t.cycles);
+TabletCsvStream::TabletCsvStream(const std::filesystem::path& dir, const DrumTablet& model,
+                                 bool dense)
+    : model_(model), dense_(dense), events_(dir / "events.csv"), path_(dir / "trajectory.csv") {
+  events_.write("t,event,mode,psi,phase,xd,yd,ambiguous,cycle\n");
+  path_.write("t,mode,psi,xd,yd,phase\n");
+}
+
+std::string TabletCsvStream::path_row(const hybrid::TimePoint& t, int mode, const hybrid::Vec& x,
+                                      const hybrid::Vec& p) const {
+  const auto pos = model_.position(mode, t.tau, x, p);
+  return fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", t.seconds(model_.period()),
+                     model_.mode_name(mode), pos.psi, pos.drum.x, pos.drum.y, phase_of(model_, t));
+}
+
+void TabletCsvStream::event(const hybrid::EventRecord& e) {
+  const double T = model_.period();
+  const auto pos = model_.position(e.mode_after, e.t.tau, e.x_after, e.p_after);
+  events_.write(fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
+                            e.t.seconds(T), e.name, model_.mode_name(e.mode_after), pos.psi,
+                            phase_of(model_, e.t), pos.drum.x, pos.drum.y, e.ambiguous ? 1 : 0,
+                            e.t.cycles));
+  Row row{e.t.seconds(T), path_row(e.t, e.mode_after, e.x_after, e.p_after)};
+  if (!dense_) {
+    path_.write(row.text);
+    return;
   }
-  // Dense path: the samples, with each event's after-state spliced in at its time.
-  std::string path = "t,mode,psi,xd,yd,phase\n";
-  auto row = [&](const hybrid::TimePoint& t, int mode, const hybrid::Vec& x, const hybrid::Vec& pp) {
-    const auto pos = model.position(mode, t.tau, x, pp);
-    path += fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", t.seconds(T),
-                        mode_label(model, mode), pos.psi, pos.drum.x, pos.drum.y, phase_of(model, t));
-  };
-  size_t k = 0;
-  for (const auto& s : traj.samples) {
-    while (k < traj.events.size() && traj.events[k].t.seconds(T) <= s.t.seconds(T)) {
-      const auto& e = traj.events[k++];
-      row(e.t, e.mode_after, e.x_after, e.p_after);
-    }
-    const auto& seg = traj.segments[s.segment];
-    row(s.t, seg.mode, s.x, seg.p);
+  // A sample goes after every event at or before its time; one before this event goes now
+  // (the events still to come are later still).
+  if (waiting_sample_ && row.t > waiting_sample_->t) {
+    release_events_until(waiting_sample_->t);
+    path_.write(waiting_sample_->text);
+    waiting_sample_.reset();
   }
-  for (; k < traj.events.size(); ++k) {
-    const auto& e = traj.events[k];
-    row(e.t, e.mode_after, e.x_after, e.p_after);
+  waiting_events_.push_back(std::move(row));
+}
+
+void TabletCsvStream::sample(const hybrid::TimePoint& t, const hybrid::Segment& segment,
+                             const hybrid::Vec& x) {
+  if (waiting_sample_) {
+    release_events_until(waiting_sample_->t);
+    path_.write(waiting_sample_->text);
   }
-  write_file_atomic(dir / "events.csv", events);
-  write_file_atomic(dir / "trajectory.csv", path);
-  write_file_atomic(dir / "summary.json", runs::json_text(runs::tablet_summary(model, backend, p, timed)) + "\n");
-  if (plot) {
+  waiting_sample_ = Row{t.seconds(model_.period()), path_row(t, segment.mode, x, segment.p)};
+}
+
+void TabletCsvStream::release_events_until(double t) {
+  while (!waiting_events_.empty() && waiting_events_.front().t <= t) {
+    path_.write(waiting_events_.front().text);
+    waiting_events_.pop_front();
+  }
+}
+
+void TabletCsvStream::commit() {
+  if (waiting_sample_) {
+    release_events_until(waiting_sample_->t);
+    path_.write(waiting_sample_->text);
+    waiting_sample_.reset();
+  }
+  for (const Row& r : waiting_events_) path_.write(r.text);
+  waiting_events_.clear();
+  events_.commit();
+  path_.commit();
+}
+
+TimedTabletRun run_tablet_to_files(const std::filesystem::path& dir, const DrumTablet& model,
+                                   hybrid::Backend& backend, const ParamSet& p, int repeat,
+                                   bool plot, std::function<int()> stop_requested) {
+  TabletCsvStream csv(dir, model, p.integer("samples_per_period") > 0);
+  runs::TabletJobOptions opt;
+  opt.repeat = repeat;
+  opt.keep_trajectory = false;
+  opt.sink = &csv;
+  opt.stop_requested = std::move(stop_requested);
+  const TimedTabletRun timed = runs::run_tablet_job(model, backend, p, opt);
+  csv.commit();
+  write_file_atomic(dir / "summary.json",
+                    runs::json_text(runs::tablet_summary(model, backend, p, timed)) + "\n");
+  if (plot && !timed.interrupted) {
     run_plot_script("plot_trajectory.py",
                     {(dir / "trajectory.csv").string(), (dir / "trajectory.png").string(),
                      fmt::format("{}", model.params().R),
@@ -68,6 +107,7 @@ void write_tablet_outputs(const std::filesystem::path& dir, const DrumTablet& mo
                                  model.params().a_over_R, model.params().Fr, model.params().mu,
                                  p.real("t_end"))});
   }
+  return timed;
 }
 
 }  // namespace vibrocoat::app

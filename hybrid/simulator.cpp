@@ -32,11 +32,19 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
   Vec x = x0, p = p0;
   check_record_capacity(system_, mode, x, p);
   std::deque<double> recent;  // times of the last zeno_events events (s)
+  Segment current{mode, p, t};  // the segment being integrated
+  long segments = 1;            // segments so far (the current one included)
 
+  const bool keep = options_.keep_trajectory;
+  TrajectorySink* const out = options_.sink;
+  EventRecord scratch;  // the record when the trajectory is not kept (reused: no allocation)
+  long events = 0;
+  int last_kind = kStartEvent;
   auto record = [&](const char* name, int kind, int guard, int mode_before, int mode_after,
                     const Vec& xb, const Vec& pb, const Vec& xa, const Vec& pa, bool ambiguous,
                     bool continues = false) {
-    EventRecord& e = traj.events.emplace_back();  // filled in place: no copy of its inline states
+    // Filled in place: no copy of its inline states.
+    EventRecord& e = keep ? traj.events.emplace_back() : scratch;
     e.t = t;
     e.name = name;
     e.kind = kind;
@@ -45,10 +53,13 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     e.mode_after = mode_after;
     e.ambiguous = ambiguous;
     e.continues = continues;
-    if (options_.keep_states) {
+    if (options_.keep_states || out) {
       e.x_before = xb; e.p_before = pb; e.x_after = xa; e.p_after = pa;
     }
-    if (static_cast<long>(traj.events.size()) > options_.max_events)
+    ++events;
+    last_kind = kind;
+    if (out) out->event(e);
+    if (events > options_.max_events)
       throw NumericalError(fmt::format("more than {} events", options_.max_events), t.seconds(T));
     const double ts = t.seconds(T);
     recent.push_back(ts);
@@ -73,37 +84,52 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
       continues = true;
       before = tag.mode_after;
     }
-    if (mode != tr.mode || !tr.events.empty()) traj.segments.push_back({tr.mode, tr.p, t});
+    if (mode != tr.mode || !tr.events.empty()) {
+      current = {tr.mode, tr.p, t};
+      ++segments;
+      if (keep) traj.segments.push_back(current);
+    }
     mode = tr.mode;
     x = std::move(tr.x);
     p = std::move(tr.p);
     return end;
   };
 
-  traj.events.reserve(32);  // a short run's events without regrowth
-  traj.segments.reserve(32);
-  traj.segments.push_back({mode, p, t});
+  if (keep) {
+    traj.events.reserve(32);  // a short run's events without regrowth
+    traj.segments.reserve(32);
+    traj.segments.push_back(current);
+  }
   bool done = record("start", kStartEvent, -1, mode, mode, x, p, x, p, false);
   if (!done) {
     Transition first = system_.admit(mode, t.tau, x, p);
-    if (!first.events.empty()) traj.segments.pop_back();
+    if (!first.events.empty()) {  // the admission's segment replaces the start's
+      if (keep) traj.segments.pop_back();
+      --segments;
+    }
     done = apply(first, -1, x);  // x is read by the records before it is replaced
   }
   SampleGrid grid{options_.sample_dt};
-  // Where the current segment's samples go; the sink captures two pointers (std::function's
+  // Where the current segment's samples go; the sink captures one pointer (std::function's
   // small buffer: no allocation), made once.
   struct Current {
     int seg = 0;
     std::int64_t origin = 0;
     double T = 0;
-  } cur{0, 0, T};
-  const SampleSink sink = [&traj, c = &cur](double tau, const Vec& xs) {
-    traj.samples.push_back({TimePoint{c->origin, tau}.rebased(c->T), c->seg, xs});
+    Trajectory* traj = nullptr;
+    const Segment* segment = nullptr;
+    TrajectorySink* out = nullptr;
+    bool keep = true;
+  } cur{0, 0, T, &traj, &current, out, keep};
+  const SampleSink sink = [c = &cur](double tau, const Vec& xs) {
+    const TimePoint ts = TimePoint{c->origin, tau}.rebased(c->T);
+    if (c->out) c->out->sample(ts, *c->segment, xs);
+    if (c->keep) c->traj->samples.push_back({ts, c->seg, xs});
   };
   while (!done) {
     const double tau_stop = t_end.tau_from(t.cycles, T);
     if (tau_stop <= t.tau) break;
-    cur.seg = static_cast<int>(traj.segments.size()) - 1;
+    cur.seg = static_cast<int>(segments) - 1;
     cur.origin = t.cycles;
     const std::int64_t origin = t.cycles;
     SegmentResult r = backend_.advance(system_, mode, t.tau, x, p, tau_stop, grid, sink);
@@ -115,7 +141,7 @@ Trajectory Simulator::run(int mode, const Vec& x0, const Vec& p0, TimePoint star
     Transition tr = system_.reset(mode, r.guard, t.tau, r.x, p);
     done = apply(tr, r.guard, r.x);
   }
-  if (!done || traj.events.back().kind != kEndEvent) {
+  if (!done || last_kind != kEndEvent) {
     record("end", kEndEvent, -1, mode, mode, x, p, x, p, false);
   }
   traj.final_mode = mode;

@@ -45,7 +45,7 @@ std::vector<ParamSpec> tablet_run_schema() {
   return {
       {"psi0", ParamKind::Real, "0", "start position on the wall (rad, 0 = bottom), at rest", -half_pi, half_pi, true, true},
       {"t_end", ParamKind::Real, "0.5", "simulated time (s)", 0, 1e7, true},
-      {"samples_per_period", ParamKind::Integer, "64", "dense output samples per vibration period (0: none)", 0, 100000},
+      {"samples_per_period", ParamKind::Integer, "64", "dense output samples per vibration period (0: none); each is a ~100 B row of trajectory.csv: 64 at Fr 3 cost ~100 kB per simulated second, the events alone ~14 kB", 0, 100000},
   };
 }
 

@@ -13,17 +13,64 @@ namespace vibrocoat::runs {
 using hybrid::models::DrumTablet;
 using params::ParamSet;
 
-TimedTabletRun run_timed(const DrumTablet& model, hybrid::Backend& backend, const ParamSet& p,
-                         int repeat) {
+void EventTally::add(const hybrid::EventRecord& e) {
+  ++counts[e.name];
+  ++events;
+  ambiguous += e.ambiguous ? 1 : 0;
+}
+
+EventTally EventTally::of(const hybrid::Trajectory& trajectory) {
+  EventTally t;
+  for (const auto& e : trajectory.events) t.add(e);
+  return t;
+}
+
+namespace {
+
+/// Counts the events and passes everything on to the caller's sink.
+class TallySink final : public hybrid::TrajectorySink {
+ public:
+  TallySink(EventTally& tally, hybrid::TrajectorySink* next) : tally_(tally), next_(next) {}
+  void event(const hybrid::EventRecord& e) override {
+    tally_.add(e);
+    if (next_) next_->event(e);
+  }
+  void sample(const hybrid::TimePoint& t, const hybrid::Segment& s, const hybrid::Vec& x) override {
+    if (next_) next_->sample(t, s, x);
+  }
+
+ private:
+  EventTally& tally_;
+  hybrid::TrajectorySink* next_;
+};
+
+}  // namespace
+
+TimedTabletRun run_tablet_job(const DrumTablet& model, hybrid::Backend& backend, const ParamSet& p,
+                              const TabletJobOptions& opt) {
   TimedTabletRun timed;
-  timed.repeats = std::max(1, repeat);
-  const hybrid::SimulatorOptions options = params::simulator_options(p, model);
+  timed.repeats = std::max(1, opt.repeat);
+  hybrid::SimulatorOptions options = params::simulator_options(p, model);
+  options.keep_trajectory = opt.keep_trajectory;
+  options.keep_states = opt.keep_trajectory;
+  if (!opt.dense_output) options.sample_dt = 0;
+  hybrid::StopPredicate stop;
+  if (opt.stop_requested)
+    stop = [&](const hybrid::EventRecord&) {
+      if (!timed.signal) timed.signal = opt.stop_requested();
+      return timed.signal != 0;
+    };
   std::vector<double> seconds;
-  for (int i = 0; i < timed.repeats; ++i) {
+  for (int i = 0; i < timed.repeats && !timed.interrupted; ++i) {
     backend.reset_stats();
+    timed.tally = {};
+    TallySink sink(timed.tally, i == 0 ? opt.sink : nullptr);
+    options.sink = &sink;
     const auto t0 = std::chrono::steady_clock::now();
-    timed.run = hybrid::models::run_tablet(model, backend, p.real("psi0"), p.real("t_end"), options);
+    timed.run = hybrid::models::run_tablet(model, backend, p.real("psi0"), p.real("t_end"),
+                                           options, stop);
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    timed.interrupted = timed.signal != 0;
   }
   timed.stats = backend.stats();
   for (double s : seconds) timed.wall_seconds += s;
@@ -33,18 +80,18 @@ TimedTabletRun run_timed(const DrumTablet& model, hybrid::Backend& backend, cons
   return timed;
 }
 
+TimedTabletRun run_timed(const DrumTablet& model, hybrid::Backend& backend, const ParamSet& p,
+                         int repeat) {
+  TabletJobOptions opt;
+  opt.repeat = repeat;
+  return run_tablet_job(model, backend, p, opt);
+}
+
 nlohmann::ordered_json tablet_summary(const DrumTablet& model, const hybrid::Backend& backend,
                                       const ParamSet& p, const TimedTabletRun& timed) {
   const auto& run = timed.run;
-  const auto& ev = run.trajectory.events;
-  std::map<std::string, long> counts;  // sorted by name
-  long ambiguous = 0;
-  for (const auto& e : ev) {
-    ++counts[e.name];
-    ambiguous += e.ambiguous ? 1 : 0;
-  }
   nlohmann::ordered_json count_json = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : counts) count_json[k] = v;
+  for (const auto& [k, v] : timed.tally.counts) count_json[k] = v;
   nlohmann::ordered_json params_json = nlohmann::ordered_json::object();
   for (const auto& [k, v] : p.as_text()) params_json[k] = v;
 
@@ -55,9 +102,11 @@ nlohmann::ordered_json tablet_summary(const DrumTablet& model, const hybrid::Bac
       .add("psi0", run.psi0)
       .add("psi_end", run.psi_end)
       .add("t_end", run.t_end)
-      .add("events", static_cast<long>(ev.size()))
+      .add("t_reached", run.t_reached)
+      .add("interrupted", timed.interrupted)
+      .add("events", timed.tally.events)
       .add_json("event_counts", count_json)
-      .add("ambiguous_events", ambiguous)
+      .add("ambiguous_events", timed.tally.ambiguous)
       .add("backend", backend.name())
       .add("method", backend.description());
   const std::string& name = p.text("backend");

@@ -38,8 +38,9 @@ vibrocoat_test(test_hybrid
           hybrid/test_guard_spans.cpp hybrid/test_short_vector_ops.cpp hybrid/test_impact_friction.cpp
   LIBS vibrocoat_hybrid SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)
 vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_fuzz.cpp app/test_cli_contact.cpp
-          app/test_docs.cpp
+          app/test_docs.cpp app/test_tablet_stream.cpp app/test_cli_long_runs.cpp
   LIBS vibrocoat_app_core fmt::fmt)
+vibrocoat_test(test_app_memory SLOW SOURCES app/test_cli_memory.cpp LIBS fmt::fmt)
 vibrocoat_test(test_bifurcation
   SOURCES bifurcation/test_machinery.cpp bifurcation/test_flat_wall.cpp
           bifurcation/test_drum_map.cpp bifurcation/test_cli_bifurcation.cpp

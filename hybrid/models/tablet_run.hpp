@@ -12,11 +12,13 @@ namespace vibrocoat::hybrid::models {
 struct TabletRun {
   Trajectory trajectory;
   double psi0 = 0, psi_end = 0, t_end = 0;
-  double omega_circ = 0;             // rad/s, definition A
+  double t_reached = 0;              // t_end, or the time of the event a stop predicate ended at
+  double omega_circ = 0;             // rad/s, definition A (over t_reached)
   double omega_circ_normalized = 0;  // omega_circ / sqrt(g/R)
 };
 
+/// `stop` may end the run after any event (Simulator::run); psi_end is then the state there.
 TabletRun run_tablet(const DrumTablet& model, Backend& backend, double psi0, double t_end,
-                     const SimulatorOptions& options = {});
+                     const SimulatorOptions& options = {}, const StopPredicate& stop = {});
 
 }  // namespace vibrocoat::hybrid::models

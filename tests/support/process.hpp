@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +25,7 @@ struct ProcessResult {
   int status = -1;         // exit status when the child exited
   int signal = 0;          // the signal that ended it, else 0
   bool timed_out = false;  // killed by the timeout
+  long max_rss_kb = 0;     // the child's peak resident set (wait4's ru_maxrss, kB)
   std::string out, err;
 };
 
@@ -106,9 +108,11 @@ class Process {
   bool finished() {
     if (reaped_) return true;
     int st = 0;
-    if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+    struct rusage ru {};
+    if (::wait4(pid_, &st, WNOHANG, &ru) == pid_) {
       reaped_ = true;
       status_ = st;
+      max_rss_kb_ = ru.ru_maxrss;
     }
     return reaped_;
   }
@@ -120,7 +124,9 @@ class Process {
       if (std::chrono::steady_clock::now() > end) {
         ::kill(pid_, SIGKILL);
         r.timed_out = true;
-        ::waitpid(pid_, &status_, 0);
+        struct rusage ru {};
+        ::wait4(pid_, &status_, 0, &ru);
+        max_rss_kb_ = ru.ru_maxrss;
         reaped_ = true;
         break;
       }
@@ -128,6 +134,7 @@ class Process {
     }
     if (WIFEXITED(status_)) r.status = WEXITSTATUS(status_);
     if (WIFSIGNALED(status_)) r.signal = WTERMSIG(status_);
+    r.max_rss_kb = max_rss_kb_;
     r.out = slurp(out_path_);
     r.err = slurp(err_path_);
     return r;
@@ -137,6 +144,7 @@ class Process {
   pid_t pid_ = -1;
   bool reaped_ = false;
   int status_ = 0;
+  long max_rss_kb_ = 0;
   std::string out_path_, err_path_;
   std::filesystem::path program_;  // argv[0], canonical (what /proc/PID/exe shows after exec)
 };
