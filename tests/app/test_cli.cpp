@@ -335,7 +335,11 @@ TEST_SUITE("app.hostile") {
       MESSAGE("not root or no tmpfs: the read-only-directory variant");
       fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
     }
+    // Past the free-space check before the run (which would refuse with exit 2): the write
+    // itself must fail cleanly.
+    ::setenv("VIBROCOAT_TEST_FREE_BYTES", "1000000000", 1);
     const auto r = run_vibrocoat(args);
+    ::unsetenv("VIBROCOAT_TEST_FREE_BYTES");
     CHECK(r.signal == 0);
     CHECK(r.status == 1);
     CHECK(r.err.find(out.string()) != std::string::npos);
