@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VIBROCOAT_WERROR "Treat warnings as errors" OFF)
 option(VIBROCOAT_BENCH "Build the Google Benchmark programs" ON)
+option(VIBROCOAT_FUZZ "Build the libFuzzer targets (clang; preset fuzz)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -40,6 +41,9 @@ add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)
+if(VIBROCOAT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(VIBROCOAT_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -1,7 +1,7 @@
 # The CLI's shared pieces (the schema's flags, output writers, interrupts) as a library so that
 # tests can drive them; one cmd_*.cpp per subcommand.
 add_library(vibrocoat_app_core schema_flags.cpp output.cpp interrupt.cpp output_space.cpp
-  tablet_scene.cpp)
+  tablet_scene.cpp pose.cpp)
 target_include_directories(vibrocoat_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vibrocoat_app_core PRIVATE
   VIBROCOAT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

@@ -19,6 +19,7 @@
 #include "app/schema_flags.hpp"
 #include "dem_lite/simulation.hpp"
 #include "params/dem_keys.hpp"
+#include "runs/atomic_file.hpp"
 #include "runs/dem_job.hpp"
 
 namespace vibrocoat::app {
@@ -73,16 +74,18 @@ class ProgressBar {
 
 void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::DemJobResult& result,
                    bool plot) {
+  // Streamed through a buffer: the samples are not held a second time as text.
   const dem::Measurements& m = job.simulation().measurements();
-  std::string csv = "t,particle,omega_circ\n";
-  csv.reserve(m.omega_samples().size() * 40);
+  runs::AtomicFileStream csv(dir / "omega_samples.csv");
+  csv.write("t,particle,omega_circ\n");
   for (const auto& q : m.omega_samples())
-    csv += fmt::format("{:.9g},{},{:.9g}\n", q.t, q.particle, q.omega);
-  write_file_atomic(dir / "omega_samples.csv", csv);
-  std::string cen = "t,y,y_drum\n";
+    csv.write(fmt::format("{:.9g},{},{:.9g}\n", q.t, q.particle, q.omega));
+  csv.commit();
+  runs::AtomicFileStream cen(dir / "centroid.csv");
+  cen.write("t,y,y_drum\n");
   for (const auto& q : m.centroid())
-    cen += fmt::format("{:.9g},{:.12g},{:.12g}\n", q.t, q.y, q.y_drum);
-  write_file_atomic(dir / "centroid.csv", cen);
+    cen.write(fmt::format("{:.9g},{:.12g},{:.12g}\n", q.t, q.y, q.y_drum));
+  cen.commit();
   write_file_atomic(dir / "summary.json", runs::json_text(job.summary(result)) + "\n");
   if (plot) run_plot_script("plot_dem.py", {dir.string()});
 }
