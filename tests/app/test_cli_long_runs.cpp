@@ -73,7 +73,7 @@ std::vector<std::string> trajectory_args(const fs::path& out, const std::string&
 
 TEST_SUITE("app.long_runs") {
   TEST_CASE("an output that would not fit in the free space of --out is refused with exit 2 "
-            "before the run, naming both sizes; one that fits runs") {
+            "before the run, naming both sizes, and one that fits runs") {
     const fs::path out = scratch("space");
     ::setenv("VIBROCOAT_TEST_FREE_BYTES", "5000000", 1);  // 5 MB free
     // 1e7 s with 64 dense rows per period: terabytes.
