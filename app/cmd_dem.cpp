@@ -18,7 +18,10 @@
 #include "app/output.hpp"
 #include "app/schema_flags.hpp"
 #include "dem_lite/simulation.hpp"
+#include "liggghts/deck.hpp"
+#include "liggghts/frame_dump.hpp"
 #include "params/dem_keys.hpp"
+#include "params/scene_writer.hpp"
 #include "runs/atomic_file.hpp"
 #include "runs/dem_job.hpp"
 
@@ -90,12 +93,56 @@ void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::Dem
   if (plot) run_plot_script("plot_dem.py", {dir.string()});
 }
 
+/// The scene of a run directory (scene.toml), read back by `vibrocoat analyze`.
+void write_scene(const fs::path& dir, const ParamSet& params) {
+  write_file_atomic(dir / liggghts::kSceneName,
+                    scene_toml(params, "dem", "the dem scene of this run directory",
+                               {"export_liggghts", "dump_frames", "resume"}));
+}
+
+/// `--export-liggghts DIR`: the deck, its manifest and scene; runs nothing.
+int export_liggghts(const ParamSet& params, const DemConfig& cfg) {
+  liggghts::DeckOptions options;
+  options.clump_spheres = static_cast<int>(params.integer("export_spheres"));
+  liggghts::Deck deck;
+  try {
+    deck = liggghts::liggghts_deck(cfg, options);
+  } catch (const dem::ConfigError& e) {
+    rethrow_config_error(params, e);
+  }
+  const fs::path dir(params.text("export_liggghts"));
+  for (const auto& [name, content] : deck.files) write_file_atomic(dir / name, content);
+  write_scene(dir, params);
+  fs::create_directories(dir / deck.manifest.frame_dir);  // LIGGGHTS does not create it
+  const bool bic = cfg.shape == dem::TabletShape::Biconvex;
+  std::cout << fmt::format(
+      "LIGGGHTS deck of {} {} in {} ({}-plate drum mesh{}); run: cd {} && mpirun -np N liggghts "
+      "-in {}; then: vibrocoat analyze {}\n",
+      cfg.particles, bic ? "biconvex tablets" : "spheres", dir.string(), deck.plates,
+      bic ? fmt::format(", {}-sphere clumps, {:.1f} % of the tablet volume missing",
+                        options.clump_spheres, 100 * deck.clump.missing_fraction())
+          : std::string(),
+      dir.string(), liggghts::kDeckEntry, dir.string());
+  return 0;
+}
+
 int run_dem(ParamSet& params, const std::string& out) {
   // From the start to the last output: a signal before the stepping loop is seen at its first
   // check, one after the loop lets the outputs finish (exit 0); none takes the default action.
   const InterruptScope interrupts;
   runs::DemJob job(params);
+  if (params.has("export_liggghts")) return export_liggghts(params, job.config());
   const fs::path dir(out);
+  std::unique_ptr<liggghts::FrameDump> frames;  // --dump-frames: frames for `vibrocoat analyze`
+  if (params.flag("dump_frames")) {
+    frames = std::make_unique<liggghts::FrameDump>(
+        job.config(), [dir](const std::string& name, const std::string& text) {
+          write_file_atomic(dir / name, text);
+        });
+    job.attach(frames.get());
+    write_file_atomic(dir / liggghts::kManifestName, liggghts::manifest_json(frames->manifest()));
+    write_scene(dir, params);
+  }
   if (params.flag("resume")) {
     const fs::path from = job.resume_latest(dir);
     std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", from.string(),

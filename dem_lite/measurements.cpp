@@ -4,21 +4,56 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "dem_lite/binary_io.hpp"
 
 namespace vibrocoat::dem {
 
-Measurements::Measurements(const DemConfig& cfg, int particles)
-    : dt_(cfg.dt), R_(cfg.R), near_(cfg.diameter), n_(particles) {
-  skip_steps_ = std::llround(cfg.settle / cfg.dt) + std::llround(cfg.skip / cfg.dt);
+SampleSchedule SampleSchedule::of(const DemConfig& cfg) {
+  SampleSchedule s;
+  s.start = std::llround(cfg.settle / cfg.dt) + std::llround(cfg.skip / cfg.dt);
   const std::int64_t lag_steps = std::max<std::int64_t>(1, std::llround(cfg.lag_seconds() / cfg.dt));
-  sample_every_ = std::max<std::int64_t>(1, lag_steps / cfg.samples_per_lag);
-  lag_samples_ = static_cast<int>(std::max<std::int64_t>(1, std::llround(
-      static_cast<double>(lag_steps) / static_cast<double>(sample_every_))));
-  lag_ = static_cast<double>(lag_samples_ * sample_every_) * cfg.dt;
-  centroid_every_ = std::max<std::int64_t>(
+  s.sample_every = std::max<std::int64_t>(1, lag_steps / cfg.samples_per_lag);
+  s.lag_samples = static_cast<int>(std::max<std::int64_t>(1, std::llround(
+      static_cast<double>(lag_steps) / static_cast<double>(s.sample_every))));
+  s.centroid_every = std::max<std::int64_t>(
       1, std::llround(cfg.period() / cfg.dt / cfg.centroid_per_period));
+  return s;
+}
+
+SampleSchedule SampleSchedule::on_frames(const DemConfig& cfg, std::int64_t frame_every) {
+  const SampleSchedule d = of(cfg);
+  const auto round_up = [&](std::int64_t steps) {
+    return frame_every * std::max<std::int64_t>(1, std::llround(static_cast<double>(steps) /
+                                                                static_cast<double>(frame_every)));
+  };
+  SampleSchedule s;
+  s.start = (d.start + frame_every - 1) / frame_every * frame_every;
+  s.sample_every = round_up(d.sample_every);
+  s.centroid_every = round_up(d.centroid_every);
+  const double lag_steps = static_cast<double>(d.sample_every) * d.lag_samples;
+  s.lag_samples = static_cast<int>(std::max<long long>(
+      1, std::llround(lag_steps / static_cast<double>(s.sample_every))));
+  return s;
+}
+
+bool SampleSchedule::due(std::int64_t step) const {
+  const std::int64_t s = step - start;
+  return s >= 0 && (s % sample_every == 0 || s % centroid_every == 0);
+}
+
+Measurements::Measurements(const DemConfig& cfg, int particles)
+    : Measurements(cfg, particles, SampleSchedule::of(cfg)) {}
+
+Measurements::Measurements(const DemConfig& cfg, int particles, const SampleSchedule& schedule)
+    : dt_(cfg.dt), R_(cfg.R), near_(cfg.diameter), n_(particles) {
+  skip_steps_ = schedule.start;
+  sample_every_ = schedule.sample_every;
+  lag_samples_ = schedule.lag_samples;
+  lag_ = static_cast<double>(lag_samples_ * sample_every_) * cfg.dt;
+  centroid_every_ = schedule.centroid_every;
   phi_.assign(static_cast<size_t>(lag_samples_ + 1) * n_, 0.0);
   near_wall_.assign(phi_.size(), 0);
 }
@@ -31,14 +66,44 @@ std::int64_t Measurements::steps_to_next_sample(std::int64_t step) const {
   return 1 + std::min(a, b);
 }
 
+BedFrame bed_frame(const World& world) {
+  const ParticleArrays& p = world.particles();
+  BedFrame f;
+  f.step = world.step_count();
+  f.tau = world.vibration_time();
+  f.drum = world.drum();
+  f.wall = &world.wall();
+  f.n = world.size();
+  f.x = p.x.data();
+  f.y = p.y.data();
+  f.z = p.z.data();
+  if (world.biconvex()) {
+    f.qw = p.qw.data();
+    f.qx = p.qx.data();
+    f.qy = p.qy.data();
+    f.qz = p.qz.data();
+  }
+  return f;
+}
+
 void Measurements::observe(const World& world) {
   const std::int64_t s = world.step_count() - skip_steps_;
+  if (s < 0 || (s % sample_every_ != 0 && s % centroid_every_ != 0)) return;
+  observe(bed_frame(world));
+}
+
+void Measurements::observe(const BedFrame& f) {
+  const std::int64_t s = f.step - skip_steps_;
   if (s < 0) return;
   const bool omega_due = s % sample_every_ == 0, centroid_due = s % centroid_every_ == 0;
   if (!omega_due && !centroid_due) return;
-  const DrumState drum = world.drum();
-  const ParticleArrays& p = world.particles();
-  const double tau = world.vibration_time();
+  if (f.n != n_)
+    throw std::invalid_argument("a frame of " + std::to_string(f.n) + " bodies given to the " +
+                                "measurements of " + std::to_string(n_));
+  const DrumState& drum = f.drum;
+  const BedFrame& p = f;
+  const Wall& wall = *f.wall;
+  const double tau = f.tau;
   if (centroid_due) {
     double y = 0, yd = 0;
     for (int i = 0; i < n_; ++i) {
@@ -46,17 +111,17 @@ void Measurements::observe(const World& world) {
       yd += drum.to_drum({p.x[i], p.y[i], 0}).y;
     }
     centroid_.push_back({tau, y / n_, yd / n_});
-    if (world.biconvex()) {
+    if (f.oriented()) {
       const Vec3 c = drum.centre();
       const double cos_face = std::cos(kFaceAngle);
       for (int i = 0; i < n_; ++i) {
         const Vec3 x{p.x[i], p.y[i], p.z[i]};
-        if (world.wall().distance(x, drum) > near_) continue;
+        if (wall.distance(x, drum) > near_) continue;
         const Vec3 radial{x.x - c.x, x.y - c.y, 0};
         const double rho = norm(radial);
         if (rho == 0) continue;
         ++near_oriented_;
-        if (std::fabs(dot(body_z(world.orientation(i)), radial)) >= cos_face * rho) ++on_face_;
+        if (std::fabs(dot(body_z(f.orientation(i)), radial)) >= cos_face * rho) ++on_face_;
       }
     }
   }
@@ -75,7 +140,7 @@ void Measurements::observe(const World& world) {
       phi = before + jump;
     }
     phi_[cur + i] = phi;
-    near_wall_[cur + i] = world.wall().distance({p.x[i], p.y[i], p.z[i]}, drum) <= near_ ? 1 : 0;
+    near_wall_[cur + i] = wall.distance({p.x[i], p.y[i], p.z[i]}, drum) <= near_ ? 1 : 0;
   }
   if (taken_ >= lag_samples_) {
     const size_t old = static_cast<size_t>((taken_ - lag_samples_) % slots) * n_;
@@ -118,19 +183,20 @@ Period2Verdict period2_verdict(const Subharmonic& s) {
   return v;
 }
 
-BedPacking bed_packing(const World& world) {
-  const DemConfig& cfg = world.config();
-  const auto& p = world.particles();
+BedPacking bed_packing(const World& world) { return bed_packing(world.config(), bed_frame(world)); }
+
+BedPacking bed_packing(const DemConfig& cfg, const BedFrame& p) {
   const BiconvexGeometry& g = cfg.tablet;
   const double w = cfg.contact_diameter(), R = cfg.R;
   const int columns = std::max(1, static_cast<int>(R / w));  // over |x - R| < R / 2
   std::vector<double> top(columns, -1e300);
-  for (int i = 0; i < world.size(); ++i) {
+  const bool biconvex = cfg.shape == TabletShape::Biconvex;
+  for (int i = 0; i < p.n; ++i) {
     const double u = p.x[i] - (R - 0.5 * R);
     if (u < 0 || u >= R) continue;
-    double up = world.radius();
-    if (world.biconvex()) {  // support height of the tablet in +y (biconvex_geometry.hpp)
-      const double c = std::fabs(body_z(world.orientation(i)).y);
+    double up = cfg.radius();
+    if (biconvex) {  // support height of the tablet in +y (biconvex_geometry.hpp)
+      const double c = p.oriented() ? std::fabs(body_z(p.orientation(i)).y) : 1.0;
       const double rb = g.band_radius(), rc = g.cap_radius();
       const double cos_alpha = std::sqrt(1.0 - (rb / rc) * (rb / rc));
       up = c >= cos_alpha ? rc - g.cap_centre_offset() * c
@@ -151,8 +217,8 @@ BedPacking bed_packing(const World& world) {
   b.measured = true;
   b.surface_height = h;
   b.fill_fraction = 1.0 - above / (pi * R * R);
-  const double volume = world.biconvex() ? g.volume() : pi * std::pow(cfg.diameter, 3) / 6.0;
-  b.solid_fraction = world.size() * volume / (pi * R * R * cfg.length);
+  const double volume = biconvex ? g.volume() : pi * std::pow(cfg.diameter, 3) / 6.0;
+  b.solid_fraction = p.n * volume / (pi * R * R * cfg.length);
   b.bed_packing = b.solid_fraction / b.fill_fraction;
   return b;
 }

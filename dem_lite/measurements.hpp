@@ -22,6 +22,38 @@
 
 namespace vibrocoat::dem {
 
+/// One instant of the bed as the measurements see it: the bodies' centres (inertial frame) and, for
+/// biconvex tablets, their orientations at a step, with the drum's pose then. Built from a World
+/// (bed_frame) or from an engine's dump (liggghts/), so that every engine is measured by one code.
+struct BedFrame {
+  std::int64_t step = 0;   // step count (t = step dt)
+  double tau = 0;          // vibration time (s)
+  DrumState drum;
+  const Wall* wall = nullptr;
+  int n = 0;
+  const double *x = nullptr, *y = nullptr, *z = nullptr;
+  const double *qw = nullptr, *qx = nullptr, *qy = nullptr, *qz = nullptr;  // null: spheres
+  bool oriented() const { return qw != nullptr; }
+  Quat orientation(int i) const { return {qw[i], qx[i], qy[i], qz[i]}; }
+};
+/// The world's current state as a BedFrame (views of its arrays: valid until the next step).
+BedFrame bed_frame(const World& world);
+
+/// When the measurements sample, in steps: omega_circ every `sample_every` steps from step
+/// `start` (settle + skip), the lag `lag_samples` samples, the centroid every `centroid_every`.
+struct SampleSchedule {
+  std::int64_t start = 0, sample_every = 1, centroid_every = 1;
+  int lag_samples = 1;
+  /// dem's schedule of a configuration (the lag and phases of DemConfig, the centroid's rate).
+  static SampleSchedule of(const DemConfig& cfg);
+  /// The same measurement on frames written every `frame_every` steps: every sampling interval
+  /// rounded to a multiple of frame_every (at least one) and the start to the next multiple, the
+  /// lag kept as near to the configuration's as the rounded interval allows.
+  static SampleSchedule on_frames(const DemConfig& cfg, std::int64_t frame_every);
+  /// True when a frame at `step` is needed (an omega or a centroid sample).
+  bool due(std::int64_t step) const;
+};
+
 struct OmegaSample {
   double t;        // vibration time of the first position (s)
   std::int64_t particle;  // 64-bit: no padding bytes in checkpoints
@@ -41,9 +73,12 @@ class Measurements {
  public:
   Measurements() = default;
   Measurements(const DemConfig& cfg, int particles);
+  Measurements(const DemConfig& cfg, int particles, const SampleSchedule& schedule);
 
   /// Called after every step (at least after every step that is due); samples when due.
   void observe(const World& world);
+  /// The same for a frame (frames must come in step order and include every due step).
+  void observe(const BedFrame& frame);
   /// Steps from `step` to the next step at which observe() samples (>= 1).
   std::int64_t steps_to_next_sample(std::int64_t step) const;
 
@@ -81,6 +116,7 @@ struct BedPacking {
   double solid_fraction = 0, fill_fraction = 0, bed_packing = 0, surface_height = 0;
 };
 BedPacking bed_packing(const World& world);
+BedPacking bed_packing(const DemConfig& cfg, const BedFrame& frame);
 
 struct Moments {
   long n = 0;

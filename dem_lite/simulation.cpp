@@ -97,20 +97,28 @@ std::int64_t Simulation::advance(std::int64_t max_steps) {
   return k;
 }
 
-RunSummary Simulation::summarize() const {
+RunSummary summarize_measurements(const DemConfig& cfg, const Measurements& meas,
+                                  const BedPacking& bed) {
   RunSummary s;
   std::vector<double> w;
-  w.reserve(meas_.omega_samples().size());
-  for (const auto& q : meas_.omega_samples()) w.push_back(q.omega);
+  w.reserve(meas.omega_samples().size());
+  for (const auto& q : meas.omega_samples()) w.push_back(q.omega);
   const Moments m = moments(w);
   s.omega_mean = m.mean;
   s.omega_std = m.std;
   s.samples = m.n;
-  s.omega_normalized_mean = m.mean / std::sqrt(cfg_.g / cfg_.R);
-  s.lag = meas_.lag();
+  s.omega_normalized_mean = m.mean / std::sqrt(cfg.g / cfg.R);
+  s.lag = meas.lag();
   s.bimodality = bimodality(w);
-  s.subharmonic = subharmonic(meas_.centroid(), cfg_.period());
-  s.cycles = cycle_alternation(meas_.omega_samples(), cfg_.period());
+  s.subharmonic = subharmonic(meas.centroid(), cfg.period());
+  s.cycles = cycle_alternation(meas.omega_samples(), cfg.period());
+  s.bed = bed;
+  s.face_share = meas.face_share();
+  return s;
+}
+
+RunSummary Simulation::summarize() const {
+  RunSummary s = summarize_measurements(cfg_, meas_, bed_);
   s.max_impact_speed = world_.max_impact_speed();
   const ContactLaw& tl = world_.tablet_law();
   if (s.max_impact_speed > 0) {
@@ -122,8 +130,6 @@ RunSummary Simulation::summarize() const {
   }
   s.restitution_check_tablet = integrate_collision(tl, cfg_.e_ref_speed).restitution;
   s.restitution_check_wall = integrate_collision(world_.wall_law(), cfg_.e_ref_speed).restitution;
-  s.bed = bed_;
-  s.face_share = meas_.face_share();
   s.stages = world_.stage_counts();
   return s;
 }

@@ -34,6 +34,12 @@ struct RunSummary {
 };
 inline constexpr double kMinStepsPerContact = 25.0;
 
+/// The part of a RunSummary that the measurements alone give (omega_circ statistics and
+/// histogram, subharmonic, cycle alternation, the settled bed, face share): what any engine's
+/// frames give. The contact checks (impact speed, restitution, stages) stay zero.
+RunSummary summarize_measurements(const DemConfig& cfg, const Measurements& meas,
+                                  const BedPacking& bed);
+
 /// Something that watches a run at steps of its own choosing and whose state belongs to the
 /// checkpoint (e.g. the coating spray, coating/). Observers only read the world, so attaching one
 /// never changes the trajectory; Simulation::advance stops at their sample steps as it does at the

@@ -6,7 +6,8 @@ add_library(vibrocoat_params
   tablet_keys.cpp
   dem_keys.cpp
   bifurcation_keys.cpp
-  crosscheck_keys.cpp)
+  crosscheck_keys.cpp
+  scene_writer.cpp)
 target_include_directories(vibrocoat_params PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_params
   PUBLIC vibrocoat_hybrid vibrocoat_dem_lite vibrocoat_coating

@@ -72,6 +72,10 @@ std::vector<ParamSpec> dem_schema() {
       spec("settled_cache", K::Text, "", "directory of settled beds: reuse the bed settled by a run of the same settling keys (bit-identical), else store this run's there"),
       spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
       spec("quiet", K::Flag, "", "no progress bar"),
+      // Other engines (liggghts/): a LIGGGHTS 3.8 deck of the scene, and frames for `analyze`.
+      spec("export_liggghts", K::Text, "", "write a LIGGGHTS 3.8 deck of the scene into this directory and run nothing (DIR/in.vibrocoat; run it with mpirun -np N liggghts -in in.vibrocoat, then vibrocoat analyze DIR)"),
+      spec("export_spheres", K::Integer, "7", "biconvex tablets in the LIGGGHTS deck: spheres of the multisphere clump (1, 7, 19, 37 or 61)", 1, 61),
+      spec("dump_frames", K::Flag, "", "write dump/frame_<step>.txt at every measurement step and the vibration start (LIGGGHTS dump format) for vibrocoat analyze"),
       // The coating spray (coating/, docs/coating.md); drum frame, SI units.
       spec("spray", K::Flag, "", "switch on the coating spray (writes coating.csv, passes.csv, coating_summary.json)"),
       spec("spray_method", K::Choice, "rays", "exposure: ray casting from the nozzle or a spray zone", -1e300, 1e300, false, false, {"rays", "zone"}),

@@ -94,6 +94,9 @@ class DemJob {
   DemJob(const DemJob&) = delete;
   DemJob& operator=(const DemJob&) = delete;
 
+  /// Attaches another observer of the run (not owned; it must outlive the job), e.g. the frame
+  /// dump of liggghts/frame_dump.hpp. Before start() or resume_latest(): the checkpoint carries it.
+  void attach(dem::Observer* observer) { sim_->attach(observer); }
   /// Inserts the particles (a fresh run). With the key settled_cache = DIR the settled bed is
   /// taken from DIR when a run of the same settling keys left it there (returns true; the run
   /// is bit-identical to one that settles), else stored there when the settling ends

@@ -74,3 +74,7 @@ add_test(NAME "test_slurm: a 6-point sweep as a Slurm job array merges to the lo
 set_tests_properties("test_slurm: a 6-point sweep as a Slurm job array merges to the local run's table"
   PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300
   ENVIRONMENT "VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}")
+vibrocoat_test(test_liggghts
+  SOURCES liggghts/test_multisphere_fit.cpp liggghts/test_drum_mesh.cpp liggghts/test_deck.cpp
+          liggghts/test_dump_format.cpp liggghts/test_run_analysis.cpp
+  LIBS vibrocoat_liggghts)
