@@ -135,12 +135,13 @@ Deck liggghts_deck(const DemConfig& cfg, const DeckOptions& options) {
               prime_seed(cfg.seed, 0), cfg.density, ns, mass.mass, mass.i_transverse,
               mass.i_transverse, mass.i_axial);
     in += fmt("fix pdd1 all particledistribution/discrete %ld 1 pts1 1.0\n", prime_seed(cfg.seed, 1));
-    const double reach = R - 0.5 * d - 0.05 * d;
-    in += fmt("region inside cylinder z %.17g 0 %.17g 0 %.17g units box\n", R, reach, L);
+    // The whole drum: every clump counts toward the target (all_in keeps new ones off the wall,
+    // whose plates lie outside the circle R).
+    in += fmt("region inside cylinder z %.17g 0 %.17g 0 %.17g units box\n", R, R, L);
     const std::int64_t every = std::max<std::int64_t>(1, std::llround(0.02 / cfg.dt));
-    in += "# Pouring: the drum is topped up to N clumps every 0.02 s (random orientation, at rest)\n";
+    in += "# Pouring: the drum is topped up to N clumps every 0.02 s (random orientation, 1 m/s down)\n";
     in += fmt("fix ins all insert/pack seed %ld distributiontemplate pdd1 insert_every %lld "
-              "overlapcheck yes all_in yes orientation random vel constant 0 0 0 "
+              "overlapcheck yes all_in yes orientation random vel constant 0 -1 0 "
               "particles_in_region %d region inside ntry_mc 10000\n",
               prime_seed(cfg.seed, 2), static_cast<long long>(every), cfg.particles);
     in += "fix ms all multisphere\n";

@@ -22,8 +22,8 @@
 ///   Biconvex tablets are clumps (`fix particletemplate/multisphere` + `fix multisphere`, both in
 ///   LIGGGHTS-PUBLIC 3.8) of liggghts/multisphere_fit.hpp's spheres with the exact tablet's mass
 ///   and inertia (`mass ... inertia_tensor ... use_density`); they are poured: `fix insert/pack`
-///   tops the drum up to N clumps every 0.02 s during the first half of the settling, random
-///   orientation, at rest.
+///   tops the drum up to N clumps every 0.02 s during the settling (random orientation,
+///   1 m/s down); a run whose settling was too short to place them all is refused by the analysis.
 /// - Dumps: dump/bed.txt at the vibration start, then dump/frame_<step>.txt every centroid
 ///   interval from the first sample (positions, velocities; clumps: only template spheres 0-2,
 ///   which give the orientation).

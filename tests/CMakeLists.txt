@@ -78,3 +78,11 @@ vibrocoat_test(test_liggghts
   SOURCES liggghts/test_multisphere_fit.cpp liggghts/test_drum_mesh.cpp liggghts/test_deck.cpp
           liggghts/test_dump_format.cpp liggghts/test_run_analysis.cpp
   LIBS vibrocoat_liggghts)
+# The real engine (liggghts, mpirun): one ctest test, SKIPPED (exit 77) where they are absent.
+add_executable(test_liggghts_engine liggghts/test_liggghts_engine.cpp)
+target_link_libraries(test_liggghts_engine PRIVATE doctest::doctest nlohmann_json::nlohmann_json
+                      vibrocoat_liggghts vibrocoat_warnings)
+target_include_directories(test_liggghts_engine PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME test_liggghts_engine COMMAND test_liggghts_engine)
+set_tests_properties(test_liggghts_engine PROPERTIES SKIP_RETURN_CODE 77 LABELS slow ENVIRONMENT
+  "VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}")
