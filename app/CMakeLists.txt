@@ -19,7 +19,9 @@ add_executable(vibrocoat
   coating_output.cpp
   cmd_crosscheck.cpp
   cmd_contact.cpp
-  cmd_keys.cpp)
+  cmd_keys.cpp
+  measurement_files.cpp
+  cmd_analyze.cpp)
 target_compile_definitions(vibrocoat PRIVATE VIBROCOAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vibrocoat PRIVATE vibrocoat_app_core vibrocoat_hybrid vibrocoat_warnings)
 target_link_libraries(vibrocoat PRIVATE vibrocoat_dem_lite)

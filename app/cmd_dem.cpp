@@ -15,6 +15,7 @@
 #include "app/coating_output.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
+#include "app/measurement_files.hpp"
 #include "app/output.hpp"
 #include "app/schema_flags.hpp"
 #include "dem_lite/simulation.hpp"
@@ -77,18 +78,7 @@ class ProgressBar {
 
 void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::DemJobResult& result,
                    bool plot) {
-  // Streamed through a buffer: the samples are not held a second time as text.
-  const dem::Measurements& m = job.simulation().measurements();
-  runs::AtomicFileStream csv(dir / "omega_samples.csv");
-  csv.write("t,particle,omega_circ\n");
-  for (const auto& q : m.omega_samples())
-    csv.write(fmt::format("{:.9g},{},{:.9g}\n", q.t, q.particle, q.omega));
-  csv.commit();
-  runs::AtomicFileStream cen(dir / "centroid.csv");
-  cen.write("t,y,y_drum\n");
-  for (const auto& q : m.centroid())
-    cen.write(fmt::format("{:.9g},{:.12g},{:.12g}\n", q.t, q.y, q.y_drum));
-  cen.commit();
+  write_measurement_files(dir, job.simulation().measurements());
   write_file_atomic(dir / "summary.json", runs::json_text(job.summary(result)) + "\n");
   if (plot) run_plot_script("plot_dem.py", {dir.string()});
 }

@@ -53,6 +53,7 @@ void add_dem_command(CLI::App& root);
 void add_crosscheck_command(CLI::App& root);
 void add_bench_command(CLI::App& root);
 void add_contact_command(CLI::App& root);
+void add_analyze_command(CLI::App& root);
 /// `vibrocoat keys COMMAND...`: the command's options and scene keys as a markdown table (the
 /// manual's key tables, docs/commands/, are this output). Register it last.
 void add_keys_command(CLI::App& root);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add_dem_command(root);
   add_crosscheck_command(root);
   add_contact_command(root);
+  add_analyze_command(root);
   add_keys_command(root);
   try {
     root.parse(argc, argv);

@@ -1,0 +1,149 @@
+// `vibrocoat analyze DIR [--out OUT] [--no-plot]`: dem's measurements of a run directory's dumped
+// frames (liggghts/run_analysis.hpp): an exported LIGGGHTS deck after its run, or a `dem
+// --dump-frames` run. Writes summary.json with dem's keys (runs::dem_summary) plus `engine`,
+// `period2` and `analysis`, omega_samples.csv, centroid.csv and omega_hist.png into OUT (default
+// DIR). The scene is DIR/scene.toml, which the export and --dump-frames write.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/measurement_files.hpp"
+#include "app/output.hpp"
+#include "dem_lite/world.hpp"
+#include "liggghts/drum_mesh.hpp"
+#include "liggghts/run_analysis.hpp"
+#include "params/dem_keys.hpp"
+#include "runs/dem_job.hpp"
+
+namespace vibrocoat::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+struct AnalyzeArgs {
+  std::string dir, out;
+  bool no_plot = false;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// What the engine says about its own run: wall time, ranks or threads, steps.
+void engine_bookkeeping(const fs::path& dir, const liggghts::RunManifest& m, runs::DemRunInfo& info) {
+  if (m.engine == "liggghts") {  // LIGGGHTS' log: "Loop time of T on P procs for S steps ..."
+    const std::string log = slurp(dir / "log.liggghts");
+    const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps)");
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it) {
+      info.wall_seconds += std::stod((*it)[1]);
+      info.threads = std::stoi((*it)[2]);
+      info.steps_this_run += std::stol((*it)[3]);
+    }
+    return;
+  }
+  if (fs::exists(dir / "summary.json")) {  // a dem run's own summary
+    try {
+      const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
+      info.wall_seconds = j.value("wall_seconds", 0.0);
+      info.threads = j.value("threads", 1);
+      info.steps_this_run = j.value("steps_this_run", 0L);
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+}
+
+int run_analyze(const AnalyzeArgs& args) {
+  const fs::path dir(args.dir), out(args.out.empty() ? args.dir : args.out);
+  ParamSet params(dem_schema());
+  load_scene(params, (dir / liggghts::kSceneName).string());
+  const dem::DemConfig cfg = dem_config(params);
+  try {
+    cfg.validate();
+  } catch (const dem::ConfigError& e) {
+    rethrow_config_error(params, e);
+  }
+  liggghts::RunAnalysis a;
+  try {
+    a = liggghts::analyze_run(cfg, dir);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const liggghts::RunManifest& m = a.manifest;
+  const bool lig = m.engine == "liggghts";
+  const dem::World world(cfg);  // dem_lite's calibrated laws (restitution_vs_speed)
+  runs::DemRunInfo info;
+  info.steps = static_cast<long>(a.last_step);
+  info.simulated_time = static_cast<double>(a.last_step) * cfg.dt;
+  info.tablet_law = world.tablet_law();
+  info.wall_law = world.wall_law();
+  engine_bookkeeping(dir, m, info);
+  ordered_json j = runs::dem_summary(params, cfg, a.summary, info);
+  if (lig) {
+    // LIGGGHTS' hertz damping is built from e itself: the restitution is e at every speed.
+    auto& r = j["restitution_vs_speed"];
+    const size_t n = r["impact_speed"].size();
+    r["tablet_tablet"] = std::vector<double>(n, cfg.e_tablet);
+    r["tablet_wall"] = std::vector<double>(n, cfg.e_wall);
+    r["model"] = "LIGGGHTS hertz: damping from e, restitution independent of the impact speed";
+    j["dt_check"] = {{"max_impact_speed", nullptr}, {"hertz_contact_time_at_max_speed", nullptr},
+                     {"steps_per_contact", nullptr}, {"min_steps_per_contact", dem::kMinStepsPerContact},
+                     {"ok", nullptr},
+                     {"note", "not measured: the dumps carry positions and velocities, not contacts"}};
+    j["wall"] = fmt::format("{} plates (STL mesh of the {})", liggghts::drum_polygon_plates(cfg),
+                            cfg.wall == dem::WallKind::Plates ? "plate wall" : "cylinder");
+  }
+  j["method"] = m.method;
+  j["engine"] = m.engine;
+  const dem::Period2Verdict v = dem::period2_verdict(a.summary.subharmonic);
+  j["period2"] = {{"decided", v.decided}, {"doubled", v.doubled}, {"rule", dem::kPeriod2Rule}};
+  j["analysis"] = {{"source", dir.string()},
+                   {"frames", a.frames},
+                   {"first_sample_step", m.schedule.start},
+                   {"omega_sample_every_steps", m.schedule.sample_every},
+                   {"centroid_every_steps", m.schedule.centroid_every},
+                   {"lag_samples", m.schedule.lag_samples},
+                   {"clump_spheres", m.clump_spheres},
+                   {"clump_missing_volume_fraction", m.missing_volume_fraction},
+                   {"measured_by", "dem_lite/measurements (the same code as vibrocoat dem)"}};
+  write_measurement_files(out, a.measurements);
+  write_file_atomic(out / "summary.json", runs::json_text(j) + "\n");
+  if (!args.no_plot) run_plot_script("plot_dem.py", {out.string()});
+  const dem::RunSummary& s = a.summary;
+  std::cout << fmt::format(
+      "{}: omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples from {} frames, lag "
+      "{:.4g} s; subharmonic ratio {:.3g}; period 2: {}; fill {:.3f} -> {}\n",
+      m.engine, s.omega_mean, s.omega_std, s.omega_normalized_mean, s.samples, a.frames, s.lag,
+      s.subharmonic.ratio, !v.decided ? "undecided" : v.doubled ? "yes" : "no",
+      s.bed.fill_fraction, (out / "summary.json").string());
+  return 0;
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& root) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "analyze", "dem's measurements of a run directory's dumped frames (a LIGGGHTS deck's run, "
+                 "or dem --dump-frames) -> summary.json with dem's keys plus engine");
+  cmd->add_option("DIR", args->dir, "run directory (vibrocoat_run.json, scene.toml, dump/)")->required();
+  cmd->add_option("--out", args->out, "output directory (default: DIR)");
+  cmd->add_flag("--no-plot", args->no_plot, "do not draw omega_hist.png");
+  cmd->callback([args] {
+    const int rc = run_analyze(*args);
+    if (rc) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace vibrocoat::app
