@@ -45,7 +45,8 @@ TEST_CASE("a 200-sphere export runs 0.05 s under mpirun -np 2 liggghts, rocks as
   REQUIRE_MESSAGE(exported.status == 0, exported.err);
   std::vector<std::string> mpirun{on_path("mpirun")};
   if (::geteuid() == 0) mpirun.push_back("--allow-run-as-root");
-  for (const char* a : {"--oversubscribe", "-np", "2"}) mpirun.push_back(a);
+  // Waiting ranks yield the core: on a shared machine busy-polling ranks stall each other.
+  for (const char* a : {"--oversubscribe", "--mca", "mpi_yield_when_idle", "1", "-np", "2"}) mpirun.push_back(a);
   mpirun.push_back(on_path("liggghts"));
   mpirun.push_back("-in");
   mpirun.push_back("in.vibrocoat");
@@ -78,9 +79,11 @@ TEST_CASE("a 200-sphere export runs 0.05 s under mpirun -np 2 liggghts, rocks as
   CHECK(j.at("engine") == "liggghts");
   CHECK(j.at("particles") == 200);
   CHECK(j.at("samples").get<long>() > 0);
-  const double fill = j.at("fill_fraction").get<double>();
-  CHECK(fill > 0.2);
-  CHECK(fill < 0.6);
+  // The settled bed: a packing (solid over bed volume) between loose random packing of a shallow
+  // bed's few layers and 0.75 (spheres cannot pack denser than 0.74).
+  const double packing = j.at("bed_packing").get<double>();
+  CHECK(packing > 0.3);
+  CHECK(packing < 0.75);
   fs::remove_all(dir);
 }
 
