@@ -2,7 +2,8 @@
 // frames (liggghts/run_analysis.hpp): an exported LIGGGHTS deck after its run, or a `dem
 // --dump-frames` run. Writes summary.json with dem's keys (runs::dem_summary) plus `engine`,
 // `period2` and `analysis`, omega_samples.csv, centroid.csv and omega_hist.png into OUT (default
-// DIR). The scene is DIR/scene.toml, which the export and --dump-frames write.
+// DIR); with --spray the coating files too (the spray over the frames). The scene is
+// DIR/scene.toml, which the export and --dump-frames write.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include <regex>
 #include <sstream>
 
+#include "app/coating_output.hpp"
 #include "app/commands.hpp"
 #include "app/measurement_files.hpp"
 #include "app/output.hpp"
@@ -31,7 +33,47 @@ using nlohmann::ordered_json;
 
 struct AnalyzeArgs {
   std::string dir, out;
-  bool no_plot = false;
+  bool no_plot = false, spray = false;
+};
+
+/// `--spray`: the coating observer (coating/) evaluated on the replayed frames. Its interval and
+/// opening are moved onto the frames' grid (first sample + multiples of the centroid interval):
+/// the interval to the nearest multiple of the frame spacing, the opening to the next frame.
+class FrameSpray {
+ public:
+  FrameSpray(const ParamSet& params, const dem::DemConfig& cfg, const liggghts::RunManifest& m) {
+    coating::SprayConfig spray = spray_config(params);
+    try {
+      spray.validate(cfg.R);
+    } catch (const dem::ConfigError& e) {
+      rethrow_config_error(params, e);
+    }
+    const std::int64_t k = m.schedule.centroid_every;
+    every_ = k * std::max<std::int64_t>(1, std::llround(spray.interval / cfg.dt / static_cast<double>(k)));
+    const std::int64_t want = m.settle_steps + std::llround(spray.start / cfg.dt);
+    s0_ = m.schedule.start + k * std::max<std::int64_t>(0, (want - m.schedule.start + k - 1) / k);
+    spray.interval = static_cast<double>(every_) * cfg.dt;
+    spray.start = static_cast<double>(s0_ - m.settle_steps) * cfg.dt;
+    const dem::World world(cfg);  // the observer's scene (no particles)
+    observer_ = std::make_unique<coating::CoatingObserver>(spray, world);
+    cfg_ = cfg;
+  }
+  void observe(const dem::BedFrame& f) {
+    const std::int64_t s = f.step - s0_;
+    if (s < every_ || s % every_ != 0) return;  // as CoatingObserver::observe
+    const bool bic = f.oriented();
+    coating::to_drum_frame(f.drum, f.n, f.x, f.y, f.z, f.qw, f.qx, f.qy, f.qz,
+                           bic ? coating::Shape::Biconvex : coating::Shape::Sphere, cfg_.radius(),
+                           cfg_.tablet, cfg_.length, bed_);
+    observer_->evaluate(bed_.view, static_cast<double>(s) * cfg_.dt);
+  }
+  const coating::CoatingObserver& observer() const { return *observer_; }
+
+ private:
+  std::unique_ptr<coating::CoatingObserver> observer_;
+  coating::DrumFrameBed bed_;
+  dem::DemConfig cfg_;
+  std::int64_t every_ = 1, s0_ = 0;
 };
 
 std::string slurp(const fs::path& p) {
@@ -74,9 +116,13 @@ int run_analyze(const AnalyzeArgs& args) {
   } catch (const dem::ConfigError& e) {
     rethrow_config_error(params, e);
   }
+  std::unique_ptr<FrameSpray> spray;
   liggghts::RunAnalysis a;
-  try {
-    a = liggghts::analyze_run(cfg, dir);
+  try {  // a missing or malformed manifest or frame is bad input (InputError is a runtime_error)
+    if (args.spray) spray = std::make_unique<FrameSpray>(params, cfg, liggghts::read_manifest(dir));
+    a = liggghts::analyze_run(cfg, dir, [&](const dem::BedFrame& f) {
+      if (spray) spray->observe(f);
+    });
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
@@ -120,6 +166,7 @@ int run_analyze(const AnalyzeArgs& args) {
   write_measurement_files(out, a.measurements);
   write_file_atomic(out / "summary.json", runs::json_text(j) + "\n");
   if (!args.no_plot) run_plot_script("plot_dem.py", {out.string()});
+  if (spray) write_coating_outputs(out, spray->observer(), cfg, info.wall_seconds, !args.no_plot);
   const dem::RunSummary& s = a.summary;
   std::cout << fmt::format(
       "{}: omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples from {} frames, lag "
@@ -140,6 +187,8 @@ void add_analyze_command(CLI::App& root) {
   cmd->add_option("DIR", args->dir, "run directory (vibrocoat_run.json, scene.toml, dump/)")->required();
   cmd->add_option("--out", args->out, "output directory (default: DIR)");
   cmd->add_flag("--no-plot", args->no_plot, "do not draw omega_hist.png");
+  cmd->add_flag("--spray", args->spray, "also run the coating spray (the scene's spray_* keys) over the frames: "
+                                        "coating.csv, passes.csv, coating_summary.json");
   cmd->callback([args] {
     const int rc = run_analyze(*args);
     if (rc) throw CLI::RuntimeError(rc);

@@ -163,7 +163,7 @@ int run_dem(ParamSet& params, const std::string& out) {
   const DemConfig& cfg = job.config();
   write_outputs(dir, job, result, !params.flag("no_plot"));
   if (job.coating())
-    write_coating_outputs(dir, *job.coating(), sim, result.wall_seconds, !params.flag("no_plot"));
+    write_coating_outputs(dir, *job.coating(), cfg, result.wall_seconds, !params.flag("no_plot"));
   const dem::RunSummary s = sim.summarize();
   std::cout << fmt::format(
       "omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples, lag {:.4g} s; "

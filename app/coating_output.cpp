@@ -37,7 +37,7 @@ coating::Estimate scaled(coating::Estimate e, double f) {
 }  // namespace
 
 void write_coating_outputs(const std::filesystem::path& dir, const coating::CoatingObserver& obs,
-                           const dem::Simulation& sim, double wall_seconds, bool plot) {
+                           const dem::DemConfig& cfg, double wall_seconds, bool plot) {
   const coating::SprayConfig& sp = obs.spray();
   const double t = obs.coating_time();
   const std::vector<coating::Pass> passes = obs.passes().passes(true);
@@ -97,7 +97,7 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
   JsonObject spray;
   spray.add("nozzle_x", sp.nozzle.x)
       .add("nozzle_y", sp.nozzle.y)
-      .add("nozzle_z", sp.nozzle.z < 0 ? 0.5 * sim.world().config().length : sp.nozzle.z)
+      .add("nozzle_z", sp.nozzle.z < 0 ? 0.5 * cfg.length : sp.nozzle.z)
       .add("direction_x", sp.direction.x)
       .add("direction_y", sp.direction.y)
       .add("direction_z", sp.direction.z)
@@ -124,10 +124,10 @@ void write_coating_outputs(const std::filesystem::path& dir, const coating::Coat
                            "zone_bottom share each interval's mass equally (exposure = time "
                            "inside)"))
       .add("exposure", rays ? "rays" : "zone")
-      .add("shape", sim.world().config().shape == dem::TabletShape::Biconvex ? "biconvex" : "sphere")
+      .add("shape", cfg.shape == dem::TabletShape::Biconvex ? "biconvex" : "sphere")
       .add("interval", obs.interval())
       .add("ray_count", static_cast<long>(rays ? sp.rays : 0))
-      .add("dt", sim.world().config().dt)
+      .add("dt", cfg.dt)
       .add_raw("spray", spray.str(0))
       .add("evaluations", static_cast<long>(obs.evaluations()))
       .add("coating_time", t)

@@ -11,9 +11,9 @@
 
 namespace vibrocoat::app {
 
-/// Writes the coating files into dir; `wall_seconds` is this run's DEM wall time (for the share
-/// spent in the spray).
+/// Writes the coating files into dir; `cfg` is the run's scene, `wall_seconds` this run's DEM wall
+/// time (for the share spent in the spray).
 void write_coating_outputs(const std::filesystem::path& dir, const coating::CoatingObserver& obs,
-                           const dem::Simulation& sim, double wall_seconds, bool plot);
+                           const dem::DemConfig& cfg, double wall_seconds, bool plot);
 
 }  // namespace vibrocoat::app

@@ -61,7 +61,8 @@ dem::BedFrame view(const BodyFrame& b, const dem::DemConfig& cfg, const dem::Wal
 
 }  // namespace
 
-RunAnalysis analyze_run(const dem::DemConfig& cfg, const fs::path& dir) {
+RunAnalysis analyze_run(const dem::DemConfig& cfg, const fs::path& dir,
+                        const std::function<void(const dem::BedFrame&)>& on_frame) {
   RunAnalysis a;
   a.manifest = read_manifest(dir);
   const RunManifest& m = a.manifest;
@@ -90,7 +91,9 @@ RunAnalysis analyze_run(const dem::DemConfig& cfg, const fs::path& dir) {
       throw std::runtime_error((dir / m.frame_dir).string() + ": no frame for step " +
                                std::to_string(k) + ", which the schedule samples");
     const BodyFrame b = one_frame(it->second, cfg.particles);
-    a.measurements.observe(view(b, cfg, *wall, m.settle_steps));
+    const dem::BedFrame f = view(b, cfg, *wall, m.settle_steps);
+    a.measurements.observe(f);
+    if (on_frame) on_frame(f);
     ++a.frames;
   }
   a.summary = dem::summarize_measurements(cfg, a.measurements, bed);

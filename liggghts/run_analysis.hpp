@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "dem_lite/simulation.hpp"
@@ -24,7 +25,9 @@ struct RunAnalysis {
 };
 
 /// Throws std::runtime_error naming the file for a missing frame the schedule needs, a frame
-/// whose body count is not cfg.particles, or a malformed dump.
-RunAnalysis analyze_run(const dem::DemConfig& cfg, const std::filesystem::path& dir);
+/// whose body count is not cfg.particles, or a malformed dump. `on_frame`, when given, sees every
+/// replayed frame after the measurements (e.g. the coating spray of `analyze --spray`).
+RunAnalysis analyze_run(const dem::DemConfig& cfg, const std::filesystem::path& dir,
+                        const std::function<void(const dem::BedFrame&)>& on_frame = {});
 
 }  // namespace vibrocoat::liggghts

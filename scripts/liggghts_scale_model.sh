@@ -23,7 +23,9 @@ mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
 DT=$($PY -c "import tomllib; print(tomllib.load(open('$SCENE','rb'))['dt'])")
 T_RUN=$($PY -c "print($STEPS * $DT)")
-echo "engine,ranks,tablets,steps,loop_seconds,cpu_seconds,max_rss_kb,tablet_steps_per_second,tablet_steps_per_core_second" > "$OUT/costs.csv"
+# tablet_steps_per_second: by loop wall time; per_cpu_second: by the process tree's user + sys
+# time (what a core really spent: robust on a shared machine, but it includes set-up).
+echo "engine,ranks,tablets,steps,loop_seconds,cpu_seconds,max_rss_kb,tablet_steps_per_second,tablet_steps_per_cpu_second" > "$OUT/costs.csv"
 rss() { sed -n 's/.*Maximum resident set size (kbytes): //p' "$1"; }
 cpu() { $PY -c "import re,sys; t=open(sys.argv[1]).read(); print(float(re.search(r'User time \(seconds\): ([0-9.]+)',t).group(1))+float(re.search(r'System time \(seconds\): ([0-9.]+)',t).group(1)))" "$1"; }
 for N in 20000 100000; do
@@ -37,7 +39,7 @@ for N in 20000 100000; do
 import json, sys
 s = json.load(open(sys.argv[1])); n, steps, rss, cpu = int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6])
 w = s["wall_seconds"]
-print(f"dem_lite,1,{n},{steps},{w:.3f},{cpu:.3f},{rss},{n * steps / w:.4g},{n * steps / w:.4g}")
+print(f"dem_lite,1,{n},{steps},{w:.3f},{cpu:.3f},{rss},{n * steps / w:.4g},{n * steps / cpu:.4g}")
 PYEOF
   # LIGGGHTS: the exported deck cut to STEPS steps of rocking after one step at rest.
   E="$OUT/liggghts_$N"
@@ -63,7 +65,7 @@ PYEOF
 import re, sys
 loop = float(re.findall(r"Loop time of ([0-9.eE+-]+)", open(sys.argv[1]).read())[-1])
 n, steps, np_, rss, cpu = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6])
-print(f"liggghts,{np_},{n},{steps},{loop:.3f},{cpu:.3f},{rss},{n * steps / loop:.4g},{n * steps / loop / np_:.4g}")
+print(f"liggghts,{np_},{n},{steps},{loop:.3f},{cpu:.3f},{rss},{n * steps / loop:.4g},{n * steps / cpu:.4g}")
 PYEOF
   done
 done
@@ -76,15 +78,15 @@ def row(engine, ranks, n):
     return next(r for r in rows if r["engine"] == engine and int(r["ranks"]) == ranks and int(r["tablets"]) == n)
 N, steps_minute = 100000, 60.0 / dt
 lines = ["engine,cores,parallel_efficiency,tablet_steps_per_second,wall_hours_per_simulated_minute"]
-# Memory per tablet: the slope between 1e4 and 1e5 tablets (one process, one rank).
+# Memory per tablet: the slope between 2e4 and 1e5 tablets (one process, one rank).
 mem = {e: (int(row(e, 1, N)["max_rss_kb"]) - int(row(e, 1, 20000)["max_rss_kb"])) * 1024 / 80000
        for e in ("dem_lite", "liggghts")}
-r1 = float(row("liggghts", 1, N)["tablet_steps_per_second"])
-r2 = float(row("liggghts", 2, N)["tablet_steps_per_second"])
-eff = r2 / (2 * r1)
-d1 = float(row("dem_lite", 1, N)["tablet_steps_per_second"])
+# One core's rate: tablet-steps per CPU second; parallel efficiency at 2 ranks by loop wall time.
+r1 = float(row("liggghts", 1, N)["tablet_steps_per_cpu_second"])
+eff = float(row("liggghts", 2, N)["tablet_steps_per_second"]) / (2 * float(row("liggghts", 1, N)["tablet_steps_per_second"]))
+d1 = float(row("dem_lite", 1, N)["tablet_steps_per_cpu_second"])
 lines.append(f"dem_lite,1,1,{d1:.4g},{N * steps_minute / d1 / 3600:.4g}")
-for p in (1, 2, 64, 1024):
+for p in (1, 64, 1024):
     e = 1.0 if p == 1 else eff
     rate = r1 * p * e
     lines.append(f"liggghts,{p},{e:.3f},{rate:.4g},{N * steps_minute / rate / 3600:.4g}")
@@ -92,4 +94,3 @@ open(f"{out}/projection.csv", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 print(f"memory per tablet: dem_lite {mem['dem_lite']:.0f} B, LIGGGHTS {mem['liggghts']:.0f} B (1 rank; slope 2e4 -> 1e5 tablets)")
 print(f"LIGGGHTS 2-rank parallel efficiency (the only measured point): {eff:.3f}")
-PYEOF

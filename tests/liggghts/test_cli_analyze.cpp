@@ -2,6 +2,7 @@
 // the omega_circ samples equal dem's own, and a directory that is not a run is bad input.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,7 +16,7 @@ TEST_CASE("analyze of dem --dump-frames equals dem's summary (keys and values) a
   const fs::path dir = fs::temp_directory_path() / ("vibrocoat_cli_analyze_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const auto dem = testing::run_vibrocoat({"dem", "--particles", "60", "--settle", "0.01", "--t-end", "0.16",
-                                           "--skip", "0.06", "--threads", "1", "--dump-frames", "--quiet",
+                                           "--skip", "0.06", "--threads", "1", "--spray-start", "0.07", "--dump-frames", "--quiet",
                                            "--no-plot", "--snapshot-interval", "0", "--out", (dir / "run").string()});
   REQUIRE_MESSAGE(dem.status == 0, dem.err);
   const auto an = testing::run_vibrocoat({"analyze", (dir / "run").string(), "--out", (dir / "an").string(), "--no-plot"});
@@ -31,6 +32,17 @@ TEST_CASE("analyze of dem --dump-frames equals dem's summary (keys and values) a
   for (const auto& [key, value] : d.items()) CHECK_MESSAGE(a.contains(key), "analyze lacks dem's key " << key);
   CHECK(testing::slurp(dir / "an" / "omega_samples.csv") == testing::slurp(dir / "run" / "omega_samples.csv"));
   CHECK(testing::slurp(dir / "an" / "centroid.csv") == testing::slurp(dir / "run" / "centroid.csv"));
+  // --spray over the frames: the sprayed mass is rate x coating time and all of it is deposited
+  // or missed (mass balance), on the frames' grid (interval a multiple of the frame spacing).
+  const auto sp = testing::run_vibrocoat({"analyze", (dir / "run").string(), "--out", (dir / "sp").string(),
+                                          "--no-plot", "--spray"});
+  REQUIRE_MESSAGE(sp.status == 0, sp.err);
+  const auto c = nlohmann::json::parse(testing::slurp(dir / "sp" / "coating_summary.json"));
+  const double sprayed = c.at("sprayed_mass").get<double>(), t = c.at("coating_time").get<double>();
+  CHECK(c.at("evaluations").get<long>() > 0);
+  CHECK(std::abs(sprayed - 1e-5 * t) <= 1e-12 * sprayed);  // spray_rate default 1e-5 kg/s
+  CHECK(std::abs(c.at("deposited_mass").get<double>() + c.at("missed_mass").get<double>() - sprayed) <=
+        1e-12 * sprayed);
   // Not a run directory: exit 2 naming the missing file.
   const auto bad = testing::run_vibrocoat({"analyze", (dir / "an").string()});
   CHECK(bad.status == 2);
