@@ -63,7 +63,7 @@ const std::string& file(const liggghts::Deck& d, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("spheres deck: motion, materials, step, runs and dumps are the scene's; the start is dem_lite's insertion") {
+TEST_CASE("spheres deck: motion, materials, step, runs and dumps are the scene's, and the start is dem_lite's insertion") {
   dem::DemConfig cfg;
   cfg.particles = 150;
   cfg.Fr = 2.5;

@@ -60,7 +60,7 @@ TEST_CASE("drum_stl: 2N facets on dem_lite's plate planes, inward normals by the
   CHECK(zmax == L);
 }
 
-TEST_CASE("drum_polygon_plates: the plate wall keeps its N; the cylinder's corners stand at most 1e-3 d outside R") {
+TEST_CASE("drum_polygon_plates: the plate wall keeps its N, the cylinder's corners stand at most 1e-3 d outside R") {
   dem::DemConfig cfg;
   cfg.wall = dem::WallKind::Plates;
   cfg.plates = 40;
