@@ -9,6 +9,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(VIBROCOAT_WERROR "Treat warnings as errors" OFF)
 option(VIBROCOAT_BENCH "Build the Google Benchmark programs" ON)
 option(VIBROCOAT_FUZZ "Build the libFuzzer targets (clang; preset fuzz)" OFF)
+set(VIBROCOAT_PYTHON AUTO CACHE STRING
+    "Build the Python package: AUTO (where pybind11 is found), ON (required), OFF")
+set_property(CACHE VIBROCOAT_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -30,6 +33,29 @@ target_compile_options(vibrocoat_warnings INTERFACE -Wall -Wextra -Wpedantic
   -Wno-missing-field-initializers
   $<$<BOOL:${VIBROCOAT_WERROR}>:-Werror>)
 
+if(NOT VIBROCOAT_PYTHON STREQUAL "OFF")
+  # The Debian interpreter, into which scripts/setup.sh installs numpy and pytest, ahead of
+  # other pythons on PATH (same minor version: the module loads into either).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  if(VIBROCOAT_PYTHON STREQUAL "ON")
+    find_package(pybind11 CONFIG REQUIRED)
+  else()
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(VIBROCOAT_PYTHON_BUILT ON)
+    # The libraries are linked into the extension module too: position-independent code, with
+    # calls inside a library still bound at link time (no interposition).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+  else()
+    message(STATUS "pybind11 not found: the Python package is not built")
+  endif()
+endif()
+
 add_subdirectory(hybrid)
 add_subdirectory(bifurcation)
 add_subdirectory(dem_lite)
@@ -44,6 +70,9 @@ enable_testing()
 add_subdirectory(tests)
 if(VIBROCOAT_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(VIBROCOAT_PYTHON_BUILT)
+  add_subdirectory(python)
 endif()
 if(VIBROCOAT_BENCH)
   find_package(benchmark REQUIRED)

@@ -3,25 +3,20 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "app/commands.hpp"
 #include "app/output.hpp"
 #include "app/pose.hpp"
-#include "dem_lite/biconvex_contact.hpp"
-#include "dem_lite/sphere_contact.hpp"
+#include "dem_lite/contact_query.hpp"
 
 namespace vibrocoat::app {
 namespace {
 
 using dem::BiconvexGeometry;
 using dem::ContactGeometry;
-using dem::Pose;
 using dem::Vec3;
 
 struct ContactArgs {
@@ -37,25 +32,16 @@ std::string json_vec(const Vec3& v) {  // + 0.0 prints -0 as 0
 int run_contact(const ContactArgs& args) {
   if (args.b.empty() == args.wall.empty())
     throw InputError("contact: give exactly one of --b POSE (a second tablet) and --wall plane|cylinder");
-  const Pose a = parse_pose("--a", args.a);
+  dem::ContactQuery q;
+  q.a = parse_pose("--a", args.a);
+  if (!args.b.empty()) q.b = parse_pose("--b", args.b);
+  else q.wall = args.wall == "plane" ? dem::ContactWall::Plane : dem::ContactWall::Cylinder;
+  q.radius = args.radius;
+  q.sphere = args.shape == "sphere";
+  q.geometry = args.geometry;
+  const dem::ContactAnswer ans = dem::answer_contact(q);
+  const ContactGeometry& c = ans.contact;
   const BiconvexGeometry& g = args.geometry;
-  const bool sphere = args.shape == "sphere";
-  const double r_sphere = 0.5 * g.equivalent_diameter();
-  const Vec3 origin{0, 0, 0}, z{0, 0, 1};
-  ContactGeometry c;
-  std::string against;
-  if (!args.b.empty()) {
-    const Pose b = parse_pose("--b", args.b);
-    c = sphere ? dem::sphere_pair(r_sphere, a.x, b.x) : dem::biconvex_pair(g, a, b);
-    against = "tablet";
-  } else if (args.wall == "plane") {
-    c = sphere ? dem::sphere_plane(r_sphere, a.x, origin, z) : dem::biconvex_plane(g, a, origin, z);
-    against = "plane z = 0, solid below";
-  } else {
-    c = sphere ? dem::sphere_cylinder(r_sphere, a.x, origin, z, args.radius)
-               : dem::biconvex_cylinder(g, a, origin, z, args.radius);
-    against = fmt::format("inside of the cylinder of radius {} m about the z axis", args.radius);
-  }
   JsonObject geometry;
   geometry.add("band_diameter", g.band_diameter)
       .add("band_thickness", g.band_thickness)
@@ -63,12 +49,6 @@ int run_contact(const ContactArgs& args) {
       .add("cap_radius", g.cap_radius())
       .add("bounding_radius", g.bounding_radius())
       .add("equivalent_diameter", g.equivalent_diameter());
-  const std::string method =
-      sphere ? "equal-volume sphere, closed form"
-             : "exact penetration depth: minimum over feature pairs of the support-function "
-               "stationary points (closed forms; rim-band and rim-rim by bracketed 1-D roots); "
-               "cylinder: 1-D maximisation of the radial support (closed form for caps, Newton "
-               "for rims)";
   JsonObject out;
   out.add("overlap", c.overlap)
       .add_raw("normal", json_vec(c.normal))
@@ -79,8 +59,8 @@ int run_contact(const ContactArgs& args) {
       .add("radius_a", c.radius_a)
       .add("radius_b", c.radius_b)
       .add("shape", args.shape)
-      .add("against", against)
-      .add("method", method)
+      .add("against", ans.against)
+      .add("method", ans.method)
       .add("root_tolerance_rad", 1e-15)
       .add_raw("geometry", geometry.str(0));
   std::cout << out.str() << "\n";

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "dem_lite/contact_query.hpp"
 #include "params/input_error.hpp"
 
 namespace vibrocoat::app {
@@ -33,7 +34,7 @@ dem::Pose parse_pose(const std::string& flag, const std::string& text) {
     throw InputError(fmt::format("{}: value '{}': {} numbers, expected 7; {}", flag, text, v.size(), rule));
   const dem::Quat q{v[3], v[4], v[5], v[6]};
   const double n = dem::norm(q);
-  if (!(std::abs(n - 1.0) <= 1e-9))
+  if (!(std::abs(n - 1.0) <= dem::kPoseUnitTolerance))
     throw InputError(fmt::format("{}: value '{}': quaternion norm {:.17g} is not 1 within 1e-9; {}",
                                  flag, text, n, rule));
   return {{v[0], v[1], v[2]}, dem::normalized(q)};

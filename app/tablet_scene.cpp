@@ -2,48 +2,24 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-#include <numbers>
+#include "runs/json.hpp"
+#include "runs/tablet_tables.hpp"
 
 namespace vibrocoat::app {
 
 using hybrid::models::DrumTablet;
 
-namespace {
-
-double phase_of(const DrumTablet& model, const hybrid::TimePoint& t) {
-  const double ph = model.kinematics().omega() * t.tau;
-  const double two_pi = 2 * std::numbers::pi;
-  double r = std::fmod(ph, two_pi);
-  if (r < 0) r += two_pi;
-  if (r >= two_pi) r = 0;
-  return r;
-}
-
-}  // namespace
-
 TabletCsvStream::TabletCsvStream(const std::filesystem::path& dir, const DrumTablet& model,
                                  bool dense)
     : model_(model), dense_(dense), events_(dir / "events.csv"), path_(dir / "trajectory.csv") {
-  events_.write("t,event,mode,psi,phase,xd,yd,ambiguous,cycle\n");
-  path_.write("t,mode,psi,xd,yd,phase\n");
-}
-
-std::string TabletCsvStream::path_row(const hybrid::TimePoint& t, int mode, const hybrid::Vec& x,
-                                      const hybrid::Vec& p) const {
-  const auto pos = model_.position(mode, t.tau, x, p);
-  return fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", t.seconds(model_.period()),
-                     model_.mode_name(mode), pos.psi, pos.drum.x, pos.drum.y, phase_of(model_, t));
+  events_.write(runs::kEventsCsvHeader);
+  path_.write(runs::kPathCsvHeader);
 }
 
 void TabletCsvStream::event(const hybrid::EventRecord& e) {
-  const double T = model_.period();
-  const auto pos = model_.position(e.mode_after, e.t.tau, e.x_after, e.p_after);
-  events_.write(fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
-                            e.t.seconds(T), e.name, model_.mode_name(e.mode_after), pos.psi,
-                            phase_of(model_, e.t), pos.drum.x, pos.drum.y, e.ambiguous ? 1 : 0,
-                            e.t.cycles));
-  Row row{e.t.seconds(T), path_row(e.t, e.mode_after, e.x_after, e.p_after)};
+  events_.write(runs::csv_line(runs::event_row(model_, e)));
+  const runs::PathRow after = runs::path_row(model_, e.t, e.mode_after, e.x_after, e.p_after);
+  Row row{after.t, runs::csv_line(after)};
   if (!dense_) {
     path_.write(row.text);
     return;
@@ -64,7 +40,8 @@ void TabletCsvStream::sample(const hybrid::TimePoint& t, const hybrid::Segment& 
     release_events_until(waiting_sample_->t);
     path_.write(waiting_sample_->text);
   }
-  waiting_sample_ = Row{t.seconds(model_.period()), path_row(t, segment.mode, x, segment.p)};
+  const runs::PathRow now = runs::path_row(model_, t, segment.mode, x, segment.p);
+  waiting_sample_ = Row{now.t, runs::csv_line(now)};
 }
 
 void TabletCsvStream::release_events_until(double t) {

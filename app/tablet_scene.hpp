@@ -38,8 +38,6 @@ class TabletCsvStream final : public hybrid::TrajectorySink {
     double t;  // s: the order of events and samples in trajectory.csv
     std::string text;
   };
-  std::string path_row(const hybrid::TimePoint& t, int mode, const hybrid::Vec& x,
-                       const hybrid::Vec& p) const;
   /// Writes the waiting events at or before `t` (in order, stopping at the first later one).
   void release_events_until(double t);
 

@@ -10,5 +10,5 @@ add_library(vibrocoat_params
   scene_writer.cpp)
 target_include_directories(vibrocoat_params PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_params
-  PUBLIC vibrocoat_hybrid vibrocoat_dem_lite vibrocoat_coating
+  PUBLIC vibrocoat_hybrid vibrocoat_bifurcation vibrocoat_dem_lite vibrocoat_coating
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt vibrocoat_warnings)

@@ -1,10 +1,13 @@
-# The jobs both the CLI (app/) and the Python package drive: a single-tablet run and a DEM run from
+# The jobs both the CLI (app/) and the Python package drive: a single-tablet run, a bifurcation
+# study and a DEM run from
 # their resolved keys (params/), with their summary.json fields, checkpoints and snapshots, and the
 # result-file conventions (atomic writes, JSON). Never links app/.
 add_library(vibrocoat_runs
   json.cpp
   atomic_file.cpp
   tablet_job.cpp
+  tablet_tables.cpp
+  bifurcation_job.cpp
   dem_job.cpp)
 target_include_directories(vibrocoat_runs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_runs

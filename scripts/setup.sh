@@ -5,7 +5,7 @@ set -euo pipefail
 packages=("$@")
 ((${#packages[@]})) || packages=(build-essential cmake ccache libsundials-dev libeigen3-dev libboost-dev libfmt-dev
           doctest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libbenchmark-dev libomp-dev
-          python3 python3-matplotlib python3-numpy
+          python3 python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pytest
           clang-14 libclang-rt-14-dev)  # clang + libFuzzer: the fuzz preset
 missing=()
 for p in "${packages[@]}"; do

@@ -8,7 +8,7 @@ bash scripts/setup.sh
 bash scripts/setup_slurm.sh
 cmake --preset ci >/dev/null
 cmake --build --preset ci
-ctest --preset ci
+ctest --preset ci  # with python_pytest: the Python package's pytest suite (python/tests)
 cmake --preset asan >/dev/null
 cmake --build --preset asan
 ctest --preset asan

@@ -1,0 +1,426 @@
+// runs/ in Python: the jobs the CLI runs, from the same keys. `trajectory(**keys)` (one tablet,
+// timed; .events and .samples by the CSV column names, .summary = summary.json),
+// `trajectories(threads=0, **keys)` (keys given as sequences are swept, runs in parallel
+// threads), `_bifurcation(**keys)` (the result files' texts, parsed by vibrocoat/__init__.py) and
+// `dem(progress=None, out=..., **keys)` (the DEM job: progress callback, Ctrl-C writes a checkpoint
+// as SIGINT does for the CLI). Every run holds no GIL.
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "params/bifurcation_keys.hpp"
+#include "params/dem_keys.hpp"
+#include "params/tablet_keys.hpp"
+#include "runs/bifurcation_job.hpp"
+#include "runs/dem_job.hpp"
+#include "runs/json.hpp"
+#include "runs/tablet_job.hpp"
+#include "runs/tablet_tables.hpp"
+#include "python/bindings.hpp"
+
+namespace vibrocoat::python {
+namespace {
+
+using hybrid::models::DrumTablet;
+
+/// A JSON value as Python objects (numbers exact: the same doubles summary.json prints).
+py::object to_python(const nlohmann::ordered_json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& v : j) l.append(to_python(v));
+      return l;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
+      return d;
+    }
+    default: return py::none();
+  }
+}
+
+/// A numpy array that owns `v` (moved to the heap; no copy of the data).
+template <class T>
+py::array_t<T> owning_array(std::vector<T>&& v) {
+  auto* heap = new std::vector<T>(std::move(v));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(static_cast<py::ssize_t>(heap->size()), heap->data(), owner);
+}
+
+/// One member of every row, as a numpy array.
+template <class Row, class T>
+py::array_t<T> column(const std::vector<Row>& rows, T Row::*member) {
+  std::vector<T> v;
+  v.reserve(rows.size());
+  for (const Row& r : rows) v.push_back(r.*member);
+  return owning_array(std::move(v));
+}
+
+template <class Row>
+py::array text_column(const std::vector<Row>& rows, std::string Row::*member) {
+  py::list l;
+  for (const Row& r : rows) l.append(py::str(r.*member));
+  return py::module_::import("numpy").attr("array")(l, py::arg("dtype") = "U");
+}
+
+/// One single-tablet run and what it recorded.
+struct TabletResult {
+  std::shared_ptr<const DrumTablet> model;
+  runs::TimedTabletRun timed;
+  nlohmann::ordered_json summary;
+  std::string backend;
+};
+
+TabletResult run_tablet_job(const params::ParamSet& p) {
+  TabletResult r;
+  r.model = std::make_shared<const DrumTablet>(params::tablet_params(p));
+  auto backend = params::make_backend(p);
+  r.timed = runs::run_timed(*r.model, *backend, p, 1);
+  r.summary = runs::tablet_summary(*r.model, *backend, p, r.timed);
+  r.backend = backend->name();
+  return r;
+}
+
+/// The Python object of a run: tables built on first access (numpy is imported then).
+class PyTrajectory {
+ public:
+  explicit PyTrajectory(TabletResult r) : r_(std::move(r)) {}
+  double omega_circ() const { return r_.timed.run.omega_circ; }
+  double omega_circ_normalized() const { return r_.timed.run.omega_circ_normalized; }
+  py::object summary() const {
+    if (!summary_) summary_ = to_python(r_.summary);
+    return *summary_;
+  }
+  py::object events() const {
+    if (!events_) {
+      const std::vector<runs::EventRow> e = runs::event_table(*r_.model, r_.timed.run.trajectory);
+      py::dict d;
+      d["t"] = column(e, &runs::EventRow::t);
+      d["event"] = text_column(e, &runs::EventRow::event);
+      d["mode"] = text_column(e, &runs::EventRow::mode);
+      d["psi"] = column(e, &runs::EventRow::psi);
+      d["phase"] = column(e, &runs::EventRow::phase);
+      d["xd"] = column(e, &runs::EventRow::xd);
+      d["yd"] = column(e, &runs::EventRow::yd);
+      d["ambiguous"] = column(e, &runs::EventRow::ambiguous);
+      d["cycle"] = column(e, &runs::EventRow::cycle);
+      events_ = d;
+    }
+    return *events_;
+  }
+  py::object samples() const {
+    if (!samples_) {
+      const std::vector<runs::PathRow> s = runs::path_table(*r_.model, r_.timed.run.trajectory);
+      py::dict d;
+      d["t"] = column(s, &runs::PathRow::t);
+      d["mode"] = text_column(s, &runs::PathRow::mode);
+      d["psi"] = column(s, &runs::PathRow::psi);
+      d["xd"] = column(s, &runs::PathRow::xd);
+      d["yd"] = column(s, &runs::PathRow::yd);
+      d["phase"] = column(s, &runs::PathRow::phase);
+      samples_ = d;
+    }
+    return *samples_;
+  }
+  const TabletResult& result() const { return r_; }
+
+ private:
+  TabletResult r_;
+  mutable std::optional<py::object> summary_, events_, samples_;
+};
+
+/// Ctrl-C while a job runs without the GIL: the job's stop check takes the GIL, runs Python's
+/// signal handlers and, on KeyboardInterrupt (or any error they raise), keeps it to re-raise
+/// once the job has stopped.
+class PythonStop {
+ public:
+  int operator()() {
+    py::gil_scoped_acquire gil;
+    if (error_) return SIGINT;
+    if (PyErr_CheckSignals() != 0) {
+      error_ = std::make_unique<py::error_already_set>();
+      return SIGINT;
+    }
+    return 0;
+  }
+  void keep(py::error_already_set&& e) {
+    if (!error_) error_ = std::make_unique<py::error_already_set>(std::move(e));
+  }
+  [[noreturn]] void rethrow() {
+    py::error_already_set e = std::move(*error_);
+    error_.reset();
+    throw e;
+  }
+  bool raised() const { return error_ != nullptr; }
+
+ private:
+  std::unique_ptr<py::error_already_set> error_;
+};
+
+py::dict sweep(const py::kwargs& kw, int threads) {
+  // Keys given as sequences (not strings) are swept together; the others are shared.
+  auto np = py::module_::import("numpy");
+  std::vector<std::string> swept;
+  py::ssize_t n = -1;
+  for (const auto& [k, v] : kw) {
+    if (py::isinstance<py::str>(v) || !(py::hasattr(v, "__len__") && py::hasattr(v, "__getitem__"))) continue;
+    const py::ssize_t len = py::len(v);
+    const std::string key = py::str(k).cast<std::string>();
+    if (n >= 0 && len != n)
+      throw py::value_error(fmt::format("trajectories: keyword {} has {} values, the others {}", key, len, n));
+    n = len;
+    swept.push_back(key);
+  }
+  if (n < 0) n = 1;
+  std::vector<params::ParamSet> sets;
+  sets.reserve(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    py::kwargs one;
+    for (const auto& [k, v] : kw) {
+      const std::string key = py::str(k).cast<std::string>();
+      one[k] = std::find(swept.begin(), swept.end(), key) != swept.end()
+                   ? py::reinterpret_borrow<py::object>(v)[py::int_(i)]
+                   : py::reinterpret_borrow<py::object>(v);
+    }
+    sets.push_back(keywords_to_params(params::tablet_schema(), one));
+  }
+  std::vector<double> omega(n), omega_n(n), psi_end(n), wall(n);
+  std::vector<long> events(n);
+  std::vector<std::exception_ptr> errors(n);
+  {
+    py::gil_scoped_release release;
+    const int workers = std::max(1, std::min<int>(static_cast<int>(n),
+                                                  threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
+    std::atomic<py::ssize_t> next{0};
+    auto work = [&] {
+      for (py::ssize_t i; (i = next++) < n;) {
+        try {
+          const TabletResult r = run_tablet_job(sets[i]);
+          omega[i] = r.timed.run.omega_circ;
+          omega_n[i] = r.timed.run.omega_circ_normalized;
+          psi_end[i] = r.timed.run.psi_end;
+          events[i] = static_cast<long>(r.timed.run.trajectory.events.size());
+          wall[i] = r.timed.wall_seconds;
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);  // the first failing run, in input order
+  py::dict out;
+  for (const auto& key : swept) out[key.c_str()] = np.attr("asarray")(kw[key.c_str()]);
+  out["omega_circ"] = owning_array(std::move(omega));
+  out["omega_circ_normalized"] = owning_array(std::move(omega_n));
+  out["psi_end"] = owning_array(std::move(psi_end));
+  out["events"] = owning_array(std::move(events));
+  out["wall_seconds"] = owning_array(std::move(wall));
+  return out;
+}
+
+py::dict bifurcation_texts(const py::kwargs& kw) {
+  const params::ParamSet p = keywords_to_params(params::bifurcation_schema(), kw);
+  PythonStop stop;
+  py::dict out;
+  std::string diagram, branches, special, boundary, curve;
+  nlohmann::ordered_json summary;
+  {
+    py::gil_scoped_release release;
+    const auto wall0 = std::chrono::steady_clock::now();
+    runs::BifurcationStudy study = runs::bifurcation_study(p, [&stop] { return stop() != 0; });
+    try {
+      runs::run_analysis(study);
+      runs::run_pd_boundary(study, p, [&stop](const char*) {
+        if (stop()) throw bifurcation::Cancelled("interrupted");
+      });
+    } catch (const bifurcation::Cancelled&) {
+      if (!stop.raised()) throw;
+      py::gil_scoped_acquire gil;
+      stop.rethrow();
+    }
+    diagram = runs::orbit_diagram_csv(study);
+    branches = runs::branches_csv(study);
+    special = runs::bifurcations_json(study, p);
+    boundary = runs::pd_boundary_csv(study, p);
+    curve = runs::pd_curve_csv(study);
+    summary = runs::bifurcation_summary(
+        study, p, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  }
+  out["orbit_diagram.csv"] = diagram;
+  out["branches.csv"] = branches;
+  out["bifurcations.json"] = special;
+  out["pd_boundary.csv"] = boundary;
+  out["pd_curve.csv"] = curve;
+  out["summary"] = to_python(summary);
+  return out;
+}
+
+py::dict run_dem(const py::kwargs& kw_all) {
+  py::kwargs kw;
+  py::object progress = py::none();
+  std::string out_dir = "out/dem";
+  for (const auto& [k, v] : kw_all) {
+    const std::string key = py::str(k).cast<std::string>();
+    if (key == "progress") progress = py::reinterpret_borrow<py::object>(v);
+    else if (key == "out") out_dir = py::str(v).cast<std::string>();
+    else kw[k] = v;
+  }
+  const params::ParamSet p = keywords_to_params(params::dem_schema(), kw);
+  runs::DemJob job(p);
+  const std::filesystem::path dir(out_dir);
+  std::string resumed;
+  PythonStop stop;
+  runs::DemJobOptions opt;
+  opt.dir = dir;
+  opt.snapshot_interval = p.real("snapshot_interval");
+  opt.checkpoint_interval = p.real("checkpoint_interval");
+  // progress: a callable taking a dict, or a tqdm-like bar (update(n), total).
+  const bool bar = !progress.is_none() && py::hasattr(progress, "update");
+  std::int64_t shown = 0;
+  if (!progress.is_none())
+    opt.on_progress = [&](const runs::DemProgress& pr) {
+      py::gil_scoped_acquire gil;
+      if (stop.raised()) return;
+      try {
+        if (bar) {
+          if (shown == 0) {
+            progress.attr("total") = pr.total;
+            shown = pr.start;
+            if (pr.start > 0) progress.attr("update")(pr.start);
+          }
+          progress.attr("update")(pr.step - shown);
+          shown = pr.step;
+        } else {
+          progress(py::dict(py::arg("step") = pr.step, py::arg("total") = pr.total,
+                            py::arg("start") = pr.start, py::arg("time") = pr.time,
+                            py::arg("end_time") = pr.end_time, py::arg("final") = pr.final));
+        }
+      } catch (py::error_already_set& e) {
+        stop.keep(std::move(e));  // stops the job at its next check, checkpoint written
+      }
+    };
+  opt.stop_requested = [&stop] { return stop(); };
+  runs::DemJobResult result;
+  {
+    py::gil_scoped_release release;
+    if (p.flag("resume")) resumed = job.resume_latest(dir).string();
+    else job.start();
+    result = job.run(opt);
+  }
+  if (result.interrupted && stop.raised()) stop.rethrow();
+  const dem::Measurements& m = job.simulation().measurements();
+  std::vector<double> st, so, ct, cy, cyd;
+  std::vector<std::int64_t> sp;
+  for (const auto& q : m.omega_samples()) {
+    st.push_back(q.t);
+    sp.push_back(q.particle);
+    so.push_back(q.omega);
+  }
+  for (const auto& q : m.centroid()) {
+    ct.push_back(q.t);
+    cy.push_back(q.y);
+    cyd.push_back(q.y_drum);
+  }
+  py::dict samples, centroid, out;
+  samples["t"] = owning_array(std::move(st));
+  samples["particle"] = owning_array(std::move(sp));
+  samples["omega_circ"] = owning_array(std::move(so));
+  centroid["t"] = owning_array(std::move(ct));
+  centroid["y"] = owning_array(std::move(cy));
+  centroid["y_drum"] = owning_array(std::move(cyd));
+  out["summary"] = to_python(job.summary(result));
+  out["omega_samples"] = samples;
+  out["centroid"] = centroid;
+  out["checkpoint"] = result.checkpoint.string();
+  out["resumed_from"] = resumed.empty() ? py::object(py::none()) : py::str(resumed);
+  out["dir"] = dir.string();
+  return out;
+}
+
+}  // namespace
+
+void bind_runs(py::module_& m) {
+  py::class_<PyTrajectory>(m, "Trajectory",
+                           "One single-tablet run: omega_circ (rad/s, definition A), "
+                           "omega_circ_normalized, summary (summary.json as a dict), events and "
+                           "samples (dicts of numpy arrays by the columns of events.csv and "
+                           "trajectory.csv).")
+      .def_property_readonly("omega_circ", &PyTrajectory::omega_circ)
+      .def_property_readonly("omega_circ_normalized", &PyTrajectory::omega_circ_normalized)
+      .def_property_readonly("summary", &PyTrajectory::summary)
+      .def_property_readonly("events", &PyTrajectory::events)
+      .def_property_readonly("samples", &PyTrajectory::samples)
+      .def("__repr__", [](const PyTrajectory& t) {
+        return fmt::format("<vibrocoat.Trajectory omega_circ={:.9g} rad/s, {} events, {} backend>",
+                           t.omega_circ(), t.result().timed.run.trajectory.events.size(),
+                           t.result().backend);
+      });
+  m.def("trajectory",
+        [](py::kwargs kw) {
+          const params::ParamSet p = keywords_to_params(params::tablet_schema(), kw);
+          py::gil_scoped_release release;
+          return std::make_unique<PyTrajectory>(run_tablet_job(p));
+        },
+        "trajectory(**keys): one tablet in the rocking drum, every event located exactly (the "
+        "CLI's `trajectory`; keys of parameters('trajectory')).");
+  m.def("trajectories", [](int threads, py::kwargs kw) { return sweep(kw, threads); },
+        py::arg("threads") = 0,
+        "trajectories(threads=0, **keys): many runs in parallel threads (0: all cores). Keys "
+        "given as sequences (e.g. Fr=np.linspace(1, 8, 50)) are swept together; the result is a "
+        "dict of arrays: the swept keys, omega_circ, omega_circ_normalized, psi_end, events, "
+        "wall_seconds.");
+  m.def("_bifurcation", &bifurcation_texts);
+  // For python/bench/overhead.py: mean wall time of the same job called `calls` times in C++,
+  // the baseline of trajectory()'s per-call overhead; resolve_keys: the keys are resolved into a
+  // ParamSet inside each call too (as the CLI does once per run), else once before.
+  m.def("_job_seconds", [](int calls, bool resolve_keys, py::kwargs kw) {
+    const params::ParamSet resolved = keywords_to_params(params::tablet_schema(), kw);
+    std::vector<std::pair<std::string, std::string>> given;
+    for (const auto& [k, v] : kw)
+      for (const auto& [key, text] : resolved.as_text())
+        if (key == py::str(k).cast<std::string>()) given.emplace_back(key, text);
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < calls; ++i) {
+      if (!resolve_keys) {
+        run_tablet_job(resolved);
+        continue;
+      }
+      params::ParamSet p(params::tablet_schema());
+      for (const auto& [key, text] : given) p.set_text(key, text, "keyword " + key);
+      run_tablet_job(p);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / calls;
+  });
+  m.def("dem", &run_dem,
+        "dem(progress=None, out='out/dem', **keys): the DEM job of `vibrocoat dem` (keys of "
+        "parameters('dem')); checkpoints and snapshots go to `out`. progress: a callable taking "
+        "a dict (step, total, start, time, end_time, final) or a tqdm bar. Ctrl-C (or an error "
+        "in progress) stops the run with a checkpoint written, as SIGINT does for the CLI; "
+        "resume=True continues from it. Returns a dict: summary (summary.json), omega_samples "
+        "and centroid (numpy arrays by the CSV columns), checkpoint, resumed_from, dir.");
+}
+
+}  // namespace vibrocoat::python

@@ -1,0 +1,70 @@
+"""vibrocoat.dem: the CLI's DEM job, its progress callback and Ctrl-C with a checkpoint."""
+import json
+import signal
+
+import pytest
+
+import vibrocoat
+from conftest import run_cli
+
+SMALL = dict(particles=30, settle=0.02, t_end=0.06, skip=0.01, dt=1e-5, snapshot_interval=0,
+             checkpoint_interval=0)
+
+
+class Bar:
+    """What dem uses of a tqdm bar: total and update(n)."""
+    def __init__(self):
+        self.total, self.n, self.calls = None, 0, 0
+
+    def update(self, n):
+        self.n += n
+        self.calls += 1
+
+
+def test_progress_bar_counts_every_step_and_summary_matches_the_cli(cli, tmp_path):
+    bar = Bar()
+    r = vibrocoat.dem(out=str(tmp_path / "py"), progress=bar, **SMALL)
+    assert bar.total == bar.n == r["summary"]["steps"] and bar.calls >= 2
+    args = ["dem", "--out", tmp_path / "cli", "--no-plot", "--quiet"]
+    for k, v in SMALL.items():
+        args += ["--" + k.replace("_", "-"), v]
+    rc, _, err = run_cli(cli, *args)
+    assert rc == 0, err
+    ref = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    for k in ("omega_circ_mean", "omega_circ_std", "samples", "steps"):
+        assert r["summary"][k] == ref[k], k
+    assert len(r["omega_samples"]["t"]) == ref["samples"]
+
+
+def test_ctrl_c_writes_a_checkpoint_and_resume_finishes_as_an_unbroken_run(tmp_path):
+    calls = []
+
+    def progress(p):
+        calls.append(p)
+        if len(calls) == 2:
+            signal.raise_signal(signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        vibrocoat.dem(out=str(tmp_path), progress=progress, **SMALL)
+    checkpoints = list((tmp_path / "checkpoints").glob("checkpoint_*.bin"))
+    assert checkpoints
+    resumed = vibrocoat.dem(out=str(tmp_path), resume=True, **SMALL)
+    assert resumed["resumed_from"] is not None
+    whole = vibrocoat.dem(out=str(tmp_path / "whole"), **SMALL)
+    for k in ("omega_circ_mean", "samples", "steps"):
+        assert resumed["summary"][k] == whole["summary"][k], k
+    assert calls[0]["total"] == whole["summary"]["steps"]
+
+
+def test_an_error_in_the_progress_callback_propagates_after_the_checkpoint(tmp_path):
+    def progress(p):
+        raise OSError("disk full in progress")
+
+    with pytest.raises(OSError, match="disk full in progress"):
+        vibrocoat.dem(out=str(tmp_path), progress=progress, **SMALL)
+    assert list((tmp_path / "checkpoints").glob("checkpoint_*.bin"))
+
+
+def test_bad_dem_keys_raise_value_error():
+    with pytest.raises(ValueError, match=r"keyword particles: key 'particles': value '0'"):
+        vibrocoat.dem(particles=0)
