@@ -26,7 +26,7 @@ struct ContactAnswer {
   std::string method;   // how the geometry was computed
 };
 
-/// Largest deviation of a pose's quaternion norm from 1 that a query accepts.
+/// Largest deviation of a pose's quaternion norm from 1 that a query accepts (messages say 1e-9).
 inline constexpr double kPoseUnitTolerance = 1e-9;
 
 /// Answers the query; throws std::invalid_argument unless exactly one of b and wall is given.

@@ -25,8 +25,8 @@ dem::Pose to_pose(const char* name, const std::vector<double>& v) {
   const dem::Quat q{v[3], v[4], v[5], v[6]};
   const double n = dem::norm(q);
   if (!(std::abs(n - 1.0) <= dem::kPoseUnitTolerance))
-    throw py::value_error(fmt::format("contact: {}: quaternion norm {:.17g} is not 1 within {:g}",
-                                      name, n, dem::kPoseUnitTolerance));
+    throw py::value_error(fmt::format("contact: {}: quaternion norm {:.17g} is not 1 within 1e-9",
+                                      name, n));
   return {{v[0], v[1], v[2]}, dem::normalized(q)};
 }
 

@@ -45,7 +45,7 @@ def test_matches_the_cli_bit_for_bit_for_a_tilted_pair_and_a_cylinder(cli):
 
 
 def test_bad_poses_and_arguments_raise_value_error():
-    with pytest.raises(ValueError, match="quaternion norm 2 is not 1 within 1e-09"):
+    with pytest.raises(ValueError, match="quaternion norm 2 is not 1 within 1e-9"):
         vibrocoat.contact((0, 0, 0, 2, 0, 0, 0), wall="plane")
     with pytest.raises(ValueError, match="6 numbers, expected 7"):
         vibrocoat.contact((0, 0, 0, 1, 0, 0), wall="plane")
