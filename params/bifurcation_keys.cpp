@@ -119,8 +119,11 @@ std::vector<ParamSpec> poincare_map_schema() {
 
 std::vector<ParamSpec> bifurcation_schema() {
   auto s = poincare_map_schema();
-  s.push_back({"from", ParamKind::Real, "", "start of the range (default 1 for Fr, 0.005 for a-over-R)"});
-  s.push_back({"to", ParamKind::Real, "", "end of the range (default 8 for Fr, 0.08 for a-over-R)"});
+  // The range follows `param` (the order of --help and of the manual's key tables).
+  auto after_param = std::find_if(s.begin(), s.end(), [](const ParamSpec& k) { return k.key == "param"; }) + 1;
+  s.insert(after_param,
+           {{"from", ParamKind::Real, "", "start of the range (default 1 for Fr, 0.005 for a-over-R)"},
+            {"to", ParamKind::Real, "", "end of the range (default 8 for Fr, 0.08 for a-over-R)"}});
   s.push_back({"grid_points", ParamKind::Integer, "281", "parameter values of the orbit diagram", 2, 1e6});
   s.push_back({"transient", ParamKind::Integer, "300", "map returns dropped at each value", 0, 1e8});
   s.push_back({"record", ParamKind::Integer, "64", "map returns recorded at each value", 2, 1e6});
