@@ -4,6 +4,8 @@
 // every subcommand --help lists must have its page. scripts/update_command_docs.py rewrites them.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <regex>
 #include <sstream>
@@ -76,4 +78,57 @@ TEST_CASE("every subcommand that vibrocoat --help lists has its page in docs/com
     ++commands;
   }
   CHECK(commands >= 8);
+}
+
+namespace {
+
+/// GitHub's anchor of a markdown heading: lower case, punctuation other than '-' and '_' dropped,
+/// spaces to '-'.
+std::string anchor_of(const std::string& heading) {
+  std::string out;
+  for (unsigned char c : heading) {
+    if (std::isalnum(c) || c == '-' || c == '_') out += static_cast<char>(std::tolower(c));
+    else if (c == ' ') out += '-';
+  }
+  return out;
+}
+
+std::vector<std::string> anchors(const std::string& page) {
+  std::vector<std::string> out;
+  std::istringstream in(page);
+  for (std::string line; std::getline(in, line);) {
+    const size_t hashes = line.find_first_not_of('#');
+    if (hashes == 0 || hashes == std::string::npos || line[hashes] != ' ') continue;
+    out.push_back(anchor_of(line.substr(hashes + 1)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("every relative link of README.md, docs/ and dem_lite/RESULTS.md names a file of the repository and a heading of its page") {
+  std::vector<std::filesystem::path> pages{source_dir() / "README.md", source_dir() / "dem_lite/RESULTS.md"};
+  for (const auto& e : std::filesystem::recursive_directory_iterator(source_dir() / "docs"))
+    if (e.path().extension() == ".md") pages.push_back(e.path());
+  const std::regex fence("```[\\s\\S]*?```"), link(R"(\]\(([^)\s]+)\))");
+  int links = 0;
+  for (const auto& page : pages) {
+    const std::string text = std::regex_replace(slurp(page), fence, "");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
+      const std::string target = (*it)[1].str();
+      if (target.rfind("http", 0) == 0) continue;
+      const size_t hash = target.find('#');
+      const std::string file = target.substr(0, hash), anchor = hash == std::string::npos ? "" : target.substr(hash + 1);
+      const auto path = file.empty() ? page : page.parent_path() / file;
+      CAPTURE(page.string());
+      CAPTURE(target);
+      REQUIRE(std::filesystem::exists(path));
+      if (!anchor.empty()) {
+        const auto heads = anchors(slurp(path));
+        CHECK(std::find(heads.begin(), heads.end(), anchor) != heads.end());
+      }
+      ++links;
+    }
+  }
+  CHECK(links >= 50);
 }
