@@ -155,14 +155,21 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
     res.special.insert(res.special.end(), b.special.begin(), b.special.end());
   std::sort(res.special.begin(), res.special.end(),
             [](const SpecialPoint& a, const SpecialPoint& b) { return a.lambda < b.lambda; });
-  // The same point met twice (the orbit's other phase ordering, or both halves of a branch).
+  // The same point met twice (the orbit's other phase ordering, or both halves of a branch, or
+  // a period-2k branch born at a period-k orbit's non-smooth point and ending there): the
+  // lowest period's is kept (e.g. the multiplier jump across -1 on the period-1 orbit where the
+  // period-2 branch it gives birth to ends).
   std::vector<SpecialPoint> unique;
   for (const auto& sp : res.special) {
     bool dup = false;
-    for (const auto& u : unique)
-      dup = dup || (u.type == sp.type &&
-                    (u.period % sp.period == 0 || sp.period % u.period == 0) &&
-                    std::abs(u.lambda - sp.lambda) <= 1e-7 * std::max(1.0, std::abs(sp.lambda)));
+    for (auto& u : unique) {
+      if (u.type != sp.type || (u.period % sp.period != 0 && sp.period % u.period != 0) ||
+          std::abs(u.lambda - sp.lambda) > 1e-7 * std::max(1.0, std::abs(sp.lambda)))
+        continue;
+      dup = true;
+      if (sp.period < u.period) u = sp;
+      break;
+    }
     if (!dup) unique.push_back(sp);
   }
   res.special = std::move(unique);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "bifurcation/hybrid_boundaries.hpp"
 #include "bifurcation/shooting.hpp"
@@ -123,6 +124,21 @@ std::vector<BoundaryQuantity> admission_boundaries(const DrumTablet& model, doub
   return out;
 }
 
+/// (relative normal speed, dpsi/dt) of the extended state y = (t, x, p) in `mode` (m/s, rad/s).
+Vec2 wall_speeds(const DrumTablet& model, int mode, const Vec& y) {
+  const int n = model.dimension(mode);
+  const double t = y[0];
+  const Vec xx = y.segment(1, n), pp = y.tail(y.size() - 1 - n);
+  const Vec2 v = model.relative_velocity(mode, t, xx, pp);
+  const double psi = model.position(mode, t, xx, pp).psi;
+  return {dot(v, Vec2{-std::sin(psi), std::cos(psi)}),
+          dot(v, Vec2{std::cos(psi), std::sin(psi)}) / model.kinematics().R()};
+}
+
+/// dP/de of an impact-section return (DrumParameter): the reset of its impact `imp` at e +- h.
+Vec restitution_derivative(const DrumFrozenMap& map, const DrumTablet& model,
+                           const hybrid::EventRecord& imp, double e);
+
 /// The decisions (MapStep::decisions: the admission's, then the landings') and, if requested,
 /// every boundary quantity of the run up to event `last`: the guards' (generic) and the
 /// decisions (this model's).
@@ -145,6 +161,8 @@ DrumFrozenMap::DrumFrozenMap(const DrumTabletParams& base, DrumParameter paramet
     : base_(base), parameter_(parameter), options_(options) {
   if (parameter == DrumParameter::Mu && std::isinf(base.mu))
     throw std::invalid_argument("continuation in mu starts from a finite mu");
+  if (parameter == DrumParameter::Restitution && !(base.restitution > 0 && base.restitution < 1))
+    throw std::invalid_argument("continuation in restitution starts from 0 < e < 1");
   impact_section_ = base.restitution > 0;
   dimension_ = (keeps_tangential_speed(base) ? 2 : 1) + (impact_section_ ? 1 : 0);
   hybrid::CvodeOptions ode;
@@ -160,11 +178,21 @@ std::string DrumFrozenMap::parameter_name() const {
     case DrumParameter::Fr: return "Fr";
     case DrumParameter::AOverR: return "a_over_R";
     case DrumParameter::Mu: return "mu";
+    case DrumParameter::Restitution: return "restitution";
   }
   return "";
 }
 
 std::string DrumFrozenMap::description() const {
+  const std::string dparam =
+      parameter_ == DrumParameter::Restitution
+          ? "dP/de from the impact reset's dependence on e (central difference of the model's "
+            "reset in e at the impact state, step 1e-6, one-sided where it changes the reset's "
+            "outcome)"
+          : fmt::format("dP/d{} central difference, one-sided next to a signature change or a "
+                        "jump, relative step {} (down to 1e-4 of it where the return is curved "
+                        "on its scale)",
+                        parameter_name(), kParamDifferenceStep);
   const std::string rule =
       std::isinf(base_.mu) ? (keeps_tangential_speed(base_) ? "mu = inf, limit" : "mu = inf, stick")
                            : fmt::format("{}, {} impact friction",
@@ -175,22 +203,22 @@ std::string DrumFrozenMap::description() const {
       "drum frozen-position map at psi* = {} rad ({}, e = {}; state: {}), hybrid::Simulator with "
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "
       "model's Jacobians (hybrid/variational: variational equations rtol 1e-11, reset and "
-      "flight-guard Jacobians by fourth-order differences, relative step 2e-4); dP/d{} central "
-      "difference, one-sided next to a signature change or a jump, relative step {} (down to "
-      "1e-4 of it where the return is curved on its scale)",
-      options_.psi_star, rule, base_.restitution,
+      "flight-guard Jacobians by fourth-order differences, relative step 2e-4); {}",
+      options_.psi_star, rule, parameter_ == DrumParameter::Restitution ? std::string("varied")
+                                                                        : fmt::format("{}", base_.restitution),
       impact_section_ ? (dimension_ == 2 ? "impact phase, rebound normal speed (impact section)"
                                          : "impact phase, rebound normal speed, dpsi/dt (impact "
                                            "section)")
                       : (dimension_ == 1 ? "lift-off phase" : "lift-off phase, dpsi/dt"),
-      backend_->name(), options_.rtol, options_.atol, parameter_name(), kParamDifferenceStep);
+      backend_->name(), options_.rtol, options_.atol, dparam);
 }
 
 DrumTabletParams DrumFrozenMap::params_at(double lambda) const {
   DrumTabletParams p = base_;
   if (parameter_ == DrumParameter::Fr) p.Fr = lambda;
   else if (parameter_ == DrumParameter::AOverR) p.a_over_R = lambda;
-  else p.mu = lambda;
+  else if (parameter_ == DrumParameter::Mu) p.mu = lambda;
+  else p.restitution = lambda;
   return p;
 }
 
@@ -205,6 +233,8 @@ const DrumTablet& DrumFrozenMap::model_at(double lambda) const {
 MapStep DrumFrozenMap::step(const Vec& x, double lambda, const MapRequest& request) const {
   using namespace hybrid;
   if (!(lambda > 0)) throw MapError(fmt::format("drum map: {} = {} <= 0", parameter_name(), lambda));
+  if (parameter_ == DrumParameter::Restitution && !(lambda < 1))
+    throw MapError(fmt::format("drum map: restitution = {} >= 1", lambda));
   if (impact_section_) return step_impact(x, lambda, request);
   const DrumTablet& model = model_at(lambda);
   const auto& kin = model.kinematics();
@@ -348,7 +378,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
   using namespace hybrid;
   const DrumTablet& model = model_at(lambda);
   const auto& kin = model.kinematics();
-  const double T = kin.period(), omega = kin.omega(), R = kin.R();
+  const double T = kin.period(), omega = kin.omega();
   const bool with_u = dimension_ == 3;
   const double phase0 = wrap_2pi(x[0]);
   const double vn = x[1], u = with_u ? x[2] : 0.0;
@@ -425,17 +455,7 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
     rebound = false;
   }
   rebound = rebound && mode_after == models::kFlight;
-  // (vn, u) of the state just after the impact, in any mode.
-  auto speeds = [&](int mode, const Vec& y) {
-    const int n = model.dimension(mode);
-    const double t = y[0];
-    const Vec xx = y.segment(1, n), pp = y.tail(y.size() - 1 - n);
-    const Vec2 v = model.relative_velocity(mode, t, xx, pp);
-    const double psi = model.position(mode, t, xx, pp).psi;
-    Vec2 out{dot(v, Vec2{-std::sin(psi), std::cos(psi)}),
-             dot(v, Vec2{std::cos(psi), std::sin(psi)}) / R};
-    return out;
-  };
+  auto speeds = [&](int mode, const Vec& y) { return wall_speeds(model, mode, y); };
   const Vec y_end = extended_state(imp.t.tau, imp.x_after, imp.p_after);
   const Vec2 vu = speeds(mode_after, y_end);
   MapStep s;
@@ -488,9 +508,48 @@ MapStep DrumFrozenMap::step_impact(const Vec& x, double lambda, const MapRequest
     }
     if (rebound) s.jacobian.row(1) = grad.row(0) * sens.after;
     if (with_u) s.jacobian.row(2) = grad.row(1) * sens.after;
+    if (parameter_ == DrumParameter::Restitution)
+      s.dparam = restitution_derivative(*this, model, imp, lambda);
   }
   return s;
 }
+
+namespace {
+
+Vec restitution_derivative(const DrumFrozenMap& map, const DrumTablet& model,
+                           const hybrid::EventRecord& imp, double e) {
+  using namespace hybrid;
+  const double tau = imp.t.tau;
+  const int dim = map.dimension();
+  // The section coordinates (phase, vn, u) of the impact's reset at restitution e, and the
+  // reset's outcome (its mode and events, the side of the coulomb surface).
+  struct Outcome {
+    Vec y;
+    std::vector<int> key;  // mode, event kinds, side of the coulomb surface
+  };
+  auto reset_at = [&](double ee) {
+    const DrumTablet m(map.params_at(ee));
+    const Transition tr = m.reset(imp.mode_before, imp.guard, tau, imp.x_before, imp.p_before);
+    Outcome o;
+    o.key.push_back(tr.mode);
+    for (const auto& ev : tr.events) o.key.push_back(ev.kind);
+    o.key.push_back(m.impact_slip_margin(tau, imp.x_before, imp.p_before) > 0 ? 1 : -1);
+    const bool rebound = tr.events.size() == 1 && tr.mode == models::kFlight;
+    const Vec2 vu = wall_speeds(model, tr.mode, extended_state(tau, tr.x, tr.p));
+    o.y = Vec::Zero(dim);  // the impact's phase does not depend on e
+    o.y[1] = rebound ? vu.x : 0.0;
+    if (dim == 3) o.y[2] = vu.y;
+    return o;
+  };
+  const double h = kParamDifferenceStep * std::max(1.0, std::abs(e));
+  const Outcome mid = reset_at(e), up = reset_at(e + h), dn = reset_at(e - h);
+  if (up.key == mid.key && dn.key == mid.key) return (up.y - dn.y) / (2 * h);
+  if (up.key == mid.key) return (up.y - mid.y) / h;
+  if (dn.key == mid.key) return (mid.y - dn.y) / h;
+  return Vec::Zero(dim);  // a decision within 1e-6 on both sides: no slope resolved
+}
+
+}  // namespace
 
 Vec bouncing_orbit_guess(const DrumTabletParams& p) {
   const double e = p.restitution, pi = std::numbers::pi;

@@ -19,7 +19,7 @@
 /// exact where friction holds (a slide started at |u| -> 0 stops within a time O(u) after a
 /// displacement O(u^2)); where the tablet slips at once the map is not differentiable in u
 /// there (its one-sided derivatives differ) and this column is not computed. dP/dlambda (Fr,
-/// a/R, mu) is a central difference (kParamDifferenceStep; one-sided next to a signature
+/// a/R, mu; restitution: see DrumParameter) is a central difference (kParamDifferenceStep; one-sided next to a signature
 /// change or a jump, shooting.cpp); the tests check dP/dx against differences of the map.
 ///
 /// Restitution e > 0: the impact section (MODEL.md), state (phi, vn[, u]) just after an impact:
@@ -52,7 +52,12 @@ class Backend;
 
 namespace vibrocoat::bifurcation {
 
-enum class DrumParameter { Fr, AOverR, Mu };
+/// The varied parameter. Restitution needs e > 0 throughout (the impact section; e = 0 is the
+/// lift-off map): one return holds exactly one impact, its last event, and e acts only in that
+/// impact's reset, so dP/de is the reset's own dependence on e at the impact state (a central
+/// difference of DrumTablet::reset in e, one-sided where e +- h changes its outcome: capture,
+/// contact decision, or the coulomb surface |v_t| = mu (1 + e) v_n), projected on the section.
+enum class DrumParameter { Fr, AOverR, Mu, Restitution };
 
 struct DrumMapOptions {
   double psi_star = 0.0;
@@ -64,7 +69,7 @@ struct DrumMapOptions {
 class DrumFrozenMap final : public PoincareMap {
  public:
   /// `base` fixes every model parameter except the one varied; with the parameter mu, base.mu
-  /// must be finite (its value is replaced by lambda).
+  /// must be finite, with restitution 0 < base.restitution < 1 (the value is replaced by lambda).
   DrumFrozenMap(const hybrid::models::DrumTabletParams& base, DrumParameter parameter,
                 const DrumMapOptions& options = {});
   ~DrumFrozenMap() override;

@@ -191,17 +191,30 @@ FlatImpactMap::FlatImpactMap(double restitution, double capture, double max_cycl
     throw std::invalid_argument("flat impact map: restitution must lie in (0, 1)");
 }
 
-std::string FlatImpactMap::description() const {
-  return fmt::format("flat-wall impact map (bouncing ball, e = {}, Gamma = Fr; state: impact "
-                     "phase, rebound speed in g/omega; capture below {:g} g/omega): exact gap, "
-                     "impacts by monotone pieces + TOMS 748 to full double precision; analytic "
-                     "Jacobian (implicit function theorem on the impact)",
-                     e_, capture_);
+FlatImpactMap FlatImpactMap::in_restitution(double gamma, double capture, double max_cycles) {
+  if (!(gamma > 0)) throw std::invalid_argument("flat impact map: Gamma must be > 0");
+  FlatImpactMap m(0.5, capture, max_cycles);
+  m.by_e_ = true;
+  m.gamma_ = gamma;
+  return m;
 }
 
-MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& request) const {
+std::string FlatImpactMap::description() const {
+  return fmt::format("flat-wall impact map (bouncing ball, {}; state: impact phase, rebound "
+                     "speed in g/omega; capture below {:g} g/omega): exact gap, impacts by "
+                     "monotone pieces + TOMS 748 to full double precision; analytic Jacobian "
+                     "(implicit function theorem on the impact){}",
+                     by_e_ ? fmt::format("Gamma = Fr = {}, e varied", gamma_)
+                           : fmt::format("e = {}, Gamma = Fr", e_),
+                     capture_, by_e_ ? "; dP/de = (0, impact speed) from the rebound v' = e v" : "");
+}
+
+MapStep FlatImpactMap::step(const Vec& x, double lambda, const MapRequest& request) const {
   const double phi = x[0], v = x[1];
   if (v < 0) throw MapError(fmt::format("flat impact map: rebound speed {} < 0", v));
+  if (by_e_ && !(lambda > 0 && lambda < 1))
+    throw MapError(fmt::format("flat impact map: restitution {} outside (0, 1)", lambda));
+  const double e = by_e_ ? lambda : e_, gamma = by_e_ ? gamma_ : lambda;
   // The launch: (phase, speed) and their derivatives in (phi, v, Gamma).
   double launch = phi, d_launch[3] = {1, 0, 0};
   const char* sig = "B";
@@ -214,10 +227,10 @@ MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& reques
   }
   const FlatFlight f = flat_first_impact(launch, gamma, max_cycles_, v);
   const double d = f.duration, speed = f.impact_speed;
-  const bool captured = e_ * speed < capture_;
+  const bool captured = e * speed < capture_;
   MapStep s;
   s.x = Vec(2);
-  s.x << wrap_2pi(launch + d), captured ? 0.0 : e_ * speed;
+  s.x << wrap_2pi(launch + d), captured ? 0.0 : e * speed;
   s.cycles = (launch + d - phi) / kTwoPi;
   s.signature = fmt::format("{}{}{}", sig, f.near_misses, captured ? "C" : "");
   if (request.jacobian) {
@@ -239,10 +252,11 @@ MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& reques
       dspeed[j] = -(hpp * dD + hp_in[0] * dl + hp_in[1] * dv + hp_in[2] * dg);
     }
     s.jacobian = Mat(2, 2);
-    s.jacobian << dphi1[0], dphi1[1], captured ? 0.0 : e_ * dspeed[0],
-        captured ? 0.0 : e_ * dspeed[1];
+    s.jacobian << dphi1[0], dphi1[1], captured ? 0.0 : e * dspeed[0],
+        captured ? 0.0 : e * dspeed[1];
     s.dparam = Vec(2);
-    s.dparam << dphi1[2], captured ? 0.0 : e_ * dspeed[2];
+    if (by_e_) s.dparam << 0.0, captured ? 0.0 : speed;  // the flight does not feel e
+    else s.dparam << dphi1[2], captured ? 0.0 : e * dspeed[2];
   }
   if (request.records) {
     s.records.push_back({SectionKind::Impact, s.x[0], s.x[1]});
@@ -255,7 +269,7 @@ MapStep FlatImpactMap::step(const Vec& x, double gamma, const MapRequest& reques
                     {PointType::Grazing, "impact at zero speed (the landing is tangent)", speed * speed,
                      Tangency::EventTangent},
                     {PointType::BorderCollision, "rebound at the capture speed (rebound or capture)",
-                     e_ * speed - capture_, Tangency::None}};
+                     e * speed - capture_, Tangency::None}};
   return s;
 }
 

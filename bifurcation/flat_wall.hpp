@@ -77,17 +77,24 @@ class FlatWallMap final : public PoincareMap {
 /// doubles at Gamma = sqrt((pi (1-e)/(1+e))^2 + (2 (1+e^2)/(1+e)^2)^2).
 /// Signature of a return: B (rebound flight) or L<R|S> (from rest: relaunched at once or waited),
 /// then the near-miss count, then C if the impact is captured.
+/// The family in Fr at a fixed e (the constructor), or in e at a fixed Gamma (in_restitution):
+/// e enters only the rebound v' = e times the impact speed, so dP/de = (0, impact speed), 0 when
+/// captured.
 class FlatImpactMap final : public PoincareMap {
  public:
   FlatImpactMap(double restitution, double capture = 1e-9, double max_cycles = 200);
+  /// The map with lambda = e in (0, 1) at Gamma = Fr fixed.
+  static FlatImpactMap in_restitution(double gamma, double capture = 1e-9, double max_cycles = 200);
   int dimension() const override { return 2; }
   bool is_angle(int component) const override { return component == 0; }
-  std::string parameter_name() const override { return "Fr"; }
+  std::string parameter_name() const override { return by_e_ ? "restitution" : "Fr"; }
   std::string description() const override;
-  MapStep step(const Vec& x, double gamma, const MapRequest& request) const override;
+  MapStep step(const Vec& x, double lambda, const MapRequest& request) const override;
 
  private:
   double e_, capture_, max_cycles_;
+  bool by_e_ = false;  // lambda is e, at Gamma = gamma_
+  double gamma_ = 0;
 };
 
 /// The closed-form period-1 orbit (phi, v) of FlatImpactMap at Gamma (the stable one: sin phi >

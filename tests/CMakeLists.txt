@@ -47,6 +47,7 @@ vibrocoat_test(test_bifurcation
           bifurcation/test_saltation.cpp bifurcation/test_finite_mu.cpp
           bifurcation/test_restitution.cpp bifurcation/test_grazing_sides.cpp
           bifurcation/test_corrector.cpp bifurcation/test_border_crossing.cpp
+          bifurcation/test_stick_slip.cpp
   LIBS vibrocoat_bifurcation)
 vibrocoat_test(test_dem_lite
   SOURCES dem_lite/test_contact.cpp dem_lite/test_neighbor.cpp dem_lite/test_world.cpp

@@ -8,6 +8,7 @@
 
 #include "bifurcation/continuation.hpp"
 #include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/flat_wall.hpp"
 #include "bifurcation/shooting.hpp"
 #include "tests/bifurcation/test_maps.hpp"
 #include "tests/support/near.hpp"
@@ -183,6 +184,104 @@ TEST_CASE("drum impact map, e = 0.5: the unstable period-2 orbit ends at a solve
   CHECK(sides.rfind("I|I (2.000000) -> ICR|RI (1.43", 0) == 0);
   // The bracket (1e-9) and the orbit's error (1e-11 times the multiplier 188) in Fr.
   CHECK_NEAR(end.lambda, jump, 0.0, 2e-9);
+}
+
+// The continuation in e at a fixed Fr (DrumParameter::Restitution, FlatImpactMap::in_restitution).
+namespace {
+
+/// Gamma at which the flat ball's period-1 orbit doubles (MODEL.md, the closed form).
+double flat_doubling_gamma(double e) {
+  const double a = std::numbers::pi * (1 - e) / (1 + e), b = 2 * (1 + e * e) / ((1 + e) * (1 + e));
+  return std::sqrt(a * a + b * b);
+}
+
+/// The first period doubling of the branch continued from `start` over [lo, hi], located.
+SpecialPoint first_doubling(const PoincareMap& map, const PeriodicOrbit& start, double lo,
+                            double hi) {
+  ContinuationOptions co;
+  co.lambda_min = lo;
+  co.lambda_max = hi;
+  const Branch br = continue_branch(map, start, co);
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::PeriodDoubling) {
+      CHECK(sp.converged);
+      return sp;
+    }
+  FAIL("no period doubling on the branch");
+  return {};
+}
+
+/// The map's dP/dlambda at x against its central difference with step h, to `tol` of the
+/// column's scale.
+void check_dparam(const PoincareMap& map, const Vec& x, double lambda, double h, double tol) {
+  MapRequest jac;
+  jac.jacobian = true;
+  const MapStep s = map.step(x, lambda, jac);
+  REQUIRE(s.dparam.size() == x.size());
+  const Vec d = angle_difference(map, map.step(x, lambda + h, {}).x,
+                                 map.step(x, lambda - h, {}).x) / (2 * h);
+  const double scale = 1 + d.cwiseAbs().maxCoeff();
+  for (int i = 0; i < x.size(); ++i) CHECK_NEAR(s.dparam[i], d[i], 0.0, tol * scale);
+  CHECK(std::abs(s.dparam[0]) < 1e-12);  // the impact's phase does not feel e
+}
+
+}  // namespace
+
+// Proves: continued in e at the fixed Gamma = sqrt((pi/3)^2 + (10/9)^2) (the closed-form
+// doubling Gamma of e = 1/2), the flat ball's period-1 bouncing orbit doubles at e = 1/2; and
+// the map's dP/de = (0, impact speed) equals central differences of the map in e.
+TEST_CASE("flat impact map in e: the period-1 orbit doubles at e = 1/2 at the closed form's "
+          "Gamma for e = 1/2, and dP/de equals differences in e") {
+  const double gamma = flat_doubling_gamma(0.5);
+  const FlatImpactMap map = FlatImpactMap::in_restitution(gamma);
+  CHECK(map.parameter_name() == "restitution");
+  // It exists from e = (pi - Gamma) / (pi + Gamma) = 0.346 and is stable until the doubling.
+  const PeriodicOrbit start = find_periodic_orbit(map, flat_bouncing_orbit(0.4, gamma), 0.4, 1);
+  REQUIRE(start.converged);
+  CHECK_NEAR(start.x[0], flat_bouncing_orbit(0.4, gamma)[0], 0.0, 1e-12);
+  for (double e : {0.4, 0.45}) {
+    const PeriodicOrbit o = find_periodic_orbit(map, flat_bouncing_orbit(e, gamma), e, 1);
+    REQUIRE(o.converged);
+    // Exact map: round-off ~1e-16 / h = 1e-10, truncation ~h^2 of an O(1) curvature.
+    check_dparam(map, o.x, e, 1e-6, 1e-8);
+  }
+  const SpecialPoint pd = first_doubling(map, start, 0.4, 0.7);
+  // The bracket is 1e-10 (locate_tol); the closed form's Gamma is exact.
+  CHECK_NEAR(pd.lambda, 0.5, 0.0, 1e-9);
+  CHECK_NEAR(pd.multiplier.real(), -1.0, 0.0, 1e-6);
+}
+
+// Proves: the drum's impact map continued in e at the Fr where its e = 0.5 run (continued in
+// Fr) doubles meets that doubling at e = 0.5: two continuations in different parameters, one
+// point; and its dP/de, taken from the impact reset alone, equals central differences of the
+// whole simulated map in e (e acts only in the return's one impact).
+TEST_CASE("drum impact map: the continuation in e at the e = 0.5 run's doubling Fr meets it at "
+          "e = 0.5, and dP/de from the reset equals differences of the map") {
+  DrumTabletParams p;  // a/R 0.03, mu = inf, stick
+  p.restitution = 0.5;
+  p.Fr = 1.6;
+  const DrumFrozenMap in_fr(p, DrumParameter::Fr);
+  const PeriodicOrbit at_fr = find_periodic_orbit(in_fr, bouncing_orbit_guess(p), p.Fr, 1);
+  REQUIRE(at_fr.converged);
+  const SpecialPoint pd_fr = first_doubling(in_fr, at_fr, 1.5, 1.8);
+  const double fr = pd_fr.lambda;  // 1.6535306307 (docs/bifurcation.md)
+  CHECK_NEAR(fr, 1.6535306307, 0.0, 1e-9);
+
+  DrumTabletParams q = p;
+  q.Fr = fr;
+  q.restitution = 0.4;
+  const DrumFrozenMap in_e(q, DrumParameter::Restitution);
+  CHECK(in_e.parameter_name() == "restitution");
+  const PeriodicOrbit at_e = find_periodic_orbit(in_e, bouncing_orbit_guess(q), 0.4, 1);
+  REQUIRE(at_e.converged);
+  // The map's own difference: rebound flights are exact parabolas, impacts roots to full
+  // precision (round-off ~1e-15 / h = 1e-10); truncation h^2 = 1e-10 of an O(1) curvature.
+  check_dparam(in_e, at_e.x, 0.4, 1e-5, 1e-8);
+  const SpecialPoint pd_e = first_doubling(in_e, at_e, 0.4, 0.6);
+  // Both located to 1e-10 in their parameter; dFr/de along the doubling curve is O(1).
+  CHECK_NEAR(pd_e.lambda, 0.5, 0.0, 1e-8);
+  const Vec dx = angle_difference(in_e, pd_e.x, pd_fr.x);
+  CHECK(dx.lpNorm<Eigen::Infinity>() < 1e-7);
 }
 
 }  // TEST_SUITE

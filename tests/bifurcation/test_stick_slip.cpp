@@ -1,0 +1,251 @@
+// The `coulomb` impact rule's stick/slip surface |v_t| = mu P on the drum's frozen-position map
+// (docs/bifurcation.md "Impact friction"): the map's Jacobian on both sides of it, the border
+// collision of the period-1 orbit located against an independent root, and the landing's switch
+// seen in direct simulation on either side.
+#include <doctest/doctest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+
+#include "bifurcation/continuation.hpp"
+#include "bifurcation/drum_frozen_map.hpp"
+#include "bifurcation/pd_boundary.hpp"
+#include "bifurcation/shooting.hpp"
+#include "hybrid/analytic_backend.hpp"
+#include "hybrid/simulator.hpp"
+#include "tests/support/near.hpp"
+
+using namespace vibrocoat::bifurcation;
+namespace hybrid = vibrocoat::hybrid;
+namespace models = vibrocoat::hybrid::models;
+using models::DrumTablet;
+using models::DrumTabletParams;
+
+namespace {
+
+constexpr double kMu = 0.17;  // a/R 0.03, psi* = 0, e = 0: the period-1 orbit `IR` meets the
+                              // surface near Fr 3.9603 (sticks above, slips through below)
+constexpr const char* kSurface = "impact where |v_t| = mu P";
+
+DrumTabletParams coulomb(double mu) {
+  DrumTabletParams p;  // a/R 0.03, R 0.1, e = 0, impact_friction coulomb (the default)
+  p.mu = mu;
+  return p;
+}
+
+/// The slip margin |v_t| - mu P of the return from x (units a omega): the map's own decision.
+double slip_margin(const MapStep& s) {
+  for (const auto& d : s.decisions)
+    if (d.event.find(kSurface) != std::string::npos) return d.value;
+  FAIL("no stick/slip decision in the return");
+  return 0;
+}
+
+/// The first landing of one return simulated directly (hybrid::Simulator, no map code): the
+/// tablet placed at psi* = 0 at phase phi with dpsi/dt = u (at rest if u = 0 and the wall
+/// pushes), run to its first impact (placed on the wall, it lifts off first). Returns |v_t| - mu P of that impact
+/// (m/s) and in `w_after` the relative tangential velocity just after its reset (m/s).
+double simulated_landing(const DrumTabletParams& p, double phi, double u, double* w_after) {
+  const DrumTablet model(p);
+  hybrid::AnalyticBackend backend;
+  hybrid::SimulatorOptions so;
+  so.keep_states = true;
+  hybrid::Simulator sim(model, backend, so);
+  const double omega = model.kinematics().omega();
+  const bool rest = u == 0 && model.kinematics().normal_rest(phi / omega, 0.0) >= 0;
+  hybrid::Vec x(2), ps(2);
+  x << 0.0, u;
+  ps << (u < 0 ? -1.0 : 1.0), 0.0;
+  const hybrid::StopPredicate stop = [](const hybrid::EventRecord& e) {
+    return models::is_event(e.kind, models::DrumEvent::Impact);
+  };
+  const auto tr = sim.run(rest ? models::kRest : models::kSlide, rest ? hybrid::Vec() : x,
+                          rest ? DrumTablet::rest_constants(0.0) : ps,
+                          hybrid::TimePoint{0, phi / omega}, hybrid::TimePoint{20, 0.0}, stop);
+  std::size_t i = 0;
+  for (; i < tr.events.size(); ++i)
+    if (models::is_event(tr.events[i].kind, models::DrumEvent::Impact)) break;
+  REQUIRE(i < tr.events.size());
+  const hybrid::EventRecord& imp = tr.events[i];
+  std::size_t j = i;
+  while (j + 1 < tr.events.size() && tr.events[j + 1].continues) ++j;
+  const hybrid::EventRecord& out = tr.events[j];
+  const double tau = imp.t.tau;
+  const auto pos = model.position(out.mode_after, tau, out.x_after, out.p_after);
+  const auto v = model.relative_velocity(out.mode_after, tau, out.x_after, out.p_after);
+  *w_after = v.x * std::cos(pos.psi) + v.y * std::sin(pos.psi);
+  return model.impact_slip_margin(tau, imp.x_before, imp.p_before);
+}
+
+/// The period-1 attractor of the coulomb map at Fr (1000 returns from the diagram's start).
+PeriodicOrbit attractor(const DrumFrozenMap& map, double fr) {
+  Vec x0(2);
+  x0 << 0.5, 0.0;
+  const PeriodicOrbit o = settle_on_orbit(map, x0, fr, 1000);
+  REQUIRE(o.converged);
+  return o;
+}
+
+/// |v_t| / P at the landing of the mu = inf `stick` rule's period-1 orbit at Fr: the friction
+/// a coulomb landing of that orbit needs to stick. The stick rule's map (1-D, lift-off phase)
+/// solves the orbit; the landing comes from a direct simulation of one return.
+double stick_orbit_friction_ratio(double fr, double* phase) {
+  DrumTabletParams p;  // mu = inf, stick
+  p.Fr = fr;
+  const DrumFrozenMap stick(p, DrumParameter::Fr);
+  const PeriodicOrbit o = find_periodic_orbit(stick, Vec::Constant(1, *phase), fr, 1);
+  REQUIRE(o.converged);
+  *phase = o.x[0];
+  const DrumTablet model(p);
+  hybrid::AnalyticBackend backend;
+  hybrid::SimulatorOptions so;
+  so.keep_states = true;
+  hybrid::Simulator sim(model, backend, so);
+  const hybrid::StopPredicate stop = [](const hybrid::EventRecord& e) {
+    return models::is_event(e.kind, models::DrumEvent::Impact);
+  };
+  const double omega = model.kinematics().omega();
+  // Placed at rest at psi* at its lift-off phase: N_rest = 0 there, it leaves at once.
+  const auto tr = sim.run(models::kRest, hybrid::Vec(), DrumTablet::rest_constants(0.0),
+                          hybrid::TimePoint{0, o.x[0] / omega}, hybrid::TimePoint{20, 0.0}, stop);
+  for (const auto& e : tr.events)
+    if (models::is_event(e.kind, models::DrumEvent::Impact)) {
+      const models::ImpactState hit = model.impact_state(e.t.tau, e.x_before, e.p_before);
+      return std::abs(hit.v_t) / hit.P;
+    }
+  FAIL("no landing");
+  return 0;
+}
+
+}  // namespace
+
+TEST_SUITE("bifurcation") {
+
+// Proves: on both sides of the coulomb surface |v_t| = mu P (the period-1 orbit's landing
+// slipping through at Fr 3.95, sticking at 3.97), the frozen map's saltation-chain Jacobian
+// (flight flows, the impact guard, the coulomb reset's Jacobian on the state's side, the
+// relaunch) equals central differences of the simulated map, and its dpsi/dt row jumps from
+// O(1) (slip: the landing's v_t carries through) to 0 (stick: every lift-off from rest).
+TEST_CASE("drum map, coulomb: the Jacobian equals differences of the map on both sides of "
+          "|v_t| = mu P, and its dpsi/dt row jumps from O(1) to 0 across") {
+  const DrumFrozenMap map(coulomb(kMu), DrumParameter::Fr);
+  MapRequest jac;
+  jac.jacobian = true;
+  Mat row1[2];
+  for (int side = 0; side < 2; ++side) {
+    const double fr = side == 0 ? 3.95 : 3.97;  // slips through : sticks
+    CAPTURE(fr);
+    const PeriodicOrbit o = attractor(map, fr);
+    const MapStep s = map.step(o.x, fr, jac);
+    CHECK(s.signature == "IR");
+    const double margin = slip_margin(s);
+    CHECK(margin * (side == 0 ? 1 : -1) > 1e-4);  // 1.7e-3 / -5.4e-4 a omega
+    row1[side] = s.jacobian.row(1);
+    for (int j = 0; j < 2; ++j) {
+      // The step: a return without slides is exact parabolas and event roots to full
+      // precision, so the difference's round-off is ~2e-15 / h (measured: 2e-8 at h = 1e-7)
+      // and its truncation h^2 |P'''| / 6 ~ 5e-11 at h = 1e-5 (D(1e-4) - D(1e-5) = 5e-9);
+      // the impact reset's own fourth-order difference (relative step 2e-4) errs ~1e-9.
+      // Tolerance 1e-8 of each column's scale: 8 times that sum, and far below a wrong or
+      // missing saltation term (the jump between the sides is O(1)). The step moves the
+      // margin by ~1e-5, well inside |margin| >= 1e-4: both stencil points keep the side.
+      const double h = 1e-5;
+      Vec xp = o.x, xm = o.x;
+      xp[j] += h;
+      xm[j] -= h;
+      const MapStep up = map.step(xp, fr, {}), dn = map.step(xm, fr, {});
+      REQUIRE(up.signature == s.signature);
+      REQUIRE(dn.signature == s.signature);
+      REQUIRE(slip_margin(up) * margin > 0);
+      REQUIRE(slip_margin(dn) * margin > 0);
+      const Vec column = angle_difference(map, up.x, dn.x) / (2 * h);
+      const double scale = 1 + column.cwiseAbs().maxCoeff();
+      CAPTURE(j);
+      for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), column[i], 0.0, 1e-8 * scale);
+    }
+  }
+  // The kink: dpsi/dt after the lift-off follows (phi, u) when slipping, and is 0 when sticking.
+  CHECK(row1[0].cwiseAbs().maxCoeff() > 0.1);
+  CHECK(row1[1].cwiseAbs().maxCoeff() < 1e-8);
+}
+
+// Proves: the continuation locates the period-1 orbit's stick/slip border collision at mu 0.17
+// (a continuous border collision it goes through, named by the slip margin) at the Fr where the
+// mu = inf stick rule's orbit lands with |v_t| = 0.17 P: an independent root in Fr (bisection
+// on a directly simulated landing of the 1-D stick map's orbit, sharing no continuation or
+// decision code). On the sticking side the coulomb orbit is the stick orbit (zero relative
+// velocity after the impact either way), so the two must meet there.
+TEST_CASE("the coulomb period-1 orbit's stick/slip border at mu 0.17 is where the stick rule's "
+          "orbit lands with |v_t| = 0.17 P") {
+  double phase = 0.54, lo = 3.9, hi = 4.05;
+  REQUIRE(stick_orbit_friction_ratio(lo, &phase) > kMu);  // needs more friction: slips
+  REQUIRE(stick_orbit_friction_ratio(hi, &phase) < kMu);  // sticks
+  while (hi - lo > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (stick_orbit_friction_ratio(mid, &phase) > kMu ? lo : hi) = mid;
+  }
+  const double root = 0.5 * (lo + hi);
+  MESSAGE(fmt::format("stick orbit: |v_t| / P = 0.17 at Fr {:.12f}", root));
+
+  const DrumFrozenMap map(coulomb(kMu), DrumParameter::Fr);
+  ContinuationOptions o;
+  o.lambda_min = 3.9;
+  o.lambda_max = 4.05;
+  const Branch br = continue_branch(map, attractor(map, 3.9), o);
+  const SpecialPoint* border = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::BorderCollision && sp.event.find(kSurface) != std::string::npos)
+      border = &sp;
+  REQUIRE(border != nullptr);
+  CHECK(border->converged);
+  CHECK_FALSE(border->ends_branch);
+  CHECK(border->signature_before == "IR");
+  CHECK(border->signature_after == "IR");
+  // The bracket is 1e-10 (locate_tol); the root's 1e-12 plus the orbits' 1e-12 through a ratio
+  // whose slope is ~0.03 per unit Fr: 1e-9 holds both.
+  CHECK_NEAR(border->lambda, root, 0.0, 1e-9);
+  MESSAGE(fmt::format("located {:.12f}, bracket {:.1e}", border->lambda,
+                      border->lambda_hi - border->lambda_lo));
+  CHECK(br.end_reason == "left the parameter range");
+}
+
+// Proves: the located border is the landing's switch in direct simulation: 1e-3 below it the
+// attractor's landing slips through the impact (|v_t| > mu P, v_t kept minus mu P, the next
+// lift-off at dpsi/dt != 0), 1e-3 above it sticks (|v_t| <= mu P, zero tangential velocity
+// after the impact, every lift-off from relative rest), both seen in a hybrid::Simulator run
+// from the attractor's state that shares no code with the map.
+TEST_CASE("either side of the located stick/slip border, direct simulation shows the landing "
+          "slip through (below) and stick (above)") {
+  const DrumFrozenMap map(coulomb(kMu), DrumParameter::Fr);
+  ContinuationOptions o;
+  o.lambda_min = 3.9;
+  o.lambda_max = 4.0;
+  const Branch br = continue_branch(map, attractor(map, 3.9), o);
+  double fr_b = 0;
+  for (const auto& sp : br.special)
+    if (sp.event.find(kSurface) != std::string::npos) fr_b = sp.lambda;
+  REQUIRE(fr_b > 3.9);
+  for (int side = 0; side < 2; ++side) {
+    const double fr = fr_b + (side == 0 ? -1e-3 : 1e-3);
+    CAPTURE(fr);
+    const PeriodicOrbit at = attractor(map, fr);
+    DrumTabletParams p = coulomb(kMu);
+    p.Fr = fr;
+    double w_after = 0;
+    const double margin = simulated_landing(p, at.x[0], at.x[1], &w_after);
+    if (side == 0) {
+      CHECK(margin > 0);
+      // v_t - sign(v_t) mu P: its size is the margin (the two are formed apart, to 1e-15 m/s).
+      CHECK_NEAR(std::abs(w_after), margin, 0.0, 1e-14);
+      CHECK(std::abs(at.x[1]) > 1e-6);
+    } else {
+      CHECK(margin < 0);
+      CHECK(w_after == 0.0);
+      CHECK(at.x[1] == 0.0);
+    }
+  }
+}
+
+}  // TEST_SUITE
