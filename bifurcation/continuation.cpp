@@ -360,10 +360,16 @@ std::size_t decision_crossing(const std::string& sig_a, const std::vector<Bounda
   return kNoDecision;
 }
 
+/// The branch points next to a located continuous border collision, one on each side.
+struct BorderSides {
+  std::optional<BranchPoint> near, far;  // a's side, b's side
+};
+
 /// The continuous border collision between a and b where decision quantity q changes sign
-/// (continuation.hpp), bisected in the chord fraction on the sign of q at the projected point.
+/// (continuation.hpp), bisected in the chord fraction on the sign of q at the projected point;
+/// `sides` gets the last points evaluated on either side.
 SpecialPoint locate_decision(const BranchSystem& sys, const BranchPoint& a, const BranchPoint& b,
-                             std::size_t q) {
+                             std::size_t q, BorderSides& sides) {
   const Bracket br(sys, a, b);
   SpecialPoint sp = br.point();
   sp.type = PointType::BorderCollision;
@@ -391,8 +397,10 @@ SpecialPoint locate_decision(const BranchSystem& sys, const BranchPoint& a, cons
       lo = mid;
       value = e->decisions[q].value;
       residual = e->f.lpNorm<Eigen::Infinity>();
+      sides.near = sys.point_of(c.u, *e);
     } else {
       hi = mid;
+      sides.far = sys.point_of(c.u, *e);
     }
   }
   note_multiplier_jump(a, b, sp);
@@ -1020,7 +1028,15 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
       br.special.push_back(crossed ? locate_kink(sys, prev, next)
                                    : locate_signature_change(sys, prev, next));
     } else if (decision != kNoDecision) {
-      br.special.push_back(locate_decision(sys, prev, next, decision));
+      BorderSides sides;
+      SpecialPoint border = locate_decision(sys, prev, next, decision, sides);
+      // A period doubling between a branch point and the border, on either side: the test
+      // function is compared with the side's point next to the border (across it, it jumps).
+      if (o.detect_smooth && sides.near && sign_change(prev.test_pd, sides.near->test_pd))
+        br.special.push_back(locate_smooth(sys, prev, *sides.near, true, dlambda_prev, dlambda_prev));
+      br.special.push_back(std::move(border));
+      if (o.detect_smooth && sides.far && sign_change(sides.far->test_pd, next.test_pd))
+        br.special.push_back(locate_smooth(sys, *sides.far, next, true, dlambda_next, dlambda_next));
     } else if (o.detect_smooth) {
       if (sign_change(prev.test_pd, next.test_pd))
         br.special.push_back(locate_smooth(sys, prev, next, true, dlambda_prev, dlambda_next));

@@ -53,10 +53,13 @@ void reject_if_set(const ParamSet& p, const std::string& key, const std::string&
 }
 
 void check_used_keys(const ParamSet& p, const BifurcationSetup& s) {
+  if (s.param == "restitution")
+    reject_if_set(p, "restitution", "with param restitution (from and to give its range)");
   if (s.model == "flat") {
-    if (s.param != "Fr")
+    if (s.param != "Fr" && s.param != "restitution")
       throw InputError(fmt::format("{}: key 'param': value '{}' is not allowed with model flat "
-                                   "(allowed: Fr; the flat-wall limit has no a/R)",
+                                   "(allowed: Fr, restitution; the flat-wall limit has no a/R "
+                                   "and no friction)",
                                    p.origin("param"), s.param));
     // The flat-wall map is the dimensionless ball on a plate (Gamma = Fr), inelastic or
     // bouncing (restitution; captured below a fixed 1e-9 g/omega).
@@ -106,8 +109,8 @@ std::vector<ParamSpec> poincare_map_schema() {
   auto s = tablet_model_schema();
   s.push_back({"model", ParamKind::Choice, "drum", "drum, or its flat-wall limit", 0, 0, false,
                false, {"drum", "flat"}});
-  s.push_back({"param", ParamKind::Choice, "Fr", "the parameter varied", 0, 0, false, false,
-               {"Fr", "a-over-R", "mu"}});
+  s.push_back({"param", ParamKind::Choice, "Fr", "the parameter varied (restitution: e > 0 throughout, the impact section)", 0, 0, false, false,
+               {"Fr", "a-over-R", "mu", "restitution"}});
   s.push_back({"section", ParamKind::Choice, "", "Poincare section (default frozen for drum, liftoff for flat)",
                0, 0, false, false, {"strobe", "liftoff", "impact", "frozen"}});
   s.push_back({"psi_star", ParamKind::Real, "0", "wall position of the frozen-position map (rad)",
@@ -122,8 +125,8 @@ std::vector<ParamSpec> bifurcation_schema() {
   // The range follows `param` (the order of --help and of the manual's key tables).
   auto after_param = std::find_if(s.begin(), s.end(), [](const ParamSpec& k) { return k.key == "param"; }) + 1;
   s.insert(after_param,
-           {{"from", ParamKind::Real, "", "start of the range (default 1 for Fr, 0.005 for a-over-R)"},
-            {"to", ParamKind::Real, "", "end of the range (default 8 for Fr, 0.08 for a-over-R)"}});
+           {{"from", ParamKind::Real, "", "start of the range (default 1 for Fr, 0.005 for a-over-R, 0.1 for mu and restitution)"},
+            {"to", ParamKind::Real, "", "end of the range (default 8 for Fr, 0.08 for a-over-R, 2 for mu, 0.9 for restitution)"}});
   s.push_back({"grid_points", ParamKind::Integer, "281", "parameter values of the orbit diagram", 2, 1e6});
   s.push_back({"transient", ParamKind::Integer, "300", "map returns dropped at each value", 0, 1e8});
   s.push_back({"record", ParamKind::Integer, "64", "map returns recorded at each value", 2, 1e6});
@@ -154,6 +157,8 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
   s.model = p.text("model");
   s.param = p.text("param");
   s.tablet = tablet_params(p, s.param == "mu");
+  const bool by_e = s.param == "restitution";
+  if (by_e) s.tablet.restitution = p.has("from") ? p.real("from") : 0.1;  // e > 0: impact section
   s.section = p.has("section") ? p.text("section")
                                : (s.model == "drum" ? "frozen"
                                   : s.tablet.restitution > 0 ? "impact" : "liftoff");
@@ -161,9 +166,9 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
       in_schema(p, "boundary_param") && p.text("boundary_param") == "mu" ? "mu" : "a_over_R";
   check_used_keys(p, s);
   const bool fr = s.param == "Fr", mu = s.param == "mu";
-  s.param_name = fr ? "Fr" : mu ? "mu" : "a_over_R";
-  s.from = p.has("from") ? p.real("from") : (fr ? 1.0 : mu ? 0.1 : 0.005);
-  s.to = p.has("to") ? p.real("to") : (fr ? 8.0 : mu ? 2.0 : 0.08);
+  s.param_name = fr ? "Fr" : mu ? "mu" : by_e ? "restitution" : "a_over_R";
+  s.from = p.has("from") ? p.real("from") : (fr ? 1.0 : mu || by_e ? 0.1 : 0.005);
+  s.to = p.has("to") ? p.real("to") : (fr ? 8.0 : mu ? 2.0 : by_e ? 0.9 : 0.08);
   const double lo = std::min(s.from, s.to), hi = std::max(s.from, s.to);
   if (fr && (lo <= 0 || hi > 100))
     throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
@@ -171,7 +176,11 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
   if (mu && (lo <= 0 || hi > 1e3))
     throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
                                  "0 < X <= 1000 for mu)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
-  if (!fr && !mu && (lo <= 0 || hi >= 0.5))
+  if (by_e && (lo <= 0 || hi >= 1))
+    throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
+                                 "0 < X < 1 for restitution: the impact section needs e > 0)",
+                                 p.origin(p.has("from") ? "from" : "to"), lo, hi));
+  if (!fr && !mu && !by_e && (lo <= 0 || hi >= 0.5))
     throw InputError(fmt::format("{}: key 'from'/'to': range [{}, {}] is not allowed (allowed: "
                                  "0 < X < 0.5 for a-over-R)", p.origin(p.has("from") ? "from" : "to"), lo, hi));
   if (mu) s.tablet.mu = s.from;  // the map's base; each value of the range replaces it
@@ -179,7 +188,17 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
   dm.psi_star = p.real("psi_star");
   const double strobe = p.real("strobe_phase");
   dm.strobe_phase = strobe;
-  if (s.model == "flat" && s.tablet.restitution > 0) {
+  if (s.model == "flat" && by_e) {
+    const double gamma = s.tablet.Fr;
+    s.factory = [gamma] {
+      return std::unique_ptr<bif::PoincareMap>(
+          new bif::FlatImpactMap(bif::FlatImpactMap::in_restitution(gamma)));
+    };
+    const double e = s.tablet.restitution;
+    s.boundary_family = [e](double) {
+      return std::unique_ptr<bif::PoincareMap>(new bif::FlatImpactMap(e));
+    };
+  } else if (s.model == "flat" && s.tablet.restitution > 0) {
     const double e = s.tablet.restitution;
     s.factory = [e] { return std::unique_ptr<bif::PoincareMap>(new bif::FlatImpactMap(e)); };
     s.boundary_family = [e](double) {
@@ -193,7 +212,8 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
   } else {
     const auto tablet = s.tablet;
     const auto which = fr ? bif::DrumParameter::Fr
-                          : mu ? bif::DrumParameter::Mu : bif::DrumParameter::AOverR;
+                       : mu ? bif::DrumParameter::Mu
+                       : by_e ? bif::DrumParameter::Restitution : bif::DrumParameter::AOverR;
     s.factory = [tablet, which, dm] {
       return std::unique_ptr<bif::PoincareMap>(new bif::DrumFrozenMap(tablet, which, dm));
     };
@@ -209,8 +229,20 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
 }
 
 
+hybrid::models::DrumTabletParams tablet_at(const BifurcationSetup& s, double lambda) {
+  auto t = s.tablet;
+  if (s.param_name == "Fr") t.Fr = lambda;
+  else if (s.param_name == "mu") t.mu = lambda;
+  else if (s.param_name == "restitution") t.restitution = lambda;
+  else t.a_over_R = lambda;
+  return t;
+}
+
 double base_value(const BifurcationSetup& s) {
-  return s.param_name == "Fr" ? s.tablet.Fr : s.param_name == "mu" ? s.tablet.mu : s.tablet.a_over_R;
+  const auto& t = s.tablet;
+  return s.param_name == "Fr" ? t.Fr
+         : s.param_name == "mu" ? t.mu
+         : s.param_name == "restitution" ? t.restitution : t.a_over_R;
 }
 
 double forcing_period_at(const BifurcationSetup& s, double lambda) {

@@ -23,11 +23,11 @@ std::vector<ParamSpec> bifurcation_schema();
 /// The resolved map family of a bifurcation study.
 struct BifurcationSetup {
   std::string model;       // "drum" or "flat"
-  std::string param;       // the key value: "Fr", "a-over-R" or "mu"
-  std::string param_name;  // as outputs name it: "Fr", "a_over_R" or "mu"
+  std::string param;       // the key value: "Fr", "a-over-R", "mu" or "restitution"
+  std::string param_name;  // as outputs name it: "Fr", "a_over_R", "mu" or "restitution"
   std::string section;     // strobe | liftoff | impact | frozen (the default resolved)
   double from = 1, to = 8;  // the varied parameter's range (defaults resolved)
-  hybrid::models::DrumTabletParams tablet;  // the base model (param mu: mu = from)
+  hybrid::models::DrumTabletParams tablet;  // the base model (param mu or restitution: = from)
   bifurcation::MapFactory factory;          // maps in the varied parameter
   bifurcation::MapFamily boundary_family;   // maps in Fr at a given value of boundary_param
   std::string boundary_param;               // "a_over_R" or "mu"
@@ -39,8 +39,10 @@ struct BifurcationSetup {
 /// recorded beside results that did not use it), as is a range outside the parameter's.
 BifurcationSetup bifurcation_setup(const ParamSet& params);
 
-/// The varied parameter's value in the base model (Fr, a/R, or mu = from).
+/// The varied parameter's value in the base model (Fr, a/R, or mu = from, restitution = from).
 double base_value(const BifurcationSetup& setup);
+/// The base model with the varied parameter at lambda.
+hybrid::models::DrumTabletParams tablet_at(const BifurcationSetup& setup, double lambda);
 
 /// Forcing period (s) of the setup's model at parameter value `lambda`.
 double forcing_period_at(const BifurcationSetup& setup, double lambda);

@@ -36,9 +36,11 @@ std::string special_json(const BifurcationSetup& s, const ParamSet& p, const bif
   o.add("type", bif::point_type_name(sp.type));
   o.add("param", s.param_name);
   o.add("value", sp.lambda);
-  o.add("a_over_R", s.param_name == "a_over_R" ? sp.lambda : s.tablet.a_over_R);
-  o.add("Fr", s.param_name == "Fr" ? sp.lambda : s.tablet.Fr);
-  o.add("mu", s.param_name == "mu" ? sp.lambda : s.tablet.mu);
+  const auto at = params::tablet_at(s, sp.lambda);
+  o.add("a_over_R", at.a_over_R);
+  o.add("Fr", at.Fr);
+  o.add("mu", at.mu);
+  o.add("restitution", at.restitution);
   o.add("multiplier", sp.multiplier.real());
   o.add("multiplier_imag", sp.multiplier.imag());
   o.add_raw("bracket", fmt::format("[{}, {}]", json_number(sp.lambda_lo), json_number(sp.lambda_hi)));
@@ -125,9 +127,8 @@ BifurcationStudy bifurcation_study(const ParamSet& params, std::function<bool()>
   // chattering attractor), seeded from the flat ball's closed form across the range.
   if (s.tablet.restitution > 0) {
     for (double lambda : bif::linear_grid(s.from, s.to, 5)) {
-      auto at = s.tablet;
-      (s.param_name == "Fr" ? at.Fr : s.param_name == "mu" ? at.mu : at.a_over_R) = lambda;
-      const bif::Vec guess = s.model == "flat" ? bif::flat_bouncing_orbit(at.restitution, lambda)
+      const auto at = params::tablet_at(s, lambda);
+      const bif::Vec guess = s.model == "flat" ? bif::flat_bouncing_orbit(at.restitution, at.Fr)
                                                : bif::bouncing_orbit_guess(at);
       if (guess.size() > 0) o.seeds.push_back({guess, lambda, 1});
     }

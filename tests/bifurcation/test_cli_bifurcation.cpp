@@ -46,6 +46,13 @@ bool have_binary() {
   return bin != nullptr && fs::exists(bin);
 }
 
+std::string fmt_double(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
 /// A missing binary fails the test (it used to skip silently).
 void require_binary() { REQUIRE_MESSAGE(have_binary(), "VIBROCOAT_BIN not set or missing"); }
 
@@ -107,6 +114,40 @@ TEST_CASE("vibrocoat bifurcation --model flat --restitution 0.5 finds the bounci
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   CHECK(summary["branches"].get<int>() >= 2);  // period 1 and the doubled branch
   fs::remove_all(out);
+}
+
+// Proves: `--param restitution` continues in e at the fixed Fr = Gamma: at the closed-form
+// doubling Gamma of e = 1/2 (MODEL.md) the flat ball's bouncing orbit doubles at e = 1/2, and
+// bifurcations.json names the parameter and records e; an e range outside (0, 1), or a
+// --restitution beside it, exits 2.
+TEST_CASE("vibrocoat bifurcation --model flat --param restitution doubles at e = 1/2 at the "
+          "closed form's Gamma, and rejects e outside (0, 1)") {
+  require_binary();
+  const fs::path out =
+      fs::temp_directory_path() / ("vibrocoat_bif_in_e_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const double pi = std::numbers::pi;
+  const double gamma = std::sqrt(pi * pi / 9 + 100.0 / 81);  // e = 1/2: (pi/3)^2 + (10/9)^2
+  const std::string base = "bifurcation --model flat --param restitution --Fr " +
+                           fmt_double(gamma) + " --grid-points 7 --boundary-points 0 --no-plot "
+                           "--threads 1 --out " + out.string();
+  REQUIRE(run(base + " --from 0.4 --to 0.7") == 0);
+  const auto json = nlohmann::json::parse(read(out / "bifurcations.json"));
+  const auto pd = std::find_if(json.begin(), json.end(), [](const auto& p) {
+    return p["type"] == "period_doubling" && p["period"] == 1;
+  });
+  REQUIRE(pd != json.end());
+  CHECK((*pd)["param"] == "restitution");
+  // Located to 1e-10 in e on an exact map; Gamma passed with 17 digits.
+  CHECK_NEAR((*pd)["value"].get<double>(), 0.5, 0.0, 1e-8);
+  CHECK_NEAR((*pd)["restitution"].get<double>(), 0.5, 0.0, 1e-8);
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  CHECK(summary["param"] == "restitution");
+  fs::remove_all(out);
+  CHECK(run(base + " --from 0 --to 0.7") == 2);
+  CHECK(run(base + " --from 0.4 --to 1") == 2);
+  CHECK(run(base + " --restitution 0.5") == 2);
+  CHECK_FALSE(fs::exists(out / "bifurcations.json"));
 }
 
 TEST_CASE("vibrocoat bifurcation exits 2 on a bad value and writes nothing") {
