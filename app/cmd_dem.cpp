@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "app/coating_output.hpp"
+#include "app/cmd_dem_wall_impacts.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/measurement_files.hpp"
@@ -77,9 +78,11 @@ class ProgressBar {
 };
 
 void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::DemJobResult& result,
-                   bool plot) {
+                   const dem::WallImpacts* impacts, bool plot) {
   write_measurement_files(dir, job.simulation().measurements());
-  write_file_atomic(dir / "summary.json", runs::json_text(job.summary(result)) + "\n");
+  nlohmann::ordered_json summary = job.summary(result);
+  if (impacts) summary["wall_impacts"] = write_wall_impacts(dir, *impacts, job.config().mu_wall);
+  write_file_atomic(dir / "summary.json", runs::json_text(summary) + "\n");
   if (plot) run_plot_script("plot_dem.py", {dir.string()});
 }
 
@@ -87,7 +90,7 @@ void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::Dem
 void write_scene(const fs::path& dir, const ParamSet& params) {
   write_file_atomic(dir / liggghts::kSceneName,
                     scene_toml(params, "dem", "the dem scene of this run directory",
-                               {"export_liggghts", "dump_frames", "resume"}));
+                               {"export_liggghts", "dump_frames", "resume", "record_wall_impacts"}));
 }
 
 /// `--export-liggghts DIR`: the deck, its manifest and scene; runs nothing.
@@ -133,6 +136,11 @@ int run_dem(ParamSet& params, const std::string& out) {
     write_file_atomic(dir / liggghts::kManifestName, liggghts::manifest_json(frames->manifest()));
     write_scene(dir, params);
   }
+  std::unique_ptr<dem::WallImpacts> impacts;  // --record-wall-impacts: wall_impacts.csv
+  if (params.flag("record_wall_impacts")) {
+    impacts = std::make_unique<dem::WallImpacts>(job.simulation().world());
+    job.attach(impacts.get());
+  }
   if (params.flag("resume")) {
     const fs::path from = job.resume_latest(dir);
     std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", from.string(),
@@ -161,7 +169,7 @@ int run_dem(ParamSet& params, const std::string& out) {
         signal_name(result.signal), sim.world().time(), sim.world().step_count(),
         sim.total_steps(), result.checkpoint.string(), dir.string()));
   const DemConfig& cfg = job.config();
-  write_outputs(dir, job, result, !params.flag("no_plot"));
+  write_outputs(dir, job, result, impacts.get(), !params.flag("no_plot"));
   if (job.coating())
     write_coating_outputs(dir, *job.coating(), cfg, result.wall_seconds, !params.flag("no_plot"));
   const dem::RunSummary s = sim.summarize();

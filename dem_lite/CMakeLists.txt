@@ -8,6 +8,7 @@ add_library(vibrocoat_dem_lite
   world.cpp
   measurements.cpp
   simulation.cpp
+  wall_impacts.cpp
   vtk.cpp
   biconvex_mass.cpp
   biconvex_contact.cpp

@@ -55,6 +55,9 @@ class Observer {
   virtual std::string key() const = 0;
   virtual void save(std::string& out) const = 0;
   virtual void load(const std::string& in, size_t& pos) = 0;
+  /// Called by Simulation::attach with the run's world: an observer fed by the force loop (the
+  /// wall-impact record) registers itself there.
+  virtual void bind(World&) {}
 };
 
 class Simulation {
@@ -82,7 +85,10 @@ class Simulation {
 
   /// Attaches an observer (not owned; it must outlive the run). Attach before start()/restore():
   /// the checkpoint carries the attached observers' states after the world and measurements.
-  void attach(Observer* observer) { observers_.push_back(observer); }
+  void attach(Observer* observer) {
+    observers_.push_back(observer);
+    observer->bind(world_);
+  }
 
   /// Versioned, checksummed binary checkpoint of the whole run state.
   std::string checkpoint() const;

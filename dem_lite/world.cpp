@@ -12,6 +12,7 @@
 #include "dem_lite/binary_io.hpp"
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/topology.hpp"
+#include "dem_lite/wall_impacts.hpp"
 
 namespace vibrocoat::dem {
 namespace {
@@ -592,6 +593,7 @@ void World::forces_in_region(std::int64_t step) {
         const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
         vmax = faster_max(vmax, -dot(v_rel, nrm));
         c = apply_law(wl, eta_w, nrm, hits[h].overlap, v_rel, w_rel, lever, dt, inertia_, spring);
+        if (impacts_) impacts_->contact(i, nrm, point, c.force);
         c.torque += c.roll;
       } else {
         const Pose a{xi, {p.qw[i], p.qx[i], p.qy[i], p.qz[i]}};
@@ -619,6 +621,7 @@ void World::forces_in_region(std::int64_t step) {
             law_at(wl, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
         c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, w_rel, 0.0, dt, inertia_,
                       spring);
+        if (impacts_) impacts_->contact(i, nrm, cg.point, c.force);
         c.torque = cross(ri, c.force) + c.roll;
       }
       ++contacts;
@@ -626,6 +629,7 @@ void World::forces_in_region(std::int64_t step) {
       f[3] += c.torque.x; f[4] += c.torque.y; f[5] += c.torque.z;
       next[kept++] = {hits[h].id, spring};
     }
+    if (impacts_) impacts_->particle(i, step, drum, xi, vi, wi);
     slots = next;
     p.fx[i] = f[0]; p.fy[i] = f[1]; p.fz[i] = f[2];
     p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];

@@ -41,6 +41,8 @@
 
 namespace vibrocoat::dem {
 
+class WallImpacts;
+
 /// Tangential-spring memory of one wall contact of one particle.
 struct WallSlot {
   std::int64_t id = -1;  // plate index (0 for the cylinder), -1 empty
@@ -128,6 +130,10 @@ class World {
   /// Count of tablet-tablet and tablet-wall contacts at the last force evaluation.
   long pair_contacts() const;
 
+  /// Feeds every wall contact to `record` from the force loop (dem_lite/wall_impacts.hpp); nullptr
+  /// (the default) switches it off.
+  void record_wall_impacts(WallImpacts* record) { impacts_ = record; }
+
   /// Binary state for checkpoints (everything that the future of the run depends on).
   void save(std::string& out) const;
   void load(const std::string& in, size_t& pos);
@@ -171,6 +177,7 @@ class World {
   std::int64_t step_ = 0, settle_steps_ = 0;
   int live_threads_ = 1;
   SpinBarrier barrier_;  // the two synchronisations per step
+  WallImpacts* impacts_ = nullptr;
 };
 
 }  // namespace vibrocoat::dem

@@ -72,6 +72,7 @@ std::vector<ParamSpec> dem_schema() {
       spec("settled_cache", K::Text, "", "directory of settled beds: reuse the bed settled by a run of the same settling keys (bit-identical), else store this run's there"),
       spec("no_plot", K::Flag, "", "do not draw omega_hist.png"),
       spec("quiet", K::Flag, "", "no progress bar"),
+      spec("record_wall_impacts", K::Flag, "", "record every tablet's wall impacts (before and after, the point-mass impact law's quantities) in wall_impacts.csv, with the fitted law in summary.json (docs/dem.md)"),
       // Other engines (liggghts/): a LIGGGHTS 3.8 deck of the scene, and frames for `analyze`.
       spec("export_liggghts", K::Text, "", "write a LIGGGHTS 3.8 deck of the scene into this directory and run nothing (DIR/in.vibrocoat; run it with mpirun -np N liggghts -in in.vibrocoat, then vibrocoat analyze DIR)"),
       spec("export_spheres", K::Integer, "7", "biconvex tablets in the LIGGGHTS deck: spheres of the multisphere clump (1, 7, 19, 37 or 61)", 1, 61),

@@ -1,0 +1,62 @@
+#include "app/cmd_dem_wall_impacts.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "runs/atomic_file.hpp"
+#include "runs/json.hpp"
+
+namespace vibrocoat::app {
+
+nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
+                                          const dem::WallImpacts& record, double mu_wall) {
+  const std::vector<dem::WallImpact> impacts = record.impacts();
+  runs::AtomicFileStream csv(dir / "wall_impacts.csv");
+  csv.write("t,particle,shape,steps,psi,vn_before,vt_before,vn_after,vt_after,vt_cross_after,"
+            "slip_before,slip_t_before,slip_after,slip_t_after,slip_min,impulse_n,impulse_t,"
+            "axis_angle,sticks,timed_out\n");
+  for (const auto& r : impacts)
+    csv.write(fmt::format(
+        "{:.9g},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+        "{:.6g},{:.9g},{:.9g},{},{},{}\n",
+        r.t, r.particle, record.shape(), r.steps, r.psi, r.vn_before, r.vt_before, r.vn_after,
+        r.vt_after, r.vt_cross_after, r.slip_before, r.slip_t_before, r.slip_after,
+        r.slip_t_after, r.slip_min, r.impulse_n, r.impulse_t,
+        std::isnan(r.axis_angle) ? std::string() : fmt::format("{:.6g}", r.axis_angle), r.sticks,
+        r.timed_out));
+  csv.commit();
+  const dem::WallImpactStats s = dem::wall_impact_stats(impacts, mu_wall);
+  using runs::json_value;
+  nlohmann::ordered_json j;
+  j["method"] =
+      "an impact starts at a wall contact after >= 1 ms without one and ends when the centre's "
+      "relative normal velocity points out of the wall or after two elastic Hertz contact times; "
+      "velocities relative to the drum's material point at the centre (centre) and at the "
+      "contact point (slip); P = the wall's measured normal impulse per unit mass; sticks: the "
+      "contact point's slip along its initial direction reached zero; impacts starting at "
+      "vibration time >= skip";
+  j["file"] = "wall_impacts.csv";
+  j["shape"] = record.shape();
+  j["impacts"] = s.impacts;
+  j["sticking"] = s.sticking;
+  j["slipping"] = s.slipping;
+  j["stick_share"] = json_value(s.stick_share);
+  j["stick_share_se"] = json_value(s.stick_share_se);
+  j["mu_eff"] = json_value(s.mu_eff);
+  j["mu_eff_se"] = json_value(s.mu_eff_se);
+  j["mu_eff_fit"] = "slipping impacts: vt_after - vt_before = -mu_eff P, least squares through 0";
+  j["stick_keep"] = json_value(s.stick_keep);
+  j["stick_keep_se"] = json_value(s.stick_keep_se);
+  j["restitution"] = json_value(s.restitution);
+  j["mu_wall"] = json_value(mu_wall);
+  j["coulomb_rms"] = json_value(s.coulomb_rms);
+  j["fitted_rms"] = json_value(s.fitted_rms);
+  j["vt_before_rms"] = json_value(s.vt_before_rms);
+  j["rms_resets"] =
+      "coulomb_rms: measured vt_after minus max(0, vt_before - mu_wall P); fitted_rms: minus "
+      "max(vt_before - mu_eff P, stick_keep vt_before); vt_before_rms for scale (m/s)";
+  return j;
+}
+
+}  // namespace vibrocoat::app
