@@ -53,9 +53,15 @@ nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
   j["coulomb_rms"] = json_value(s.coulomb_rms);
   j["fitted_rms"] = json_value(s.fitted_rms);
   j["vt_before_rms"] = json_value(s.vt_before_rms);
+  j["mu_coulomb"] = json_value(s.mu_coulomb);
+  j["mu_coulomb_rms"] = json_value(s.mu_coulomb_rms);
+  j["mu_coulomb_vn"] = json_value(s.mu_coulomb_vn);
+  j["mu_coulomb_vn_rms"] = json_value(s.mu_coulomb_vn_rms);
   j["rms_resets"] =
       "coulomb_rms: measured vt_after minus max(0, vt_before - mu_wall P); fitted_rms: minus "
-      "max(vt_before - mu_eff P, stick_keep vt_before); vt_before_rms for scale (m/s)";
+      "max(vt_before - mu_eff P, stick_keep vt_before); vt_before_rms for scale (m/s); mu_coulomb: "
+      "the mu of least RMS for max(0, vt_before - mu P) over all impacts; mu_coulomb_vn: the same "
+      "with P = vn_before (a point mass with e = 0)";
   return j;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "dem_lite/binary_io.hpp"
 #include "dem_lite/contact_law.hpp"
@@ -177,6 +179,42 @@ void WallImpacts::load(const std::string& in, size_t& pos) {
   for (auto& d : done_) d = bin::get_vec<WallImpact>(in, pos);
 }
 
+namespace {
+/// The mu in [0, 5] of least RMS of vt_after - max(0, vt_before - mu Q) over the impacts with
+/// v_t > min_speed (Q = impulse_n or vn_before): a grid of step 1e-3, then golden-section search
+/// in the best cell's neighbours. Returns (mu, RMS).
+std::pair<double, double> best_coulomb_mu(const std::vector<WallImpact>& impacts, bool by_vn,
+                                          double min_speed) {
+  auto rms = [&](double mu) {
+    double sq = 0;
+    long n = 0;
+    for (const WallImpact& r : impacts) {
+      if (r.vt_before <= min_speed) continue;
+      const double d = r.vt_after - std::max(0.0, r.vt_before - mu * (by_vn ? r.vn_before : r.impulse_n));
+      sq += d * d;
+      ++n;
+    }
+    return n > 0 ? std::sqrt(sq / static_cast<double>(n)) : NAN;
+  };
+  const double step = 1e-3;
+  double best = 0, best_rms = rms(0);
+  if (!std::isfinite(best_rms)) return {NAN, NAN};
+  for (int k = 1; k <= 5000; ++k) {
+    const double v = rms(k * step);
+    if (v < best_rms) best_rms = v, best = k * step;
+  }
+  double a = std::max(0.0, best - step), b = best + step;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 30; ++it) {
+    const double c = b - g * (b - a), d = a + g * (b - a);
+    if (rms(c) < rms(d)) b = d;
+    else a = c;
+  }
+  const double mu = 0.5 * (a + b), v = rms(mu);
+  return v < best_rms ? std::pair{mu, v} : std::pair{best, best_rms};
+}
+}  // namespace
+
 WallImpactStats wall_impact_stats(const std::vector<WallImpact>& impacts, double mu_wall,
                                   double min_speed) {
   WallImpactStats st;
@@ -235,6 +273,8 @@ WallImpactStats wall_impact_stats(const std::vector<WallImpact>& impacts, double
     sq_fit += (r.vt_after - fit) * (r.vt_after - fit);
   }
   st.fitted_rms = directed > 0 ? std::sqrt(sq_fit / nd) : NAN;
+  std::tie(st.mu_coulomb, st.mu_coulomb_rms) = best_coulomb_mu(impacts, false, min_speed);
+  std::tie(st.mu_coulomb_vn, st.mu_coulomb_vn_rms) = best_coulomb_mu(impacts, true, min_speed);
   return st;
 }
 

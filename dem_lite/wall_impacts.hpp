@@ -72,6 +72,10 @@ struct WallImpactStats {
   /// The same for the reset that keeps `stick_keep` of v_t where the point-mass rule sticks and
   /// uses mu_eff where it slips: max(vt_before - mu_eff P, stick_keep vt_before) (m/s).
   double fitted_rms = 0;
+  /// The point-mass coulomb reset's best mu over all impacts (least RMS of vt_after minus
+  /// max(0, vt_before - mu Q), to 1e-4), with Q = impulse_n (mu_coulomb) and Q = vn_before
+  /// (mu_coulomb_vn: the mu a point mass with e = 0 needs, P = v_n), and their RMS.
+  double mu_coulomb = 0, mu_coulomb_rms = 0, mu_coulomb_vn = 0, mu_coulomb_vn_rms = 0;
 };
 
 /// Fits the statistics above (impacts with vt_before <= min_speed m/s have no tangential

@@ -223,4 +223,22 @@ TEST_CASE("the fitted impact law recovers mu_eff, the stick share and the kept f
   CHECK(s.fitted_rms < s.coulomb_rms);
 }
 
+TEST_CASE("the best point-mass coulomb mu of records that obey max(0, v_t - mu P) exactly is that mu, by P and by v_n") {
+  // mu 0.35 with P = 1.5 v_n: the e = 0 point mass needs 0.525; half of the records stick.
+  std::vector<WallImpact> rs;
+  for (int k = 0; k < 60; ++k) {
+    WallImpact r;
+    r.vn_before = 0.05 + 0.01 * k;
+    r.impulse_n = 1.5 * r.vn_before;
+    r.vn_after = 0.5 * r.vn_before;
+    r.vt_before = 0.02 + 0.005 * (k % 13) * (1 + k % 3);
+    r.vt_after = std::max(0.0, r.vt_before - 0.35 * r.impulse_n);
+    rs.push_back(r);
+  }
+  const WallImpactStats s = wall_impact_stats(rs, 0.9);
+  CHECK_NEAR(s.mu_coulomb, 0.35, 0.0, 1e-6);
+  CHECK_NEAR(s.mu_coulomb_rms, 0.0, 0.0, 1e-6);
+  CHECK_NEAR(s.mu_coulomb_vn, 0.525, 0.0, 1e-6);
+}
+
 }
