@@ -31,7 +31,8 @@ nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
   nlohmann::ordered_json j;
   j["method"] =
       "an impact starts at a wall contact after >= 1 ms without one and ends when the centre's "
-      "relative normal velocity points out of the wall or after two elastic Hertz contact times; "
+      "relative normal velocity points out of the wall and the wall pushes no more, or after two "
+      "elastic Hertz contact times at the impact speed; "
       "velocities relative to the drum's material point at the centre (centre) and at the "
       "contact point (slip); P = the wall's measured normal impulse per unit mass; sticks: the "
       "contact point's slip along its initial direction reached zero; impacts starting at "
