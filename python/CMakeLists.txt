@@ -8,14 +8,15 @@ pybind11_add_module(vibrocoat_python MODULE NO_EXTRAS
   hybrid_py.cpp
   bifurcation_py.cpp
   dem_py.cpp
-  runs_py.cpp)
+  runs_py.cpp
+  sweep_py.cpp)
 set_target_properties(vibrocoat_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/vibrocoat)
 target_include_directories(vibrocoat_python PRIVATE ${PROJECT_SOURCE_DIR})
 # Only the libraries, never app/.
 target_link_libraries(vibrocoat_python PRIVATE
-  vibrocoat_runs vibrocoat_params vibrocoat_hybrid vibrocoat_bifurcation vibrocoat_dem_lite
+  vibrocoat_sweep vibrocoat_runs vibrocoat_params vibrocoat_hybrid vibrocoat_bifurcation vibrocoat_dem_lite
   vibrocoat_coating nlohmann_json::nlohmann_json
   fmt::fmt vibrocoat_warnings)
 

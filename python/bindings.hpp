@@ -17,6 +17,8 @@ namespace py = pybind11;
 /// scene file's list). A key that is a Python reserved word is passed with a trailing underscore
 /// (from_=1 for the key from). An unknown key or a bad value throws params::InputError (ValueError).
 params::ParamSet keywords_to_params(std::vector<params::ParamSpec> schema, const py::kwargs& kw);
+/// The same for keywords over keys already set (a scene file's): each keyword wins.
+void apply_keywords(params::ParamSet& params, const py::dict& kw);
 
 /// The resolved keys as a dict (key -> value), for results that record their parameters.
 py::dict params_dict(const params::ParamSet& params);
@@ -26,5 +28,6 @@ void bind_hybrid(py::module_& m);
 void bind_bifurcation(py::module_& m);
 void bind_dem(py::module_& m);
 void bind_runs(py::module_& m);
+void bind_sweep(py::module_& m);
 
 }  // namespace vibrocoat::python

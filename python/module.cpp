@@ -8,4 +8,5 @@ PYBIND11_MODULE(_core, m) {
   vibrocoat::python::bind_bifurcation(m);
   vibrocoat::python::bind_dem(m);
   vibrocoat::python::bind_runs(m);
+  vibrocoat::python::bind_sweep(m);
 }

@@ -54,6 +54,11 @@ std::vector<params::ParamSpec> schema_of(const std::string& command) {
 
 params::ParamSet keywords_to_params(std::vector<params::ParamSpec> schema, const py::kwargs& kw) {
   params::ParamSet p(std::move(schema));
+  apply_keywords(p, kw);
+  return p;
+}
+
+void apply_keywords(params::ParamSet& p, const py::dict& kw) {
   for (const auto& [k, v] : kw) {
     std::string key = py::str(k).cast<std::string>();
     const std::string origin = "keyword " + key;
@@ -82,7 +87,6 @@ params::ParamSet keywords_to_params(std::vector<params::ParamSpec> schema, const
                                    origin, key, py::str(v.get_type().attr("__name__")).cast<std::string>(),
                                    params::allowed_range(*spec)));
   }
-  return p;
 }
 
 py::dict params_dict(const params::ParamSet& p) {

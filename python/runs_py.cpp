@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -27,6 +26,7 @@
 #include "runs/tablet_job.hpp"
 #include "runs/tablet_tables.hpp"
 #include "python/bindings.hpp"
+#include "python/python_stop.hpp"
 
 namespace vibrocoat::python {
 namespace {
@@ -144,34 +144,6 @@ class PyTrajectory {
  private:
   TabletResult r_;
   mutable std::optional<py::object> summary_, events_, samples_;
-};
-
-/// Ctrl-C while a job runs without the GIL: the job's stop check takes the GIL, runs Python's
-/// signal handlers and, on KeyboardInterrupt (or any error they raise), keeps it to re-raise
-/// once the job has stopped.
-class PythonStop {
- public:
-  int operator()() {
-    py::gil_scoped_acquire gil;
-    if (error_) return SIGINT;
-    if (PyErr_CheckSignals() != 0) {
-      error_ = std::make_unique<py::error_already_set>();
-      return SIGINT;
-    }
-    return 0;
-  }
-  void keep(py::error_already_set&& e) {
-    if (!error_) error_ = std::make_unique<py::error_already_set>(std::move(e));
-  }
-  [[noreturn]] void rethrow() {
-    py::error_already_set e = std::move(*error_);
-    error_.reset();
-    throw e;
-  }
-  bool raised() const { return error_ != nullptr; }
-
- private:
-  std::unique_ptr<py::error_already_set> error_;
 };
 
 py::dict sweep(const py::kwargs& kw, int threads) {

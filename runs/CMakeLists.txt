@@ -7,6 +7,7 @@ add_library(vibrocoat_runs
   atomic_file.cpp
   tablet_job.cpp
   tablet_tables.cpp
+  tablet_files.cpp
   bifurcation_job.cpp
   dem_job.cpp)
 target_include_directories(vibrocoat_runs PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,28 +9,41 @@ the GIL. See docs/python.md.
 import csv as _csv
 import io as _io
 import json as _json
+import numbers as _numbers
+import re as _re
+import tempfile as _tempfile
 
 from ._core import (Guard, HybridSystem, Mode, PoincareMap, Trajectory, contact, dem,
                     parameters, poincare_map, trajectories, trajectory)
 from . import _core
 
 __all__ = ["Guard", "HybridSystem", "Mode", "PoincareMap", "Trajectory", "bifurcation",
-           "contact", "dem", "parameters", "poincare_map", "trajectories", "trajectory"]
+           "contact", "dem", "parameters", "poincare_map", "sweep", "trajectories", "trajectory"]
+
+
+_INTEGER = _re.compile(r"-?[0-9]+")
 
 
 def _columns(text):
-    """A CSV text as a dict of numpy arrays by its header: float columns where every cell is a
-    number (nan included), text columns otherwise."""
+    """A CSV text (merged.csv, the bifurcation tables) as a dict of numpy arrays by its header,
+    the cells read back exactly: bool where every cell is true/false, int64 where every cell is
+    an integer, float64 where every cell is a number (nan, inf; an empty cell, such as a key one
+    point's summary lacks, is nan), text otherwise."""
     import numpy as np
     rows = list(_csv.reader(_io.StringIO(text)))
     header, body = rows[0], rows[1:]
     out = {}
     for j, name in enumerate(header):
-        cells = [r[j] for r in body]
-        try:
-            out[name] = np.array([float(c) for c in cells], dtype=float)
-        except ValueError:
-            out[name] = np.array(cells, dtype=str)
+        cells = [r[j] if j < len(r) else "" for r in body]
+        if cells and all(c in ("true", "false") for c in cells):
+            out[name] = np.array([c == "true" for c in cells], dtype=bool)
+        elif all(_INTEGER.fullmatch(c) for c in cells):
+            out[name] = np.array([int(c) for c in cells], dtype=np.int64)
+        else:
+            try:
+                out[name] = np.array([float(c) if c else float("nan") for c in cells], dtype=float)
+            except ValueError:
+                out[name] = np.array(cells, dtype=str)
     return out
 
 
@@ -49,3 +62,62 @@ def bifurcation(**keys):
         "pd_curve": _columns(texts["pd_curve.csv"]),
         "summary": texts["summary"],
     }
+
+
+def _value_text(v):
+    """A grid value as the text a scene file or --grid would give it (floats: the shortest text
+    that reads back to the same double)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, _numbers.Integral):
+        return str(int(v))
+    if isinstance(v, _numbers.Real):
+        return repr(float(v))
+    return str(v)
+
+
+def _scene_kind(scene):
+    """The `kind` of a scene file, None where it cannot be read (the C++ loader then says why,
+    with file and line)."""
+    import tomllib
+    try:
+        with open(scene, "rb") as f:
+            kind = tomllib.load(f).get("kind")
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+    return kind if isinstance(kind, str) else None
+
+
+def sweep(scene=None, *, grid, kind=None, out=None, jobs=0, **keys):
+    """sweep(scene=None, *, grid, kind=None, out=None, jobs=0, **keys): the CLI's `vibrocoat
+    sweep`: a scene run at every point of a grid, each point into its own directory under `out`
+    (resumable: the same call again runs only the points not done), `jobs` points at once in
+    threads (0: the cores available). Returns merged.csv as a dict of numpy arrays by its
+    columns (`point`, the grid keys, every number of the points' summary.json), the same
+    numbers as `vibrocoat sweep --merge`.
+
+    scene: a TOML scene of kind trajectory, bifurcation or dem (its `kind` names the job), or
+    None: `kind` (default "trajectory") and the keys alone. keys: scene keys, over the scene's.
+    grid: {KEY: VALUES, ...}, the last key varying fastest; VALUES a sequence (numbers or text)
+    or a string "a:b:step" / "v1,v2,...", parsed as --grid parses them. out: the sweep directory
+    (sweep.json, points.csv, points/NNNN/, merged.csv, runs.csv); None: a temporary one, removed
+    afterwards. Bad keys or values raise ValueError before anything runs; a failed point raises
+    (the others are kept in `out`); Ctrl-C lets the points under way finish, then raises
+    KeyboardInterrupt."""
+    file_kind = _scene_kind(scene) if scene is not None else None
+    if kind is not None and file_kind is not None and kind != file_kind:
+        raise ValueError(f"sweep: kind '{kind}' given, the scene {scene} is of kind '{file_kind}'")
+    kind = kind or file_kind or "trajectory"
+    if kind == "sweep":
+        raise ValueError(f"sweep: {scene} is of kind 'sweep' (the CLI's series x x_values grid); "
+                         "from Python pass a trajectory scene and grid={series_param: series, "
+                         "x_param: x_values}")
+    if not grid:
+        raise ValueError("sweep: grid is empty (give grid={KEY: VALUES, ...})")
+    args = [f"{k}={v}" if isinstance(v, str) else f"{k}=" + ",".join(map(_value_text, v))
+            for k, v in grid.items()]
+    scene = "" if scene is None else str(scene)
+    if out is None:
+        with _tempfile.TemporaryDirectory(prefix="vibrocoat_sweep_") as tmp:
+            return _columns(_core._sweep(kind, scene, args, tmp, jobs, keys))
+    return _columns(_core._sweep(kind, scene, args, str(out), jobs, keys))

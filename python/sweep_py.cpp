@@ -1,0 +1,139 @@
+// sweep/ in Python: `_sweep(kind, scene, grid, out, jobs, keys)`, the machinery of `vibrocoat
+// sweep` (sweep/sweep.hpp: one directory per point, resumable, points in a pool of threads) with
+// the point jobs built from the library rooms (runs/), then merged.csv and runs.csv written as
+// `vibrocoat sweep --merge` writes them; returns merged.csv's text (vibrocoat/__init__.py's
+// sweep() turns it into arrays). Runs hold no GIL.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hybrid/models/drum_tablet.hpp"
+#include "params/bifurcation_keys.hpp"
+#include "params/dem_keys.hpp"
+#include "params/input_error.hpp"
+#include "params/tablet_keys.hpp"
+#include "python/bindings.hpp"
+#include "python/python_stop.hpp"
+#include "runs/atomic_file.hpp"
+#include "runs/bifurcation_job.hpp"
+#include "runs/dem_job.hpp"
+#include "runs/json.hpp"
+#include "runs/tablet_files.hpp"
+#include "sweep/merge.hpp"
+#include "sweep/sweep.hpp"
+
+namespace vibrocoat::python {
+namespace {
+
+namespace fs = std::filesystem;
+using params::InputError;
+using params::ParamSet;
+
+/// A point of kind `trajectory`: events.csv, trajectory.csv and summary.json, as the CLI writes
+/// them (runs/tablet_files.hpp).
+void trajectory_point(ParamSet& p, const fs::path& dir) {
+  const hybrid::models::DrumTablet model(params::tablet_params(p));
+  auto backend = params::make_backend(p);
+  runs::write_tablet_run(dir, model, *backend, p, 1);
+}
+
+/// A point of kind `bifurcation`: the result files and summary.json (runs/bifurcation_job.hpp).
+void bifurcation_point(ParamSet& p, const fs::path& dir) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  runs::BifurcationStudy study = runs::bifurcation_study(p);
+  runs::run_analysis(study);
+  runs::write_file_atomic(dir / "orbit_diagram.csv", runs::orbit_diagram_csv(study));
+  runs::write_file_atomic(dir / "branches.csv", runs::branches_csv(study));
+  runs::write_file_atomic(dir / "bifurcations.json", runs::bifurcations_json(study, p));
+  runs::run_pd_boundary(study, p);
+  runs::write_file_atomic(dir / "pd_boundary.csv", runs::pd_boundary_csv(study, p));
+  runs::write_file_atomic(dir / "pd_curve.csv", runs::pd_curve_csv(study));
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  runs::write_file_atomic(dir / "summary.json",
+                          runs::json_text(runs::bifurcation_summary(study, p, wall)) + "\n");
+}
+
+/// A point of kind `dem`: the run's checkpoints and snapshots and summary.json
+/// (runs/dem_job.hpp); the measurement CSVs and the coating files are the CLI's.
+void dem_point(ParamSet& p, const fs::path& dir) {
+  runs::DemJob job(p);
+  job.start();
+  runs::DemJobOptions opt;
+  opt.dir = dir;
+  opt.snapshot_interval = p.real("snapshot_interval");
+  opt.checkpoint_interval = p.real("checkpoint_interval");
+  const runs::DemJobResult result = job.run(opt);
+  runs::write_file_atomic(dir / "summary.json", runs::json_text(job.summary(result)) + "\n");
+}
+
+sweep::Job point_job(const std::string& kind) {
+  if (kind == "trajectory") return {kind, params::tablet_schema, trajectory_point};
+  if (kind == "bifurcation") return {kind, params::bifurcation_schema, bifurcation_point};
+  if (kind == "dem") return {kind, params::dem_schema, dem_point};
+  throw InputError(fmt::format("sweep: kind '{}' cannot be swept from Python (allowed: "
+                               "trajectory, bifurcation, dem)", kind));
+}
+
+/// The keys of the sweep: defaults < the scene file < the keywords.
+ParamSet base_keys(const sweep::Job& job, const std::string& scene, const py::dict& keys) {
+  ParamSet base(job.schema());
+  if (!scene.empty()) {
+    if (!fs::exists(scene)) throw InputError(fmt::format("{}: scene file not found", scene));
+    params::load_scene(base, scene);
+  }
+  apply_keywords(base, keys);
+  return base;
+}
+
+std::string run_sweep(const std::string& kind, const std::string& scene,
+                   const std::vector<std::string>& grid_args, const std::string& out,
+                   std::size_t jobs, const py::dict& keys) {
+  const sweep::Job job = point_job(kind);
+  const ParamSet base = base_keys(job, scene, keys);
+  sweep::Grid grid;
+  for (const auto& g : grid_args) grid.push_back(sweep::parse_axis(g, base));
+  if (grid.empty()) throw InputError("sweep: grid is empty (give grid={KEY: VALUES, ...})");
+  const sweep::Plan plan = sweep::make_plan(job, base, grid);
+  PythonStop stop;
+  sweep::RunReport report;
+  sweep::Merged merged;
+  {
+    py::gil_scoped_release release;
+    sweep::SweepOptions options;
+    options.out = out;
+    options.workers = jobs;
+    options.stop_requested = [&stop] { return stop() != 0; };
+    report = sweep::run(plan, options);
+    if (!stop.raised() && report.failed.empty()) merged = sweep::merge_and_write(out);
+  }
+  if (stop.raised()) stop.rethrow();  // the points under way finished; the rest run next time
+  if (!report.failed.empty()) {
+    std::string what;
+    bool all_input = true;
+    for (const auto& f : report.failed) {
+      what += fmt::format("\n  point {}: {}", f.point, f.message);
+      all_input = all_input && f.input_error;
+    }
+    const std::string msg = fmt::format("sweep: {} of {} points failed (the others are kept in {}; "
+                                        "the same call again retries the failed ones):{}",
+                                        report.failed.size(), report.selected, out, what);
+    if (all_input) throw InputError(msg);
+    throw std::runtime_error(msg);
+  }
+  return merged.merged.csv();
+}
+
+}  // namespace
+
+void bind_sweep(py::module_& m) {
+  m.def("_sweep", &run_sweep, py::arg("kind"), py::arg("scene"), py::arg("grid"), py::arg("out"),
+        py::arg("jobs"), py::arg("keys"));
+}
+
+}  // namespace vibrocoat::python
