@@ -3,7 +3,7 @@ the cost of one Python callback of a HybridSystem. One process; the Python call 
 alternate, one of each per round, and the overhead is the median of the per-round differences
 (robust to a shared machine's bursts; rerun and compare).
 
-    PYTHONPATH=build/release/python python3 python/bench/overhead.py [--rounds 2000]
+    PYTHONPATH=build/release/python /usr/bin/python3 python/bench/overhead.py [--rounds 5000]
 """
 import argparse
 import math
