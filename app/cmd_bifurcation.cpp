@@ -44,39 +44,60 @@ namespace bif = vibrocoat::bifurcation;
 
 int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   const auto wall0 = std::chrono::steady_clock::now();
-  // Ctrl-C / SIGTERM: no checkpoints (a run of seconds to minutes); the analysis stops between
-  // its steps, the finished files are kept, and the message says what to run again.
+  // Ctrl-C / SIGTERM: no checkpoints (a run of seconds to minutes); the analysis and the
+  // boundary stop before their next continuation step, the finished files are kept, and the
+  // message says what to run again.
   const InterruptScope interrupts;
   runs::BifurcationStudy study =
       runs::bifurcation_study(params, [] { return interrupt_requested() != 0; });
   const params::BifurcationSetup& s = study.setup;
   const std::filesystem::path dir(out_dir);
+  const auto wall_seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  // A stopped run writes summary.json saying where it stopped ("interrupted": true).
+  const auto write_summary = [&](const std::string& interrupted_during) {
+    auto summary = runs::bifurcation_summary(study, params, wall_seconds());
+    summary["interrupted"] = !interrupted_during.empty();
+    if (!interrupted_during.empty()) summary["interrupted_during"] = interrupted_during;
+    write_file_atomic(dir / "summary.json", runs::json_text(summary) + "\n");
+  };
   try {
     runs::run_analysis(study);
   } catch (const bif::Cancelled& e) {
     const int sig = interrupt_requested();
-    throw Interrupted(sig, fmt::format("interrupted by {} ({}): nothing written to {}; bifurcation "
-                                       "has no checkpoints: run the same command again",
+    write_summary(std::string("the analysis (") + e.what() + ")");
+    throw Interrupted(sig, fmt::format("interrupted by {} ({}): only summary.json (\"interrupted\": "
+                                       "true) written to {}; bifurcation has no checkpoints: run "
+                                       "the same command again",
                                        signal_name(sig), e.what(), dir.string()));
   }
   const bif::AnalysisResult& r = study.analysis;
   write_file_atomic(dir / "orbit_diagram.csv", runs::orbit_diagram_csv(study));
   write_file_atomic(dir / "branches.csv", runs::branches_csv(study));
   write_file_atomic(dir / "bifurcations.json", runs::bifurcations_json(study, params));
-  runs::run_pd_boundary(study, params, [&](const char* phase) {
-    if (const int sig = interrupt_requested())
-      throw Interrupted(sig, fmt::format("interrupted by {} {}: orbit_diagram.csv, branches.csv and "
-                                         "bifurcations.json are written in {}; the period-doubling "
-                                         "boundary was not finished (bifurcation has no "
-                                         "checkpoints): run again, or with --boundary-points 0",
-                                         signal_name(sig), phase, dir.string()));
-  });
+  // A stop during the boundary (between its phases, or inside a continuation: Cancelled) keeps
+  // the analysis' files.
+  const auto stop = [&](int sig, const std::string& where) {
+    write_summary(where);
+    return Interrupted(sig, fmt::format("interrupted by {} {}: orbit_diagram.csv, branches.csv, "
+                                        "bifurcations.json and summary.json (\"interrupted\": "
+                                        "true) are written in {}; the period-doubling boundary "
+                                        "was not finished (bifurcation has no checkpoints): run "
+                                        "again, or with --boundary-points 0",
+                                        signal_name(sig), where, dir.string()));
+  };
+  try {
+    runs::run_pd_boundary(study, params, [&](const char* phase) {
+      if (const int sig = interrupt_requested()) throw stop(sig, phase);
+    });
+  } catch (const bif::Cancelled& e) {
+    throw stop(interrupt_requested(), std::string("during the period-doubling boundary (") +
+                                          e.what() + ")");
+  }
   write_file_atomic(dir / "pd_boundary.csv", runs::pd_boundary_csv(study, params));
   write_file_atomic(dir / "pd_curve.csv", runs::pd_curve_csv(study));
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  write_file_atomic(dir / "summary.json",
-                    runs::json_text(runs::bifurcation_summary(study, params, wall)) + "\n");
+  write_summary("");
 
   if (!params.flag("no_plot")) run_plot_script("plot_bifurcation.py", {dir.string()});
 

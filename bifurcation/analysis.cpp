@@ -77,6 +77,7 @@ AnalysisResult analyse(const MapFactory& factory, const AnalysisOptions& o) {
   t0 = std::chrono::steady_clock::now();
   const auto map = factory();
   ContinuationOptions co = o.continuation;
+  if (!co.stop_requested) co.stop_requested = o.stop_requested;
   co.lambda_min = std::min(o.from, o.to);
   co.lambda_max = std::max(o.from, o.to);
   const double range = co.lambda_max - co.lambda_min;

@@ -12,7 +12,6 @@
 #pragma once
 #include <functional>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,14 +44,9 @@ struct AnalysisOptions {
   int confirm_transient = 1000;
   ContinuationOptions continuation;  // lambda_min/max are set to [from, to]
   /// Polled between the study's steps (after the orbit diagram, before each branch, before the
-  /// confirmation): returning true ends analyse() with Cancelled. Empty: never.
+  /// confirmation) and, where continuation.stop_requested is empty, before each continuation
+  /// step: returning true ends analyse() with Cancelled (continuation.hpp). Empty: never.
   std::function<bool()> stop_requested;
-};
-
-/// analyse() stopped because stop_requested() said so (e.g. Ctrl-C in the app).
-class Cancelled : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// The attractor simulated on both sides of a special point.

@@ -897,6 +897,9 @@ Branch continue_branch(const PoincareMap& map, const PeriodicOrbit& start,
   Vec along_lambda = Vec::Zero(n + 1);
   along_lambda[n] = 1;
   while (static_cast<int>(br.points.size()) < o.max_points) {
+    if (o.stop_requested && o.stop_requested())
+      throw Cancelled(fmt::format("stopped continuing branch {} at {} = {:.10g}", br.id,
+                                  map.parameter_name(), u[n] * o.param_scale));
     const Vec pred = u + ds * (*t);
     // Where dP/dlambda is not resolved (a grazing closer than the smallest difference step) its
     // column would make the pseudo-arclength Newton linear at best: the corrector then holds

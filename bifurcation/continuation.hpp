@@ -62,13 +62,21 @@
 /// below 1e-3; that quantity is then driven to 0 along the near-miss branch by the end locator
 /// above. The branch goes on as the near-miss orbit (SpecialPoint::continues).
 #pragma once
+#include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bifurcation/shooting.hpp"
 
 namespace vibrocoat::bifurcation {
+
+/// A computation stopped because its stop_requested() said so (e.g. Ctrl-C in the app).
+class Cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct ContinuationOptions {
   double ds = 0.01;        // first step (scaled arclength)
@@ -90,6 +98,10 @@ struct ContinuationOptions {
   double locate_tol = 1e-10;  // bracket width in lambda of located special points
   double min_chord_cos = 0.5; // a step whose tangent turns more than this is retried smaller
   bool detect_smooth = true;  // locate period doublings / folds (off for augmented systems)
+  /// Polled before each continuation step: returning true ends continue_branch (and
+  /// period_doubling_boundary, continue_period_doubling) with Cancelled. Empty: never. May be
+  /// called from several threads at once (period_doubling_boundary).
+  std::function<bool()> stop_requested;
 };
 
 struct BranchPoint {

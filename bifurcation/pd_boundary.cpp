@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace vibrocoat::bifurcation {
@@ -30,10 +31,18 @@ std::vector<BoundaryPoint> period_doubling_boundary(const MapFamily& family,
                                                     int threads) {
   const int count = static_cast<int>(second_values.size());
   std::vector<BoundaryPoint> out(second_values.size());
+  // A stop inside one value's continuation cannot leave the parallel loop: it is recorded, the
+  // values not started yet are skipped, and it is thrown again after the loop.
+  std::atomic<bool> cancelled{false};
+  std::string cancelled_what;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (int i = 0; i < count; ++i) {
     BoundaryPoint& b = out[i];
     b.second = second_values[i];
+    if (cancelled || (options.stop_requested && options.stop_requested())) {
+      cancelled = true;
+      continue;
+    }
     try {
       const auto map = family(b.second);
       const PeriodicOrbit start = settle_on_orbit(*map, x0, lambda_start, transient);
@@ -56,10 +65,15 @@ std::vector<BoundaryPoint> period_doubling_boundary(const MapFamily& family,
         break;
       }
       if (!b.found) b.note = "no period doubling on the branch (" + br.end_reason + ")";
+    } catch (const Cancelled& e) {
+      if (!cancelled.exchange(true)) cancelled_what = e.what();
     } catch (const std::exception& e) {
       b.note = e.what();
     }
   }
+  if (cancelled)
+    throw Cancelled(cancelled_what.empty() ? "stopped between the boundary's values"
+                                           : cancelled_what);
   return out;
 }
 

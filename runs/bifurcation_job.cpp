@@ -154,7 +154,9 @@ void run_pd_boundary(BifurcationStudy& study, const ParamSet& params,
   const bif::AnalysisOptions& o = study.options;
   const int nb = static_cast<int>(params.integer("boundary_points"));
   if (nb > 0) {
+    // The study's stop reaches inside the boundary's continuations (bifurcation::Cancelled).
     bif::ContinuationOptions co = o.continuation;
+    co.stop_requested = o.stop_requested;
     co.param_scale = 1;
     co.lambda_min = 1.05;
     co.lambda_max = 20;
@@ -174,6 +176,7 @@ void run_pd_boundary(BifurcationStudy& study, const ParamSet& params,
       for (const auto& sp : br.special) {
         if (sp.type != bif::PointType::PeriodDoubling) continue;
         bif::ContinuationOptions c2 = o.continuation;
+        c2.stop_requested = o.stop_requested;
         const bool by_mu = s.boundary_param == "mu";
         c2.param_scale = by_mu ? 0.1 : 0.01;
         const double pad = 0.02 * std::abs(b_to - b_from) + 1e-9;

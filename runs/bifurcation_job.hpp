@@ -30,7 +30,8 @@ struct BifurcationStudy {
 
 /// The analysis options from the keys (grid, transient, continuation steps, confirmation, the
 /// start at rest and, for restitution > 0, the bouncing orbits seeded from the flat ball's closed
-/// form); `stop_requested` is checked between steps (bifurcation::Cancelled).
+/// form); `stop_requested` is checked between steps and before each continuation step, the
+/// boundary's included (bifurcation::Cancelled).
 BifurcationStudy bifurcation_study(const params::ParamSet& params,
                                    std::function<bool()> stop_requested = {});
 
@@ -39,6 +40,7 @@ void run_analysis(BifurcationStudy& study);
 
 /// The period-doubling boundary (boundary_points = 0: none). `between_phases(phase)` is called
 /// before, during and after it ("before the period-doubling boundary", ...): it may throw to stop.
+/// The study's stop_requested reaches inside its continuations: bifurcation::Cancelled.
 void run_pd_boundary(BifurcationStudy& study, const params::ParamSet& params,
                      const std::function<void(const char* phase)>& between_phases = {});
 

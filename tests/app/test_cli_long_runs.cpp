@@ -190,4 +190,67 @@ TEST_SUITE("app.long_runs") {
     CHECK(lines(slurp(out / "crosscheck_partial.csv")).size() == 1);  // the header: no row done
     CHECK_FALSE(fs::exists(out / "summary.json"));
   }
+  TEST_CASE("SIGTERM inside the period-doubling boundary's continuations stops `bifurcation` "
+            "within a second: exit 143, the analysis' files and a summary saying interrupted "
+            "inside the boundary, no pd_boundary.csv, no temporary file, long before the "
+            "uninterrupted run would end") {
+    // A short analysis (Fr 2-3, 9 values) and a boundary of 60 a/R values on one thread: the
+    // boundary is most of the run.
+    const auto args = [](const fs::path& out) {
+      return std::vector<std::string>{"bifurcation", "--from", "2", "--to", "3", "--grid-points",
+                                      "9", "--boundary-points", "60", "--threads", "1",
+                                      "--no-plot", "--out", out.string()};
+    };
+    const fs::path full = scratch("bif_full");
+    auto t0 = std::chrono::steady_clock::now();
+    REQUIRE(run_vibrocoat(args(full)).status == 0);
+    const double full_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto full_summary = nlohmann::json::parse(slurp(full / "summary.json"));
+    CHECK_FALSE(full_summary["interrupted"].get<bool>());
+    const double analysis_seconds = full_summary["diagram_seconds"].get<double>() +
+                                    full_summary["continuation_seconds"].get<double>() +
+                                    full_summary["confirm_seconds"].get<double>();
+    CAPTURE(full_seconds);
+    CAPTURE(analysis_seconds);
+    REQUIRE(full_seconds - analysis_seconds > 4);  // the boundary takes several seconds
+
+    const fs::path part = scratch("bif_part");
+    auto argv = args(part);
+    argv.insert(argv.begin(), vibrocoat::testing::vibrocoat_bin());
+    t0 = std::chrono::steady_clock::now();
+    Process p(argv);
+    REQUIRE(p.wait_until_catching(SIGTERM));
+    // bifurcations.json is written when the analysis ends, just before the boundary starts.
+    while (!fs::exists(part / "bifurcations.json") &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(full_seconds))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    REQUIRE(fs::exists(part / "bifurcations.json"));
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(0.2 * (full_seconds - analysis_seconds)));
+    const auto sent = std::chrono::steady_clock::now();
+    p.send(SIGTERM);
+    const auto r = p.wait(300);
+    const auto ended = std::chrono::steady_clock::now();
+    CAPTURE(r.err);
+    CHECK(r.signal == 0);
+    CHECK(r.status == 143);
+    CHECK(r.err.find("SIGTERM") != std::string::npos);
+    CHECK(temporaries(part).empty());
+    // Stopped inside a continuation step of the boundary (Cancelled), not between its phases.
+    const auto s = nlohmann::json::parse(slurp(part / "summary.json"));
+    CHECK(s["interrupted"].get<bool>());
+    CHECK(s["interrupted_during"].get<std::string>().rfind(
+              "during the period-doubling boundary (stopped", 0) == 0);
+    for (const char* f : {"orbit_diagram.csv", "branches.csv", "bifurcations.json"})
+      CHECK(slurp(part / f) == slurp(full / f));
+    CHECK_FALSE(fs::exists(part / "pd_boundary.csv"));
+    CHECK_FALSE(fs::exists(part / "pd_curve.csv"));
+    // One continuation step is milliseconds; 80 % of the boundary (over 3 s) was still to do.
+    CHECK(std::chrono::duration<double>(ended - sent).count() <
+          0.25 * (full_seconds - analysis_seconds));
+    CHECK(std::chrono::duration<double>(ended - t0).count() < full_seconds - 2);
+    fs::remove_all(full);
+    fs::remove_all(part);
+  }
 }

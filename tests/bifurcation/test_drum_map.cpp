@@ -1,6 +1,7 @@
 // The drum's frozen-position map (mu = inf, stick) on the hybrid single-tablet model.
 #include <doctest/doctest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -84,6 +85,37 @@ TEST_CASE("drum frozen map: the period-doubling Fr rises with a/R over 0.01-0.05
     CHECK(b[i].lambda < 5.0);
     if (i > 0) CHECK(b[i].lambda > b[i - 1].lambda);
   }
+}
+
+TEST_CASE("continue_branch polls ContinuationOptions::stop_requested before every step and "
+          "ends with Cancelled at the first yes; period_doubling_boundary on two threads passes "
+          "it on and throws it after its loop") {
+  DrumTabletParams p;
+  p.a_over_R = 0.03;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  const PeriodicOrbit start = settle_on_orbit(map, Vec::Constant(1, 0.5), 2.0, 50);
+  REQUIRE(start.converged);
+  ContinuationOptions o;
+  o.lambda_min = 1.5;
+  o.lambda_max = 8;
+  int polls = 0;
+  o.stop_requested = [&polls] { return ++polls < 0; };  // never: one poll per step
+  const Branch full = continue_branch(map, start, o);
+  REQUIRE(polls > 10);
+  CHECK(polls >= static_cast<int>(full.points.size()) - 1);  // each accepted step was polled
+  const int full_polls = polls;
+  polls = 0;
+  o.stop_requested = [&polls] { return ++polls >= 5; };
+  CHECK_THROWS_AS(continue_branch(map, start, o), Cancelled);
+  CHECK(polls == 5);  // stopped at the first yes, long before the branch's end
+  CHECK(full_polls > 5);
+  std::atomic<int> shared{0};
+  o.stop_requested = [&shared] { return ++shared >= 8; };
+  CHECK_THROWS_AS(period_doubling_boundary(drum_family(), {0.01, 0.02, 0.03, 0.04}, start.x,
+                                           2.0, 50, o, 2),
+                  Cancelled);
+  CHECK(shared >= 8);
+  CHECK(shared <= 10);  // each of the two threads polls at most once after the first yes
 }
 
 TEST_CASE("analyse stops with Cancelled once stop_requested says so: polled before each orbit-"
