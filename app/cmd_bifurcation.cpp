@@ -67,9 +67,9 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   } catch (const bif::Cancelled& e) {
     const int sig = interrupt_requested();
     write_summary(std::string("the analysis (") + e.what() + ")");
-    throw Interrupted(sig, fmt::format("interrupted by {} ({}): only summary.json (\"interrupted\": "
-                                       "true) written to {}; bifurcation has no checkpoints: run "
-                                       "the same command again",
+    throw Interrupted(sig, fmt::format("interrupted by {} ({}): only summary.json "
+                                       "(\"interrupted\": true) written to {}; bifurcation has "
+                                       "no checkpoints: run the same command again",
                                        signal_name(sig), e.what(), dir.string()));
   }
   const bif::AnalysisResult& r = study.analysis;

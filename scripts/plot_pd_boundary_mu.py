@@ -4,7 +4,9 @@
 Reads DIR/by_mu_kept/pd_boundary.csv and DIR/by_mu_coulomb*/pd_boundary.csv (runs of
 `vibrocoat bifurcation --mu 0.4 --impact-friction RULE --boundary-param mu ...`, see
 docs/bifurcation.md), writes one CSV (impact_friction, mu, Fr, converged, Fr_one_parameter,
-converged_one_parameter, run) and a PNG with both rules and the mu = inf `stick` value.
+converged_one_parameter, run) and a PNG with both rules, the mu = inf `stick` value and the
+`coulomb` period-1 orbit's stick/slip border curve (data/bifurcation/stick_slip_border_mu.csv:
+its landing sticks above Fr_border).
 usage: plot_pd_boundary_mu.py DIR OUT.csv OUT.png
 """
 import csv
@@ -17,6 +19,16 @@ from plot_common import plt, read_csv
 
 STICK_003 = 4.24160744  # mu = inf, stick, a/R 0.03 (docs/bifurcation.md)
 FLAT = math.sqrt(4 + math.pi ** 2)
+BORDER_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "bifurcation",
+                          "stick_slip_border_mu.csv")
+
+
+def read_border(path):
+    """(mu, Fr_border) of the converged rows; the file's first line is a '#' comment."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    pts = [(float(r["mu"]), float(r["Fr_border"])) for r in rows if r["border_converged"] == "1"]
+    return sorted(pts)
 
 
 def main(d, out_csv, out_png):
@@ -43,6 +55,9 @@ def main(d, out_csv, out_png):
         pts = [r for r in rows if r["impact_friction"] == rule and r["converged"] == "1"]
         ax.plot([float(r["mu"]) for r in pts], [float(r["Fr"]) for r in pts], "o-", color=colour,
                 ms=4, label=f"{rule} (two-parameter continuation)")
+    border = read_border(BORDER_CSV)
+    ax.plot([m for m, _ in border], [fr for _, fr in border], "s-", color="tab:green", ms=3,
+            lw=1.2, label="coulomb: period-1 stick/slip border (sticks above)")
     ax.axhline(STICK_003, color="tab:red", lw=1, ls="--", label=f"mu = inf, stick: {STICK_003}")
     ax.axhline(FLAT, color="0.3", ls=":", label=f"flat wall sqrt(4 + pi^2) = {FLAT:.4f}")
     ax.set_xscale("log")

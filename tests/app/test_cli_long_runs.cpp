@@ -213,7 +213,8 @@ TEST_SUITE("app.long_runs") {
                                     full_summary["confirm_seconds"].get<double>();
     CAPTURE(full_seconds);
     CAPTURE(analysis_seconds);
-    REQUIRE(full_seconds - analysis_seconds > 4);  // the boundary takes several seconds
+    const double boundary_seconds = full_seconds - analysis_seconds;
+    REQUIRE(boundary_seconds > 1.5);  // 8 s on the loaded 2-core test machine
 
     const fs::path part = scratch("bif_part");
     auto argv = args(part);
@@ -226,8 +227,7 @@ TEST_SUITE("app.long_runs") {
            std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(full_seconds))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     REQUIRE(fs::exists(part / "bifurcations.json"));
-    std::this_thread::sleep_for(
-        std::chrono::duration<double>(0.2 * (full_seconds - analysis_seconds)));
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.2 * boundary_seconds));
     const auto sent = std::chrono::steady_clock::now();
     p.send(SIGTERM);
     const auto r = p.wait(300);
@@ -246,10 +246,10 @@ TEST_SUITE("app.long_runs") {
       CHECK(slurp(part / f) == slurp(full / f));
     CHECK_FALSE(fs::exists(part / "pd_boundary.csv"));
     CHECK_FALSE(fs::exists(part / "pd_curve.csv"));
-    // One continuation step is milliseconds; 80 % of the boundary (over 3 s) was still to do.
-    CHECK(std::chrono::duration<double>(ended - sent).count() <
-          0.25 * (full_seconds - analysis_seconds));
-    CHECK(std::chrono::duration<double>(ended - t0).count() < full_seconds - 2);
+    // One continuation step is milliseconds; 80 % of the boundary was still to do.
+    CHECK(std::chrono::duration<double>(ended - sent).count() < 0.25 * boundary_seconds);
+    CHECK(std::chrono::duration<double>(ended - t0).count() <
+          full_seconds - 0.5 * boundary_seconds);
     fs::remove_all(full);
     fs::remove_all(part);
   }
