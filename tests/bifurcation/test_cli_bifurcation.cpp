@@ -181,7 +181,7 @@ TEST_CASE("vibrocoat bifurcation exits 2 on a key its model or section does not 
 }
 
 TEST_CASE("SIGINT during vibrocoat bifurcation: exit 130, a message naming the signal and what to "
-          "run again, no summary.json") {
+          "run again, summary.json saying interrupted and where, no pd_boundary.csv") {
   require_binary();
   const fs::path out = fs::temp_directory_path() / ("vibrocoat_bif_int_" + std::to_string(::getpid()));
   fs::remove_all(out);
@@ -196,7 +196,11 @@ TEST_CASE("SIGINT during vibrocoat bifurcation: exit 130, a message naming the s
   CHECK(r.status == 130);
   CHECK(r.err.find("interrupted by SIGINT") != std::string::npos);
   CHECK(r.err.find("run") != std::string::npos);
-  CHECK_FALSE(fs::exists(out / "summary.json"));
+  REQUIRE(fs::exists(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(vibrocoat::testing::slurp(out / "summary.json"));
+  CHECK(summary["interrupted"].get<bool>());
+  CHECK_FALSE(summary["interrupted_during"].get<std::string>().empty());
+  CHECK_FALSE(fs::exists(out / "pd_boundary.csv"));
   fs::remove_all(out);
 }
 

@@ -88,8 +88,8 @@ TEST_CASE("drum frozen map: the period-doubling Fr rises with a/R over 0.01-0.05
 }
 
 TEST_CASE("continue_branch polls ContinuationOptions::stop_requested before every step and "
-          "ends with Cancelled at the first yes; period_doubling_boundary on two threads passes "
-          "it on and throws it after its loop") {
+          "ends with Cancelled at the first yes, and period_doubling_boundary on two threads "
+          "passes it on and throws it after its loop") {
   DrumTabletParams p;
   p.a_over_R = 0.03;
   const DrumFrozenMap map(p, DrumParameter::Fr);
