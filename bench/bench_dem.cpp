@@ -115,8 +115,9 @@ double crossing_lines(const vibrocoat::dem::World& w) {
 }
 
 void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape::Sphere,
-         bool cap = true) {
+         bool cap = true, bool reuse = true) {
   DemConfig c = scene(wall, shape, cap);
+  c.contact_reuse = reuse;
   c.threads = static_cast<int>(state.range(0));
   // The cap stage does not change the trajectory, only the work: both variants start alike.
   const std::string& start = settled(wall, shape, true);
@@ -147,6 +148,7 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
     state.counters["separated_per_step"] = double(after.separated - before.separated) / n_steps;
     state.counters["fine_per_step"] = double(after.fine - before.fine) / n_steps;
     state.counters["contacts_per_step"] = double(after.contacts - before.contacts) / n_steps;
+    state.counters["reused_per_step"] = double(after.reused - before.reused) / n_steps;
     state.counters["s_per_fine_check"] = benchmark::Counter(
         double(after.fine - before.fine), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   }
@@ -159,6 +161,10 @@ void BM_dem_800_biconvex_cylinder(benchmark::State& s) {
 }
 void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
   run(s, WallKind::Cylinder, TabletShape::Biconvex, false);
+}
+/// Without the certified reuse of cap-cap contacts (the same trajectory, every contact searched).
+void BM_dem_800_biconvex_cylinder_no_reuse(benchmark::State& s) {
+  run(s, WallKind::Cylinder, TabletShape::Biconvex, true, false);
 }
 
 /// Cost per tablet of the symmetric top's rotation step (the drift's free rotation, the new axis
@@ -445,5 +451,6 @@ BENCHMARK(BM_dem_800_plates96)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->U
 // One period of the biconvex bed takes tens of seconds: one iteration each.
 BENCHMARK(BM_dem_800_biconvex_cylinder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_dem_800_biconvex_cylinder_no_cap_stage)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_dem_800_biconvex_cylinder_no_reuse)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 BENCHMARK_MAIN();

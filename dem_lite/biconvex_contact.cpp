@@ -93,15 +93,19 @@ struct PairProblem {
   }
 };
 
-/// Ball (centre c_a, the cap of A facing sa a) against ball c_b (the cap of B facing sb b).
-void cap_cap(PairProblem& p) {
+/// Ball (centre c_a, the cap of A facing sa a) against ball c_b (the cap of B facing sb b): the
+/// branch's one stationary point, the direction c_b - c_a, when it lies in both caps' regions.
+void cap_cap_branch(PairProblem& p, double sa, double sb) {
+  const Vec3 ca = p.xa - (p.s.d * sa) * p.a, cb = p.xb - (p.s.d * sb) * p.b;
+  const Vec3 n = cb - ca;
+  const double len = norm(n);
+  if (p.cap_ok(dot(n, p.a) / len, sa) && p.cap_ok(-dot(n, p.b) / len, sb)) p.consider(n);
+}
+/// Every cap-cap branch but (skip_a, skip_b) (0: none skipped).
+void cap_cap(PairProblem& p, double skip_a = 0, double skip_b = 0) {
   for (double sa : {1.0, -1.0})
-    for (double sb : {1.0, -1.0}) {
-      const Vec3 ca = p.xa - (p.s.d * sa) * p.a, cb = p.xb - (p.s.d * sb) * p.b;
-      const Vec3 n = cb - ca;
-      const double len = norm(n);
-      if (p.cap_ok(dot(n, p.a) / len, sa) && p.cap_ok(-dot(n, p.b) / len, sb)) p.consider(n);
-    }
+    for (double sb : {1.0, -1.0})
+      if (sa != skip_a || sb != skip_b) cap_cap_branch(p, sa, sb);
 }
 
 /// Can a direction n with n . dir_hat >= cos_beta have sign(n . v) = +1 (v unit)? Used to skip
@@ -406,12 +410,78 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
   }
 }
 
-}  // namespace
-
-ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pose& b) {
+PairProblem pair_problem(const Shape& s, const Pose& a, const Pose& b) {
   PairProblem p{s, a.x, b.x, body_z(a.q), body_z(b.q), b.x - a.x};
   p.a = unit(p.a);
   p.b = unit(p.b);
+  return p;
+}
+
+// The certificate's search reaches this far above the overlap (m): a reuse lasts until the
+// bodies' motion since the certifying check (the Lipschitz bound `change` below) eats the gap.
+constexpr double kReuseCeiling = 1e-3;
+// Rounding allowance of the reuse's comparisons (m; f is computed to ~1e-18 m).
+constexpr double kReuseRound = 1e-14;
+
+/// max of n . D over the unit n with n . u = c0 (u unit, s0 = sqrt(1 - c0^2)).
+double circle_max(const Vec3& D, const Vec3& u, double c0, double s0) {
+  const double du = dot(D, u);
+  return c0 * du + s0 * norm(D - du * u);
+}
+
+/// The least f on the boundary of cap-cap branch (sa, sb)'s region (the two caps' cones), where
+/// f is the branch's 2 R_c - n . (c_B - c_A).
+double cap_cap_edge(const PairProblem& p, double sa, double sb) {
+  const Shape& s = p.s;
+  const Vec3 D = (p.xb - (s.d * sb) * p.b) - (p.xa - (s.d * sa) * p.a);
+  const double sin_alpha = s.rb / s.rc;
+  return 2.0 * s.rc - std::max(circle_max(D, sa * p.a, s.cos_alpha, sin_alpha),
+                               circle_max(D, -sb * p.b, s.cos_alpha, sin_alpha));
+}
+
+/// Do rim_searches' value bounds leave every rim-band and rim-rim candidate at or above the
+/// level `level`? (Their stationary points have f >= level then, whatever the arcs.)
+bool rim_families_above(const PairProblem& p, double level) {
+  const Shape& s = p.s;
+  const double band_rim_need = s.rb + s.rim_min - level - kSlack;
+  if (norm(perp_to(p.delta, p.a)) > band_rim_need || norm(perp_to(p.delta, p.b)) > band_rim_need)
+    return false;
+  const double dist = norm(p.delta);
+  if (!(dist > 0)) return false;
+  const Vec3 dh = (1.0 / dist) * p.delta;
+  const double cos_beta = (2.0 * s.rim_min - level) / dist - kSlack;
+  for (double ta : {1.0, -1.0})
+    for (double tb : {1.0, -1.0})
+      if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
+        return false;
+  return true;
+}
+
+/// A lower bound of f at every stationary point of f but the one of cap-cap branch (sa, sb)
+/// (`overlap` its value), at most `ceiling`: the least closed-form candidate of every other
+/// branch and feature pair, and the highest of the levels ceiling, overlap + (ceiling -
+/// overlap) / 4, / 16 that the rim families' value bounds clear (no search). `overlap` when
+/// none does (no certificate).
+double other_stationary_floor(const PairProblem& base, double sa, double sb, double overlap,
+                              double ceiling) {
+  PairProblem p{base.s, base.xa, base.xb, base.a, base.b, base.delta};
+  p.best = ceiling;
+  cap_cap(p, sa, sb);
+  cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
+  cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+  band_cap(p, p.xa, p.a, p.xb, p.b, +1.0);
+  band_cap(p, p.xb, p.b, p.xa, p.a, -1.0);
+  band_band(p);
+  for (double level = ceiling; level > overlap + 0.05 * (ceiling - overlap);
+       level = overlap + 0.25 * (level - overlap))
+    if (rim_families_above(p, level)) return std::min(p.best, level);
+  return overlap;
+}
+
+}  // namespace
+
+ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pose& b) {
+  PairProblem p = pair_problem(s, a, b);
   cap_cap(p);
   cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
   cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
@@ -429,6 +499,62 @@ ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pos
   if (cg.overlap > 0 && !(inside(s, p.xa, p.a, cg.point) && inside(s, p.xb, p.b, cg.point))) {
     rim_searches(p, s.bounding, kInf);
     cg = finish_pair(p);
+  }
+  return cg;
+}
+
+ContactGeometry biconvex_pair_reusing(const TabletConstants& s, const Pose& a, const Pose& b,
+                                      CapCapReuse& reuse, bool& reused) {
+  reused = false;
+  if (reuse.sa != 0) {
+    PairProblem p = pair_problem(s, a, b);
+    const double sa = reuse.sa, sb = reuse.sb;
+    const double change =
+        norm(p.delta - reuse.delta) + s.bounding * (norm(p.a - reuse.a) + norm(p.b - reuse.b));
+    const double inner = s.cos_alpha + 2.0 * kSlack;  // strictly inside both caps' regions
+    const auto inside_caps = [&](const Vec3& n) {
+      return sa * dot(n, p.a) > inner && -sb * dot(n, p.b) > inner;
+    };
+    if (inside_caps(reuse.normal)) {
+      cap_cap_branch(p, sa, sb);  // the full check's arithmetic for this branch
+      if (p.best > 0 && p.best < kInf && inside_caps(p.best_n)) {
+        const double edge = cap_cap_edge(p, sa, sb);
+        if (p.best < std::min(edge - 2.0 * change, reuse.floor - change) - kReuseRound) {
+          reused = true;
+          return finish_pair(p);
+        }
+      }
+    }
+  }
+  const ContactGeometry cg = biconvex_pair(s, a, b);
+  reuse.sa = 0;
+  if (reuse.wait > 0) {  // the last attempts found no floor: try again later
+    --reuse.wait;
+    return cg;
+  }
+  if (cg.overlap > 0 && cg.feature_a == Feature::Cap && cg.feature_b == Feature::Cap) {
+    PairProblem q = pair_problem(s, a, b);
+    const double sa = sgn(dot(cg.normal, q.a)), sb = sgn(-dot(cg.normal, q.b));
+    cap_cap_branch(q, sa, sb);
+    const Vec3 n = q.best_n;
+    // Certified only if the winner is that branch's point itself (not a neighbour's candidate).
+    if (q.best == cg.overlap && n.x == cg.normal.x && n.y == cg.normal.y && n.z == cg.normal.z) {
+      reuse.normal = n;
+      reuse.delta = q.delta;
+      reuse.a = q.a;
+      reuse.b = q.b;
+      // A floor above the region's edge never decides (the edge moves as f does): search to there.
+      const double ceiling = std::min(cg.overlap + kReuseCeiling, cap_cap_edge(q, sa, sb));
+      reuse.floor = other_stationary_floor(q, sa, sb, cg.overlap, ceiling);
+      if (reuse.floor > cg.overlap) {
+        reuse.sa = static_cast<signed char>(sa);
+        reuse.sb = static_cast<signed char>(sb);
+        reuse.misses = 0;
+      } else {  // back off: 1, 2, 4, ... 32 full checks before the next attempt
+        reuse.wait = static_cast<std::uint8_t>(1u << reuse.misses);
+        if (reuse.misses < 5) ++reuse.misses;
+      }
+    }
   }
   return cg;
 }

@@ -46,6 +46,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "dem_lite/biconvex_geometry.hpp"
@@ -99,6 +100,29 @@ struct TabletConstants {
 /// Tablet A against tablet B (same geometry). The detections take the tablet's constants (a
 /// BiconvexGeometry converts; hot loops pass constants computed once).
 ContactGeometry biconvex_pair(const TabletConstants& t, const Pose& a, const Pose& b);
+/// A persistent cap-on-cap contact's certificate, which lets the next steps' checks of the pair
+/// skip the search exactly (what the World keeps per listed pair; not part of the checkpoint:
+/// an empty one only costs a full check). With m the winning cap-cap branch (the caps facing
+/// sa a and sb b) and f the pair's f(n) at the certifying full check:
+///  - `floor` <= f at every stationary point of f but m's (every other candidate of the full
+///    enumeration, the rims searched whole, pruned at overlap + 1 mm);
+///  - since then f has moved by at most change = |delta' - delta| + r_bound (|a' - a| + |b' - b|)
+///    at every n (a rotation moves each point of a tablet by at most r_bound |a' - a|);
+///  - on the boundary of the branch's region (the two caps' cones) f is the branch's
+///    2 R_c - n . (c_B - c_A), whose least value there, `edge`, is closed form.
+/// So outside the region f' >= min(edge - 2 change, floor - change); if the branch's point (its
+/// one stationary point) lies inside the region with f' below that, it is the global minimum,
+/// the result the full check would return, bit for bit.
+struct CapCapReuse {
+  Vec3 normal, delta, a, b;  // at the certifying check: its normal, x_B - x_A, unit axes
+  double floor = 0;
+  signed char sa = 0, sb = 0;  // the winning caps (+1: the cap on +axis); 0: no certificate
+  std::uint8_t wait = 0, misses = 0;  // full checks before the next certificate attempt (back-off)
+};
+/// biconvex_pair, reusing `reuse` where it proves the cap-cap branch still wins (`reused` true:
+/// no search), else the full check, which renews the certificate when a cap-cap branch wins.
+ContactGeometry biconvex_pair_reusing(const TabletConstants& t, const Pose& a, const Pose& b,
+                                      CapCapReuse& reuse, bool& reused);
 /// Separating-axis test along the unit direction n (from A toward B): true when the tablets'
 /// extents along n do not overlap, f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A) <= 0 (phi
 /// the support function). The overlap biconvex_pair returns is min over n of f, so this is true

@@ -90,7 +90,7 @@ std::string DemConfig::physics_key() const {
                 static_cast<unsigned long long>(seed));
   std::string key = buf;
   if (shape == TabletShape::Biconvex) {
-    // Not cap_filter: the cap stage changes the work, never the trajectory.
+    // Not cap_filter or contact_reuse: they change the work, never the trajectory.
     std::snprintf(buf, sizeof buf, " shape=biconvex bd=%.17g bt=%.17g hc=%.17g",
                   tablet.band_diameter, tablet.band_thickness, tablet.cap_height);
     key += buf;
@@ -119,7 +119,9 @@ std::string DemConfig::method() const {
     return std::string("dem_lite: true biconvex tablets (Table I), exact fine contact detection "
                        "behind bounding-sphere, ") +
            (cap_filter ? "cap-sphere and " : "") +
-           "separating-axis filters; Hertz + Kuwabara-Kono normal force with the curvature of "
+           "separating-axis filters" +
+           (contact_reuse ? ", persistent cap-cap contacts reused where certified exact" : "") +
+           "; Hertz + Kuwabara-Kono normal force with the curvature of "
            "the features in contact (damping calibrated to the restitution at e_ref_speed), "
            "forces at the contact point; kick-drift-kick with the exact free symmetric-top "
            "rotation; " + tail;

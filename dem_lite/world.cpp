@@ -312,6 +312,7 @@ void World::index_pairs() {
   const size_t pairs = nbr.size();
   pair_out_.resize(9 * pairs);
   pair_touch_.assign(pairs, 0);
+  pair_reuse_.assign(biconvex_ ? pairs : 0, {});  // certificates follow no pair across builds
   rev_off_.assign(n_ + 1, 0);
   for (size_t k = 0; k < pairs; ++k) ++rev_off_[nbr[k] + 1];
   for (int i = 0; i < n_; ++i) rev_off_[i + 1] += rev_off_[i];
@@ -456,7 +457,7 @@ void World::forces_in_region(std::int64_t step) {
   const BiconvexGeometry& geo = cfg_.tablet;
   const TabletConstants& tc = support_;
   const double r_fallback = geo.cap_radius();
-  const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter;
+  const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter, reuse = cfg_.contact_reuse;
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
   auto& hist = nbl_.history();
@@ -468,7 +469,7 @@ void World::forces_in_region(std::int64_t step) {
   if (t == 0 && live_threads_ != team) live_threads_ = team;  // no store in the steady state
   double vmax = per_thread_[t].vmax;
   long contacts = 0;
-  std::array<long long, 6> stages{};  // listed, bounding, cap, separated, fine, contacts
+  std::array<long long, 7> stages{};  // listed, bounding, cap, separated, fine, contacts, reused
   for (int part = t; part < threads_; part += team)
   for (int i = split_[part]; i < split_[part + 1]; ++i) {
     const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
@@ -528,7 +529,10 @@ void World::forces_in_region(std::int64_t step) {
       }
       ++stages[4];
       const Pose a{xi, qi}, b{xj, {p.qw[j], p.qx[j], p.qy[j], p.qz[j]}};
-      const ContactGeometry cg = biconvex_pair(tc, a, b);
+      bool reused = false;
+      const ContactGeometry cg =
+          reuse ? biconvex_pair_reusing(tc, a, b, pair_reuse_[k], reused) : biconvex_pair(tc, a, b);
+      stages[6] += reused;
       last = cg.normal;
       if (!(cg.overlap > 0)) {
         no_contact();
@@ -639,7 +643,7 @@ void World::forces_in_region(std::int64_t step) {
   mine.vmax = vmax;
   mine.contacts = contacts;
   auto& acc = mine.stages;  // cumulative per thread: only their sum means something
-  for (int c = 0; c < 6; ++c) acc[c] += stages[c];
+  for (int c = 0; c < 7; ++c) acc[c] += stages[c];
 }
 
 double World::max_impact_speed() const {
@@ -664,6 +668,7 @@ StageCounts World::stage_counts() const {
     s.separated += a[3];
     s.fine += a[4];
     s.contacts += a[5];
+    s.reused += a[6];
   }
   return s;
 }

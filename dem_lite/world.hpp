@@ -8,7 +8,9 @@
 /// wx, wy, wz hold the angular velocity derived from them. Contacts: the neighbour list on the
 /// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then two
 /// separating-axis tests (the pair's last normal, the centre line: biconvex_separated_along),
-/// then the fine detection (biconvex_contact.hpp). The Hertz law uses the contact's effective radius
+/// then the fine detection (biconvex_contact.hpp), which a persistent cap-on-cap contact skips
+/// where its certificate proves the result unchanged (biconvex_pair_reusing; exact, so the
+/// trajectory does not depend on it). The Hertz law uses the contact's effective radius
 /// 1 / R* = 1 / r_a + 1 / r_b from the features' radii of curvature (cap R_c, band and rim r_b,
 /// plane infinite, drum -R), with k_n = 4/3 E* sqrt(R*), k_t = 8 G* sqrt(R* delta) and the
 /// Kuwabara-Kono constant rescaled from the calibrated reference law, c_n ~ R*^(3/10): the
@@ -72,6 +74,7 @@ struct StageCounts {
   long long separated = 0;  // ... of which a separating axis (last normal, centre line) rejects
   long long fine = 0;       // fine checks run (= cap - separated)
   long long contacts = 0;   // fine overlap > 0
+  long long reused = 0;     // ... of the fine checks, certified reuses (no search)
 };
 
 class World {
@@ -161,10 +164,11 @@ class World {
   std::vector<Vec3> axis_;  // biconvex: each tablet's world axis at the current orientation
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
+  std::vector<CapCapReuse> pair_reuse_;   // per listed pair: its fine check's certificate
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
   /// What each thread reports, one cache line each (no false sharing between the threads).
   struct alignas(64) ThreadSlot {
-    std::array<long long, 6> stages{};  // cumulative StageCounts
+    std::array<long long, 7> stages{};  // cumulative StageCounts
     double vmax = 0;
     long contacts = 0;
     char moved = 0;  // some particle moved more than skin / 2

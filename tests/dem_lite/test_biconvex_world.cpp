@@ -310,6 +310,25 @@ TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with 
   MESSAGE("fine checks with / without the cap stage: " << a.fine << " / " << b.fine);
 }
 
+TEST_CASE("the certified cap-cap reuse is exact: a settling bed runs bit for bit as without it, and reuses fine checks") {
+  DemConfig cfg = biconvex(small_config(40));
+  cfg.settle = 0.02;
+  cfg.t_end = 0.005;
+  Simulation with(cfg);
+  cfg.contact_reuse = false;
+  Simulation without(cfg);
+  with.start();
+  without.start();
+  with.advance(with.total_steps());
+  without.advance(without.total_steps());
+  CHECK(with.checkpoint() == without.checkpoint());
+  const StageCounts a = with.world().stage_counts(), b = without.world().stage_counts();
+  CHECK(a.contacts == b.contacts);
+  CHECK(b.reused == 0);
+  CHECK(a.reused > a.fine / 20);  // the reuse is exercised, not only allowed
+  MESSAGE("fine checks reused: " << a.reused << " of " << a.fine);
+}
+
 TEST_CASE("in a settling then vibrating bed every pair the separating axes reject (last normal, centre line) has fine overlap <= 0") {
   // The World skips the fine check of such pairs; this is what keeps the skip exact: checked
   // against the fine detection itself on every listed pair of a vibrating bed, step after step.
