@@ -377,6 +377,23 @@ bool inside(const Shape& s, const Vec3& c, const Vec3& a, const Vec3& x) {
          rho2 + (z - s.d) * (z - s.d) <= s.rc * s.rc;
 }
 
+/// Least f over the directions n normal to one tablet's axis whose support on the other tablet
+/// is its rim or band: there |n . b| <= min(s_ab, cos(alpha)) with s_ab = |a x b|, and phi,
+/// concave on [0, 1], is least at an end of that interval; the band gives r_b, and
+/// |n . delta| <= |delta| perpendicular to the axis is subtracted by the caller.
+double band_rim_floor(const Shape& s, double s_ab) {
+  return s.rb + std::min(s.rb, s.phi(std::min(s_ab, s.cos_alpha)));
+}
+/// A lower bound of the distance between rim ta of A and rim tb of B (circles about m_A, m_B):
+/// every point of B's circle lies at least |a . (m_B - m_A)| - r_b s_ab from the plane of A's
+/// circle, and the other way round. A penetrating pair's rim-rim stationary point has f equal
+/// to the distance of its two circle points, so f is at least this.
+double rims_apart(const PairProblem& p, double ta, double tb, double s_ab) {
+  const Shape& s = p.s;
+  const Vec3 dm = (p.xb + (s.hb * tb) * p.b) - (p.xa + (s.hb * ta) * p.a);
+  return std::max(std::abs(dot(p.a, dm)), std::abs(dot(p.b, dm))) - s.rb * s_ab;
+}
+
 /// The rim-band and rim-rim searches. A rim-supported direction has phi >= rim_min on that
 /// tablet and phi >= r_b on a band, so f(n) < best needs n . delta above a bound: skip where no
 /// such n exists. The rims' arcs within `margin` of the other tablet are searched.
@@ -385,7 +402,9 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
   // In the restricted (penetrating) search the margins shrink as the best overlap does; the
   // unrestricted one (margin infinite) looks for a separation, whose witness may lie farther.
   const auto cur_margin = [&] { return margin == kInf ? kInf : std::min(margin, p.best + kSlack); };
-  const auto band_rim_need = [&] { return s.rb + s.rim_min - p.best - kSlack; };
+  const double s_ab = norm(cross(p.a, p.b));
+  const double band_rim_least = band_rim_floor(s, s_ab);
+  const auto band_rim_need = [&] { return band_rim_least - p.best - kSlack; };
   if (norm(perp_to(p.delta, p.a)) > band_rim_need()) band_rim(p, p.xa, p.a, p.xb, p.b, +1.0, rbound, cur_margin());
   if (norm(perp_to(p.delta, p.b)) > band_rim_need()) band_rim(p, p.xb, p.b, p.xa, p.a, -1.0, rbound, cur_margin());
   const double dist = norm(p.delta);
@@ -403,6 +422,9 @@ void rim_searches(PairProblem& p, double rbound, double margin) {
       // The farthest-point branch gives |f| >= r_b: it can win only an overlap >= r_b (a
       // separated pair's closest points are nearest points).
       const bool far = p.best >= s.rb;
+      // Penetrating (the restricted search), the rims' candidates lie at least their circles'
+      // distance apart, which rims_apart bounds from below.
+      if (margin != kInf && rims_apart(p, ta, tb, s_ab) >= p.best + kSlack) continue;
       // A's rim ta supports n with ta n.a > 0; B's rim tb supports -n with tb n.b < 0.
       if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
         rim_rim(p, ta, tb, e1, e2, arc, far);
@@ -439,11 +461,14 @@ double cap_cap_edge(const PairProblem& p, double sa, double sb) {
                                circle_max(D, -sb * p.b, s.cos_alpha, sin_alpha));
 }
 
-/// Do rim_searches' value bounds leave every rim-band and rim-rim candidate at or above the
-/// level `level`? (Their stationary points have f >= level then, whatever the arcs.)
+/// Do value bounds leave every stationary point of a penetrating pair's rim-band and rim-rim
+/// families at or above `level` (no search)? Band of A against a rim of B: f >=
+/// band_rim_floor - |delta perpendicular to a| (B's band alike); rim against rim: rims_apart or
+/// rim_searches' cone bound.
 bool rim_families_above(const PairProblem& p, double level) {
   const Shape& s = p.s;
-  const double band_rim_need = s.rb + s.rim_min - level - kSlack;
+  const double s_ab = norm(cross(p.a, p.b));
+  const double band_rim_need = band_rim_floor(s, s_ab) - level - kSlack;
   if (norm(perp_to(p.delta, p.a)) > band_rim_need || norm(perp_to(p.delta, p.b)) > band_rim_need)
     return false;
   const double dist = norm(p.delta);
@@ -451,9 +476,11 @@ bool rim_families_above(const PairProblem& p, double level) {
   const Vec3 dh = (1.0 / dist) * p.delta;
   const double cos_beta = (2.0 * s.rim_min - level) / dist - kSlack;
   for (double ta : {1.0, -1.0})
-    for (double tb : {1.0, -1.0})
+    for (double tb : {1.0, -1.0}) {
+      if (rims_apart(p, ta, tb, s_ab) >= level + kSlack) continue;
       if (cone_meets_half_space(dh, cos_beta, ta * p.a) && cone_meets_half_space(dh, cos_beta, -tb * p.b))
         return false;
+    }
   return true;
 }
 
@@ -465,17 +492,19 @@ bool rim_families_above(const PairProblem& p, double level) {
 double other_stationary_floor(const PairProblem& base, double sa, double sb, double overlap,
                               double ceiling) {
   PairProblem p{base.s, base.xa, base.xb, base.a, base.b, base.delta};
-  p.best = ceiling;
+  double level = ceiling;
+  while (!rim_families_above(p, level)) {
+    level = overlap + 0.25 * (level - overlap);
+    if (level <= overlap + 0.05 * (ceiling - overlap)) return overlap;
+  }
+  p.best = level;
   cap_cap(p, sa, sb);
   cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
   cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
   band_cap(p, p.xa, p.a, p.xb, p.b, +1.0);
   band_cap(p, p.xb, p.b, p.xa, p.a, -1.0);
   band_band(p);
-  for (double level = ceiling; level > overlap + 0.05 * (ceiling - overlap);
-       level = overlap + 0.25 * (level - overlap))
-    if (rim_families_above(p, level)) return std::min(p.best, level);
-  return overlap;
+  return p.best;
 }
 
 }  // namespace
@@ -503,6 +532,15 @@ ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pos
   return cg;
 }
 
+namespace {
+/// After a certificate that could not be made or served no step: 1, 2, 4, ... 32 full checks
+/// before the next attempt (a served one resets the count).
+void back_off(CapCapReuse& reuse) {
+  reuse.wait = static_cast<std::uint8_t>(1u << reuse.misses);
+  if (reuse.misses < 5) ++reuse.misses;
+}
+}  // namespace
+
 ContactGeometry biconvex_pair_reusing(const TabletConstants& s, const Pose& a, const Pose& b,
                                       CapCapReuse& reuse, bool& reused) {
   reused = false;
@@ -521,14 +559,17 @@ ContactGeometry biconvex_pair_reusing(const TabletConstants& s, const Pose& a, c
         const double edge = cap_cap_edge(p, sa, sb);
         if (p.best < std::min(edge - 2.0 * change, reuse.floor - change) - kReuseRound) {
           reused = true;
+          reuse.used = 1;
+          reuse.misses = 0;
           return finish_pair(p);
         }
       }
     }
+    if (!reuse.used) back_off(reuse);  // a certificate that served no step
   }
   const ContactGeometry cg = biconvex_pair(s, a, b);
   reuse.sa = 0;
-  if (reuse.wait > 0) {  // the last attempts found no floor: try again later
+  if (reuse.wait > 0) {  // the last certificates were not worth their cost: try again later
     --reuse.wait;
     return cg;
   }
@@ -549,10 +590,9 @@ ContactGeometry biconvex_pair_reusing(const TabletConstants& s, const Pose& a, c
       if (reuse.floor > cg.overlap) {
         reuse.sa = static_cast<signed char>(sa);
         reuse.sb = static_cast<signed char>(sb);
-        reuse.misses = 0;
-      } else {  // back off: 1, 2, 4, ... 32 full checks before the next attempt
-        reuse.wait = static_cast<std::uint8_t>(1u << reuse.misses);
-        if (reuse.misses < 5) ++reuse.misses;
+        reuse.used = 0;
+      } else {
+        back_off(reuse);
       }
     }
   }

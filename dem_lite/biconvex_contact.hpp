@@ -117,6 +117,7 @@ struct CapCapReuse {
   Vec3 normal, delta, a, b;  // at the certifying check: its normal, x_B - x_A, unit axes
   double floor = 0;
   signed char sa = 0, sb = 0;  // the winning caps (+1: the cap on +axis); 0: no certificate
+  std::uint8_t used = 0;               // the certificate served a step
   std::uint8_t wait = 0, misses = 0;  // full checks before the next certificate attempt (back-off)
 };
 /// biconvex_pair, reusing `reuse` where it proves the cap-cap branch still wins (`reused` true:
