@@ -259,6 +259,18 @@ py::dict run_dem(const py::kwargs& kw_all) {
     else if (key == "out") out_dir = py::str(v).cast<std::string>();
     else kw[k] = v;
   }
+  // Keys whose outputs only the CLI writes (coating files, wall impacts, LIGGGHTS decks, frames):
+  // refused rather than accepted and silently without effect.
+  for (const auto& [k, v] : kw) {
+    const std::string key = py::str(k).cast<std::string>();
+    for (const char* cli_only :
+         {"spray", "export_liggghts", "export_spheres", "dump_frames", "record_wall_impacts"})
+      if (key == cli_only || (std::string(cli_only) == "spray" && key.rfind("spray_", 0) == 0))
+        throw py::value_error(fmt::format(
+            "dem: keyword {}: its outputs are written by the command line only (`vibrocoat dem "
+            "--set {}=...`); vibrocoat.dem returns the summary, omega samples and centroid",
+            key, key));
+  }
   const params::ParamSet p = keywords_to_params(params::dem_schema(), kw);
   runs::DemJob job(p);
   const std::filesystem::path dir(out_dir);

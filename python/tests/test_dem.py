@@ -68,3 +68,11 @@ def test_an_error_in_the_progress_callback_propagates_after_the_checkpoint(tmp_p
 def test_bad_dem_keys_raise_value_error():
     with pytest.raises(ValueError, match=r"keyword particles: key 'particles': value '0'"):
         vibrocoat.dem(particles=0)
+
+
+@pytest.mark.parametrize("key,value", [("spray", True), ("spray_start", 0.1),
+                                       ("record_wall_impacts", True), ("dump_frames", 0.01),
+                                       ("export_liggghts", "deck"), ("export_spheres", "deck")])
+def test_keys_whose_outputs_only_the_cli_writes_are_refused_not_ignored(key, value, tmp_path):
+    with pytest.raises(ValueError, match=f"dem: keyword {key}: its outputs are written by the command line only"):
+        vibrocoat.dem(out=str(tmp_path), **{key: value})
