@@ -330,6 +330,7 @@ nlohmann::ordered_json bifurcation_summary(const BifurcationStudy& study, const 
   }
   summary.add_raw("parameters", params_json + "}");
   summary.add("wall_seconds", wall_seconds);
+  summary.add("interrupted", false);  // a stopped run's writer sets it (and interrupted_during)
   return summary.json();
 }
 

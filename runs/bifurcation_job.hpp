@@ -51,7 +51,7 @@ std::string bifurcations_json(const BifurcationStudy& study, const params::Param
 std::string pd_boundary_csv(const BifurcationStudy& study, const params::ParamSet& params);
 std::string pd_curve_csv(const BifurcationStudy& study);
 /// summary.json: model, parameter, range, section, map method, continuation, tolerances,
-/// counts, timings, every key as text and the wall time.
+/// counts, timings, every key as text, the wall time and `interrupted` (false: a finished run).
 nlohmann::ordered_json bifurcation_summary(const BifurcationStudy& study,
                                            const params::ParamSet& params, double wall_seconds);
 
