@@ -14,6 +14,7 @@ add_library(vibrocoat_dem_lite
   biconvex_contact.cpp
   contact_query.cpp
   checkpoint_container.cpp
+  checkpoint_checks.cpp
   watchdog.cpp
   topology.cpp)
 target_include_directories(vibrocoat_dem_lite PUBLIC ${PROJECT_SOURCE_DIR})

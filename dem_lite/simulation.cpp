@@ -46,8 +46,15 @@ bool Simulation::start(const std::string& settled_cache) {
     } catch (const std::runtime_error&) {
       payload.clear();  // damaged or of another format: settle and overwrite it
     }
+    bool loaded = false;
     if (!payload.empty() && bin::get_str(payload, pos) == cfg_.settling_key()) {
-      world_.load(payload, pos);
+      try {
+        world_.load(payload, pos);  // checked before it replaces the inserted bed
+        loaded = true;
+      } catch (const std::runtime_error&) {  // inconsistent: as damaged
+      }
+    }
+    if (loaded) {
       if (pos != payload.size() || world_.step_count() != world_.settle_steps())
         throw std::runtime_error(file + ": not a settled bed of this scene");
       after_chunk();  // what the run does when its settling chunk ends
@@ -156,6 +163,10 @@ void Simulation::restore(const std::string& file) {
   if (key != cfg_.physics_key())
     throw std::runtime_error("checkpoint was written with other parameters: " + key);
   world_.load(data, pos);
+  if (world_.step_count() > total_steps_)
+    throw std::runtime_error("checkpoint is inconsistent: it is at step " +
+                             std::to_string(world_.step_count()) + " of a run of " +
+                             std::to_string(total_steps_) + " steps");
   meas_.load(data, pos);
   bed_.measured = bin::get<std::int32_t>(data, pos) != 0;
   for (double* v : {&bed_.solid_fraction, &bed_.fill_fraction, &bed_.bed_packing,

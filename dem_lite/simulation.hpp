@@ -68,8 +68,8 @@ class Simulation {
   /// a run of the same settling keys left it there (returns true: the run continues from the
   /// vibration's start, settling skipped), else it is written there (to a temporary name, then
   /// renamed) when this run's settling ends. A cached start equals the uncached run bit for bit
-  /// (the file holds the world's checkpoint state; tested); a damaged or foreign file is ignored
-  /// and overwritten.
+  /// (the file holds the world's checkpoint state; tested); a damaged, inconsistent or foreign file is
+  /// ignored and overwritten.
   bool start(const std::string& settled_cache = "");
   /// The file start() reads and writes in `settled_cache`.
   std::string settled_cache_file(const std::string& settled_cache) const;
@@ -92,8 +92,9 @@ class Simulation {
 
   /// Versioned, checksummed binary checkpoint of the whole run state.
   std::string checkpoint() const;
-  /// Restores a checkpoint; throws std::runtime_error if it is damaged (truncated, checksum) or
-  /// its version or physics differ.
+  /// Restores a checkpoint; throws std::runtime_error if it is damaged (truncated, checksum), its
+  /// version or physics differ, or its payload is inconsistent (counts, indices, sizes against
+  /// itself and the scene: dem_lite/checkpoint_checks.hpp), saying which.
   void restore(const std::string& data);
 
  private:

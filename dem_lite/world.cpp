@@ -10,6 +10,7 @@
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/binary_io.hpp"
+#include "dem_lite/checkpoint_checks.hpp"
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/topology.hpp"
 #include "dem_lite/wall_impacts.hpp"
@@ -748,21 +749,32 @@ void World::save(std::string& out) const {
 }
 
 void World::load(const std::string& in, size_t& pos) {
-  n_ = bin::get<int>(in, pos);
-  step_ = bin::get<std::int64_t>(in, pos);
-  per_thread_.assign(threads_, {});
-  per_thread_[0].vmax = bin::get<double>(in, pos);
-  for (auto* v : particle_fields(p_)) {
-    *v = bin::get_vec<double>(in, pos);
-    if (static_cast<int>(v->size()) != n_) throw std::runtime_error("checkpoint is inconsistent");
-  }
-  wall_slots_ = bin::get_vec<std::array<WallSlot, Wall::kMaxHits>>(in, pos);
+  // Everything is read and checked before any of it replaces the current state.
+  const int n = bin::get<int>(in, pos);
+  const auto step = bin::get<std::int64_t>(in, pos);
+  const double vmax = bin::get<double>(in, pos);
+  ParticleArrays p;
+  for (auto* v : particle_fields(p)) *v = bin::get_vec<double>(in, pos);
+  check_restored_particles(cfg_, n, step, p);
+  auto slots = bin::get_vec<std::array<WallSlot, Wall::kMaxHits>>(in, pos);
   auto off = bin::get_vec<std::int32_t>(in, pos);
   auto nbr = bin::get_vec<std::int32_t>(in, pos);
   auto hist = bin::get_vec<PairHistory>(in, pos);
+  check_restored_contacts(n, off, nbr, hist, slots, cfg_.wall == WallKind::Plates ? cfg_.plates : 1);
   const long builds = bin::get<long>(in, pos);
+  std::array<long long, 6> stages{};
+  for (auto& c : stages) c = bin::get<long long>(in, pos);
+  if (!(vmax >= 0 && vmax < 1e300) || builds < 0 ||
+      std::any_of(stages.begin(), stages.end(), [](long long c) { return c < 0; }))
+    throw std::runtime_error("checkpoint is inconsistent: negative or non-finite counters");
+  n_ = n;
+  step_ = step;
+  p_ = std::move(p);
+  wall_slots_ = std::move(slots);
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
-  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = bin::get<long long>(in, pos);
+  per_thread_.assign(threads_, {});
+  per_thread_[0].vmax = vmax;
+  per_thread_[0].stages = stages;
   index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
   balance_threads();
 }
