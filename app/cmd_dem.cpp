@@ -1,7 +1,8 @@
 // `vibrocoat dem [flags] | SCENE.toml` and scenes of kind "dem": the dem_lite DEM of the coater
 // driven through runs/dem_job.hpp (which writes the VTK snapshots, snapshots.pvd and the versioned
 // checkpoints that --resume continues). Here: the flags, the progress bar with ETA on stderr,
-// and summary.json, omega_samples.csv, centroid.csv, omega_hist.png and the coating files.
+// and summary.json, omega_hist.png and the coating files (the job streams omega_samples.csv and
+// centroid.csv).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -16,7 +17,6 @@
 #include "app/cmd_dem_wall_impacts.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
-#include "app/measurement_files.hpp"
 #include "app/output.hpp"
 #include "app/schema_flags.hpp"
 #include "dem_lite/simulation.hpp"
@@ -79,7 +79,6 @@ class ProgressBar {
 
 void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::DemJobResult& result,
                    const dem::WallImpacts* impacts, bool plot) {
-  write_measurement_files(dir, job.simulation().measurements());
   nlohmann::ordered_json summary = job.summary(result);
   if (impacts) summary["wall_impacts"] = write_wall_impacts(dir, *impacts, job.config().mu_wall);
   write_file_atomic(dir / "summary.json", runs::json_text(summary) + "\n");
@@ -141,6 +140,7 @@ int run_dem(ParamSet& params, const std::string& out) {
     impacts = std::make_unique<dem::WallImpacts>(job.simulation().world());
     job.attach(impacts.get());
   }
+  job.stream_series(dir);  // omega_samples.csv, centroid.csv as the run goes
   if (params.flag("resume")) {
     const fs::path from = job.resume_latest(dir);
     std::cerr << fmt::format("resuming from {} (t = {:.4f} s)\n", from.string(),

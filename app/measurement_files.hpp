@@ -1,5 +1,6 @@
-/// The DEM measurements' data files, shared by `dem` and `analyze`: omega_samples.csv
-/// (t,particle,omega_circ) and centroid.csv (t,y,y_drum), written atomically.
+/// The DEM measurements' data files of series held in memory (`analyze`; `dem` streams them as it
+/// runs, runs/dem_job_series.hpp, in the same rows): omega_samples.csv (t,particle,omega_circ) and
+/// centroid.csv (t,y,y_drum), written atomically.
 #pragma once
 #include <filesystem>
 

@@ -147,7 +147,13 @@ void CoatingObserver::evaluate(const BedView& bed, double t) {
   }
   ++evaluations_;
   tracker_.record(t, exposed_, received_);
-  cov_series_.push_back({t, cov(mass_)});
+  if (evaluations_ % cov_stride_ == 0) cov_series_.push_back({t, cov(mass_)});
+  if (static_cast<std::int64_t>(cov_series_.size()) == kCovSeriesPoints) {
+    // Every other kept point (those at multiples of twice the stride) stays: bounded memory.
+    for (size_t k = 0; 2 * k + 1 < cov_series_.size(); ++k) cov_series_[k] = cov_series_[2 * k + 1];
+    cov_series_.resize(cov_series_.size() / 2);
+    cov_stride_ *= 2;
+  }
   cast_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -161,6 +167,7 @@ void CoatingObserver::save(std::string& out) const {
   bin::put_vec(out, band_);
   bin::put_vec(out, exposure_);
   tracker_.save(out);
+  bin::put(out, cov_stride_);
   bin::put_vec(out, cov_series_);
 }
 
@@ -174,8 +181,16 @@ void CoatingObserver::load(const std::string& in, size_t& pos) {
   band_ = bin::get_vec<double>(in, pos);
   exposure_ = bin::get_vec<double>(in, pos);
   tracker_.load(in, pos);
+  cov_stride_ = bin::get<std::int64_t>(in, pos);
   cov_series_ = bin::get_vec<CovPoint>(in, pos);
-  if (static_cast<int>(mass_.size()) != n_ || tracker_.tablets() != n_)
+  if (cov_stride_ < 1 || static_cast<std::int64_t>(cov_series_.size()) >= kCovSeriesPoints ||
+      static_cast<std::int64_t>(cov_series_.size()) != evaluations_ / cov_stride_)
+    throw std::runtime_error("checkpoint is inconsistent: the CoV series holds " +
+                             std::to_string(cov_series_.size()) + " points of " +
+                             std::to_string(evaluations_) + " evaluations");
+  if (static_cast<int>(mass_.size()) != n_ || tracker_.tablets() != n_ ||
+      static_cast<int>(cap_.size()) != n_ || static_cast<int>(band_.size()) != n_ ||
+      static_cast<int>(exposure_.size()) != n_)
     throw std::runtime_error("checkpoint's coating state is for another number of tablets");
 }
 

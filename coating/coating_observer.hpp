@@ -35,6 +35,7 @@ void to_drum_frame(const dem::DrumState& drum, int n, const double* x, const dou
 struct CovPoint {
   double t = 0, cov = 0;
 };
+inline constexpr std::int64_t kCovSeriesPoints = 4096;
 
 class CoatingObserver final : public dem::Observer {
  public:
@@ -63,7 +64,11 @@ class CoatingObserver final : public dem::Observer {
   double deposited_mass() const { return deposited_; }
   double missed_mass() const { return missed_; }
   const PassTracker& passes() const { return tracker_; }
+  /// CoV_inter after every cov_stride()-th evaluation (evaluations cov_stride() - 1, 2 cov_stride()
+  /// - 1, ...): every one until kCovSeriesPoints are kept, then the stride doubles and every other
+  /// point goes, so a run of any length keeps fewer than kCovSeriesPoints.
   const std::vector<CovPoint>& cov_series() const { return cov_series_; }
+  std::int64_t cov_stride() const { return cov_stride_; }
   /// Wall-clock seconds spent in evaluate() in this process (not checkpointed).
   double cast_seconds() const { return cast_seconds_; }
 
@@ -79,6 +84,7 @@ class CoatingObserver final : public dem::Observer {
   std::vector<double> mass_, cap_, band_, exposure_;
   PassTracker tracker_;
   std::vector<CovPoint> cov_series_;
+  std::int64_t cov_stride_ = 1;
   // Scratch.
   DrumFrameBed bed_;
   std::vector<double> received_;

@@ -7,6 +7,7 @@ add_library(vibrocoat_dem_lite
   neighbor_list.cpp
   world.cpp
   measurements.cpp
+  series_statistics.cpp
   simulation.cpp
   wall_impacts.cpp
   vtk.cpp

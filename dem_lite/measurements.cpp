@@ -48,7 +48,8 @@ Measurements::Measurements(const DemConfig& cfg, int particles)
     : Measurements(cfg, particles, SampleSchedule::of(cfg)) {}
 
 Measurements::Measurements(const DemConfig& cfg, int particles, const SampleSchedule& schedule)
-    : dt_(cfg.dt), R_(cfg.R), near_(cfg.diameter), n_(particles) {
+    : dt_(cfg.dt), R_(cfg.R), near_(cfg.diameter), n_(particles), cycles_(cfg.period()),
+      subharmonic_(cfg.period()) {
   skip_steps_ = schedule.start;
   sample_every_ = schedule.sample_every;
   lag_samples_ = schedule.lag_samples;
@@ -110,7 +111,7 @@ void Measurements::observe(const BedFrame& f) {
       y += p.y[i];
       yd += drum.to_drum({p.x[i], p.y[i], 0}).y;
     }
-    centroid_.push_back({tau, y / n_, yd / n_});
+    add(CentroidSample{tau, y / n_, yd / n_});
     if (f.oriented()) {
       const Vec3 c = drum.centre();
       const double cos_face = std::cos(kFaceAngle);
@@ -146,17 +147,49 @@ void Measurements::observe(const BedFrame& f) {
     const size_t old = static_cast<size_t>((taken_ - lag_samples_) % slots) * n_;
     const double t0 = tau - lag_;
     for (int i = 0; i < n_; ++i)
-      if (near_wall_[old + i]) samples_.push_back({t0, i, (phi_[cur + i] - phi_[old + i]) / lag_});
+      if (near_wall_[old + i]) add(OmegaSample{t0, i, (phi_[cur + i] - phi_[old + i]) / lag_});
   }
   ++taken_;
+}
+
+void Measurements::add(const OmegaSample& q) {
+  omega_moments_.add(q.omega);
+  omega_sample_.add(q.omega);
+  cycles_.add(q);
+  if (sink_) sink_->omega(q);
+  else samples_.push_back(q);
+}
+
+void Measurements::add(const CentroidSample& c) {
+  subharmonic_.add(c);
+  if (sink_) sink_->centroid(c);
+  else centroid_.push_back(c);
+}
+
+void Measurements::stream_to(SeriesSink* sink) {
+  sink_ = sink;
+  if (!sink_) return;
+  for (const auto& q : samples_) sink_->omega(q);
+  for (const auto& c : centroid_) sink_->centroid(c);
+  samples_ = {};
+  centroid_ = {};
 }
 
 void Measurements::save(std::string& out) const {
   bin::put(out, taken_);
   bin::put_vec(out, phi_);
   bin::put_vec(out, near_wall_);
-  bin::put_vec(out, samples_);
-  bin::put_vec(out, centroid_);
+  bin::put(out, static_cast<std::uint8_t>(sink_ != nullptr));  // streamed: the sink's state
+  if (sink_) {
+    sink_->save(out);
+  } else {
+    bin::put_vec(out, samples_);
+    bin::put_vec(out, centroid_);
+  }
+  bin::put(out, omega_moments_);
+  omega_sample_.save(out);
+  cycles_.save(out);
+  subharmonic_.save(out);
   bin::put(out, near_oriented_);
   bin::put(out, on_face_);
 }
@@ -165,14 +198,35 @@ void Measurements::load(const std::string& in, size_t& pos) {
   taken_ = bin::get<std::int64_t>(in, pos);
   auto phi = bin::get_vec<double>(in, pos);
   auto near = bin::get_vec<std::uint8_t>(in, pos);
-  if (phi.size() != phi_.size() || near.size() != near_wall_.size())
+  if (taken_ < 0 || phi.size() != phi_.size() || near.size() != near_wall_.size())
     throw std::runtime_error("checkpoint measurement state does not match the configuration");
   phi_ = std::move(phi);
   near_wall_ = std::move(near);
-  samples_ = bin::get_vec<OmegaSample>(in, pos);
-  centroid_ = bin::get_vec<CentroidSample>(in, pos);
+  const auto streamed = bin::get<std::uint8_t>(in, pos);
+  if (streamed > 1) throw std::runtime_error("checkpoint is inconsistent: series flag");
+  if (streamed && !sink_)
+    throw std::runtime_error("checkpoint streamed its series to files (omega_samples.csv, "
+                             "centroid.csv); this run keeps them in memory");
+  samples_.clear();
+  centroid_.clear();
+  if (streamed) {
+    sink_->load(in, pos);
+  } else {
+    samples_ = bin::get_vec<OmegaSample>(in, pos);
+    centroid_ = bin::get_vec<CentroidSample>(in, pos);
+  }
+  omega_moments_ = bin::get<RunningMoments>(in, pos);
+  omega_sample_.load(in, pos);
+  cycles_.load(in, pos);
+  subharmonic_.load(in, pos);
   near_oriented_ = bin::get<std::int64_t>(in, pos);
   on_face_ = bin::get<std::int64_t>(in, pos);
+  if (omega_moments_.n != omega_sample_.seen() || on_face_ < 0 || near_oriented_ < on_face_ ||
+      (!streamed && static_cast<long>(samples_.size()) != omega_moments_.n))
+    throw std::runtime_error("checkpoint is inconsistent: the omega_circ statistics count " +
+                             std::to_string(omega_moments_.n) + " samples, the bimodality sample " +
+                             std::to_string(omega_sample_.seen()));
+  if (!streamed && sink_) stream_to(sink_);  // a run that kept them in memory continues streamed
 }
 
 Period2Verdict period2_verdict(const Subharmonic& s) {
@@ -248,8 +302,9 @@ Moments moments(const std::vector<double>& v) {
   return m;
 }
 
-double sarle_coefficient(const std::vector<double>& v) {
-  const Moments m = moments(v);
+double sarle_coefficient(const std::vector<double>& v) { return sarle_coefficient(moments(v)); }
+
+double sarle_coefficient(const Moments& m) {
   const double n = static_cast<double>(m.n);
   if (n < 4) return 0;
   // Bias-corrected sample skewness and excess kurtosis (as in SAS / Pfister et al. 2013).

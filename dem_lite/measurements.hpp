@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "dem_lite/series_statistics.hpp"
 #include "dem_lite/world.hpp"
 
 namespace vibrocoat::dem {
@@ -54,16 +55,18 @@ struct SampleSchedule {
   bool due(std::int64_t step) const;
 };
 
-struct OmegaSample {
-  double t;        // vibration time of the first position (s)
-  std::int64_t particle;  // 64-bit: no padding bytes in checkpoints
-  double omega;    // rad/s
-};
 
-struct CentroidSample {
-  double t;        // vibration time (s)
-  double y;        // centroid height, inertial frame (m)
-  double y_drum;   // centroid height in the drum frame (m)
+
+/// Where the measurements send each sample as it is taken when the series are streamed (e.g. to
+/// CSV files, runs/dem_job_series.hpp); without one they are kept in memory.
+class SeriesSink {
+ public:
+  virtual ~SeriesSink() = default;
+  virtual void omega(const OmegaSample& q) = 0;
+  virtual void centroid(const CentroidSample& c) = 0;
+  /// Its state at a checkpoint (what it has written so far; flushed first), and back.
+  virtual void save(std::string& out) const = 0;
+  virtual void load(const std::string& in, size_t& pos) = 0;
 };
 
 /// A biconvex tablet lies on a face when its axis is within this angle of the wall normal (rad).
@@ -82,8 +85,18 @@ class Measurements {
   /// Steps from `step` to the next step at which observe() samples (>= 1).
   std::int64_t steps_to_next_sample(std::int64_t step) const;
 
+  /// From now on every sample goes to `sink` (not owned) instead of memory; the samples held so
+  /// far (a settled-cache start samples the vibration's first step) are handed to it first.
+  /// Attach before restore(): the checkpoint carries the sink's state instead of the series.
+  void stream_to(SeriesSink* sink);
+  /// The series in memory (empty when they are streamed).
   const std::vector<OmegaSample>& omega_samples() const { return samples_; }
   const std::vector<CentroidSample>& centroid() const { return centroid_; }
+  /// Running statistics of the whole series (series_statistics.hpp), streamed or not.
+  const RunningMoments& omega_moments() const { return omega_moments_; }
+  const SampleReservoir& omega_sample() const { return omega_sample_; }
+  CycleAlternation cycle_alternation() const { return cycles_.result(); }
+  Subharmonic subharmonic() const { return subharmonic_.result(); }
   std::int64_t sample_every() const { return sample_every_; }
   int lag_samples() const { return lag_samples_; }
   double lag() const { return lag_; }
@@ -101,8 +114,15 @@ class Measurements {
   std::int64_t taken_ = 0;  // phi samples taken so far
   std::vector<double> phi_;        // (lag_samples + 1) x n ring of unwrapped angles
   std::vector<std::uint8_t> near_wall_;  // same ring: within one diameter of the wall
-  std::vector<OmegaSample> samples_;
-  std::vector<CentroidSample> centroid_;
+  SeriesSink* sink_ = nullptr;
+  std::vector<OmegaSample> samples_;       // without a sink
+  std::vector<CentroidSample> centroid_;   // without a sink
+  RunningMoments omega_moments_;
+  SampleReservoir omega_sample_;
+  CycleStatistics cycles_;
+  SubharmonicStatistics subharmonic_;
+  void add(const OmegaSample& q);
+  void add(const CentroidSample& c);
   std::int64_t near_oriented_ = 0, on_face_ = 0;
 };
 
@@ -118,15 +138,12 @@ struct BedPacking {
 BedPacking bed_packing(const World& world);
 BedPacking bed_packing(const DemConfig& cfg, const BedFrame& frame);
 
-struct Moments {
-  long n = 0;
-  double mean = 0, std = 0, skewness = 0, excess_kurtosis = 0;
-};
 Moments moments(const std::vector<double>& v);
 
 /// Sarle's bimodality coefficient b = (g^2 + 1) / (k + 3 (n-1)^2 / ((n-2)(n-3))) with sample
 /// skewness g and excess kurtosis k; b > 5/9 (the uniform distribution's value) suggests bimodality.
 double sarle_coefficient(const std::vector<double>& v);
+double sarle_coefficient(const Moments& m);
 
 /// Two-component 1-D Gaussian mixture by EM against one Gaussian.
 struct MixtureFit {
@@ -147,14 +164,6 @@ struct Bimodality {
 /// (Ashman's D > 2, both weights > 5%).
 Bimodality bimodality(const std::vector<double>& v);
 
-struct Subharmonic {
-  double ratio = 0;             // |Y(f/2)| / |Y(f)|, inertial centroid height
-  double ratio_drum_frame = 0;  // the same for the drum-frame height
-  double amp_half = 0, amp_full = 0;  // m
-  double strobe_alternation = 0;  // |mean (-1)^n (y_n - mean)| / std(y_n) of the once-per-period
-                                  // heights: ~1 for period-2 motion, ~n^(-1/2) for period 1
-  long periods = 0;              // whole periods used
-};
 Subharmonic subharmonic(const std::vector<CentroidSample>& c, double period);
 
 /// The DEM's period-2 verdict, from the bed's motion only (the omega_circ histogram of a short run
@@ -173,11 +182,6 @@ inline constexpr const char* kPeriod2Rule =
 
 /// Period-2 circulation: the omega_circ samples grouped by the vibration cycle they start in
 /// (k = floor((t - t_first) / period)); the cycle means m_k alternate for period-2 bed motion.
-struct CycleAlternation {
-  double even_mean = 0, odd_mean = 0;  // mean omega_circ of samples in even / odd cycles
-  double alternation = 0;  // |mean (-1)^k (m_k - mean)| / std(m_k): ~1 period 2, ~n^(-1/2) period 1
-  long cycles = 0;
-};
 CycleAlternation cycle_alternation(const std::vector<OmegaSample>& samples, double period);
 
 }  // namespace vibrocoat::dem

@@ -107,18 +107,16 @@ std::int64_t Simulation::advance(std::int64_t max_steps) {
 RunSummary summarize_measurements(const DemConfig& cfg, const Measurements& meas,
                                   const BedPacking& bed) {
   RunSummary s;
-  std::vector<double> w;
-  w.reserve(meas.omega_samples().size());
-  for (const auto& q : meas.omega_samples()) w.push_back(q.omega);
-  const Moments m = moments(w);
+  const Moments m = meas.omega_moments().moments();
   s.omega_mean = m.mean;
   s.omega_std = m.std;
   s.samples = m.n;
   s.omega_normalized_mean = m.mean / std::sqrt(cfg.g / cfg.R);
   s.lag = meas.lag();
-  s.bimodality = bimodality(w);
-  s.subharmonic = subharmonic(meas.centroid(), cfg.period());
-  s.cycles = cycle_alternation(meas.omega_samples(), cfg.period());
+  s.bimodality = bimodality(meas.omega_sample().values());
+  s.bimodality.sarle = sarle_coefficient(m);  // of every sample, not only the fitted ones
+  s.subharmonic = meas.subharmonic();
+  s.cycles = meas.cycle_alternation();
   s.bed = bed;
   s.face_share = meas.face_share();
   return s;

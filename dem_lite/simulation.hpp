@@ -15,7 +15,9 @@ namespace vibrocoat::dem {
 /// Checkpoint format version; a checkpoint of another version is refused. 2: orientations,
 /// angular momenta, stage counts; the payload sits in a checksummed container
 /// (dem_lite/checkpoint_container.hpp). 3: each pair's last normal, the separating-axis count.
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+/// 4: the measurements' running statistics (dem_lite/series_statistics.hpp) and, for streamed
+/// series, the sink's state instead of the series.
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct RunSummary {
   double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;
@@ -82,6 +84,10 @@ class Simulation {
   World& world() { return world_; }
   const Measurements& measurements() const { return meas_; }
   RunSummary summarize() const;
+
+  /// Streams the measurement series to `sink` (not owned; Measurements::stream_to): before
+  /// restore(), whose checkpoint then carries the sink's state.
+  void stream_series(SeriesSink* sink) { meas_.stream_to(sink); }
 
   /// Attaches an observer (not owned; it must outlive the run). Attach before start()/restore():
   /// the checkpoint carries the attached observers' states after the world and measurements.

@@ -9,7 +9,8 @@ add_library(vibrocoat_runs
   tablet_tables.cpp
   tablet_files.cpp
   bifurcation_job.cpp
-  dem_job.cpp)
+  dem_job.cpp
+  dem_job_series.cpp)
 target_include_directories(vibrocoat_runs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_runs
   PUBLIC vibrocoat_params vibrocoat_hybrid vibrocoat_dem_lite vibrocoat_coating

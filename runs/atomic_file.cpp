@@ -99,6 +99,24 @@ void AtomicFileStream::flush() {
   buffer_.clear();
 }
 
+void AtomicFileStream::continue_from(const std::filesystem::path& existing, std::uint64_t bytes) {
+  if (fd_ < 0 || this->bytes() != 0)
+    throw std::logic_error("AtomicFileStream::continue_from: " + path_.string() + " was written");
+  std::error_code ec;
+  const std::uintmax_t have = std::filesystem::file_size(existing, ec);
+  if (ec || have < bytes)
+    throw std::runtime_error(fmt::format("{} holds {} bytes, fewer than the {} the checkpoint "
+                                         "recorded", existing.string(), ec ? 0 : have, bytes));
+  ::close(fd_);
+  fd_ = -1;
+  std::filesystem::rename(existing, tmp_);
+  std::filesystem::resize_file(tmp_, bytes);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0)
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  written_ = bytes;
+}
+
 void AtomicFileStream::commit() {
   if (fd_ < 0) throw std::logic_error("AtomicFileStream::commit: " + path_.string() + " is closed");
   flush();

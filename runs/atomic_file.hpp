@@ -33,8 +33,15 @@ class AtomicFileStream {
     buffer_ += text;
     if (buffer_.size() >= buffer_bytes_) flush();
   }
+  /// Replaces the (still empty) temporary file by `existing` cut to its first `bytes` bytes (moved,
+  /// not copied) and appends from there: a resumed run continues a file an earlier process wrote.
+  /// Throws std::runtime_error, leaving `existing` untouched, when it holds fewer bytes.
+  void continue_from(const std::filesystem::path& existing, std::uint64_t bytes);
+  /// Writes the buffer out (before a checkpoint records bytes()).
+  void flush();
   /// Flushes, closes and renames the file into place.
   void commit();
+  bool committed() const { return fd_ < 0; }
   /// Closes and removes the temporary file.
   void discard();
   /// Bytes written so far (buffered ones included).
@@ -42,7 +49,6 @@ class AtomicFileStream {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  void flush();
   [[noreturn]] void fail(int err);
 
   std::filesystem::path path_, tmp_;

@@ -12,6 +12,7 @@
 #include "params/dem_keys.hpp"
 #include "params/input_error.hpp"
 #include "runs/atomic_file.hpp"
+#include "runs/dem_job_series.hpp"
 #include "runs/json.hpp"
 
 namespace vibrocoat::runs {
@@ -231,6 +232,11 @@ DemJob::DemJob(const ParamSet& params) : params_(params), cfg_(params::dem_confi
 
 DemJob::~DemJob() = default;
 
+void DemJob::stream_series(const fs::path& dir) {
+  series_ = std::make_unique<SeriesFiles>(dir);
+  sim_->stream_series(series_.get());
+}
+
 bool DemJob::start() {
   try {
     return sim_->start(settled_cache());
@@ -309,6 +315,7 @@ DemJobResult DemJob::run(const DemJobOptions& opt) {
       result.interrupted = true;
       result.signal = sig;
       result.checkpoint = write_checkpoint(dir, sim);
+      if (series_) series_->commit();  // the series up to the stop; --resume continues them
       result.steps_run = at - start;
       result.wall_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - io_seconds;
@@ -337,6 +344,7 @@ DemJobResult DemJob::run(const DemJobOptions& opt) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - io_seconds;
   result.steps_run = total - start;
   result.checkpoint = write_checkpoint(dir, sim);
+  if (series_) series_->commit();
   if (snap_every) write_pvd(dir, cfg_.dt);
   return result;
 }

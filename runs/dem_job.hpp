@@ -8,8 +8,9 @@
 ///                                                 at the end and at a stop, so --resume continues
 ///   snapshots/{snapshot,wall,tablets}_<step>.vtp   every snapshot_interval (s), with
 ///   snapshots.pvd                                  the ParaView time series, at the end
-/// The measurement files (omega_samples.csv, centroid.csv, summary.json, the coating files) are
-/// the caller's: the job only returns the summary as JSON.
+///   omega_samples.csv, centroid.csv                with stream_series(): the measurement series,
+///                                                 written as the run goes (runs/dem_job_series.hpp)
+/// summary.json and the coating files are the caller's: the job returns the summary as JSON.
 ///
 /// Typical use:
 ///   runs::DemJob job(params);                 // throws params::InputError on bad keys
@@ -32,6 +33,8 @@
 #include "params/param_set.hpp"
 
 namespace vibrocoat::runs {
+
+class SeriesFiles;
 
 /// Where the run is, passed to DemJobOptions::on_progress.
 struct DemProgress {
@@ -97,6 +100,11 @@ class DemJob {
   /// Attaches another observer of the run (not owned; it must outlive the job), e.g. the frame
   /// dump of liggghts/frame_dump.hpp. Before start() or resume_latest(): the checkpoint carries it.
   void attach(dem::Observer* observer) { sim_->attach(observer); }
+  /// Streams the measurement series to dir/omega_samples.csv and dir/centroid.csv as the run goes
+  /// instead of keeping them in memory (simulation().measurements() then holds none); run()
+  /// renames them into place at its end and at a stop. Call before start() or resume_latest():
+  /// a resumed run continues the files its checkpoint recorded.
+  void stream_series(const std::filesystem::path& dir);
   /// Inserts the particles (a fresh run). With the key settled_cache = DIR the settled bed is
   /// taken from DIR when a run of the same settling keys left it there (returns true; the run
   /// is bit-identical to one that settles), else stored there when the settling ends
@@ -127,6 +135,7 @@ class DemJob {
   dem::DemConfig cfg_;
   std::unique_ptr<dem::Simulation> sim_;
   std::unique_ptr<coating::CoatingObserver> coat_;
+  std::unique_ptr<SeriesFiles> series_;
 };
 
 /// Checkpoints of the current format version in dir/checkpoints, oldest first.

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Set-up if needed, then the whole test suite: release (warnings as errors) and ASan+UBSan.
+# Set-up if needed, then the whole test suite: release (warnings as errors), ASan+UBSan, and the
+# libFuzzer targets for a bounded time (scripts/fuzz.sh: 45 s per target, three minutes; a
+# finding fails the run and is kept in build/fuzz/artifacts).
 # Slurm and munge are installed too (about 20 s), so the real Slurm job-array test runs here
 # rather than reporting skipped.
 set -euo pipefail
@@ -12,3 +14,6 @@ ctest --preset ci  # with python_pytest: the Python package's pytest suite (pyth
 cmake --preset asan >/dev/null
 cmake --build --preset asan
 ctest --preset asan
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+bash scripts/fuzz.sh 45

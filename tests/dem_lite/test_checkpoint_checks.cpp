@@ -143,6 +143,7 @@ TEST_CASE("vibrocoat dem --resume from the fuzzer's inconsistent checkpoint exit
        "--skip", "0", "--no-plot", "--quiet", "--resume", "--out", dir.string()});
   CHECK(r.signal == 0);
   CHECK(r.status == 2);
+  INFO(r.err);
   CHECK(r.err.find(file.string()) != std::string::npos);
   CHECK(r.err.find("checkpoint is inconsistent: neighbour list") != std::string::npos);
   fs::remove_all(dir);

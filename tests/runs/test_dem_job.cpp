@@ -2,6 +2,7 @@
 // the uninterrupted run's result; the tablet job's summary counts the events it was given.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <map>
@@ -11,7 +12,9 @@
 
 #include "params/dem_keys.hpp"
 #include "params/tablet_keys.hpp"
+#include "runs/atomic_file.hpp"
 #include "runs/dem_job.hpp"
+#include "runs/dem_job_series.hpp"
 #include "runs/json.hpp"
 #include "runs/tablet_job.hpp"
 
@@ -83,6 +86,74 @@ TEST_CASE("a DEM job stopped by its stop request after the first chunk writes a 
   CHECK(rest.steps_run + stopped.steps_run == full.steps_run);
   CHECK(vibrocoat::runs::json_text(physics(second.summary(rest))) ==
         vibrocoat::runs::json_text(physics(whole.summary(full))));
+  fs::remove_all(opt.dir.parent_path());
+}
+
+TEST_CASE("streamed series: a job stopped twice and resumed writes omega_samples.csv and "
+          "centroid.csv byte for byte as the uninterrupted streamed job, whose files hold the "
+          "in-memory job's series row for row; all three summaries are equal bit for bit") {
+  ParamSet p = small_bed();
+  p.set_text("skip", "0", "test");
+  auto rows = [](const vibrocoat::dem::Measurements& m) {
+    std::string omega = vibrocoat::runs::kOmegaSamplesHeader;
+    for (const auto& q : m.omega_samples()) omega += vibrocoat::runs::omega_sample_row(q);
+    std::string centroid = vibrocoat::runs::kCentroidHeader;
+    for (const auto& c : m.centroid()) centroid += vibrocoat::runs::centroid_row(c);
+    return std::pair{omega, centroid};
+  };
+  auto files = [](const fs::path& dir) {
+    return std::pair{vibrocoat::runs::read_file_text(dir / "omega_samples.csv"),
+                     vibrocoat::runs::read_file_text(dir / "centroid.csv")};
+  };
+  vibrocoat::runs::DemJobOptions opt;
+  opt.chunk_steps = 4000;
+
+  vibrocoat::runs::DemJob memory(p);
+  memory.start();
+  opt.dir = scratch("memory");
+  const auto in_memory = memory.run(opt);
+  CHECK_FALSE(fs::exists(opt.dir / "omega_samples.csv"));
+
+  vibrocoat::runs::DemJob whole(p);
+  opt.dir = scratch("streamed");
+  whole.stream_series(opt.dir);
+  whole.start();
+  const auto full = whole.run(opt);
+  CHECK(whole.simulation().measurements().omega_samples().empty());  // none held in memory
+  const auto streamed = files(opt.dir);
+  CHECK(streamed == rows(memory.simulation().measurements()));
+  CHECK(std::count(streamed.first.begin(), streamed.first.end(), '\n') > 100);
+
+  opt.dir = scratch("stopped");
+  int checks = 0;
+  opt.stop_requested = [&] { return ++checks == 3 ? SIGINT : 0; };
+  {
+    vibrocoat::runs::DemJob first(p);
+    first.stream_series(opt.dir);
+    first.start();
+    REQUIRE(first.run(opt).interrupted);
+  }
+  // At the stop the series up to it are in place (no temporary file); the next run continues them.
+  CHECK(files(opt.dir).first.size() < streamed.first.size());
+  for (const auto& e : fs::directory_iterator(opt.dir))
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  checks = 0;
+  {
+    vibrocoat::runs::DemJob second(p);
+    second.stream_series(opt.dir);
+    second.resume_latest(opt.dir);
+    REQUIRE(second.run(opt).interrupted);
+  }
+  opt.stop_requested = {};
+  vibrocoat::runs::DemJob third(p);
+  third.stream_series(opt.dir);
+  third.resume_latest(opt.dir);
+  const auto rest = third.run(opt);
+  REQUIRE_FALSE(rest.interrupted);
+  CHECK(files(opt.dir) == streamed);
+  const std::string summary = vibrocoat::runs::json_text(physics(whole.summary(full)));
+  CHECK(vibrocoat::runs::json_text(physics(third.summary(rest))) == summary);
+  CHECK(vibrocoat::runs::json_text(physics(memory.summary(in_memory))) == summary);
   fs::remove_all(opt.dir.parent_path());
 }
 
