@@ -1,9 +1,12 @@
 #include "app/interrupt.hpp"
 
+#include <atomic>
+
 namespace vibrocoat::app {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+std::atomic<int> g_scopes{0};  // live scopes: only the outermost clears the flag and installs
 
 extern "C" void on_signal(int sig) {
   g_signal = sig;
@@ -13,6 +16,11 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 InterruptScope::InterruptScope() {
+  // A command run inside another's scope (a sweep's DEM point) must not lose the sweep's signal.
+  if (g_scopes.fetch_add(1) > 0) {
+    nested_ = true;
+    return;
+  }
   g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -23,8 +31,11 @@ InterruptScope::InterruptScope() {
 }
 
 InterruptScope::~InterruptScope() {
-  sigaction(SIGINT, &old_int_, nullptr);
-  sigaction(SIGTERM, &old_term_, nullptr);
+  if (!nested_) {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  g_scopes.fetch_sub(1);
 }
 
 int interrupt_requested() { return g_signal; }

@@ -22,7 +22,9 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
-/// Installs the SIGINT/SIGTERM handlers for its lifetime (and restores the previous ones).
+/// Installs the SIGINT/SIGTERM handlers for its lifetime (and restores the previous ones). A scope
+/// begun while another lives (a command run by a command, e.g. `sweep`'s points, from any thread)
+/// changes nothing: the outer scope's flag stays set, so the outer command stops too.
 class InterruptScope {
  public:
   InterruptScope();
@@ -32,6 +34,7 @@ class InterruptScope {
 
  private:
   struct sigaction old_int_{}, old_term_{};
+  bool nested_ = false;
 };
 
 /// The signal received since the scope began (SIGINT or SIGTERM), or 0.

@@ -98,7 +98,7 @@ bool is_run_key(const std::string& leaf_key) {
            leaf_key.compare(leaf_key.size() - tail.size(), tail.size(), tail) == 0;
   };
   return ends_with("_seconds") || ends_with("_per_second") || leaf_key == "threads" ||
-         leaf_key == "median_seconds_per_run";
+         leaf_key == "median_seconds_per_run" || leaf_key == "steps_this_run";
 }
 
 std::string Table::csv() const {

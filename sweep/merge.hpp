@@ -5,7 +5,7 @@
 /// grid columns hold) (nested objects and arrays flattened as `outer.inner` and `list.0`; booleans as
 /// true/false; "inf" and null (NaN) kept) in the order the keys first appear. Numbers that say how
 /// a run went rather than what it computed (keys ending in `_seconds` or `_per_second`,
-/// `median_seconds_per_run`, `threads`) and every path, host and time go to runs.csv instead, so
+/// `median_seconds_per_run`, `threads`, `steps_this_run`: a resumed point ran fewer) and every path, host and time go to runs.csv instead, so
 /// merged.csv is identical byte for byte however the sweep was split or where it ran.
 #pragma once
 #include <cstddef>

@@ -180,12 +180,22 @@ RunReport run(const Plan& plan, const SweepOptions& options) {
     }
     const fs::path tmp = dir.parent_path() /
                          fmt::format(".{}.tmp.{}.{}", dir.filename().string(), host, ::getpid());
+    // A point stopped by a signal waits as .NNNN.stopped; the first process to claim it (rename
+    // is atomic) continues it from its checkpoint where the kind can (key `resume`).
+    const fs::path stopped_dir =
+        dir.parent_path() / fmt::format(".{}.stopped", dir.filename().string());
     std::error_code ec;
     const std::string started = utc_now();
     const auto t0 = std::chrono::steady_clock::now();
+    params::ParamSet p = plan.points[k];
+    const bool resumable = std::any_of(p.schema().begin(), p.schema().end(),
+                                       [](const params::ParamSpec& s) { return s.key == "resume"; });
     try {
+      fs::create_directories(tmp.parent_path());
+      fs::rename(stopped_dir, tmp, ec);
+      if (!ec && resumable) p.set_value("resume", true, "sweep (continues the stopped point)");
+      if (!ec && !resumable) fs::remove_all(tmp);
       fs::create_directories(tmp);
-      params::ParamSet p = plan.points[k];
       plan.job.run(p, tmp);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -216,6 +226,13 @@ RunReport run(const Plan& plan, const SweepOptions& options) {
       }
     } catch (const std::exception& e) {
       std::error_code ignore;
+      if (resumable && options.stop_requested && options.stop_requested()) {
+        // Stopped, not failed: its checkpoint is kept for the rerun.
+        fs::rename(tmp, stopped_dir, ignore);
+        std::lock_guard lock(mutex);
+        note(k, "stopped; the next run continues it from its checkpoint");
+        return;
+      }
       fs::remove_all(tmp, ignore);
       std::lock_guard lock(mutex);
       report.failed.push_back({k, e.what(), dynamic_cast<const InputError*>(&e) != nullptr});

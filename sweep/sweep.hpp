@@ -8,7 +8,9 @@
 ///                      and run.json (host, shard, Slurm ids, start time, wall time)
 /// A point is done when its directory exists: it is run in DIR/points/.NNNN.tmp.HOST.PID and
 /// renamed into place when complete (rename is atomic), so an interrupted or failed point leaves
-/// no directory, and a rerun (the same command) runs only the points that are not done. Every
+/// no directory, and a rerun (the same command) runs only the points that are not done. A point of
+/// a kind with checkpoints (key `resume`: dem) stopped by a signal is kept as DIR/points/.NNNN.stopped
+/// and the rerun continues it from its checkpoint (with resume = true) instead of from the start. Every
 /// process of a sharded sweep writes the same sweep.json and points.csv; a DIR holding a
 /// different sweep is refused (params::InputError) rather than mixed.
 #pragma once
@@ -35,7 +37,8 @@ struct SweepOptions {
   std::filesystem::path out;   // the sweep directory DIR
   Shard shard;                 // {0, 1}: every point
   std::size_t workers = 0;     // points run at once (threads); 0: available_cores()
-  /// Polled between points: true stops starting new ones (points under way finish).
+  /// Polled between points: true stops starting new ones (the points under way see the same
+  /// signal through their own commands), and, after a point threw, says it was stopped, not failed.
   std::function<bool()> stop_requested;
   /// Called (from the worker thread, serialised) after each point ran, was skipped or failed.
   std::function<void(std::size_t point, const std::string& status)> on_point;

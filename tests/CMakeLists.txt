@@ -39,6 +39,7 @@ vibrocoat_test(test_hybrid
   LIBS vibrocoat_hybrid SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)
 vibrocoat_test(test_app SOURCES app/test_cli.cpp app/test_fuzz.cpp app/test_cli_contact.cpp
           app/test_docs.cpp app/test_tablet_stream.cpp app/test_cli_long_runs.cpp
+          app/test_interrupt.cpp app/test_cli_dem_frames.cpp
   LIBS vibrocoat_app_core fmt::fmt)
 vibrocoat_test(test_app_memory SLOW SOURCES app/test_cli_memory.cpp LIBS fmt::fmt)
 vibrocoat_test(test_bifurcation
@@ -66,7 +67,7 @@ vibrocoat_test(test_coating
   LIBS vibrocoat_coating)
 vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp LIBS vibrocoat_runs)
-vibrocoat_test(test_sweep SOURCES sweep/test_grid.cpp sweep/test_cli_sweep.cpp
+vibrocoat_test(test_sweep SOURCES sweep/test_grid.cpp sweep/test_cli_sweep.cpp sweep/test_cli_sweep_dem.cpp
   LIBS vibrocoat_sweep vibrocoat_params)
 # The real Slurm test starts its own one-node cluster; exit 77 (skip) where slurm-wlm is absent.
 add_executable(test_slurm sweep/test_slurm.cpp)

@@ -71,7 +71,7 @@ void fuzz(const std::string& text) {
 #elif VIBROCOAT_FUZZ_TARGET == 4  // checkpoint: the container, then its payload in a valid one
 void fuzz(const std::string& bytes) {
   static const std::unique_ptr<vibrocoat::dem::Simulation> sim = [] {
-    // The run of the seeds container_v3 / payload_v3 (vibrocoat dem --particles 8 --threads 1
+    // The run of the seeds container_v4 / payload_v4 (vibrocoat dem --particles 8 --threads 1
     // --t-end 0.002 --settle 0.001 --skip 0): its physics key, so that restore reads on.
     ParamSet p(vibrocoat::params::dem_schema());
     for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
