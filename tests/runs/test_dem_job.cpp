@@ -91,7 +91,7 @@ TEST_CASE("a DEM job stopped by its stop request after the first chunk writes a 
 
 TEST_CASE("streamed series: a job stopped twice and resumed writes omega_samples.csv and "
           "centroid.csv byte for byte as the uninterrupted streamed job, whose files hold the "
-          "in-memory job's series row for row; all three summaries are equal bit for bit") {
+          "in-memory job's series row for row, and all three summaries are equal bit for bit") {
   ParamSet p = small_bed();
   p.set_text("skip", "0", "test");
   auto rows = [](const vibrocoat::dem::Measurements& m) {
