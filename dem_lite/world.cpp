@@ -774,7 +774,7 @@ void World::load(const std::string& in, size_t& pos) {
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
   per_thread_.assign(threads_, {});
   per_thread_[0].vmax = vmax;
-  per_thread_[0].stages = stages;
+  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = stages[c];  // reuses are not checkpointed
   index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
   balance_threads();
 }
