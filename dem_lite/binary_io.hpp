@@ -25,7 +25,7 @@ inline void put_str(std::string& out, const std::string& s) {
 }
 
 inline void need(const std::string& in, size_t pos, size_t bytes) {
-  if (pos + bytes > in.size()) throw std::runtime_error("checkpoint is truncated");
+  if (pos > in.size() || bytes > in.size() - pos) throw std::runtime_error("checkpoint is truncated");
 }
 template <class T>
 T get(const std::string& in, size_t& pos) {
@@ -38,7 +38,8 @@ T get(const std::string& in, size_t& pos) {
 template <class T>
 std::vector<T> get_vec(const std::string& in, size_t& pos) {
   const auto n = get<std::uint64_t>(in, pos);
-  need(in, pos, n * sizeof(T));
+  if (n > (in.size() - pos) / sizeof(T))  // also a count whose byte size would overflow
+    throw std::runtime_error("checkpoint is truncated");
   std::vector<T> v(n);
   if (n) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
   pos += n * sizeof(T);
