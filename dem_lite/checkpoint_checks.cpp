@@ -62,10 +62,12 @@ void check_restored_contacts(int n, const std::vector<std::int32_t>& offsets,
   if (history.size() != partners.size())
     inconsistent(fmt::format("{} pair histories for {} listed pairs", history.size(),
                              partners.size()));
-  for (int i = 0; i < n; ++i) {
+  // All offsets first: a later one out of order must not let an earlier range read past the end.
+  for (int i = 0; i < n; ++i)
     if (offsets[i + 1] < offsets[i])
       inconsistent(fmt::format("neighbour list offsets decrease at particle {} ({} then {})", i,
                                offsets[i], offsets[i + 1]));
+  for (int i = 0; i < n; ++i) {
     for (int k = offsets[i]; k < offsets[i + 1]; ++k) {
       const int j = partners[k];
       if (j <= i || j >= n || (k > offsets[i] && j <= partners[k - 1]))

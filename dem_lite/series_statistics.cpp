@@ -1,6 +1,7 @@
 #include "dem_lite/series_statistics.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -228,7 +229,8 @@ void SubharmonicStatistics::load(const std::string& in, size_t& pos) {
   s_ = bin::get<State>(in, pos);
   open_ = bin::get_vec<Sums>(in, pos);
   strobes_ = bin::get_vec<Strobe>(in, pos);
-  if (s_.period != period || s_.count < 0 || s_.pairs < 0 || s_.strobe.n > 2 * s_.pairs ||
+  if (s_.period != period || s_.count < 0 || s_.pairs < 0 ||
+      s_.pairs > std::numeric_limits<std::int64_t>::max() / 2 || s_.strobe.n > 2 * s_.pairs ||
       s_.target < 2 * s_.pairs || static_cast<std::int64_t>(strobes_.size()) > s_.target ||
       open_.size() > 4)
     throw std::runtime_error("checkpoint is inconsistent: subharmonic statistics of another "

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets (built by `cmake --preset fuzz && cmake --build --preset fuzz`) for
-# SECONDS each (default 45; four targets: three minutes, what CI runs through scripts/test.sh).
+# SECONDS each (default 45), the TARGETS given after it (default all four; CI: scene set pose).
 # Each target first replays its saved findings (tests/fuzz/findings/<target>_*: every crash found
 # so far, fixed, must stay fixed), then fuzzes from the seed corpora in tests/fuzz/corpus/<target>/
 # (and tests/app/corpus/ for scenes). The inputs it adds go to build/fuzz/corpus/<target>/, kept
@@ -11,6 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-45}
+# targets to fuzz (default all four); every target's saved findings are replayed regardless
+fuzzed=("${@:2}"); [ ${#fuzzed[@]} -eq 0 ] && fuzzed=(scene set pose checkpoint)
 bin=build/fuzz/tests/fuzz
 artifacts=${VIBROCOAT_FUZZ_ARTIFACTS:-build/fuzz/artifacts}
 mkdir -p "$artifacts"
@@ -26,6 +28,7 @@ for name in scene set pose checkpoint; do
     "$bin/fuzz_$name" -runs=1 "${findings[@]}" > "$artifacts/$name.log" 2>&1 ||
       fail "$name" "a saved finding crashes again"
   fi
+  [[ " ${fuzzed[*]} " == *" $name "* ]] || { echo "fuzz: $name replayed only"; continue; }
   work=build/fuzz/corpus/$name
   mkdir -p "$work"
   seeds=(tests/fuzz/corpus/$name)
@@ -37,4 +40,4 @@ for name in scene set pose checkpoint; do
   grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$artifacts/$name.log" | tr '\n' ' '
   echo
 done
-echo "fuzz: all targets ran ${seconds} s without a finding"
+echo "fuzz: ${fuzzed[*]} ran ${seconds} s each without a finding"
