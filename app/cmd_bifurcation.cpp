@@ -57,10 +57,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
   };
   // A stopped run writes summary.json saying where it stopped ("interrupted": true).
   const auto write_summary = [&](const std::string& interrupted_during) {
-    auto summary = runs::bifurcation_summary(study, params, wall_seconds());
-    summary["interrupted"] = !interrupted_during.empty();
-    if (!interrupted_during.empty()) summary["interrupted_during"] = interrupted_during;
-    write_file_atomic(dir / "summary.json", runs::json_text(summary) + "\n");
+    runs::write_bifurcation_summary(study, params, dir, wall_seconds(), interrupted_during);
   };
   try {
     runs::run_analysis(study);
@@ -73,9 +70,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
                                        signal_name(sig), e.what(), dir.string()));
   }
   const bif::AnalysisResult& r = study.analysis;
-  write_file_atomic(dir / "orbit_diagram.csv", runs::orbit_diagram_csv(study));
-  write_file_atomic(dir / "branches.csv", runs::branches_csv(study));
-  write_file_atomic(dir / "bifurcations.json", runs::bifurcations_json(study, params));
+  runs::write_analysis_files(study, params, dir);
   // A stop during the boundary (between its phases, or inside a continuation: Cancelled) keeps
   // the analysis' files.
   const auto stop = [&](int sig, const std::string& where) {
@@ -95,8 +90,7 @@ int run_bifurcation(ParamSet& params, const std::string& out_dir) {
     throw stop(interrupt_requested(), std::string("during the period-doubling boundary (") +
                                           e.what() + ")");
   }
-  write_file_atomic(dir / "pd_boundary.csv", runs::pd_boundary_csv(study, params));
-  write_file_atomic(dir / "pd_curve.csv", runs::pd_curve_csv(study));
+  runs::write_boundary_files(study, params, dir);
   write_summary("");
 
   if (!params.flag("no_plot")) run_plot_script("plot_bifurcation.py", {dir.string()});

@@ -47,16 +47,11 @@ void bifurcation_point(ParamSet& p, const fs::path& dir) {
   const auto wall0 = std::chrono::steady_clock::now();
   runs::BifurcationStudy study = runs::bifurcation_study(p);
   runs::run_analysis(study);
-  runs::write_file_atomic(dir / "orbit_diagram.csv", runs::orbit_diagram_csv(study));
-  runs::write_file_atomic(dir / "branches.csv", runs::branches_csv(study));
-  runs::write_file_atomic(dir / "bifurcations.json", runs::bifurcations_json(study, p));
+  runs::write_analysis_files(study, p, dir);
   runs::run_pd_boundary(study, p);
-  runs::write_file_atomic(dir / "pd_boundary.csv", runs::pd_boundary_csv(study, p));
-  runs::write_file_atomic(dir / "pd_curve.csv", runs::pd_curve_csv(study));
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  runs::write_file_atomic(dir / "summary.json",
-                          runs::json_text(runs::bifurcation_summary(study, p, wall)) + "\n");
+  runs::write_boundary_files(study, p, dir);
+  runs::write_bifurcation_summary(
+      study, p, dir, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
 }
 
 /// A point of kind `dem`: the run's checkpoints and snapshots and summary.json

@@ -8,6 +8,7 @@
 
 #include "bifurcation/drum_frozen_map.hpp"
 #include "bifurcation/flat_wall.hpp"
+#include "runs/atomic_file.hpp"
 #include "runs/json.hpp"
 
 namespace vibrocoat::runs {
@@ -330,8 +331,32 @@ nlohmann::ordered_json bifurcation_summary(const BifurcationStudy& study, const 
   }
   summary.add_raw("parameters", params_json + "}");
   summary.add("wall_seconds", wall_seconds);
-  summary.add("interrupted", false);  // a stopped run's writer sets it (and interrupted_during)
+  summary.add("interrupted", false);  // write_bifurcation_summary marks a stopped run
   return summary.json();
+}
+
+void write_analysis_files(const BifurcationStudy& study, const ParamSet& params,
+                          const std::filesystem::path& dir) {
+  write_file_atomic(dir / "orbit_diagram.csv", orbit_diagram_csv(study));
+  write_file_atomic(dir / "branches.csv", branches_csv(study));
+  write_file_atomic(dir / "bifurcations.json", bifurcations_json(study, params));
+}
+
+void write_boundary_files(const BifurcationStudy& study, const ParamSet& params,
+                          const std::filesystem::path& dir) {
+  write_file_atomic(dir / "pd_boundary.csv", pd_boundary_csv(study, params));
+  write_file_atomic(dir / "pd_curve.csv", pd_curve_csv(study));
+}
+
+void write_bifurcation_summary(const BifurcationStudy& study, const ParamSet& params,
+                               const std::filesystem::path& dir, double wall_seconds,
+                               const std::string& interrupted_during) {
+  auto summary = bifurcation_summary(study, params, wall_seconds);
+  if (!interrupted_during.empty()) {
+    summary["interrupted"] = true;
+    summary["interrupted_during"] = interrupted_during;
+  }
+  write_file_atomic(dir / "summary.json", json_text(summary) + "\n");
 }
 
 }  // namespace vibrocoat::runs

@@ -6,9 +6,11 @@
 /// sticking orbit at Fr = 2) and the two-parameter continuation of the period doubling found at
 /// the middle value, solved exactly at the same values (they must agree).
 ///
-/// The result files' texts (orbit_diagram.csv, branches.csv, bifurcations.json, pd_boundary.csv,
-/// pd_curve.csv, summary.json) are built here; writing them is the caller's business.
+/// The result files (orbit_diagram.csv, branches.csv, bifurcations.json, pd_boundary.csv,
+/// pd_curve.csv, summary.json) are built and written here, each atomically; when to write them
+/// (and what a stop keeps) is the caller's business.
 #pragma once
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -54,5 +56,17 @@ std::string pd_curve_csv(const BifurcationStudy& study);
 /// counts, timings, every key as text, the wall time and `interrupted` (false: a finished run).
 nlohmann::ordered_json bifurcation_summary(const BifurcationStudy& study,
                                            const params::ParamSet& params, double wall_seconds);
+
+/// Writes the analysis' files into `dir`: orbit_diagram.csv, branches.csv, bifurcations.json.
+void write_analysis_files(const BifurcationStudy& study, const params::ParamSet& params,
+                          const std::filesystem::path& dir);
+/// Writes the boundary's files into `dir`: pd_boundary.csv, pd_curve.csv.
+void write_boundary_files(const BifurcationStudy& study, const params::ParamSet& params,
+                          const std::filesystem::path& dir);
+/// Writes summary.json into `dir`; a non-empty `interrupted_during` (where the run stopped) marks
+/// a stopped run: "interrupted": true and "interrupted_during".
+void write_bifurcation_summary(const BifurcationStudy& study, const params::ParamSet& params,
+                               const std::filesystem::path& dir, double wall_seconds,
+                               const std::string& interrupted_during = "");
 
 }  // namespace vibrocoat::runs

@@ -94,3 +94,4 @@ open(f"{out}/projection.csv", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 print(f"memory per tablet: dem_lite {mem['dem_lite']:.0f} B, LIGGGHTS {mem['liggghts']:.0f} B (1 rank; slope 2e4 -> 1e5 tablets)")
 print(f"LIGGGHTS 2-rank parallel efficiency (the only measured point): {eff:.3f}")
+PYEOF
