@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -56,7 +57,7 @@ void to_drum_frame(const dem::DrumState& drum, int n, const double* x, const dou
 }
 
 CoatingObserver::CoatingObserver(const SprayConfig& spray, const dem::World& world)
-    : spray_(spray) {
+    : spray_(spray), world_(&world) {
   const dem::DemConfig& cfg = world.config();
   R_ = cfg.R;
   length_ = cfg.length;
@@ -172,26 +173,47 @@ void CoatingObserver::save(std::string& out) const {
 }
 
 void CoatingObserver::load(const std::string& in, size_t& pos) {
-  evaluations_ = bin::get<std::int64_t>(in, pos);
-  sprayed_ = bin::get<double>(in, pos);
-  deposited_ = bin::get<double>(in, pos);
-  missed_ = bin::get<double>(in, pos);
-  mass_ = bin::get_vec<double>(in, pos);
-  cap_ = bin::get_vec<double>(in, pos);
-  band_ = bin::get_vec<double>(in, pos);
-  exposure_ = bin::get_vec<double>(in, pos);
-  tracker_.load(in, pos);
-  cov_stride_ = bin::get<std::int64_t>(in, pos);
-  cov_series_ = bin::get_vec<CovPoint>(in, pos);
-  if (cov_stride_ < 1 || static_cast<std::int64_t>(cov_series_.size()) >= kCovSeriesPoints ||
-      static_cast<std::int64_t>(cov_series_.size()) != evaluations_ / cov_stride_)
+  // One evaluation every every_ steps from s0_ + every_ on, up to the restored world's step.
+  const std::int64_t max_evaluations =
+      std::max<std::int64_t>(0, (world_->step_count() - s0_) / every_);
+  const auto count = static_cast<size_t>(n_);
+  const auto evaluations = bin::in_range(bin::get<std::int64_t>(in, pos), 0, max_evaluations,
+                                         "the spray evaluation count");
+  std::array<double, 3> totals{};
+  for (double& v : totals) {
+    v = bin::finite(bin::get<double>(in, pos), "a sprayed-mass total");
+    if (v < 0) bin::inconsistent("a sprayed-mass total is negative");
+  }
+  std::array<std::vector<double>, 4> per_tablet;
+  for (auto& v : per_tablet) {
+    v = bin::get_vec_n<double>(in, pos, count, "a per-tablet coating field");
+    for (double x : v) bin::finite(x, "a per-tablet coating figure");
+  }
+  PassTracker tracker;
+  tracker.load(in, pos,
+               {.tablets = n_, .interval = interval_, .gap = spray_.gap,
+                .horizon = static_cast<double>(max_evaluations + 1) * interval_});
+  const auto stride = bin::in_range(bin::get<std::int64_t>(in, pos), 1, std::int64_t{1} << 62,
+                                    "the CoV series stride");
+  auto series = bin::get_vec<CovPoint>(in, pos);
+  if (static_cast<std::int64_t>(series.size()) >= kCovSeriesPoints ||
+      static_cast<std::int64_t>(series.size()) != evaluations / stride)
     throw std::runtime_error("checkpoint is inconsistent: the CoV series holds " +
-                             std::to_string(cov_series_.size()) + " points of " +
-                             std::to_string(evaluations_) + " evaluations");
-  if (static_cast<int>(mass_.size()) != n_ || tracker_.tablets() != n_ ||
-      static_cast<int>(cap_.size()) != n_ || static_cast<int>(band_.size()) != n_ ||
-      static_cast<int>(exposure_.size()) != n_)
-    throw std::runtime_error("checkpoint's coating state is for another number of tablets");
+                             std::to_string(series.size()) + " points of " +
+                             std::to_string(evaluations) + " evaluations");
+  for (const CovPoint& c : series)
+    for (double v : {c.t, c.cov}) bin::finite(v, "a CoV series point");
+  evaluations_ = evaluations;
+  sprayed_ = totals[0];
+  deposited_ = totals[1];
+  missed_ = totals[2];
+  mass_ = std::move(per_tablet[0]);
+  cap_ = std::move(per_tablet[1]);
+  band_ = std::move(per_tablet[2]);
+  exposure_ = std::move(per_tablet[3]);
+  tracker_ = std::move(tracker);
+  cov_stride_ = stride;
+  cov_series_ = std::move(series);
 }
 
 }  // namespace vibrocoat::coating

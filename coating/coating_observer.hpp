@@ -74,6 +74,7 @@ class CoatingObserver final : public dem::Observer {
 
  private:
   SprayConfig spray_;
+  const dem::World* world_;  // its step count bounds a restored state
   Vec3 nozzle_, axis_;
   double R_ = 0, length_ = 0, interval_ = 0, dt_ = 0;
   std::int64_t s0_ = 0, every_ = 1;

@@ -1,6 +1,9 @@
 #include "coating/passes.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
 
 #include "dem_lite/binary_io.hpp"
 
@@ -62,15 +65,44 @@ void PassTracker::save(std::string& out) const {
   bin::put_vec(out, closed_);
 }
 
-void PassTracker::load(const std::string& in, size_t& pos) {
-  interval_ = bin::get<double>(in, pos);
-  gap_ = bin::get<double>(in, pos);
-  first_t_ = bin::get<double>(in, pos);
-  open_ = bin::get_vec<char>(in, pos);
-  enter_ = bin::get_vec<double>(in, pos);
-  last_end_ = bin::get_vec<double>(in, pos);
-  mass_ = bin::get_vec<double>(in, pos);
-  closed_ = bin::get_vec<Pass>(in, pos);
+void PassTracker::load(const std::string& in, size_t& pos, const Expected& e) {
+  const auto count = static_cast<size_t>(e.tablets);
+  const double interval = bin::get<double>(in, pos), gap = bin::get<double>(in, pos);
+  if (interval != e.interval || gap != e.gap)
+    bin::inconsistent("the spray passes were tracked with interval " + std::to_string(interval) +
+                      " s and gap " + std::to_string(gap) + " s, this run's are " +
+                      std::to_string(e.interval) + " s and " + std::to_string(e.gap) + " s");
+  auto time = [&](double t, const char* what) {
+    if (!(std::fabs(bin::finite(t, what)) <= e.horizon + interval))
+      bin::inconsistent(std::string(what) + " " + std::to_string(t) + " s lies after the run");
+    return t;
+  };
+  const double first = bin::get<double>(in, pos);
+  if (first != -1) time(first, "the first evaluation's time");
+  auto open = bin::get_vec_n<char>(in, pos, count, "the open-pass flags");
+  for (char f : open)
+    if (f != 0 && f != 1) bin::inconsistent("an open-pass flag is not 0 or 1");
+  std::array<std::vector<double>, 3> fields;  // enter, last_end, mass
+  for (auto& v : fields) {
+    v = bin::get_vec_n<double>(in, pos, count, "a per-tablet pass field");
+    for (double x : v) bin::finite(x, "a per-tablet pass figure");
+  }
+  auto closed = bin::get_vec<Pass>(in, pos);
+  for (const Pass& p : closed) {
+    bin::in_range(p.tablet, 0, e.tablets - 1, "a pass's tablet");
+    bin::in_range(p.complete, 0, 1, "a pass's complete flag");
+    time(p.enter, "a pass's entry");
+    time(p.leave, "a pass's exit");
+    bin::finite(p.mass, "a pass's mass");
+  }
+  interval_ = interval;
+  gap_ = gap;
+  first_t_ = first;
+  open_ = std::move(open);
+  enter_ = std::move(fields[0]);
+  last_end_ = std::move(fields[1]);
+  mass_ = std::move(fields[2]);
+  closed_ = std::move(closed);
 }
 
 }  // namespace vibrocoat::coating

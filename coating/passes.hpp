@@ -39,7 +39,16 @@ class PassTracker {
   int tablets() const { return static_cast<int>(open_.size()); }
 
   void save(std::string& out) const;
-  void load(const std::string& in, size_t& pos);
+  /// What a restored tracker must match: the run's tablets, interval and gap, and the coating
+  /// time its evaluations cannot pass (s).
+  struct Expected {
+    int tablets = 0;
+    double interval = 0, gap = 0, horizon = 0;
+  };
+  /// The state save() wrote; refused (std::runtime_error, saying what) unless it is of
+  /// `expected`'s tablets, interval and gap, its flags 0 or 1, its passes of those tablets and
+  /// every time and mass finite.
+  void load(const std::string& in, size_t& pos, const Expected& expected);
 
  private:
   double interval_ = 0, gap_ = 0;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace vibrocoat::dem {
 namespace {
@@ -36,10 +38,20 @@ void check_restored_particles(const DemConfig& cfg, int n, std::int64_t step,
       if (!std::isfinite((*v)[i]))
         inconsistent(fmt::format("particle {} has {} = {}", i, name, (*v)[i]));
   }
+  // x and y within kMaxReachRadii drum radii of the drum's centre: the neighbour grid's cell
+  // index of a position must fit an int (a checkpoint of a run that lost a tablet through the
+  // wall still restores; one with 1e300 m does not).
+  const double reach = kMaxReachRadii * cfg.R + cfg.amplitude();
   for (int i = 0; i < n; ++i) {
-    if (p.z[i] < 0 || p.z[i] > cfg.length)
-      inconsistent(fmt::format("particle {} has z = {} outside the periodic length [0, {}]", i,
-                               p.z[i], cfg.length));
+    for (const auto& [name, v, centre] : {std::tuple{"x", p.x[i], cfg.R}, {"y", p.y[i], 0.0},
+                                          {"x0", p.x0[i], cfg.R}, {"y0", p.y0[i], 0.0}})
+      if (std::fabs(v - centre) > reach)
+        inconsistent(fmt::format("particle {} has {} = {} m, more than {} drum radii from the "
+                                 "drum", i, name, v, kMaxReachRadii));
+    for (const auto& [name, z] : {std::pair{"z", p.z[i]}, {"z0", p.z0[i]}})
+      if (z < 0 || z > cfg.length)
+        inconsistent(fmt::format("particle {} has {} = {} outside the periodic length [0, {}]", i,
+                                 name, z, cfg.length));
     const double q2 = p.qw[i] * p.qw[i] + p.qx[i] * p.qx[i] + p.qy[i] * p.qy[i] + p.qz[i] * p.qz[i];
     if (!(std::fabs(std::sqrt(q2) - 1.0) <= 1e-6))
       inconsistent(fmt::format("particle {} has an orientation of norm {} (not a unit quaternion)",

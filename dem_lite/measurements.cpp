@@ -194,38 +194,65 @@ void Measurements::save(std::string& out) const {
   bin::put(out, on_face_);
 }
 
-void Measurements::load(const std::string& in, size_t& pos) {
-  taken_ = bin::get<std::int64_t>(in, pos);
-  auto phi = bin::get_vec<double>(in, pos);
-  auto near = bin::get_vec<std::uint8_t>(in, pos);
-  if (taken_ < 0 || phi.size() != phi_.size() || near.size() != near_wall_.size())
-    throw std::runtime_error("checkpoint measurement state does not match the configuration");
-  phi_ = std::move(phi);
-  near_wall_ = std::move(near);
-  const auto streamed = bin::get<std::uint8_t>(in, pos);
-  if (streamed > 1) throw std::runtime_error("checkpoint is inconsistent: series flag");
+void Measurements::load(const std::string& in, size_t& pos, std::int64_t step) {
+  // The restored world's step bounds every count: at most one omega and one centroid sample
+  // per step, times within the steps run (plus the lag).
+  const std::int64_t due = std::max<std::int64_t>(0, step + 1 - skip_steps_);
+  const std::int64_t max_taken = (due + sample_every_ - 1) / sample_every_;
+  const std::int64_t max_centroid = (due + centroid_every_ - 1) / centroid_every_;
+  const RestoreBounds at{.samples = max_taken * n_,
+                         .horizon = 2.0 * static_cast<double>(step + 1) * dt_ + lag_};
+  const auto taken = bin::in_range(bin::get<std::int64_t>(in, pos), 0, max_taken,
+                                   "the omega_circ sampling count");
+  auto phi = bin::get_vec_n<double>(in, pos, phi_.size(), "the polar-angle ring");
+  auto near = bin::get_vec_n<std::uint8_t>(in, pos, near_wall_.size(), "the near-wall ring");
+  for (double v : phi) bin::finite(v, "a polar angle");
+  for (std::uint8_t v : near)
+    if (v > 1) bin::inconsistent("a near-wall flag is " + std::to_string(v) + ", not 0 or 1");
+  const bool streamed = bin::get_flag<std::uint8_t>(in, pos, "the streamed-series");
   if (streamed && !sink_)
     throw std::runtime_error("checkpoint streamed its series to files (omega_samples.csv, "
                              "centroid.csv); this run keeps them in memory");
-  samples_.clear();
-  centroid_.clear();
+  std::vector<OmegaSample> samples;
+  std::vector<CentroidSample> centroid;
   if (streamed) {
     sink_->load(in, pos);
   } else {
-    samples_ = bin::get_vec<OmegaSample>(in, pos);
-    centroid_ = bin::get_vec<CentroidSample>(in, pos);
+    samples = bin::get_vec<OmegaSample>(in, pos);
+    centroid = bin::get_vec<CentroidSample>(in, pos);
+    for (const OmegaSample& q : samples) {
+      bin::in_range(q.particle, 0, n_ - 1, "an omega_circ sample's particle");
+      if (!(std::fabs(bin::finite(q.t, "an omega_circ sample's time")) <= at.horizon))
+        bin::inconsistent("an omega_circ sample at t = " + std::to_string(q.t) +
+                          " s lies after the run");
+      bin::finite(q.omega, "an omega_circ sample");
+    }
+    for (const CentroidSample& c : centroid)
+      for (double v : {c.t, c.y, c.y_drum}) bin::finite(v, "a centroid sample");
+    bin::in_range(static_cast<std::int64_t>(centroid.size()), 0, max_centroid,
+                  "the centroid sample count");
   }
-  omega_moments_ = bin::get<RunningMoments>(in, pos);
+  const auto moments = bin::get<RunningMoments>(in, pos);
+  moments.check_restored(at.samples, "the omega_circ statistics");
+  if (!streamed && static_cast<std::int64_t>(samples.size()) != moments.n)
+    bin::inconsistent("the omega_circ statistics count " + std::to_string(moments.n) +
+                      " samples, the series holds " + std::to_string(samples.size()));
   omega_sample_.load(in, pos);
-  cycles_.load(in, pos);
-  subharmonic_.load(in, pos);
-  near_oriented_ = bin::get<std::int64_t>(in, pos);
-  on_face_ = bin::get<std::int64_t>(in, pos);
-  if (omega_moments_.n != omega_sample_.seen() || on_face_ < 0 || near_oriented_ < on_face_ ||
-      (!streamed && static_cast<long>(samples_.size()) != omega_moments_.n))
-    throw std::runtime_error("checkpoint is inconsistent: the omega_circ statistics count " +
-                             std::to_string(omega_moments_.n) + " samples, the bimodality sample " +
-                             std::to_string(omega_sample_.seen()));
+  if (omega_sample_.seen() != moments.n)
+    bin::inconsistent("the omega_circ statistics count " + std::to_string(moments.n) +
+                      " samples, the bimodality sample " + std::to_string(omega_sample_.seen()));
+  cycles_.load(in, pos, {.samples = moments.n, .horizon = at.horizon});
+  subharmonic_.load(in, pos, {.samples = max_centroid, .horizon = at.horizon});
+  const auto near_oriented = bin::in_range(bin::get<std::int64_t>(in, pos), 0,
+                                           max_centroid * n_, "the near-wall orientation count");
+  on_face_ = bin::in_range(bin::get<std::int64_t>(in, pos), 0, near_oriented, "the on-face count");
+  near_oriented_ = near_oriented;
+  taken_ = taken;
+  phi_ = std::move(phi);
+  near_wall_ = std::move(near);
+  samples_ = std::move(samples);
+  centroid_ = std::move(centroid);
+  omega_moments_ = moments;
   if (!streamed && sink_) stream_to(sink_);  // a run that kept them in memory continues streamed
 }
 

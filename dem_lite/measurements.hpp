@@ -105,7 +105,10 @@ class Measurements {
   std::int64_t near_wall_orientation_samples() const { return near_oriented_; }
 
   void save(std::string& out) const;
-  void load(const std::string& in, size_t& pos);
+  /// The state save() wrote, into measurements of the same schedule; `step` is the restored
+  /// world's step count, which bounds every count and sample time. Refuses (std::runtime_error,
+  /// saying what) sizes of another scene, indices, flags or non-finite values no run leaves.
+  void load(const std::string& in, size_t& pos, std::int64_t step);
 
  private:
   double dt_ = 0, R_ = 0, near_ = 0, lag_ = 0;

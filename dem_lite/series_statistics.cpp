@@ -1,7 +1,7 @@
 #include "dem_lite/series_statistics.hpp"
 
 #include <cmath>
-#include <limits>
+#include <algorithm>
 #include <numbers>
 #include <stdexcept>
 
@@ -38,6 +38,12 @@ double RunningMoments::population_std() const {
   return n > 0 ? std::sqrt(m2 / static_cast<double>(n)) : 0.0;
 }
 
+void RunningMoments::check_restored(std::int64_t max_n, const char* what) const {
+  bin::in_range(n, 0, max_n, what);
+  for (double v : {mean, m2, m3, m4}) bin::finite(v, what);
+  if (m2 < 0 || m4 < 0) bin::inconsistent(std::string(what) + " has a negative even moment");
+}
+
 void SampleReservoir::add(double x) {
   ++seen_;
   if (static_cast<std::int64_t>(values_.size()) < capacity_) {
@@ -61,11 +67,11 @@ void SampleReservoir::save(std::string& out) const {
 void SampleReservoir::load(const std::string& in, size_t& pos) {
   seen_ = bin::get<std::int64_t>(in, pos);
   rng_ = bin::get<std::uint64_t>(in, pos);
-  values_ = bin::get_vec<double>(in, pos);
-  if (seen_ < 0 || static_cast<std::int64_t>(values_.size()) != std::min(seen_, capacity_))
-    throw std::runtime_error("checkpoint is inconsistent: the bimodality sample holds " +
-                             std::to_string(values_.size()) + " of " + std::to_string(seen_) +
-                             " values (capacity " + std::to_string(capacity_) + ")");
+  if (seen_ < 0)
+    bin::inconsistent("the bimodality sample has seen " + std::to_string(seen_) + " values");
+  values_ = bin::get_vec_n<double>(in, pos, static_cast<size_t>(std::min(seen_, capacity_)),
+                                   "the bimodality sample");
+  for (double v : values_) bin::finite(v, "a bimodality sample value");
 }
 
 void CycleStatistics::fold(State& s) {
@@ -113,11 +119,25 @@ CycleAlternation CycleStatistics::result() const {
 
 void CycleStatistics::save(std::string& out) const { bin::put(out, s_); }
 
-void CycleStatistics::load(const std::string& in, size_t& pos) {
+void CycleStatistics::load(const std::string& in, size_t& pos, const RestoreBounds& b) {
   const double period = s_.period;
-  s_ = bin::get<State>(in, pos);
-  if (s_.period != period || s_.count < 0 || s_.means.n < 0)
-    throw std::runtime_error("checkpoint is inconsistent: cycle statistics of another period");
+  const State s = bin::get<State>(in, pos);
+  if (s.period != period)
+    bin::inconsistent("cycle statistics of another period (" + std::to_string(s.period) + " s)");
+  // Every sample lands in one cycle of one parity; the cycle index follows from its time.
+  const auto cycles = static_cast<std::int64_t>(b.horizon / period) + 2;
+  if (s.started != (b.samples > 0 ? 1 : 0) || s.n_even < 0 || s.n_odd < 0 ||
+      s.n_even + s.n_odd != b.samples)
+    bin::inconsistent("the cycle statistics count " + std::to_string(s.n_even) + " + " +
+                      std::to_string(s.n_odd) + " samples of " + std::to_string(b.samples));
+  bin::in_range(s.cycle, -1, cycles, "the current cycle");
+  bin::in_range(s.count, 0, b.samples, "the current cycle's sample count");
+  if (!(std::fabs(bin::finite(s.t0, "the cycles' start")) <= b.horizon))
+    bin::inconsistent("the cycles start at " + std::to_string(s.t0) + " s, after the run");
+  for (double v : {s.sum, s.even, s.odd, s.parity_mean}) bin::finite(v, "a cycle sum");
+  s.means.check_restored(b.samples, "the cycle means");
+  bin::in_range(s.parity, -s.means.n, s.means.n, "the cycle parity sum");
+  s_ = s;
 }
 
 void SubharmonicStatistics::Sums::add(const Sums& o) {
@@ -224,17 +244,61 @@ void SubharmonicStatistics::save(std::string& out) const {
   bin::put_vec(out, strobes_);
 }
 
-void SubharmonicStatistics::load(const std::string& in, size_t& pos) {
+namespace {
+bool finite(const std::complex<double>& z) { return std::isfinite(z.real()) && std::isfinite(z.imag()); }
+}  // namespace
+
+void SubharmonicStatistics::Sums::check_restored(std::int64_t max_n, std::int64_t max_block) const {
+  bin::in_range(block, 0, max_block, "a subharmonic block");
+  bin::in_range(n, 0, max_n, "a subharmonic block's sample count");
+  bin::finite(y, "a subharmonic sum");
+  bin::finite(y_drum, "a subharmonic sum");
+  for (const auto& z : {y_half, y_full, d_half, d_full, half, full})
+    if (!finite(z)) bin::inconsistent("a subharmonic DFT sum is not finite");
+}
+
+void SubharmonicStatistics::load(const std::string& in, size_t& pos, const RestoreBounds& b) {
   const double period = s_.period;
-  s_ = bin::get<State>(in, pos);
-  open_ = bin::get_vec<Sums>(in, pos);
-  strobes_ = bin::get_vec<Strobe>(in, pos);
-  if (s_.period != period || s_.count < 0 || s_.pairs < 0 ||
-      s_.pairs > std::numeric_limits<std::int64_t>::max() / 2 || s_.strobe.n > 2 * s_.pairs ||
-      s_.target < 2 * s_.pairs || static_cast<std::int64_t>(strobes_.size()) > s_.target ||
-      open_.size() > 4)
-    throw std::runtime_error("checkpoint is inconsistent: subharmonic statistics of another "
-                             "period or out of order");
+  const State s = bin::get<State>(in, pos);
+  if (s.period != period)
+    bin::inconsistent("subharmonic statistics of another period (" + std::to_string(s.period) +
+                      " s)");
+  // Periods and pairs of periods follow from the sample times (within the horizon).
+  const auto periods = static_cast<std::int64_t>(b.horizon / period) + 2;
+  bin::in_range(s.count, 0, b.samples, "the centroid sample count");
+  for (double t : {s.t0, s.t_last, s.pick.t})
+    if (!(std::fabs(bin::finite(t, "a centroid time")) <= b.horizon))
+      bin::inconsistent("a centroid time " + std::to_string(t) + " s lies after the run");
+  for (double y : {s.y0, s.yd0, s.pick.y, s.pick.y_drum, s.strobe_alternating})
+    bin::finite(y, "a centroid height");
+  bin::in_range(s.pairs, 0, s.count == 0 ? 0 : periods / 2, "the completed pairs of periods");
+  bin::in_range(s.target, 0, s.count == 0 ? 0 : periods, "the strobe's period");
+  s.done.check_restored(s.count, 0);
+  s.strobe.check_restored(2 * s.pairs, "the strobe heights");
+  // The strobe heights of periods below 2 pairs are folded in as their pairs complete, so the
+  // folded count is min(target, 2 pairs) and the open ones are the periods from there to target.
+  if (s.strobe.n != std::min(s.target, 2 * s.pairs))
+    bin::inconsistent("the strobe folds " + std::to_string(s.strobe.n) + " periods, not " +
+                      std::to_string(std::min(s.target, 2 * s.pairs)));
+  auto open = bin::get_vec<Sums>(in, pos);
+  if (open.size() > 4)
+    bin::inconsistent(std::to_string(open.size()) + " open subharmonic blocks (at most 4)");
+  std::int64_t after = s.pairs;
+  for (const Sums& o : open) {  // the blocks not yet completed, in increasing order
+    o.check_restored(s.count, periods);
+    if (o.block < after) bin::inconsistent("subharmonic blocks out of order");
+    after = o.block + 1;
+  }
+  auto strobes = bin::get_vec_n<Strobe>(in, pos, static_cast<size_t>(s.target - s.strobe.n),
+                                        "the open strobe heights");
+  for (size_t k = 0; k < strobes.size(); ++k) {
+    if (strobes[k].m != s.strobe.n + static_cast<std::int64_t>(k))
+      bin::inconsistent("strobe heights out of order");
+    bin::finite(strobes[k].y, "a strobe height");
+  }
+  s_ = s;
+  open_ = std::move(open);
+  strobes_ = std::move(strobes);
 }
 
 }  // namespace vibrocoat::dem

@@ -57,6 +57,16 @@ struct RunningMoments {
   void add(double x);
   Moments moments() const;
   double population_std() const;
+  /// Refuses (std::runtime_error naming `what`) a restored state that no stream of at most
+  /// `max_n` finite values gives: n outside [0, max_n], a sum not finite, m2 or m4 negative.
+  void check_restored(std::int64_t max_n, const char* what) const;
+};
+
+/// What bounds a restored statistic (the restored world's step count fixes both): the number of
+/// values fed to it and how far from 0 their times may lie (s).
+struct RestoreBounds {
+  std::int64_t samples = 0;
+  double horizon = 0;
 };
 
 /// The largest omega_circ sample the bimodality mixture is fitted to.
@@ -72,6 +82,7 @@ class SampleReservoir {
   const std::vector<double>& values() const { return values_; }
   std::int64_t seen() const { return seen_; }
   void save(std::string& out) const;
+  /// Its state, refused unless every value is finite and it holds min(seen, capacity) of them.
   void load(const std::string& in, size_t& pos);
 
  private:
@@ -87,7 +98,9 @@ class CycleStatistics {
   void add(const OmegaSample& q);
   CycleAlternation result() const;
   void save(std::string& out) const;
-  void load(const std::string& in, size_t& pos);
+  /// Its state after exactly `b.samples` samples with times within b.horizon; a state of another
+  /// period or one that no such stream leaves is refused.
+  void load(const std::string& in, size_t& pos, const RestoreBounds& b);
 
  private:
   struct State {  // plain data: checkpointed byte for byte
@@ -108,7 +121,10 @@ class SubharmonicStatistics {
   void add(const CentroidSample& c);
   Subharmonic result() const;
   void save(std::string& out) const;
-  void load(const std::string& in, size_t& pos);
+  /// Its state after at most `b.samples` samples with times within b.horizon; a state of another
+  /// period or one that no such stream leaves (blocks or strobes out of order, counts that do
+  /// not add up) is refused.
+  void load(const std::string& in, size_t& pos, const RestoreBounds& b);
 
  private:
   /// DFT sums of the samples of one pair of periods (or of all completed pairs): heights relative
@@ -118,6 +134,7 @@ class SubharmonicStatistics {
     double y = 0, y_drum = 0;
     std::complex<double> y_half, y_full, d_half, d_full, half, full;
     void add(const Sums& o);
+    void check_restored(std::int64_t max_n, std::int64_t max_block) const;
   };
   struct Strobe {  // the height nearest the start of vibration period `m`
     std::int64_t m = 0;

@@ -165,11 +165,11 @@ void Simulation::restore(const std::string& file) {
     throw std::runtime_error("checkpoint is inconsistent: it is at step " +
                              std::to_string(world_.step_count()) + " of a run of " +
                              std::to_string(total_steps_) + " steps");
-  meas_.load(data, pos);
-  bed_.measured = bin::get<std::int32_t>(data, pos) != 0;
+  meas_.load(data, pos, world_.step_count());
+  bed_.measured = bin::get_flag<std::int32_t>(data, pos, "the settled-bed");
   for (double* v : {&bed_.solid_fraction, &bed_.fill_fraction, &bed_.bed_packing,
                     &bed_.surface_height})
-    *v = bin::get<double>(data, pos);
+    *v = bin::finite(bin::get<double>(data, pos), "a settled-bed packing figure");
   for (Observer* o : observers_) {
     if (pos == data.size())
       throw std::runtime_error("checkpoint holds no state of the observer " + o->key());

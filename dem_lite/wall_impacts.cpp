@@ -164,19 +164,51 @@ void WallImpacts::save(std::string& out) const {
   for (const auto& d : done_) bin::put_vec(out, d);
 }
 
+namespace {
+/// A restored impact record of particle i that started by `step` (axis_angle is NaN for spheres).
+void check_restored(const WallImpact& r, std::int64_t i, std::int64_t step) {
+  if (r.particle != i) bin::inconsistent("a wall impact of particle " + std::to_string(r.particle) +
+                                         " is filed under particle " + std::to_string(i));
+  bin::in_range(r.start_step, 0, step, "a wall impact's first step");
+  bin::in_range(r.steps, 0, step - r.start_step, "a wall impact's step count");
+  for (double v : {r.t, r.psi, r.vn_before, r.vt_before, r.vn_after, r.vt_after, r.vt_cross_after,
+                   r.slip_before, r.slip_after, r.slip_t_before, r.slip_t_after, r.slip_min,
+                   r.impulse_n, r.impulse_t})
+    bin::finite(v, "a wall impact's figure");
+  bin::in_range(r.sticks, 0, 1, "a wall impact's stick flag");
+  bin::in_range(r.timed_out, 0, 1, "a wall impact's time-out flag");
+}
+}  // namespace
+
 void WallImpacts::load(const std::string& in, size_t& pos) {
   if (bin::get<std::uint64_t>(in, pos) != tracks_.size())
     throw std::runtime_error("checkpoint's wall-impact record has another particle count");
-  for (Track& s : tracks_) {
-    s = {};
+  // The world is restored first: its step bounds every step the record holds.
+  const std::int64_t step = world_->step_count();
+  std::vector<Track> tracks(tracks_.size());
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    Track& s = tracks[i];
     for (std::int64_t* v : {&s.last_step, &s.free_since, &s.start, &s.limit})
       *v = bin::get<std::int64_t>(in, pos);
-    s.in_impact = bin::get<std::int64_t>(in, pos) != 0;
-    for (Vec3* v : {&s.n0, &s.t0, &s.slip_dir, &s.lever, &s.impulse})
+    for (std::int64_t v : {s.last_step, s.free_since})
+      if (v != kNever) bin::in_range(v, 0, step, "a wall-impact track's step");
+    bin::in_range(s.start, 0, step, "a wall impact's first step");
+    bin::in_range(s.limit, 0, std::int64_t{1} << 62, "a wall impact's step bound");
+    s.in_impact = bin::get_flag<std::int64_t>(in, pos, "the in-impact");
+    for (Vec3* v : {&s.n0, &s.t0, &s.slip_dir, &s.lever, &s.impulse}) {
       *v = bin::get<Vec3>(in, pos);
+      for (double c : {v->x, v->y, v->z}) bin::finite(c, "a wall-impact track's vector");
+    }
     s.rec = bin::get<WallImpact>(in, pos);
+    if (s.in_impact) check_restored(s.rec, static_cast<std::int64_t>(i), step);
   }
-  for (auto& d : done_) d = bin::get_vec<WallImpact>(in, pos);
+  std::vector<std::vector<WallImpact>> done(done_.size());
+  for (size_t i = 0; i < done.size(); ++i) {
+    done[i] = bin::get_vec<WallImpact>(in, pos);
+    for (const WallImpact& r : done[i]) check_restored(r, static_cast<std::int64_t>(i), step);
+  }
+  tracks_ = std::move(tracks);
+  done_ = std::move(done);
 }
 
 namespace {

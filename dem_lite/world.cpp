@@ -751,15 +751,20 @@ void World::save(std::string& out) const {
 void World::load(const std::string& in, size_t& pos) {
   // Everything is read and checked before any of it replaces the current state.
   const int n = bin::get<int>(in, pos);
+  if (n != cfg_.particles)
+    bin::inconsistent("it holds " + std::to_string(n) + " particles, the scene has " +
+                      std::to_string(cfg_.particles));
   const auto step = bin::get<std::int64_t>(in, pos);
   const double vmax = bin::get<double>(in, pos);
+  const auto count = static_cast<size_t>(n);
   ParticleArrays p;
-  for (auto* v : particle_fields(p)) *v = bin::get_vec<double>(in, pos);
+  for (auto* v : particle_fields(p)) *v = bin::get_vec_n<double>(in, pos, count, "a particle field");
   check_restored_particles(cfg_, n, step, p);
-  auto slots = bin::get_vec<std::array<WallSlot, Wall::kMaxHits>>(in, pos);
-  auto off = bin::get_vec<std::int32_t>(in, pos);
+  auto slots = bin::get_vec_n<std::array<WallSlot, Wall::kMaxHits>>(in, pos, count,
+                                                                    "the wall-contact sets");
+  auto off = bin::get_vec_n<std::int32_t>(in, pos, count + 1, "the neighbour-list offsets");
   auto nbr = bin::get_vec<std::int32_t>(in, pos);
-  auto hist = bin::get_vec<PairHistory>(in, pos);
+  auto hist = bin::get_vec_n<PairHistory>(in, pos, nbr.size(), "the pair histories");
   check_restored_contacts(n, off, nbr, hist, slots, cfg_.wall == WallKind::Plates ? cfg_.plates : 1);
   const long builds = bin::get<long>(in, pos);
   std::array<long long, 6> stages{};

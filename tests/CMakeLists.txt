@@ -56,7 +56,7 @@ vibrocoat_test(test_dem_lite
           dem_lite/test_biconvex_contact.cpp dem_lite/test_robustness.cpp
           dem_lite/test_spin_barrier.cpp dem_lite/test_settled_cache.cpp
           dem_lite/test_wall_impacts.cpp dem_lite/test_checkpoint_checks.cpp
-          dem_lite/test_series_statistics.cpp
+          dem_lite/test_series_statistics.cpp dem_lite/test_checkpoint_readers.cpp
   LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_reference SOURCES reference/test_reference.cpp

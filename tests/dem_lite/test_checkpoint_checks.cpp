@@ -109,7 +109,7 @@ TEST_CASE("a checkpoint with a partner index beyond the particle count, a wrong 
   refused(bad, "outside the periodic length");
   bad = payload;  // a count whose byte size overflows 64 bits (the fuzzer's second finding)
   poke<std::uint64_t>(bad, l.x_at - sizeof(std::uint64_t), (std::uint64_t{1} << 61) + 1);
-  refused(bad, "truncated");
+  refused(bad, "holds 2305843009213693953 values, the scene needs 30");
 }
 
 TEST_CASE("the fuzzer's inconsistent payload (checkpoint_payload_index_pairs_segv) is refused as "

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -17,12 +18,15 @@
 #include <vector>
 
 #include "app/pose.hpp"
+#include "coating/coating_observer.hpp"
 #include "dem_lite/checkpoint_container.hpp"
 #include "dem_lite/simulation.hpp"
+#include "dem_lite/wall_impacts.hpp"
 #include "params/dem_keys.hpp"
 #include "params/input_error.hpp"
 #include "params/param_set.hpp"
 #include "params/tablet_keys.hpp"
+#include "runs/dem_job_series.hpp"
 
 namespace {
 
@@ -69,24 +73,82 @@ void fuzz(const std::string& text) {
   }
 }
 #elif VIBROCOAT_FUZZ_TARGET == 4  // checkpoint: the container, then its payload in a valid one
+/// A run the payload is restored into: the simulation of a scene, with the sinks and observers
+/// the CLI attaches (streamed series, wall-impact record, coating spray) as the variant has them.
+struct Run {
+  std::unique_ptr<vibrocoat::dem::Simulation> sim;
+  std::unique_ptr<vibrocoat::runs::SeriesFiles> series;
+  std::unique_ptr<vibrocoat::dem::WallImpacts> impacts;
+  std::unique_ptr<vibrocoat::coating::CoatingObserver> coat;
+};
+
+Run make_run(const std::vector<std::pair<std::string, std::string>>& keys, bool streamed,
+             bool impacts) {
+  ParamSet p(vibrocoat::params::dem_schema());
+  for (const auto& [k, v] : keys) p.set_text(k, v, "fuzz");
+  Run r;
+  r.sim = std::make_unique<vibrocoat::dem::Simulation>(vibrocoat::params::dem_config(p));
+  if (p.flag("spray")) {
+    r.coat = std::make_unique<vibrocoat::coating::CoatingObserver>(
+        vibrocoat::params::spray_config(p), r.sim->world());
+    r.sim->attach(r.coat.get());
+  }
+  if (impacts) {
+    r.impacts = std::make_unique<vibrocoat::dem::WallImpacts>(r.sim->world());
+    r.sim->attach(r.impacts.get());
+  }
+  if (streamed) {
+    // Series files long enough for any offset a payload names (sparse: no disk used).
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() /
+                         ("vibrocoat_fuzz_series_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    for (const char* name : {vibrocoat::runs::kOmegaSamplesName, vibrocoat::runs::kCentroidName}) {
+      std::ofstream(dir / name, std::ios::binary | std::ios::app).flush();
+      fs::resize_file(dir / name, std::uintmax_t{1} << 30);
+    }
+    r.series = std::make_unique<vibrocoat::runs::SeriesFiles>(dir);
+    r.sim->stream_series(r.series.get());
+  }
+  return r;
+}
+
 void fuzz(const std::string& bytes) {
-  static const std::unique_ptr<vibrocoat::dem::Simulation> sim = [] {
-    // The run of the seeds container_v4 / payload_v4 (vibrocoat dem --particles 8 --threads 1
-    // --t-end 0.002 --settle 0.001 --skip 0): its physics key, so that restore reads on.
-    ParamSet p(vibrocoat::params::dem_schema());
-    for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
-             {"particles", "8"}, {"threads", "1"}, {"t_end", "0.002"}, {"settle", "0.001"},
-             {"skip", "0"}})
-      p.set_text(k, v, "fuzz");
-    return std::make_unique<vibrocoat::dem::Simulation>(vibrocoat::params::dem_config(p));
+  // The scenes of the seeds in tests/fuzz/corpus/checkpoint/ (their physics keys, so that
+  // restore reads on; tests/fuzz/make_checkpoint_seeds.sh writes them): 8 spheres, kept in memory
+  // (container_v4, payload_v4) and streamed with the wall-impact record; 8 biconvex tablets kept
+  // in memory, and streamed with the coating spray.
+  using Keys = std::vector<std::pair<std::string, std::string>>;
+  const Keys spheres{{"particles", "8"}, {"threads", "1"}, {"t_end", "0.002"}, {"settle", "0.001"},
+                     {"skip", "0"}};
+  Keys biconvex = spheres;
+  biconvex.insert(biconvex.end(), {{"shape", "biconvex"}, {"t_end", "0.004"}});
+  Keys sprayed = biconvex;
+  sprayed.insert(sprayed.end(), {{"spray", "true"}, {"spray_start", "0"}, {"spray_interval", "0.0005"}, {"spray_rays", "50"}});
+  static std::vector<Run> runs = [&] {
+    std::vector<Run> v;
+    v.push_back(make_run(spheres, false, false));
+    v.push_back(make_run(spheres, true, true));
+    v.push_back(make_run(biconvex, false, false));
+    v.push_back(make_run(sprayed, true, false));
+    return v;
   }();
   try {
     vibrocoat::dem::unwrap_checkpoint(bytes, vibrocoat::dem::kCheckpointVersion);
   } catch (const std::runtime_error&) {
   }
-  try {
-    sim->restore(vibrocoat::dem::wrap_checkpoint(bytes, vibrocoat::dem::kCheckpointVersion));
-  } catch (const std::runtime_error&) {
+  const std::string file = vibrocoat::dem::wrap_checkpoint(bytes, vibrocoat::dem::kCheckpointVersion);
+  for (Run& r : runs) {
+    try {
+      r.sim->restore(file);
+    } catch (const std::runtime_error&) {
+      continue;
+    }
+    // What a resumed run computes from the restored state at its end.
+    const vibrocoat::dem::RunSummary s = r.sim->summarize();
+    if (s.samples < 0) __builtin_trap();
+    if (r.impacts) (void)vibrocoat::dem::wall_impact_stats(r.impacts->impacts(), 0.3);
+    if (r.coat) (void)r.coat->passes().passes(true);
   }
 }
 #else
