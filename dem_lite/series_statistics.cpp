@@ -127,7 +127,7 @@ void CycleStatistics::load(const std::string& in, size_t& pos, const RestoreBoun
   // Every sample lands in one cycle of one parity; the cycle index follows from its time.
   const auto cycles = static_cast<std::int64_t>(b.horizon / period) + 2;
   if (s.started != (b.samples > 0 ? 1 : 0) || s.n_even < 0 || s.n_odd < 0 ||
-      s.n_even + s.n_odd != b.samples)
+      s.n_even > b.samples || s.n_odd != b.samples - s.n_even)
     bin::inconsistent("the cycle statistics count " + std::to_string(s.n_even) + " + " +
                       std::to_string(s.n_odd) + " samples of " + std::to_string(b.samples));
   bin::in_range(s.cycle, -1, cycles, "the current cycle");

@@ -9,6 +9,11 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <array>
+#include <charconv>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -22,6 +27,7 @@
 #include "params/tablet_keys.hpp"
 #include "runs/bifurcation_job.hpp"
 #include "runs/dem_job.hpp"
+#include "runs/dem_job_series.hpp"
 #include "runs/json.hpp"
 #include "runs/tablet_job.hpp"
 #include "runs/tablet_tables.hpp"
@@ -249,6 +255,30 @@ py::dict bifurcation_texts(const py::kwargs& kw) {
   return out;
 }
 
+/// The three columns of a streamed series file (runs/dem_job_series.hpp) with header `header`.
+std::array<std::vector<double>, 3> read_series(const std::filesystem::path& file,
+                                               const char* header) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!in || !std::getline(in, line) || line + "\n" != header)
+    throw std::runtime_error(fmt::format("dem: {} is missing or has no header {}", file.string(),
+                                         header));
+  std::array<std::vector<double>, 3> cols;
+  while (std::getline(in, line)) {
+    const char* at = line.data();
+    const char* end = line.data() + line.size();
+    for (int c = 0; c < 3; ++c) {
+      double v = 0;
+      const auto r = std::from_chars(at, end, v);
+      if (r.ec != std::errc() || (c < 2 ? (r.ptr == end || *r.ptr != ',') : r.ptr != end))
+        throw std::runtime_error(fmt::format("dem: {}: cannot read the row '{}'", file.string(), line));
+      cols[c].push_back(v);
+      at = r.ptr + 1;
+    }
+  }
+  return cols;
+}
+
 py::dict run_dem(const py::kwargs& kw_all) {
   py::kwargs kw;
   py::object progress = py::none();
@@ -309,31 +339,25 @@ py::dict run_dem(const py::kwargs& kw_all) {
   runs::DemJobResult result;
   {
     py::gil_scoped_release release;
+    // The series go to out/omega_samples.csv and out/centroid.csv as the CLI writes them, so a
+    // checkpoint of either front resumes in the other and the files continue byte for byte.
+    job.stream_series(dir);
     if (p.flag("resume")) resumed = job.resume_latest(dir).string();
     else job.start();
     result = job.run(opt);
   }
   if (result.interrupted && stop.raised()) stop.rethrow();
-  const dem::Measurements& m = job.simulation().measurements();
-  std::vector<double> st, so, ct, cy, cyd;
-  std::vector<std::int64_t> sp;
-  for (const auto& q : m.omega_samples()) {
-    st.push_back(q.t);
-    sp.push_back(q.particle);
-    so.push_back(q.omega);
-  }
-  for (const auto& q : m.centroid()) {
-    ct.push_back(q.t);
-    cy.push_back(q.y);
-    cyd.push_back(q.y_drum);
-  }
+  // The whole series (also the part before a resume), read back from the files.
+  auto omega = read_series(dir / runs::kOmegaSamplesName, runs::kOmegaSamplesHeader);
+  auto cent = read_series(dir / runs::kCentroidName, runs::kCentroidHeader);
+  std::vector<std::int64_t> particle(omega[1].begin(), omega[1].end());
   py::dict samples, centroid, out;
-  samples["t"] = owning_array(std::move(st));
-  samples["particle"] = owning_array(std::move(sp));
-  samples["omega_circ"] = owning_array(std::move(so));
-  centroid["t"] = owning_array(std::move(ct));
-  centroid["y"] = owning_array(std::move(cy));
-  centroid["y_drum"] = owning_array(std::move(cyd));
+  samples["t"] = owning_array(std::move(omega[0]));
+  samples["particle"] = owning_array(std::move(particle));
+  samples["omega_circ"] = owning_array(std::move(omega[2]));
+  centroid["t"] = owning_array(std::move(cent[0]));
+  centroid["y"] = owning_array(std::move(cent[1]));
+  centroid["y_drum"] = owning_array(std::move(cent[2]));
   out["summary"] = to_python(job.summary(result));
   out["omega_samples"] = samples;
   out["centroid"] = centroid;
@@ -403,8 +427,10 @@ void bind_runs(py::module_& m) {
         "parameters('dem')); checkpoints and snapshots go to `out`. progress: a callable taking "
         "a dict (step, total, start, time, end_time, final) or a tqdm bar. Ctrl-C (or an error "
         "in progress) stops the run with a checkpoint written, as SIGINT does for the CLI; "
-        "resume=True continues from it. Returns a dict: summary (summary.json), omega_samples "
-        "and centroid (numpy arrays by the CSV columns), checkpoint, resumed_from, dir.");
+        "resume=True continues from the newest checkpoint in `out`, written by either front. "
+        "The series are streamed to out/omega_samples.csv and out/centroid.csv as the CLI writes "
+        "them. Returns a dict: summary (summary.json), omega_samples and centroid (numpy arrays "
+        "of those files' columns, the whole run's), checkpoint, resumed_from, dir.");
 }
 
 }  // namespace vibrocoat::python

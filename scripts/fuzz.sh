@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets (built by `cmake --preset fuzz && cmake --build --preset fuzz`) for
-# SECONDS each (default 45), the TARGETS given after it (default all four; CI: scene set pose).
+# SECONDS each (default 45), the TARGETS given after it (default all four, as CI runs them).
 # Each target first replays its saved findings (tests/fuzz/findings/<target>_*: every crash found
 # so far, fixed, must stay fixed), then fuzzes from the seed corpora in tests/fuzz/corpus/<target>/
 # (and tests/app/corpus/ for scenes). The inputs it adds go to build/fuzz/corpus/<target>/, kept

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set-up if needed, then the whole test suite: release (warnings as errors), ASan+UBSan, and the
-# libFuzzer targets for a bounded time (scripts/fuzz.sh: 45 s per target, three minutes; a
-# finding fails the run and is kept in build/fuzz/artifacts).
+# libFuzzer targets for a bounded time (scripts/fuzz.sh: 45 s for each of the four targets, about
+# three minutes; a finding fails the run and is kept in build/fuzz/artifacts).
 # Slurm and munge are installed too (about 20 s), so the real Slurm job-array test runs here
 # rather than reporting skipped.
 set -euo pipefail
@@ -16,6 +16,5 @@ cmake --build --preset asan
 ctest --preset asan
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
-# The checkpoint target still finds new inputs within a minute (each fixed one is kept in
-# tests/fuzz/findings): CI replays its findings and fuzzes the other three.
-bash scripts/fuzz.sh 45 scene set pose
+# All four targets, 45 s each after replaying their findings: about three minutes.
+bash scripts/fuzz.sh 45

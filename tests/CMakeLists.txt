@@ -7,8 +7,10 @@ add_library(vibrocoat_test_main OBJECT main.cpp)
 target_link_libraries(vibrocoat_test_main PUBLIC doctest::doctest)
 target_link_libraries(vibrocoat_test_main PUBLIC nlohmann_json::nlohmann_json)
 
+# SLOW labels the whole executable; SLOW_CASES labels only the cases whose names begin with one
+# of the given texts.
 function(vibrocoat_test name)
-  cmake_parse_arguments(T "SLOW" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SLOW" "" "SOURCES;LIBS;SLOW_CASES" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:vibrocoat_test_main>)
   target_link_libraries(${name} PRIVATE doctest::doctest nlohmann_json::nlohmann_json ${T_LIBS}
                         vibrocoat_warnings)
@@ -20,10 +22,20 @@ function(vibrocoat_test name)
   if(T_SLOW)
     set(label "LABELS slow")
   endif()
+  set(slow_cases "")
+  foreach(prefix IN LISTS T_SLOW_CASES)
+    string(APPEND slow_cases "
+  foreach(t IN LISTS ${name}_TESTS)
+    string(FIND \"\${t}\" [==[${name}:${prefix}]==] at)
+    if(at EQUAL 0)
+      set_tests_properties(\"\${t}\" PROPERTIES LABELS slow)
+    endif()
+  endforeach()")
+  endforeach()
   file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake" CONTENT
 "if(${name}_TESTS)
   set_tests_properties(\${${name}_TESTS} PROPERTIES ENVIRONMENT
-    \"VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}\" ${label})
+    \"VIBROCOAT_BIN=$<TARGET_FILE:vibrocoat>;VIBROCOAT_SOURCE=${PROJECT_SOURCE_DIR}\" ${label})${slow_cases}
 else()
   add_test(${name}_NOT_DISCOVERED ${CMAKE_COMMAND} -E false)
 endif()
@@ -49,7 +61,10 @@ vibrocoat_test(test_bifurcation
           bifurcation/test_restitution.cpp bifurcation/test_grazing_sides.cpp
           bifurcation/test_corrector.cpp bifurcation/test_border_crossing.cpp
           bifurcation/test_stick_slip.cpp
-  LIBS vibrocoat_bifurcation)
+  LIBS vibrocoat_bifurcation
+  # 0.7 s in the release build; several seconds in the sanitizer build, where the bifurcation it
+  # stops runs instrumented: left to the release suite.
+  SLOW_CASES "SIGINT during vibrocoat bifurcation")
 vibrocoat_test(test_dem_lite
   SOURCES dem_lite/test_contact.cpp dem_lite/test_neighbor.cpp dem_lite/test_world.cpp
           dem_lite/test_measurements.cpp dem_lite/test_biconvex_mass.cpp
@@ -58,7 +73,8 @@ vibrocoat_test(test_dem_lite
           dem_lite/test_wall_impacts.cpp dem_lite/test_checkpoint_checks.cpp
           dem_lite/test_series_statistics.cpp dem_lite/test_checkpoint_readers.cpp
   LIBS vibrocoat_dem_lite)
-vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp LIBS vibrocoat_dem_lite)
+vibrocoat_test(test_dem_lite_slow SLOW SOURCES dem_lite/test_slow.cpp dem_lite/test_reservoir_bimodality.cpp
+  LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_reference SOURCES reference/test_reference.cpp
   LIBS vibrocoat_bifurcation vibrocoat_hybrid)
 vibrocoat_test(test_coating

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -138,10 +140,13 @@ void fuzz(const std::string& bytes) {
   } catch (const std::runtime_error&) {
   }
   const std::string file = vibrocoat::dem::wrap_checkpoint(bytes, vibrocoat::dem::kCheckpointVersion);
+  static const bool verbose = std::getenv("VIBROCOAT_FUZZ_VERBOSE") != nullptr;  // seed checks
   for (Run& r : runs) {
     try {
       r.sim->restore(file);
-    } catch (const std::runtime_error&) {
+      if (verbose) std::fprintf(stderr, "run %td: restored\n", &r - runs.data());
+    } catch (const std::runtime_error& e) {
+      if (verbose) std::fprintf(stderr, "run %td: %s\n", &r - runs.data(), e.what());
       continue;
     }
     // What a resumed run computes from the restored state at its end.
