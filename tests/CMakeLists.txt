@@ -80,6 +80,7 @@ vibrocoat_test(test_reference SOURCES reference/test_reference.cpp
 vibrocoat_test(test_coating
   SOURCES coating/test_ray_cast.cpp coating/test_renewal.cpp coating/test_passes.cpp
           coating/test_observer.cpp coating/test_cli_spray.cpp coating/test_renewal_convergence.cpp
+          coating/test_observer_checkpoint.cpp
   LIBS vibrocoat_coating)
 vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
 vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp LIBS vibrocoat_runs)

@@ -7,7 +7,9 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -16,10 +18,13 @@
 #include "dem_lite/checkpoint_container.hpp"
 #include "dem_lite/simulation.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
+#include "tests/support/process.hpp"
 
 using namespace vibrocoat::dem;
 
 namespace {
+
+namespace fs = std::filesystem;
 
 /// A sink that only counts (what a streamed checkpoint records: the samples written so far).
 class CountingSink final : public SeriesSink {
@@ -188,6 +193,32 @@ TEST_CASE("a counter beyond what the restored step allows is refused: samples ta
   bad = payload;
   poke<long>(bad, pos, static_cast<long>(samples) + 1);
   refused(bad, "the omega_circ statistics count");
+}
+
+TEST_CASE("every saved fuzzer finding (tests/fuzz/findings/checkpoint_*) is refused with a "
+          "runtime_error by the 8-sphere scene it was found with, in memory and streamed") {
+  const char* src = std::getenv("VIBROCOAT_SOURCE");
+  REQUIRE_MESSAGE(src != nullptr, "VIBROCOAT_SOURCE is not set (run the test through ctest)");
+  DemConfig cfg;  // vibrocoat dem --particles 8 --threads 1 --t-end 0.002 --settle 0.001 --skip 0
+  cfg.particles = 8;
+  cfg.threads = 1;
+  cfg.t_end = 0.002;
+  cfg.settle = 0.001;
+  cfg.skip = 0;
+  int findings = 0;
+  for (const auto& e : std::filesystem::directory_iterator(fs::path(src) / "tests/fuzz/findings")) {
+    if (e.path().filename().string().rfind("checkpoint_", 0) != 0) continue;
+    ++findings;
+    INFO(e.path().string());
+    const std::string bytes = vibrocoat::testing::slurp(e.path());
+    for (bool streamed : {false, true}) {
+      Simulation sim(cfg);
+      CountingSink sink;
+      if (streamed) sim.stream_series(&sink);
+      CHECK_THROWS_AS(sim.restore(wrap_checkpoint(bytes, kCheckpointVersion)), std::runtime_error);
+    }
+  }
+  CHECK(findings >= 5);
 }
 
 TEST_CASE("a streamed checkpoint restores only into a streamed run, an in-memory one into both") {

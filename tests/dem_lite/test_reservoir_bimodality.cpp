@@ -18,9 +18,9 @@ using namespace vibrocoat::dem;
 
 TEST_SUITE("dem_lite bimodality reservoir") {
 
-TEST_CASE("the reservoir's mixture fit errs on the minor mode's mean by sigma / sqrt(n w) "
-          "sqrt(1 - n / N) (within the chi-square range of 12 streams), 1.6 % of sigma at the 5 % "
-          "minimum weight and under 0.6 % from 25 % on") {
+TEST_CASE("the reservoir's mixture fit errs on the minor mode's mean by 0.5 to 2.5 times sigma / "
+          "sqrt(n w) sqrt(1 - n / N) over 12 streams of 16 reservoirs (measured 1.1 to 1.6 times: "
+          "2.5 % of sigma at the 5 % minimum weight, 0.6 % at 50 %)") {
   constexpr int kStreams = 12;
   constexpr std::int64_t kN = 1 << 20;  // the stream: 16 reservoirs long
   const double n = static_cast<double>(kBimodalitySample);
@@ -55,10 +55,11 @@ TEST_CASE("the reservoir's mixture fit errs on the minor mode's mean by sigma / 
                    << " % of sigma (theory " << 100 * theory << " %), of its weight "
                    << std::sqrt(sq_weight / kStreams) << ", of Ashman's D "
                    << std::sqrt(sq_d / kStreams) << " (D = 4)");
-    // 12 streams: RMS / theory lies in sqrt(chi2_12 / 12) = [0.54, 1.44] with 99 % probability;
-    // the fit's own spread (the other parameters' errors feed the mean's) widens it a little.
+    // The theory is a plain sample mean's; the fit loses efficiency where the modes overlap
+    // (membership and weight uncertain), measured 1.1 (w = 0.5) to 1.6 (w <= 0.1) times it. With
+    // 12 streams the RMS lies within sqrt(chi2_12 / 12) = [0.54, 1.44] of its expectation (99 %).
     CHECK(rms_mean > 0.5 * theory);
-    CHECK(rms_mean < 1.6 * theory);
+    CHECK(rms_mean < 2.5 * theory);
   }
 }
 
