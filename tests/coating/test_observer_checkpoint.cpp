@@ -59,7 +59,7 @@ void refused(const std::string& payload, const std::string& what) {
 }  // namespace
 
 TEST_CASE("a restored coating state with a count beyond the step, a NaN mass, a bad flag, a pass "
-          "of tablet N of N or another interval is refused by name; the untouched one restores") {
+          "of tablet N of N or another interval is refused by name, and the untouched one restores") {
   dem::Simulation sim(scene());
   CoatingObserver obs(spray(), sim.world());
   sim.attach(&obs);

@@ -148,7 +148,8 @@ TEST_CASE("vibrocoat dem --resume from the fuzzer's inconsistent checkpoint exit
   CHECK(r.status == 2);
   INFO(r.err);
   CHECK(r.err.find(file.string()) != std::string::npos);
-  CHECK(r.err.find("checkpoint is inconsistent: neighbour list") != std::string::npos);
+  CHECK(r.err.find("checkpoint is inconsistent: the neighbour-list offsets holds 0 values, the "
+                   "scene needs 9") != std::string::npos);
   fs::remove_all(dir);
 }
 
