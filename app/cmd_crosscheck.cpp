@@ -198,7 +198,8 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       "dem_period2_decided,dem_shape,mu_wall,single_tablet_mu,omega_A_normalized_kept,"
       "omega_A_normalized_coulomb,omega_B_normalized_kept,omega_B_normalized_coulomb,map_period_kept,"
       "map_period_coulomb,single_tablet_period_doubled_kept,single_tablet_period_doubled_coulomb,"
-      "dem_source\n";
+      "dem_source,impact_tangential_floor,omega_A_normalized_floor,omega_B_normalized_floor,"
+      "map_period_floor,single_tablet_period_doubled_floor\n";
   const InterruptScope interrupts;
   std::vector<std::string> shapes;
   {
@@ -222,7 +223,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       p.set_text("Fr", fv, params.has("Fr_values") ? params.origin("Fr_values") : "Fr");
       p.set_text("mu_wall", mv, params.has("mu_wall_values") ? params.origin("mu_wall_values") : params.origin("mu_wall"));
       if (mu_from_dem) p.set_text("mu", mv, "mu_wall");
-      // Both rules side by side; at mu = inf their limits (kept: limit, coulomb: stick).
+      // kept and coulomb side by side; at mu = inf their limits (kept: limit, coulomb: stick).
       auto prm = tablet_params(p, true);
       using hybrid::models::ImpactFriction;
       using hybrid::models::MuInfImpact;
@@ -237,9 +238,26 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
       // The unsuffixed columns: the rule of the keys (at mu = inf, mu_inf_impact's).
       const bool key_is_kept = std::isinf(prm.mu) ? prm.mu_inf_impact == MuInfImpact::Limit
                                                   : prm.impact_friction == ImpactFriction::Kept;
-      const SingleTablet& s = key_is_kept ? sk : sc;
+      // floor with each shape's k (the fit of that shape's landings); none at mu = inf, where
+      // floor's limit (k v_t kept at the impact) is neither mu_inf_impact rule.
+      std::map<double, SingleTablet> floors;
+      auto floor_for = [&](double k) -> const SingleTablet* {
+        if (std::isinf(prm.mu)) return nullptr;
+        auto it = floors.find(k);
+        if (it == floors.end()) {
+          auto floor = prm;
+          floor.impact_friction = ImpactFriction::Floor;
+          floor.impact_tangential_floor = k;
+          it = floors.emplace(k, single_tablet(p, floor, sqrt_g_R)).first;
+        }
+        return &it->second;
+      };
 
       for (const auto& shape : shapes) {
+        const double k = p.real(shape == "sphere" ? "impact_tangential_floor_sphere" : "impact_tangential_floor");
+        const SingleTablet* sf = floor_for(k);
+        const bool key_is_floor = !std::isinf(prm.mu) && prm.impact_friction == ImpactFriction::Floor;
+        const SingleTablet& s = key_is_floor ? *sf : key_is_kept ? sk : sc;
         DemRow d;
         std::string source;
         if (reuse) {
@@ -278,7 +296,11 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
         auto col = [&](const std::string& k) { return d.count(k) ? d.at(k) : std::string(); };
         // Period-doubled motion: the attractor repeats only after two or more forcing periods (two
         // impact phases, as at Fr 5, or one impact every two cycles, as at Fr 6).
-        table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{}\n",
+        const std::string floor_cells =
+            sf ? fmt::format("{},{:.6g},{:.6g},{},{}", k, sf->omega_A, sf->omega_B, sf->period,
+                             sf->period_doubled)
+               : std::string(",,,,");
+        table += fmt::format("{},{},{:.6g},{:.6g},{},{:.4g},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{},{}\n",
                              av, fv, s.omega_A, s.omega_B, s.period, s.cycles_per_orbit,
                              col("dem_omega_normalized_mean"), col("dem_omega_normalized_std"),
                              col("dem_samples"), col("dem_bimodal"), col("dem_bimodality_value"),
@@ -286,7 +308,7 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
                              s.period_doubled, col("dem_period_doubled"), col("dem_period2_decided"),
                              shape, mv, std::isinf(p.real("mu")) ? "inf" : fmt::format("{}", p.real("mu")),
                              sk.omega_A, sc.omega_A, sk.omega_B, sc.omega_B, sk.period, sc.period,
-                             sk.period_doubled, sc.period_doubled, source);
+                             sk.period_doubled, sc.period_doubled, source, floor_cells);
         std::cout << fmt::format("a/R {} Fr {} mu_wall {}: single tablet A {:.4f} kept / {:.4f} "
                                  "coulomb, B {:.4f} / {:.4f} (map period {} / {}), DEM {} {} +- {} "
                                  "sqrt(g/R) ({} samples, {}, period 2: {})\n",
@@ -312,8 +334,13 @@ int run_crosscheck(ParamSet& params, const std::string& out_dir) {
                        "periods; DEM: ") + dem::kPeriod2Rule)
       .add("impact_friction_rule",
            std::string("unsuffixed columns: ") + rule +
-               " (the key; at mu = inf mu_inf_impact's); _kept and _coulomb columns: both rules at "
-               "finite mu, their limits limit and stick at mu = inf")
+               " (the key; at mu = inf mu_inf_impact's; floor with the row's shape's k); _kept and "
+               "_coulomb columns: both rules at finite mu, their limits limit and stick at mu = inf; "
+               "_floor columns: floor at finite mu with k = impact_tangential_floor (column of that "
+               "name) for biconvex rows and impact_tangential_floor_sphere for sphere rows, empty at "
+               "mu = inf (floor's limit is neither mu_inf_impact rule)")
+      .add("impact_tangential_floor", params.real("impact_tangential_floor"))
+      .add("impact_tangential_floor_sphere", params.real("impact_tangential_floor_sphere"))
       .add("dem_source", reuse ? "DEM columns reused from " + params.text("dem_results") +
                                      " (its DEM settings, not this run's dem keys)"
                                : std::string("DEM run here"))

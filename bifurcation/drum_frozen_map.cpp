@@ -28,6 +28,13 @@ bool keeps_tangential_speed(const DrumTabletParams& p) {
 
 using hybrid::models::DrumEvent;
 
+/// The rule's name, with floor's k.
+std::string impact_rule_text(const DrumTabletParams& p) {
+  if (p.impact_friction != hybrid::models::ImpactFriction::Floor)
+    return hybrid::models::impact_friction_name(p.impact_friction);
+  return fmt::format("floor (k = {})", p.impact_tangential_floor);
+}
+
 bool is(const hybrid::EventRecord& e, DrumEvent k) { return hybrid::models::is_event(e.kind, k); }
 
 char event_letter(const hybrid::EventRecord& e) {
@@ -54,9 +61,9 @@ bool is_liftoff(const hybrid::EventRecord& e) {
 /// where the tangential speed w is kept; `limit` (mu = inf, w kept) has both: N_slide(w) < 0
 /// relaunches with w, else N_rest decides between rest and the relaunch at the friction stop's
 /// w* (so N_rest is +inf, no decision, where N_slide(w) < 0); both +inf at a rebound; w is the
-/// tangential speed after the impact (`coulomb`: v_t - sign(v_t) min(|v_t|, mu P)). With
-/// `coulomb`, the slip margin |v_t| - mu P (units a omega): sticks in the impact (<= 0) or slips
-/// through; with e > 0 the rebound speed above the capture speed (units a omega).
+/// tangential speed after the impact (`coulomb`: v_t - sign(v_t) min(|v_t|, mu P); `floor`:
+/// sign(v_t) max(|v_t| - mu P, k |v_t|)). With `coulomb` (`floor`), the slip margin |v_t| - mu P
+/// (|v_t| (1 - k) - mu P; units a omega): sticks in the impact (<= 0) or slips through; with e > 0 the rebound speed above the capture speed (units a omega).
 std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
                                                  const hybrid::Trajectory& tr, std::size_t last,
                                                  bool keeps_w) {
@@ -70,10 +77,7 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     const hybrid::models::ImpactState hit = model.impact_state(tau, imp.x_before, imp.p_before);
     const double psi = hit.psi, vn = -hit.v_n;  // vn < 0: moving outward
     // The tangential speed the contact decisions see: after the impact's friction (coulomb).
-    const double w = (model.coulomb_impacts()
-                          ? hybrid::models::coulomb_impact(hit.v_t, hit.P, par.mu)
-                          : hit.v_t) /
-                     kin.R();
+    const double w = model.tangential_after_impact(hit) / kin.R();
     // A rebound decides nothing by the normal force: those quantities are +inf there.
     constexpr double none = std::numeric_limits<double>::infinity();
     const bool contact = !(-par.restitution * vn > par.capture_speed);
@@ -86,10 +90,14 @@ std::vector<BoundaryQuantity> landing_boundaries(const DrumTablet& model,
     if (keeps_w)
       out.push_back({PointType::BorderCollision, "landing where N_slide = 0 (slide or relaunch)",
                      n_slide, Tangency::None});
-    // coulomb: |v_t| = mu P, where the impact stops the tangential slip or lets it through.
-    if (model.coulomb_impacts())
+    // coulomb: |v_t| = mu P, where the impact stops the tangential slip or lets it through;
+    // floor: |v_t| (1 - k) = mu P, where it keeps k v_t or slips through.
+    if (model.frictional_impacts())
       out.push_back({PointType::BorderCollision,
-                     "impact where |v_t| = mu P (sticks in the impact or slips through)",
+                     par.impact_friction == hybrid::models::ImpactFriction::Floor
+                         ? "impact where |v_t| (1 - k) = mu P (keeps k v_t in the impact or slips "
+                           "through)"
+                         : "impact where |v_t| = mu P (sticks in the impact or slips through)",
                      model.impact_slip_margin(tau, imp.x_before, imp.p_before) /
                          (kin.eps() * kin.R() * kin.omega()),
                      Tangency::None});
@@ -198,7 +206,7 @@ std::string DrumFrozenMap::description() const {
                            : fmt::format("{}, {} impact friction",
                                          parameter_ == DrumParameter::Mu ? std::string("finite mu")
                                                                          : fmt::format("mu = {}", base_.mu),
-                                         hybrid::models::impact_friction_name(base_.impact_friction));
+                                         impact_rule_text(base_));
   return fmt::format(
       "drum frozen-position map at psi* = {} rad ({}, e = {}; state: {}), hybrid::Simulator with "
       "the {} backend (CVODE rtol {} atol {} on slides); dP/dx by the saltation chain of the "

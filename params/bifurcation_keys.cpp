@@ -64,7 +64,7 @@ void check_used_keys(const ParamSet& p, const BifurcationSetup& s) {
     // The flat-wall map is the dimensionless ball on a plate (Gamma = Fr), inelastic or
     // bouncing (restitution; captured below a fixed 1e-9 g/omega).
     const std::string why = "by model flat (the dimensionless ball on a plate, Gamma = Fr)";
-    for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "R", "g", "capture_speed",
+    for (const char* key : {"a_over_R", "mu", "mu_inf_impact", "impact_tangential_floor", "R", "g", "capture_speed",
                             "psi_star", "boundary_from", "boundary_to", "boundary_param"})
       reject_if_set(p, key, why);
     // The flat wall has no tangential motion: no rule, even the default one, may be asked for.

@@ -1,5 +1,7 @@
 #include "params/crosscheck_keys.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +43,7 @@ std::vector<ParamSpec> crosscheck_schema() {
       {"mu_wall_values", ParamKind::Text, "", "list of mu_wall (default: mu_wall); the single tablet takes each unless mu is given"},
       {"dem_results", ParamKind::Text, "", "reuse the DEM columns of an earlier crosscheck.csv (rows matched by a/R, Fr, shape, mu_wall) instead of running the DEM"},
       {"dem_shapes", ParamKind::Text, "sphere", "DEM tablet models, comma-separated: sphere, biconvex (one row each)"},
+      {"impact_tangential_floor_sphere", ParamKind::Real, fmt::format("{}", hybrid::models::kSphereTangentialFloor), "floor rule's k for the sphere rows (the spheres' measured fit; the biconvex rows take impact_tangential_floor)", 0, 1},
       {"no_plot", ParamKind::Flag, "", "do not draw crosscheck.png"},
   };
   schema.insert(schema.end(), extra.begin(), extra.end());

@@ -22,7 +22,8 @@ std::vector<ParamSpec> tablet_model_schema() {
       {"Fr", ParamKind::Real, "3", "Froude number a omega^2 / g", 0, 100, true, false},
       {"mu", ParamKind::RealOrInf, "inf", "tablet-wall Coulomb friction (inf: never slides)", 0, 1e300},
       {"mu_inf_impact", ParamKind::Choice, "stick", "impact rule when mu = inf (docs/model.md)", 0, 0, false, false, {"stick", "limit"}},
-      {"impact_friction", ParamKind::Choice, "coulomb", "tangential impact rule at finite mu: coulomb (friction of the normal impulse) or kept (the article's); at mu = inf mu_inf_impact decides (docs/model.md)", 0, 0, false, false, {"coulomb", "kept"}},
+      {"impact_friction", ParamKind::Choice, "coulomb", "tangential impact rule at finite mu: coulomb (friction of the normal impulse), kept (the article's) or floor (coulomb keeping at least impact_tangential_floor of v_t, the DEM bed's landings); at mu = inf mu_inf_impact decides (docs/model.md)", 0, 0, false, false, {"coulomb", "kept", "floor"}},
+      {"impact_tangential_floor", ParamKind::Real, fmt::format("{}", hybrid::models::kBiconvexTangentialFloor), "floor rule's k: the fraction of the tangential velocity a landing keeps where its contact point sticks, v_t' = sign(v_t) max(|v_t| - mu P, k |v_t|) (0: coulomb, 1: kept; default the biconvex bed's measured fit, spheres 0.83: docs/crosscheck.md)", 0, 1},
       {"restitution", ParamKind::Real, "0", "normal restitution at impact", 0, 1, false, true},
       {"R", ParamKind::Real, "0.1", "drum radius (m)", 0, 1e300, true},
       {"g", ParamKind::Real, "9.81", "gravity (m/s^2)", 0, 1e300, true},
@@ -58,9 +59,21 @@ std::vector<ParamSpec> tablet_schema() {
 
 void check_impact_rules(const ParamSet& p) {
   if (!std::isinf(p.real("mu")) || p.origin("impact_friction") == "default") return;
-  // stick is coulomb's mu -> inf limit, limit is kept's.
+  // stick is coulomb's mu -> inf limit, limit is kept's; floor's keeps k v_t, which is stick's
+  // only at k = 0 and limit's only at k = 1.
   const std::string& rule = p.text("impact_friction");
   const std::string& at_inf = p.text("mu_inf_impact");
+  if (rule == "floor") {
+    const double k = p.real("impact_tangential_floor");
+    if ((k == 0 && at_inf == "stick") || (k == 1 && at_inf == "limit")) return;
+    throw InputError(fmt::format(
+        "{}: key 'impact_friction': value 'floor' (impact_tangential_floor = {}) disagrees with key "
+        "'mu_inf_impact' = '{}' ({}): at mu = inf mu_inf_impact decides, and floor's limit keeps "
+        "k v_t at the impact, which is stick only at k = 0 and limit only at k = 1 (allowed: "
+        "impact_friction unset, coulomb with stick, kept with limit, floor with k = 0 and stick or "
+        "k = 1 and limit)",
+        p.origin("impact_friction"), k, at_inf, p.origin("mu_inf_impact")));
+  }
   const std::string agrees = rule == "kept" ? "limit" : "stick";
   if (at_inf == agrees) return;
   throw InputError(fmt::format(
@@ -78,8 +91,11 @@ DrumTabletParams tablet_params(const ParamSet& p, bool mu_is_swept) {
   d.mu = p.real("mu");
   d.mu_inf_impact = p.text("mu_inf_impact") == "limit" ? hybrid::models::MuInfImpact::Limit
                                                         : hybrid::models::MuInfImpact::Stick;
-  d.impact_friction = p.text("impact_friction") == "kept" ? hybrid::models::ImpactFriction::Kept
-                                                           : hybrid::models::ImpactFriction::Coulomb;
+  const std::string& rule = p.text("impact_friction");
+  d.impact_friction = rule == "kept"    ? hybrid::models::ImpactFriction::Kept
+                      : rule == "floor" ? hybrid::models::ImpactFriction::Floor
+                                        : hybrid::models::ImpactFriction::Coulomb;
+  d.impact_tangential_floor = p.real("impact_tangential_floor");
   d.restitution = p.real("restitution");
   d.R = p.real("R");
   d.g = p.real("g");

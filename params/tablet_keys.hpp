@@ -12,7 +12,8 @@
 
 namespace vibrocoat::params {
 
-/// a_over_R, Fr, mu, mu_inf_impact, impact_friction, restitution, R, g, capture_speed.
+/// a_over_R, Fr, mu, mu_inf_impact, impact_friction, impact_tangential_floor, restitution, R, g,
+/// capture_speed.
 std::vector<ParamSpec> tablet_model_schema();
 /// backend, method, rtol, atol, dt.
 std::vector<ParamSpec> backend_schema();
@@ -22,7 +23,8 @@ std::vector<ParamSpec> tablet_run_schema();
 std::vector<ParamSpec> tablet_schema();
 
 /// The model's parameters. At mu = inf an impact_friction given explicitly (not by default) must
-/// agree with mu_inf_impact (coulomb with stick, kept with limit), else InputError naming both;
+/// agree with mu_inf_impact (coulomb with stick, kept with limit, floor with stick at k = 0 or
+/// limit at k = 1), else InputError naming both;
 /// `mu_is_swept` (mu comes from a range, not from the key) skips that check.
 hybrid::models::DrumTabletParams tablet_params(const ParamSet& params, bool mu_is_swept = false);
 /// That check alone.

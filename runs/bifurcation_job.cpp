@@ -307,8 +307,12 @@ nlohmann::ordered_json bifurcation_summary(const BifurcationStudy& study, const 
   summary.add("section", s.section);
   summary.add("method", s.method);
   const long nb = params.integer("boundary_points");
-  summary.add("impact_friction_rule",
-              impact_friction_rule(s, params, s.param == "mu" || (s.boundary_param == "mu" && nb > 0)));
+  const std::string rule =
+      impact_friction_rule(s, params, s.param == "mu" || (s.boundary_param == "mu" && nb > 0));
+  summary.add("impact_friction_rule", rule);
+  summary.add_json("impact_tangential_floor", rule == "floor"
+                                                  ? nlohmann::ordered_json(params.real("impact_tangential_floor"))
+                                                  : nlohmann::ordered_json("n/a"));
   summary.add("continuation", "pseudo-arclength, Newton corrector tol 1e-11 (or a residual "
                               "stalled below 1e-8: the map's noise floor), step " +
                                   fmt::format("{} .. {}", params.real("ds"), params.real("ds_max")) +

@@ -116,6 +116,10 @@ nlohmann::ordered_json tablet_summary(const DrumTablet& model, const hybrid::Bac
       .add("period", model.period())
       .add("mu_inf_impact_rule", model.infinite_friction() ? p.text("mu_inf_impact") : std::string("n/a"))
       .add("impact_friction_rule", model.infinite_friction() ? std::string("n/a") : p.text("impact_friction"))
+      .add_json("impact_tangential_floor",
+                !model.infinite_friction() && p.text("impact_friction") == "floor"
+                    ? nlohmann::ordered_json(p.real("impact_tangential_floor"))
+                    : nlohmann::ordered_json("n/a"))
       .add("wall_seconds", timed.wall_seconds)
       .add("repeats", static_cast<long>(timed.repeats))
       .add("median_seconds_per_run", timed.median_seconds_per_run)

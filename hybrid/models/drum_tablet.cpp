@@ -49,12 +49,27 @@ int id(DrumGuard g) { return static_cast<int>(g); }
 }  // namespace
 
 const char* impact_friction_name(ImpactFriction rule) {
-  return rule == ImpactFriction::Kept ? "kept" : "coulomb";
+  switch (rule) {
+    case ImpactFriction::Kept: return "kept";
+    case ImpactFriction::Floor: return "floor";
+    case ImpactFriction::Coulomb: break;
+  }
+  return "coulomb";
 }
 
 double coulomb_impact(double v_t, double P, double mu) {
   const double dv = mu * P;  // finite: mu = inf never reaches here (it is mu_inf_impact's)
   if (!(std::fabs(v_t) > dv)) return 0.0;
+  return v_t > 0 ? v_t - dv : v_t + dv;
+}
+
+double floor_impact_margin(double v_t, double P, double mu, double k) {
+  return (std::fabs(v_t) - mu * P) - k * std::fabs(v_t);
+}
+
+double floor_impact(double v_t, double P, double mu, double k) {
+  if (!(floor_impact_margin(v_t, P, mu, k) > 0)) return k * v_t;
+  const double dv = mu * P;
   return v_t > 0 ? v_t - dv : v_t + dv;
 }
 
@@ -602,13 +617,25 @@ ImpactState DrumTablet::impact_state(double t, const Vec& x, const Vec& p) const
 }
 
 double DrumTablet::impact_slip_margin(double t, const Vec& x, const Vec& p) const {
-  if (!coulomb_impacts()) return std::numeric_limits<double>::infinity();
+  if (!frictional_impacts()) return std::numeric_limits<double>::infinity();
   const ImpactState hit = impact_state(t, x, p);
-  return std::fabs(hit.v_t) - params_.mu * hit.P;
+  const double k = params_.impact_friction == ImpactFriction::Floor ? params_.impact_tangential_floor : 0.0;
+  return floor_impact_margin(hit.v_t, hit.P, params_.mu, k);
+}
+
+double DrumTablet::tangential_after_impact(const ImpactState& hit) const {
+  if (infinite_friction()) return params_.mu_inf_impact == MuInfImpact::Stick ? 0.0 : hit.v_t;
+  switch (params_.impact_friction) {
+    case ImpactFriction::Coulomb: return coulomb_impact(hit.v_t, hit.P, params_.mu);
+    case ImpactFriction::Floor:
+      return floor_impact(hit.v_t, hit.P, params_.mu, params_.impact_tangential_floor);
+    case ImpactFriction::Kept: break;
+  }
+  return hit.v_t;
 }
 
 Mat DrumTablet::reset_jacobian(int mode, int guard, double t, const Vec& x, const Vec& p) const {
-  if (mode != kFlight || !coulomb_impacts()) return HybridSystem::reset_jacobian(mode, guard, t, x, p);
+  if (mode != kFlight || !frictional_impacts()) return HybridSystem::reset_jacobian(mode, guard, t, x, p);
   // A marker event on the sticking side makes the two sides different outcomes.
   return transition_jacobian(*this, mode, t, x, p, [&](double ts, const Vec& xs, const Vec& ps) {
     Transition tr = reset(mode, guard, ts, xs, ps);
@@ -645,9 +672,7 @@ Transition DrumTablet::reset(int mode, int guard, double t, const Vec& x, const 
   } else {
     const ImpactState hit = impact_state(t, x, p);
     const double psi = hit.psi;
-    double w = hit.v_t / kin_.R();
-    if (infinite_friction() && params_.mu_inf_impact == MuInfImpact::Stick) w = 0.0;
-    if (coulomb_impacts()) w = coulomb_impact(hit.v_t, hit.P, params_.mu) / kin_.R();
+    const double w = tangential_after_impact(hit) / kin_.R();
     std::vector<EventTag> events = tags(tag(DrumEvent::Impact));
     if (infinite_friction() && x[kClock] < kReentryPeriods * kin_.period() && w != 0) {
       // Only the `limit` rule keeps w here. The relaunch could not leave: slide on with N = 0+

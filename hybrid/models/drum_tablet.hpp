@@ -19,7 +19,9 @@
 ///  - Impact: relative normal velocity -> -e times itself. Tangential, at finite mu: `coulomb`
 ///    (impact_friction) takes off the friction of the normal impulse P = v_n + rebound (per unit
 ///    mass; (1 + e) v_n, or v_n when captured): v_t' = v_t - sign(v_t) min(|v_t|, mu P); `kept`
-///    keeps v_t. At mu = inf: kept (`limit`) or zeroed (`stick`). With e = 0 (or after capture)
+///    keeps v_t; `floor` (the DEM bed's measured landings) slips through like coulomb but keeps
+///    at least the fraction k (impact_tangential_floor) of v_t:
+///    v_t' = sign(v_t) max(|v_t| - mu P, k |v_t|). At mu = inf: kept (`limit`) or zeroed (`stick`). With e = 0 (or after capture)
 ///    the contact is then admitted: N < 0 at once means an immediate `relaunch`.
 ///  - Zeno policy for e > 0: a rebound slower than `capture_speed` (relative normal, m/s) is
 ///    captured: treated as e = 0 and logged as `capture`.
@@ -53,14 +55,30 @@ namespace vibrocoat::hybrid::models {
 
 enum class MuInfImpact { Stick, Limit };
 /// The tangential impact rule at finite mu (MODEL.md "Impact friction"): Coulomb friction of the
-/// normal impulse, or the article's kept tangential velocity. Their mu = inf limits are
-/// MuInfImpact's Stick and Limit.
-enum class ImpactFriction { Coulomb, Kept };
+/// normal impulse, the article's kept tangential velocity, or Coulomb with a tangential floor
+/// (the landing's contact point sticks and the rotating body keeps k v_t, as the DEM's tablets
+/// do). The mu = inf limits of coulomb and kept are MuInfImpact's Stick and Limit; floor's keeps
+/// k v_t, which is neither unless k is 0 (coulomb) or 1 (kept).
+enum class ImpactFriction { Coulomb, Kept, Floor };
 const char* impact_friction_name(ImpactFriction rule);
 
 /// The relative tangential velocity after a Coulomb impact: v_t - sign(v_t) min(|v_t|, mu P),
 /// for a normal impulse per unit mass P >= 0 and a finite mu >= 0 (any unit of velocity).
 double coulomb_impact(double v_t, double P, double mu);
+
+/// The relative tangential velocity after a `floor` impact with kept fraction k in [0, 1]:
+/// sign(v_t) max(|v_t| - mu P, k |v_t|). Slips through (v_t - sign(v_t) mu P) where
+/// floor_impact_margin > 0, else keeps k v_t; continuous across the border |v_t| (1 - k) = mu P.
+/// k = 0 is coulomb_impact, k = 1 keeps v_t. Never raises |v_t|.
+double floor_impact(double v_t, double P, double mu, double k);
+/// (|v_t| - mu P) - k |v_t|: > 0 slips through a `floor` impact, <= 0 keeps k v_t (at k = 0
+/// exactly coulomb's |v_t| - mu P).
+double floor_impact_margin(double v_t, double P, double mu, double k);
+
+/// The measured biconvex bed's k (data/crosscheck, docs/crosscheck.md "The bed's landings"):
+/// the default of impact_tangential_floor. The spheres' fit is kSphereTangentialFloor.
+inline constexpr double kBiconvexTangentialFloor = 0.66;
+inline constexpr double kSphereTangentialFloor = 0.83;
 
 struct DrumTabletParams {
   double R = 0.1;          // drum radius (m)
@@ -70,6 +88,7 @@ struct DrumTabletParams {
   double mu = std::numeric_limits<double>::infinity();  // tablet-wall Coulomb friction
   MuInfImpact mu_inf_impact = MuInfImpact::Stick;
   ImpactFriction impact_friction = ImpactFriction::Coulomb;  // finite mu only
+  double impact_tangential_floor = kBiconvexTangentialFloor;  // `floor`'s k, in [0, 1]
   double restitution = 0.0;
   double capture_speed = 1e-6;  // m/s, Zeno policy for restitution > 0
 };
@@ -170,21 +189,28 @@ class DrumTablet final : public HybridSystem {
   /// impact's on the side of |v_t| = mu P its state is on (reset_jacobian).
   Mat vector_field_jacobian(int mode, double t, const Vec& x, const Vec& p) const override;
   Vec guard_gradient(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
-  /// The differenced default, except at a `coulomb` impact: |v_t| = mu P is a switching surface
-  /// where the reset has a kink (sticks on one side, slips through on the other) whatever
-  /// follows, so the difference is taken on the side the state is on (one-sided near it).
+  /// The differenced default, except at a `coulomb` or `floor` impact: the slip margin's zero
+  /// (|v_t| = mu P, or |v_t| (1 - k) = mu P) is a switching surface where the reset has a kink
+  /// (sticks on one side, slips through on the other) whatever follows, so the difference is
+  /// taken on the side the state is on (one-sided near it).
   Mat reset_jacobian(int mode, int guard, double t, const Vec& x, const Vec& p) const override;
   /// The slide's constants {s, free} are labels.
   bool is_label(int mode, int) const override { return mode == kSlide; }
 
   /// The impact of a flight state (x, p) at t (where its impact guard fires).
   ImpactState impact_state(double t, const Vec& x, const Vec& p) const;
-  /// |v_t| - mu P at that impact (m/s): > 0 slips through the impact, <= 0 sticks in it under
-  /// `coulomb`; the switching surface of the maps. Infinite at mu = inf or with `kept`.
+  /// |v_t| - mu P (`coulomb`) or |v_t| (1 - k) - mu P (`floor`) at that impact (m/s): > 0 slips
+  /// through the impact, <= 0 sticks in it (floor: the contact point does, the centre keeps
+  /// k v_t); the switching surface of the maps. Infinite at mu = inf or with `kept`.
   double impact_slip_margin(double t, const Vec& x, const Vec& p) const;
-  bool coulomb_impacts() const {
-    return !infinite_friction() && params_.impact_friction == ImpactFriction::Coulomb;
+  /// True where impacts have a friction impulse with a stick/slip border (finite mu, coulomb or
+  /// floor).
+  bool frictional_impacts() const {
+    return !infinite_friction() && params_.impact_friction != ImpactFriction::Kept;
   }
+  /// The relative tangential velocity just after the impact `hit` (m/s), by the rule: coulomb,
+  /// kept or floor at finite mu; at mu = inf kept (`limit`) or 0 (`stick`).
+  double tangential_after_impact(const ImpactState& hit) const;
 
   /// A tablet at relative rest at psi (mode rest, x empty, p = {psi}); run() admits it.
   static Vec rest_constants(double psi);
