@@ -1,13 +1,15 @@
 // The `coulomb` impact rule (MODEL.md "Impact friction"): v_t' = v_t - sign(v_t) min(|v_t|, mu P),
 // P = (1 + e) v_n. Checked against its closed form on synthetic landings, its limits (mu -> 0 is
 // `kept`, mu -> inf approaches `stick`), a long-double oracle of the three modes with this reset
-// written here (sharing no code with the model), and its Jacobian against differences.
+// written here (sharing no code with the model), and its Jacobian against differences. The same
+// for `floor`, v_t' = sign(v_t) max(|v_t| - mu P, k |v_t|), whose k = 0 is coulomb and k = 1 kept.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "hybrid/models/tablet_run.hpp"
@@ -31,6 +33,19 @@ namespace {
 double coulomb_closed_form(double vt, double P, double mu) {
   if (std::fabs(vt) <= mu * P) return 0.0;
   return vt > 0 ? vt - mu * P : vt + mu * P;
+}
+
+/// floor written out: slips through to v_t - sign(v_t) mu P where that keeps more than k |v_t|,
+/// else keeps k v_t.
+double floor_closed_form(double vt, double P, double mu, double k) {
+  const double slipped = std::fabs(vt) - mu * P;
+  return (slipped > k * std::fabs(vt) ? slipped : k * std::fabs(vt)) * (vt < 0 ? -1 : 1);
+}
+
+DrumTabletParams floor_rule(DrumTabletParams p, double k) {
+  p.impact_friction = ImpactFriction::Floor;
+  p.impact_tangential_floor = k;
+  return p;
 }
 
 /// The relative velocity (tangential, normal inward) just after a transition at t from the wall
@@ -59,6 +74,7 @@ struct OracleEvent {
 
 struct Oracle {
   LD R, g, mu, eps, w;
+  LD k = -1;  // floor's kept fraction; < 0: the coulomb reset
   LD T() const { return 2 * 3.14159265358979323846264338327950288L / w; }
   LD th(LD t) const { return eps * std::sin(w * t); }
   LD th1(LD t) const { return eps * w * std::cos(w * t); }
@@ -213,7 +229,11 @@ struct Oracle {
         const LD v_t = std::cos(ps) * rx + std::sin(ps) * ry;
         events.push_back({"impact", ti});
         LD vt2;
-        if (std::fabs(v_t) <= mu * v_n) {
+        if (k >= 0) {  // floor: the larger of what slipping through and the floor keep
+          const LD slipped = std::fabs(v_t) - mu * v_n, kept = k * std::fabs(v_t);
+          (slipped > kept ? slipping_impacts : sticking_impacts)++;
+          vt2 = (slipped > kept ? slipped : kept) * (v_t < 0 ? -1 : 1);
+        } else if (std::fabs(v_t) <= mu * v_n) {
           ++sticking_impacts;
           vt2 = 0;
         } else {
@@ -386,6 +406,167 @@ TEST_SUITE("hybrid.impact_friction") {
       }
     }
     // The kink: the two sides' columns differ by O(1).
+    CHECK((col[0][0] - col[1][0]).norm() + (col[0][1] - col[1][1]).norm() > 0.1);
+  }
+}
+
+TEST_SUITE("hybrid.impact_friction") {
+  TEST_CASE("floor landings: |v_t| (1 - k) <= mu P keeps k v_t, beyond it keeps v_t - sign(v_t) mu P "
+            "with P = (1 + e) v_n, and the kinetic energy relative to the wall never rises") {
+    const double mu = 0.4, k = 0.66;
+    int keeps = 0, slips = 0;
+    for (double e : {0.0, 0.5}) {
+      auto prm = floor_rule(drum(0.03, 3.0, mu), k);
+      prm.restitution = e;
+      const DrumTablet model(prm);
+      const double T = model.period();
+      for (double phase : {0.1, 0.35, 0.8})
+        for (double psi : {0.0, 0.3, -0.2})
+          for (double vn : {0.05, 0.3})
+            // v_t / (mu v_n); the border is at 1 / (1 - k) = 2.94 (e = 0) and 4.41 (e = 0.5).
+            for (double ratio : {0.2, 1.2, 2.8, 3.1, 4.3, 4.5, 8.0})
+              for (double sgn : {1.0, -1.0}) {
+                const double t = phase * T, vt = sgn * ratio * mu * vn;
+                CAPTURE(e);
+                CAPTURE(phase);
+                CAPTURE(psi);
+                CAPTURE(vn);
+                CAPTURE(vt);
+                const Transition in = landing(model, t, psi, vt, vn);
+                const Transition out = model.reset(kFlight, 0, t, in.x, in.p);
+                const auto [vt_after, vn_after] = after_reset(model, t, psi, out);
+                const double P = (1 + e) * vn;
+                const bool slip = std::fabs(vt) * (1 - k) > mu * P;
+                (slip ? slips : keeps)++;
+                const double expected = slip ? vt - (vt > 0 ? 1 : -1) * mu * P : k * vt;
+                // The rotations to and from the inertial frame round at ~1e-16 of the velocities.
+                CHECK_NEAR(vt_after, expected, 1e-12, 1e-14);
+                if (out.mode == kFlight && out.events.back().name == "rebound")
+                  CHECK_NEAR(vn_after, e * vn, 1e-12, 1e-14);
+                CHECK(vt_after * vt_after + vn_after * vn_after <= (vt * vt + vn * vn) * (1 + 1e-12));
+                CHECK(vt_after * (vt > 0 ? 1 : -1) >= k * std::fabs(vt) * (1 - 1e-12));  // the floor
+                CHECK(out.events.front().name == "impact");
+              }
+    }
+    CHECK(keeps > 0);
+    CHECK(slips > 0);
+  }
+
+  TEST_CASE("floor_impact is the closed form on both sides of |v_t| (1 - k) = mu P and on it; k = 0 "
+            "equals coulomb_impact exactly (==) and k = 1 keeps v_t exactly") {
+    int keeps = 0, slips = 0;
+    for (double P : {0.0, 0.1, 0.5})
+      for (double mu : {0.0, 0.2, 0.9})
+        for (double k : {0.0, 0.3, 0.66, 0.83, 1.0}) {
+          std::vector<double> vts = {-2.0, -0.3, -0.1, 0.0, 0.05, 0.11, 1.0};
+          if (k < 1 && mu * P > 0)  // on the border and 1 ulp either side of it
+            for (double sgn : {1.0, -1.0}) {
+              const double b = sgn * mu * P / (1 - k);
+              vts.insert(vts.end(), {b, std::nextafter(b, 0.0), std::nextafter(b, 2 * b)});
+            }
+          for (double vt : vts) {
+            CAPTURE(vt);
+            CAPTURE(P);
+            CAPTURE(mu);
+            CAPTURE(k);
+            const double f = hybrid::models::floor_impact(vt, P, mu, k);
+            CHECK(f == floor_closed_form(vt, P, mu, k));
+            (hybrid::models::floor_impact_margin(vt, P, mu, k) > 0 ? slips : keeps)++;
+            if (k == 0) CHECK(f == hybrid::models::coulomb_impact(vt, P, mu));
+            if (k == 1) CHECK(f == vt);
+            CHECK(std::fabs(f) <= std::fabs(vt));
+          }
+        }
+    CHECK(keeps > 0);
+    CHECK(slips > 0);
+  }
+
+  TEST_CASE("floor with k = 0 runs the coulomb trajectory and with k = 1 the kept one, event for "
+            "event and to the last bit") {
+    for (auto [aR, Fr, mu] : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.9}, std::tuple{0.03, 5.0, 0.1}}) {
+      CAPTURE(aR);
+      CAPTURE(Fr);
+      CAPTURE(mu);
+      for (double k : {0.0, 1.0}) {
+        auto other = drum(aR, Fr, mu);
+        if (k == 1) other.impact_friction = ImpactFriction::Kept;
+        Analytic a, b;
+        const auto rf = run_tablet(DrumTablet(floor_rule(drum(aR, Fr, mu), k)), a, 0.0, 0.5);
+        const auto ro = run_tablet(DrumTablet(other), b, 0.0, 0.5);
+        REQUIRE(rf.trajectory.events.size() == ro.trajectory.events.size());
+        for (size_t i = 0; i < rf.trajectory.events.size(); ++i) {
+          CHECK(rf.trajectory.events[i].name == ro.trajectory.events[i].name);
+          CHECK(rf.trajectory.events[i].t.tau == ro.trajectory.events[i].t.tau);
+        }
+        CHECK(rf.psi_end == ro.psi_end);
+      }
+    }
+  }
+
+  TEST_CASE_TEMPLATE("a floor trajectory (k 0.66) has the events, at the times within 1e-9 s, of a "
+                     "long-double oracle of rest, slide and flight with the floor reset",
+                     B, TightCvode, Analytic) {
+    int keeping = 0, slipping = 0;
+    for (auto [aR, Fr, mu] : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.1}, std::tuple{0.03, 2.6, 0.1}}) {
+      CAPTURE(aR);
+      CAPTURE(Fr);
+      CAPTURE(mu);
+      const auto prm = floor_rule(drum(aR, Fr, mu), 0.66);
+      const DrumTablet model(prm);
+      B backend;
+      const double t_end = 0.2;
+      const auto run = run_tablet(model, backend, 0.0, t_end);
+      Oracle o{prm.R, prm.g, prm.mu, prm.a_over_R, std::sqrt(static_cast<LD>(prm.Fr) * prm.g / (prm.a_over_R * prm.R))};
+      o.k = prm.impact_tangential_floor;
+      o.run(t_end);
+      std::vector<const hybrid::EventRecord*> ev;
+      for (const auto& e : run.trajectory.events)
+        if (e.kind >= 0) ev.push_back(&e);
+      while (!o.events.empty() && o.events.back().t > t_end) o.events.pop_back();
+      MESSAGE(aR << " " << Fr << " " << mu << ": " << ev.size() << " events, impacts keeping k v_t "
+                  << o.sticking_impacts << ", slipping through " << o.slipping_impacts);
+      keeping += o.sticking_impacts;
+      slipping += o.slipping_impacts;
+      REQUIRE(ev.size() == o.events.size());
+      for (size_t i = 0; i < ev.size(); ++i) {
+        CAPTURE(i);
+        CHECK(ev[i]->name == o.events[i].name);
+        CHECK_NEAR(ev[i]->t.seconds(model.period()), static_cast<double>(o.events[i].t), 0.0, 1e-9);
+      }
+    }
+    CHECK(keeping > 0);
+    CHECK(slipping > 0);
+  }
+
+  TEST_CASE("the floor impact's reset Jacobian is the difference on the state's side of "
+            "|v_t| (1 - k) = mu P, and differs across it (dv_t'/dv_t is k on one side, 1 on the other)") {
+    auto prm = floor_rule(drum(0.03, 3.0, 0.4), 0.66);
+    prm.restitution = 0.5;  // a rebound follows on both sides
+    const DrumTablet model(prm);
+    const double t = 0.3 * model.period(), psi = 0.2, vn = 0.3, P = 1.5 * vn;
+    Vec col[2][2];
+    for (int side = 0; side < 2; ++side) {
+      const double vt = prm.mu * P / (1 - prm.impact_tangential_floor) + (side ? 1e-7 : -1e-7);
+      const Transition in = landing(model, t, psi, vt, vn);
+      REQUIRE(model.impact_slip_margin(t, in.x, in.p) * (side ? 1 : -1) > 0);
+      const hybrid::Mat J = model.reset_jacobian(kFlight, 0, t, in.x, in.p);
+      for (int c = 0; c < 2; ++c) {
+        const int j = 1 + 2 + c;  // y = (t, z (2), w (2), s, p): the flight velocity
+        const double h = 1e-9;    // keeps the side (margin 3.4e-8 m/s, moved by < 1e-9)
+        auto at = [&](double d) {
+          Vec x = in.x;
+          x[2 + c] += d;
+          const Transition out = model.reset(kFlight, 0, t, x, in.p);
+          return hybrid::extended_state(t, out.x, out.p);
+        };
+        const Vec fd = (at(h) - at(-h)) / (2 * h);
+        col[side][c] = J.col(j);
+        CAPTURE(side);
+        CAPTURE(c);
+        // Round-off of the difference ~ 1e-16 |y| / h ~ 1e-7 (|y| <= 1 m/s, 1 m).
+        for (int r = 0; r < fd.size(); ++r) CHECK_NEAR(J(r, j), fd[r], 1e-6, 1e-6);
+      }
+    }
     CHECK((col[0][0] - col[1][0]).norm() + (col[0][1] - col[1][1]).norm() > 0.1);
   }
 }
