@@ -35,10 +35,11 @@ DrumTabletParams coulomb(double mu) {
   return p;
 }
 
-/// The slip margin |v_t| - mu P of the return from x (units a omega): the map's own decision.
-double slip_margin(const MapStep& s) {
+/// The slip margin |v_t| - mu P of the return from x (units a omega): the map's own decision
+/// (`surface`: floor's |v_t| (1 - k) - mu P).
+double slip_margin(const MapStep& s, const char* surface = kSurface) {
   for (const auto& d : s.decisions)
-    if (d.event.find(kSurface) != std::string::npos) return d.value;
+    if (d.event.find(surface) != std::string::npos) return d.value;
   FAIL("no stick/slip decision in the return");
   return 0;
 }
@@ -246,6 +247,76 @@ TEST_CASE("either side of the located stick/slip border, direct simulation shows
       CHECK(at.x[1] == 0.0);
     }
   }
+}
+
+// Proves: on both sides of floor's border |v_t| (1 - k) = mu P (k 0.66, mu 0.1: the primary
+// period-1 orbit `IL` crosses it near Fr 2.6806), the frozen map's saltation-chain Jacobian
+// (with floor's reset Jacobian on the state's side) equals central differences of the simulated
+// map, and differs across it (the landing keeps k v_t on one side, v_t - mu P on the other); the
+// continuation locates the crossing as a continuous border collision it goes through, where a
+// directly simulated landing from the located orbit point has zero margin.
+TEST_CASE("drum map, floor: the Jacobian equals differences of the map on both sides of "
+          "|v_t| (1 - k) = mu P, and the located border is where a simulated landing meets it") {
+  constexpr const char* kFloorSurface = "impact where |v_t| (1 - k) = mu P";
+  DrumTabletParams p = coulomb(0.1);
+  p.impact_friction = models::ImpactFriction::Floor;
+  p.impact_tangential_floor = 0.66;
+  const DrumFrozenMap map(p, DrumParameter::Fr);
+  MapRequest jac;
+  jac.jacobian = true;
+  Mat J[2];
+  for (int side = 0; side < 2; ++side) {
+    const double fr = side == 0 ? 2.66 : 2.70;
+    CAPTURE(fr);
+    const PeriodicOrbit o = attractor(map, fr);
+    const MapStep s = map.step(o.x, fr, jac);
+    CHECK(s.signature == "IL");
+    const double margin = slip_margin(s, kFloorSurface);
+    MESSAGE(fmt::format("Fr {}: margin {:.3e} a omega", fr, margin));
+    CHECK(std::abs(margin) > 1e-4);
+    J[side] = s.jacobian;
+    for (int j = 0; j < 2; ++j) {
+      // The return has a slide (CVODE, rtol 1e-12 in the map): its error in the map ~1e-11, so
+      // the difference's round-off ~1e-11 / h = 1e-6 at h = 1e-5, and truncation ~5e-11;
+      // tolerance 1e-5 of the column's scale, far below the O(0.1) jump across the border.
+      const double h = 1e-5;
+      Vec xp = o.x, xm = o.x;
+      xp[j] += h;
+      xm[j] -= h;
+      const MapStep up = map.step(xp, fr, {}), dn = map.step(xm, fr, {});
+      REQUIRE(up.signature == s.signature);
+      REQUIRE(dn.signature == s.signature);
+      REQUIRE(slip_margin(up, kFloorSurface) * margin > 0);
+      REQUIRE(slip_margin(dn, kFloorSurface) * margin > 0);
+      const Vec column = angle_difference(map, up.x, dn.x) / (2 * h);
+      const double scale = 1 + column.cwiseAbs().maxCoeff();
+      CAPTURE(j);
+      for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), column[i], 0.0, 1e-5 * scale);
+    }
+  }
+  CHECK((J[0] - J[1]).cwiseAbs().maxCoeff() > 0.05);
+
+  ContinuationOptions o;
+  o.lambda_min = 2.6;
+  o.lambda_max = 2.75;
+  const Branch br = continue_branch(map, attractor(map, 2.6), o);
+  const SpecialPoint* border = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::BorderCollision && sp.event.find(kFloorSurface) != std::string::npos)
+      border = &sp;
+  REQUIRE(border != nullptr);
+  CHECK(border->converged);
+  CHECK_FALSE(border->ends_branch);
+  CHECK(border->signature_before == "IL");
+  CHECK(border->signature_after == "IL");
+  CHECK(br.end_reason == "left the parameter range");
+  p.Fr = border->lambda;
+  double w_after = 0;
+  const double margin = simulated_landing(p, border->x[0], border->x[1], &w_after);
+  MESSAGE(fmt::format("located Fr {:.10f}; simulated landing there: margin {:.2e} m/s, v_t' {:.4f} m/s",
+                      border->lambda, margin, w_after));
+  // The bracket 1e-10 in Fr moves the margin by ~1e-10 m/s (its slope is O(1) per unit Fr).
+  CHECK_NEAR(margin, 0.0, 0.0, 1e-8);
 }
 
 }  // TEST_SUITE
