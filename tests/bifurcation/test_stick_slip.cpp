@@ -319,4 +319,49 @@ TEST_CASE("drum map, floor: the Jacobian equals differences of the map on both s
   CHECK_NEAR(margin, 0.0, 0.0, 1e-8);
 }
 
+// Proves: (1) the two-parameter period-doubling curve solved at mu 0.166 (where Newton on the
+// augmented system stalls just above 1e-11, at the map's noise floor, as the continuation's own
+// corrector does) gives the one-parameter location from Fr 2; (2) the curve's end near mu 0.16724
+// is located as the stick/slip border collision |v_t| = mu P on its margin, at the (mu, Fr) where
+// the mu = inf stick rule's orbit lands with |v_t| / P = mu: there the slipping orbit is the
+// sticking one (the reset is continuous), an independent root sharing no continuation code.
+TEST_CASE("the coulomb PD curve in (mu, Fr) solves at mu 0.166 like the one-parameter location, "
+          "and ends on the stick/slip border located on its margin") {
+  const MapFamily family = [](double mu) {
+    return std::unique_ptr<PoincareMap>(new DrumFrozenMap(coulomb(mu), DrumParameter::Fr));
+  };
+  const std::vector<double> at = {0.166};
+  ContinuationOptions co;
+  co.lambda_min = 1.05;
+  co.lambda_max = 20;
+  const auto one = period_doubling_boundary(family, at, Vec::Constant(2, 0.0), 2.0, 50, co, 1);
+  REQUIRE(one[0].found);
+  auto map = family(0.166);
+  const Branch br = continue_branch(*map, settle_on_orbit(*map, Vec::Constant(2, 0.0), 2.0, 50), co);
+  const SpecialPoint* pd = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::PeriodDoubling) { pd = &sp; break; }
+  REQUIRE(pd != nullptr);
+  ContinuationOptions c2;
+  c2.param_scale = 0.1;
+  const auto curve = continue_period_doubling(family, *pd, 0.166, 0.165, 0.1675, c2, at);
+  REQUIRE(curve.at.size() == 1);
+  REQUIRE(curve.at[0].converged);
+  // Both solve the same orbit to the noise floor 1e-8 (its Fr through the multiplier's slope).
+  CHECK_NEAR(curve.at[0].lambda, one[0].lambda, 0.0, 1e-8);
+  const BoundaryPoint* end = nullptr;
+  for (const auto& b : curve.curve)
+    if (!b.found && b.type == PointType::BorderCollision &&
+        b.note.find("impact where |v_t| = mu P") != std::string::npos)
+      end = &b;
+  REQUIRE(end != nullptr);
+  double phase = 0.54;
+  const double ratio = stick_orbit_friction_ratio(end->lambda, &phase);
+  MESSAGE(fmt::format("curve end mu {:.10f} Fr {:.10f}; stick orbit |v_t| / P there {:.10f}",
+                      end->second, end->lambda, ratio));
+  // Located to 1e-10 in mu; the end's Fr carries the curve's noise-floor error (~1e-8), which
+  // moves |v_t| / P by its slope (~0.03 per unit Fr): 1e-8 holds both.
+  CHECK_NEAR(end->second, ratio, 0.0, 1e-8);
+}
+
 }  // TEST_SUITE
