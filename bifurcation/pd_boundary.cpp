@@ -230,7 +230,9 @@ bool locate_curve_end_on_decision(const PeriodDoublingSystem& q, const Branch& b
   sp.lambda_hi = std::max(good, bad);
   sp.x = y_good;
   sp.boundary_residual = v_good;
-  sp.converged = std::abs(bad - good) <= tol;
+  // Located where the bracket is closed and the quantity has vanished there (shrunk by 1e8 from
+  // the start: Newton on the augmented system may fail short of the border).
+  sp.converged = std::abs(bad - good) <= tol && std::abs(v_good) <= 1e-8 * std::abs(db[k].value);
   return true;
 }
 
@@ -287,10 +289,11 @@ PeriodDoublingCurve continue_period_doubling(const MapFamily& family, const Spec
                (sp.event.empty() ? std::string() : ": " + sp.event) + " (" + sp.signature_before +
                " -> " + sp.signature_after +
                (sp.event.empty() ? std::string()
-                                 : fmt::format("; located on its margin to {:.1e} in the second parameter, "
-                                               "margin {:.2e} there",
-                                               sp.lambda_hi - sp.lambda_lo, sp.boundary_residual)) +
-               (sp.converged ? "" : ", not located") + ")";
+                                 : fmt::format("; bisected on its margin to {:.1e} in the second "
+                                               "parameter, margin {:.2e} there{}",
+                                               sp.lambda_hi - sp.lambda_lo, sp.boundary_residual,
+                                               sp.converged ? ": located" : ": not reached")) +
+               ")";
       res.curve.push_back(b);
       states.push_back(sp.x.size() > n ? sp.x : Vec(start.x));
     }

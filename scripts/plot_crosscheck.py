@@ -1,5 +1,6 @@
 """crosscheck.png: single tablet (definitions A and B, both tangential impact rules where the
-table has them) against the DEM, like the article's Fig. 8. The x axis is whichever of a/R, Fr and
+table has them; definition A under floor with each shape's k, thin lines with the shape's marker,
+where the table has it) against the DEM, like the article's Fig. 8. The x axis is whichever of a/R, Fr and
 mu_wall the run varies most; one colour per value of the others; DEM points marked per shape
 (squares spheres, open diamonds biconvex tablets).
 usage: plot_crosscheck.py crosscheck.csv out.png"""
@@ -39,6 +40,13 @@ for i, (g, rs) in enumerate(sorted(groups.items(), key=lambda kv: [float(v) for 
     for col, style, what in curves:
         ax.plot(x, [float(single[v][col]) for v in x], style, color=color, label=f"single tablet {what}, {name}")
     shapes = sorted({r.get("dem_shape", "sphere") or "sphere" for r in rs})
+    for shape in shapes:
+        fr = sorted((r for r in rs if (r.get("dem_shape", "sphere") or "sphere") == shape
+                     and r.get("omega_A_normalized_floor")), key=lambda r: float(r[x_key]))
+        if fr:
+            ax.plot([float(r[x_key]) for r in fr], [float(r["omega_A_normalized_floor"]) for r in fr],
+                    "-", lw=0.9, marker=markers.get(shape, "o"), ms=3, color=color, alpha=0.7,
+                    label=f"single tablet A floor k {fr[0]['impact_tangential_floor']} ({shape}), {name}")
     for k, shape in enumerate(shapes):
         sr = sorted((r for r in rs if (r.get("dem_shape", "sphere") or "sphere") == shape),
                     key=lambda r: float(r[x_key]))

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The (mu, Fr) period-doubling boundary at a/R 0.03 under both impact-friction rules.
+"""The (mu, Fr) period-doubling boundary at a/R 0.03 under the impact-friction rules.
 
-Reads DIR/by_mu_kept/pd_boundary.csv and DIR/by_mu_coulomb*/pd_boundary.csv (runs of
+Reads DIR/by_mu_kept/pd_boundary.csv, DIR/by_mu_coulomb*/pd_boundary.csv and (if present)
+DIR/by_mu_floor*/pd_boundary.csv (runs of
 `vibrocoat bifurcation --mu 0.4 --impact-friction RULE --boundary-param mu ...`, see
 docs/bifurcation.md), writes one CSV (impact_friction, mu, Fr, converged, Fr_one_parameter,
 converged_one_parameter, run) and a PNG with both rules, the mu = inf `stick` value and the
@@ -33,7 +34,7 @@ def read_border(path):
 
 def main(d, out_csv, out_png):
     rows = []
-    for rule in ("kept", "coulomb"):
+    for rule in ("kept", "coulomb", "floor"):
         for run in sorted(glob.glob(os.path.join(d, f"by_mu_{rule}*"))):
             if not os.path.isdir(run):
                 continue
@@ -51,8 +52,12 @@ def main(d, out_csv, out_png):
     os.replace(tmp, out_csv)
 
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    for rule, colour in (("kept", "tab:blue"), ("coulomb", "tab:orange")):
+    for rule, colour in (("kept", "tab:blue"), ("coulomb", "tab:orange"), ("floor", "tab:purple")):
         pts = [r for r in rows if r["impact_friction"] == rule and r["converged"] == "1"]
+        if not pts:
+            continue
+        if rule == "floor":
+            rule = "floor k 0.66"
         ax.plot([float(r["mu"]) for r in pts], [float(r["Fr"]) for r in pts], "o-", color=colour,
                 ms=4, label=f"{rule} (two-parameter continuation)")
     border = read_border(BORDER_CSV)

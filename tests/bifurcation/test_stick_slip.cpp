@@ -355,6 +355,7 @@ TEST_CASE("the coulomb PD curve in (mu, Fr) solves at mu 0.166 like the one-para
         b.note.find("impact where |v_t| = mu P") != std::string::npos)
       end = &b;
   REQUIRE(end != nullptr);
+  CHECK(end->note.find(": located") != std::string::npos);
   double phase = 0.54;
   const double ratio = stick_orbit_friction_ratio(end->lambda, &phase);
   MESSAGE(fmt::format("curve end mu {:.10f} Fr {:.10f}; stick orbit |v_t| / P there {:.10f}",
