@@ -230,9 +230,11 @@ bool locate_curve_end_on_decision(const PeriodDoublingSystem& q, const Branch& b
   sp.lambda_hi = std::max(good, bad);
   sp.x = y_good;
   sp.boundary_residual = v_good;
-  // Located where the bracket is closed and the quantity has vanished there (shrunk by 1e8 from
-  // the start: Newton on the augmented system may fail short of the border).
-  sp.converged = std::abs(bad - good) <= tol && std::abs(v_good) <= 1e-8 * std::abs(db[k].value);
+  // Located where the bracket is closed and the quantity's zero, by its mean slope since the
+  // start, lies within 1e-8 in the parameter (Newton on the augmented system may fail short of
+  // the border).
+  const double mean_slope = (v_good - db[k].value) / (good - back.lambda);
+  sp.converged = std::abs(bad - good) <= tol && std::abs(v_good) <= 1e-8 * std::abs(mean_slope);
   return true;
 }
 

@@ -358,6 +358,7 @@ TEST_CASE("the coulomb PD curve in (mu, Fr) solves at mu 0.166 like the one-para
   CHECK(end->note.find(": located") != std::string::npos);
   double phase = 0.54;
   const double ratio = stick_orbit_friction_ratio(end->lambda, &phase);
+  MESSAGE(end->note);
   MESSAGE(fmt::format("curve end mu {:.10f} Fr {:.10f}; stick orbit |v_t| / P there {:.10f}",
                       end->second, end->lambda, ratio));
   // Located to 1e-10 in mu; the end's Fr carries the curve's noise-floor error (~1e-8), which
