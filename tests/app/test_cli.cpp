@@ -140,6 +140,38 @@ TEST_SUITE("app.cli") {
     CHECK(r.err.find("model flat") != std::string::npos);
   }
 
+  TEST_CASE("floor: at mu = inf an explicit floor agrees only at k = 0 with stick and k = 1 with "
+            "limit, k outside [0, 1] exits 2, and summary.json records the rule and k") {
+    Result r = run("trajectory --mu inf --impact-friction floor --t-end 0.01 --no-plot --out " +
+                   (scratch() / "fl1").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("'mu_inf_impact'") != std::string::npos);
+    CHECK(r.err.find("impact_tangential_floor") != std::string::npos);
+    r = run("trajectory --mu 0.4 --impact-friction floor --impact-tangential-floor 1.5 --t-end 0.01 "
+            "--no-plot --out " + (scratch() / "fl2").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--impact-tangential-floor") != std::string::npos);
+    const auto s = scene("floor.toml", "kind = \"trajectory\"\nmu = 0.4\nimpact_friction = \"floor\"\n"
+                                       "t_end = 0.01\nno_plot = true\n");
+    const std::string set = "run " + s.string() + " --set impact_tangential_floor=0.83";
+    for (const std::string& ok : {std::string("trajectory --mu inf --impact-friction floor --impact-tangential-floor 0"),
+                                 std::string("trajectory --mu inf --impact-friction floor --impact-tangential-floor 1 --mu-inf-impact limit"),
+                                 set}) {
+      CAPTURE(ok);
+      const fs::path out = scratch() / "fl_ok";
+      r = run(ok + (ok == set ? "" : " --t-end 0.01 --no-plot") + " --out " + out.string());
+      REQUIRE(r.status == 0);
+      std::ifstream in(out / "summary.json");
+      const auto j = nlohmann::json::parse(in);
+      if (ok == set) {
+        CHECK(j.at("impact_friction_rule") == "floor");
+        CHECK(j.at("impact_tangential_floor") == 0.83);
+      } else {
+        CHECK(j.at("impact_tangential_floor") == "n/a");
+      }
+    }
+  }
+
   TEST_CASE("a missing scene file exits 2 naming the file") {
     const Result r = run("run /nonexistent/scene.toml");
     CHECK(r.status == 2);
