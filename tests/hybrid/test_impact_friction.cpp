@@ -452,7 +452,7 @@ TEST_SUITE("hybrid.impact_friction") {
     CHECK(slips > 0);
   }
 
-  TEST_CASE("floor_impact is the closed form on both sides of |v_t| (1 - k) = mu P and on it; k = 0 "
+  TEST_CASE("floor_impact is the closed form on both sides of |v_t| (1 - k) = mu P and on it, k = 0 "
             "equals coulomb_impact exactly (==) and k = 1 keeps v_t exactly") {
     int keeps = 0, slips = 0;
     for (double P : {0.0, 0.1, 0.5})
