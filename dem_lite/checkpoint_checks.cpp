@@ -38,6 +38,16 @@ void check_restored_particles(const DemConfig& cfg, int n, std::int64_t step,
       if (!std::isfinite((*v)[i]))
         inconsistent(fmt::format("particle {} has {} = {}", i, name, (*v)[i]));
   }
+  // Speeds, and the speed change a stored force gives in one step, below kMaxRestoredSpeed: a
+  // tablet beyond it would leave any drum within the run (and overflow the grid's cell index).
+  const double kick = cfg.dt / cfg.mass();
+  for (int i = 0; i < n; ++i) {
+    const double speed = std::hypot(p.vx[i], p.vy[i], p.vz[i]);
+    const double dv = kick * std::hypot(p.fx[i], p.fy[i], p.fz[i]);
+    if (!(speed <= kMaxRestoredSpeed) || !(dv <= kMaxRestoredSpeed))
+      inconsistent(fmt::format("particle {} moves at {} m/s, or its force changes that by {} m/s "
+                               "in a step (at most {} m/s)", i, speed, dv, kMaxRestoredSpeed));
+  }
   // x and y within kMaxReachRadii drum radii of the drum's centre: the neighbour grid's cell
   // index of a position must fit an int (a checkpoint of a run that lost a tablet through the
   // wall still restores; one with 1e300 m does not).

@@ -16,10 +16,14 @@ namespace vibrocoat::dem {
 
 /// How far from the drum's centre a restored position may lie, in drum radii.
 inline constexpr double kMaxReachRadii = 1e4;
+/// The largest restored speed, and speed change in one step by a restored force (m/s): a
+/// thousand times the drum's.
+inline constexpr double kMaxRestoredSpeed = 1e3;
 
 /// The particle state of `n` bodies of the scene `cfg`: n equals cfg.particles, every field holds
 /// n finite values, z and z0 lie in the periodic extent [0, length], x, y, x0, y0 within
-/// kMaxReachRadii drum radii (plus the amplitude) of the drum's centre, orientations are unit quaternions
+/// kMaxReachRadii drum radii (plus the amplitude) of the drum's centre, speeds and the kick of a
+/// step's force below kMaxRestoredSpeed, orientations are unit quaternions
 /// (within 1e-6; the integrator keeps them to round-off), the step count is not negative.
 void check_restored_particles(const DemConfig& cfg, int n, std::int64_t step,
                               const ParticleArrays& p);

@@ -151,8 +151,8 @@ TEST_CASE("a flag that is not 0 or 1 is refused: the streamed-series flag, a nea
   refused(bad, "the settled-bed flag is 7, not 0 or 1");
 }
 
-TEST_CASE("a real that must be finite is refused when it is not, and a position beyond any drum "
-          "although finite") {
+TEST_CASE("a real that must be finite is refused when it is not, and a position beyond any drum, "
+          "a speed or a force's kick beyond 1e3 m/s although finite") {
   const std::string payload = payload_of(false);
   const size_t m = measurements_at(payload);
   std::string bad = payload;
@@ -168,6 +168,13 @@ TEST_CASE("a real that must be finite is refused when it is not, and a position 
   bad = payload;
   poke<double>(bad, y0, -1e300);
   refused(bad, "particle 0 has y = -1e+300 m, more than 10000 drum radii from the drum");
+  const size_t field = sizeof(std::uint64_t) + 12 * sizeof(double);
+  bad = payload;
+  poke<double>(bad, y0 + 2 * field + 8 * 2, 1e200);  // vx (field 3, y is field 1) of particle 2
+  refused(bad, "particle 2 moves at 1e+200 m/s");
+  bad = payload;
+  poke<double>(bad, y0 + 9 * field + 8 * 3, 1e200);  // fy (field 10) of particle 3
+  refused(bad, "particle 3 moves at");
 }
 
 TEST_CASE("a counter beyond what the restored step allows is refused: samples taken, omega "
