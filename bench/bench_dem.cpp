@@ -138,16 +138,16 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
       benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * steps * c.dt, benchmark::Counter::kIsRate);
-  state.counters["contacts"] = static_cast<double>(sim.world().pair_contacts());
+  const auto after = sim.world().stage_counts();
+  const double n_steps = static_cast<double>(state.iterations()) * steps;
+  // Tablet-tablet contacts per step, averaged over every measured step.
+  state.counters["contacts"] = double(after.contacts - before.contacts) / n_steps;
   if (c.threads == 2) state.counters["crossing_lines_per_step"] = crossing_lines(sim.world());
   if (shape == TabletShape::Biconvex) {
-    const auto after = sim.world().stage_counts();
-    const double n_steps = static_cast<double>(state.iterations()) * steps;
     state.counters["bounding_per_step"] = double(after.bounding - before.bounding) / n_steps;
     state.counters["cap_per_step"] = double(after.cap - before.cap) / n_steps;
     state.counters["separated_per_step"] = double(after.separated - before.separated) / n_steps;
     state.counters["fine_per_step"] = double(after.fine - before.fine) / n_steps;
-    state.counters["contacts_per_step"] = double(after.contacts - before.contacts) / n_steps;
     state.counters["reused_per_step"] = double(after.reused - before.reused) / n_steps;
     state.counters["s_per_fine_check"] = benchmark::Counter(
         double(after.fine - before.fine), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -57,7 +57,7 @@ bool Simulation::start(const std::string& settled_cache) {
     if (loaded) {
       if (pos != payload.size() || world_.step_count() != world_.settle_steps())
         throw std::runtime_error(file + ": not a settled bed of this scene");
-      after_chunk();  // what the run does when its settling chunk ends
+      after_chunk();  // what the run does when its settling chunk ends (resets the stage counts)
       return true;
     }
   }
@@ -69,6 +69,7 @@ void Simulation::after_chunk() {
   meas_.observe(world_);
   if (world_.step_count() == world_.settle_steps() && !bed_.measured) {
     bed_ = bed_packing(world_);
+    world_.reset_stage_counts();  // the detection stages count the vibration only
     if (!settled_out_.empty()) {
       std::string payload;
       bin::put_str(payload, cfg_.settling_key());

@@ -32,7 +32,7 @@ struct RunSummary {
   double restitution_check_tablet = 0, restitution_check_wall = 0;  // calibration at v_ref
   BedPacking bed;            // of the settled bed, when the vibration starts
   double face_share = 0;     // biconvex: share of near-wall tablet samples lying on a face
-  StageCounts stages;        // biconvex: tablet-tablet pairs per detection stage
+  StageCounts stages;        // biconvex: tablet-tablet pairs per detection stage, vibration only
 };
 inline constexpr double kMinStepsPerContact = 25.0;
 

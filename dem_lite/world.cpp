@@ -504,6 +504,7 @@ void World::forces_in_region(std::int64_t step) {
         const ContactOut c = apply_law(tl, eta_t, nrm, overlap, v_rel, wi - wj, lever, dt,
                                        i_pair, sp);
         ++contacts;
+        ++stages[5];
         const Vec3 ti = c.torque + c.roll, tj = c.torque - c.roll;
         touch[k] = 1;
         o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
@@ -674,6 +675,10 @@ StageCounts World::stage_counts() const {
   return s;
 }
 
+void World::reset_stage_counts() {
+  for (auto& slot : per_thread_) slot.stages = {};
+}
+
 Energy World::energy() const {
   Energy e;
   const DrumState drum = this->drum();
@@ -779,7 +784,7 @@ void World::load(const std::string& in, size_t& pos) {
   nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
   per_thread_.assign(threads_, {});
   per_thread_[0].vmax = vmax;
-  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = stages[c];  // reuses are not checkpointed
+  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = stages[c];  // reuses are not (world.hpp)
   index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
   balance_threads();
 }

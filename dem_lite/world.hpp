@@ -66,7 +66,12 @@ struct Energy {
 };
 
 /// Tablet-tablet pairs counted at each stage of the biconvex contact detection, summed over
-/// every force evaluation of the run (integers: independent of the thread count).
+/// every force evaluation since the vibration started (Simulation resets them there; integers:
+/// independent of the thread count). Spheres count listed pairs, bounding-sphere overlaps and
+/// contacts. Checkpoints keep every count but `reused`: the certificates themselves are not
+/// checkpointed (a cache of the work, not of the state), so a restored run makes full checks
+/// where the uninterrupted one reused, with bit-identical results; its `reused` counts the
+/// reuses since the restore.
 struct StageCounts {
   long long listed = 0;     // pairs in the neighbour list (checked against the bounding spheres)
   long long bounding = 0;   // bounding spheres overlap
@@ -98,6 +103,7 @@ class World {
   double inertia_transverse() const { return inertia_; }
   double inertia_axial() const { return inertia_axial_; }
   StageCounts stage_counts() const;
+  void reset_stage_counts();
   /// Reference laws for biconvex contacts (at r_eff, rescaled to each contact's R*).
   ContactLaw law_at(const ContactLaw& ref, double r_star) const;
   /// Recomputes neighbour list and forces after positions/velocities were set by hand.

@@ -57,6 +57,33 @@ TEST_CASE("a run started from the settled-bed cache equals the run that settled,
   fs::remove_all(dir);
 }
 
+TEST_CASE("the detection stages count the vibration only: zero when it starts, settled or cached, and one listed pair-check per listed pair and step after") {
+  DemConfig cfg = testing::small_config(40);
+  cfg.shape = TabletShape::Biconvex;
+  cfg.settle = 0.05;  // the bed has landed: tablets touch
+  cfg.t_end = 0.004;
+  const fs::path dir = fresh_dir("stages");
+  for (int pass = 0; pass < 2; ++pass) {  // the first settles (and writes the cache), the second reads it
+    Simulation sim(cfg);
+    const bool hit = sim.start(dir.string());
+    CHECK(hit == (pass == 1));
+    sim.advance(sim.world().settle_steps() - sim.world().step_count());
+    const StageCounts zero = sim.world().stage_counts();
+    CHECK(zero.listed == 0);
+    CHECK(zero.fine == 0);
+    CHECK(zero.contacts == 0);
+    // One step: every listed pair is checked against the bounding spheres once.
+    sim.advance(1);
+    const StageCounts one = sim.world().stage_counts();
+    CHECK(one.listed == static_cast<long long>(sim.world().neighbors().partners().size()));
+    sim.advance(sim.total_steps());
+    const StageCounts end = sim.world().stage_counts();
+    CHECK(end.contacts > 0);
+    CHECK(end.fine >= end.contacts);
+  }
+  fs::remove_all(dir);
+}
+
 TEST_CASE("the settled-bed cache is keyed by the settling keys: Fr shares it, seed, mu and a/R do not") {
   DemConfig cfg = testing::small_config(60);
   cfg.settle = 0.005;
