@@ -27,6 +27,7 @@
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/biconvex_mass.hpp"
+#include "dem_lite/binary_io.hpp"
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/simulation.hpp"
 #include "dem_lite/spin_barrier.hpp"
@@ -48,13 +49,33 @@ DemConfig scene(WallKind wall, TabletShape shape = TabletShape::Sphere, bool cap
   return c;
 }
 
+/// The measurement series of a benchmark run go nowhere. Its checkpoints carry the sink's state
+/// (the two byte counts of the CLI's series files), so the CLI's checkpoints restore here.
+class DiscardSeries final : public vibrocoat::dem::SeriesSink {
+ public:
+  void omega(const vibrocoat::dem::OmegaSample&) override {}
+  void centroid(const vibrocoat::dem::CentroidSample&) override {}
+  void save(std::string& out) const override {
+    for (int k = 0; k < 2; ++k) vibrocoat::dem::bin::put(out, std::uint64_t{0});
+  }
+  void load(const std::string& in, size_t& pos) override {
+    for (int k = 0; k < 2; ++k) vibrocoat::dem::bin::get<std::uint64_t>(in, pos);
+  }
+};
+DiscardSeries discard_series;
+
+/// A simulation of `c` whose series are streamed to nowhere (before any restore).
+struct BenchSimulation : Simulation {
+  explicit BenchSimulation(const DemConfig& c) : Simulation(c) { stream_series(&discard_series); }
+};
+
 const std::string& settled(WallKind wall, TabletShape shape, bool cap) {
   static std::string cache[2][2][2];
   std::string& s = cache[wall == WallKind::Plates][shape == TabletShape::Biconvex][cap];
   if (!s.empty()) return s;
   DemConfig c = scene(wall, shape, cap);
   c.threads = 1;
-  Simulation sim(c);
+  BenchSimulation sim(c);
   std::filesystem::path file;
   if (const char* dir = std::getenv("VIBROCOAT_BENCH_CACHE")) {
     file = std::filesystem::path(dir) / (std::string("settled_") +
@@ -121,7 +142,7 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
   c.threads = static_cast<int>(state.range(0));
   // The cap stage does not change the trajectory, only the work: both variants start alike.
   const std::string& start = settled(wall, shape, true);
-  Simulation sim(c);
+  BenchSimulation sim(c);
   sim.restore(start);
   // One iteration = one vibration period: the work per step changes with the bed's phase (in
   // flight it has few contacts, on impact many).
@@ -233,7 +254,7 @@ void BM_biconvex_detection_stages(benchmark::State& state) {
   // that reached a fine check has one), and the order without it is timed on its own run's.
   DemConfig c_no_cap = c;
   c_no_cap.cap_filter = false;
-  Simulation sim(c), sim_no_cap(c_no_cap);
+  BenchSimulation sim(c), sim_no_cap(c_no_cap);
   sim.restore(settled(WallKind::Cylinder, TabletShape::Biconvex, true));
   sim_no_cap.restore(settled(WallKind::Cylinder, TabletShape::Biconvex, true));
   const BiconvexGeometry& g = sim.world().tablet();

@@ -229,30 +229,61 @@ void interval_roots(const G& g, double lo, double hi, int n, const R& root) {
 struct Arc {
   double mid = 0, half = std::numbers::pi;
 };
-/// The arc of the circle within distance r of the point c (half < 0: empty).
-Arc arc_near(const Vec3& m, const Vec3& e1, const Vec3& e2, double rb, const Vec3& c, double r) {
+/// The arc of the circle within distance r of the point c, before its trigonometry: empty, the
+/// whole circle, or the part where cos(t - t_p) <= kappa (t_p from the circle centre's offset
+/// p1, p2 from c): half-width pi - acos(kappa) about t_p + pi.
+struct ArcBound {
+  enum Kind { Empty, Partial, Whole } kind = Whole;
+  double kappa = 0, p1 = 0, p2 = 0;
+  double half() const {
+    return kind == Whole ? std::numbers::pi : kind == Empty ? -1.0 : std::numbers::pi - std::acos(kappa);
+  }
+  Arc arc() const {
+    if (kind == Partial) return {std::atan2(p2, p1) + std::numbers::pi, half()};
+    return {0.0, half()};
+  }
+};
+ArcBound arc_near(const Vec3& m, const Vec3& e1, const Vec3& e2, double rb, const Vec3& c, double r) {
   const Vec3 mc = m - c;
-  const double p1 = dot(e1, mc), p2 = dot(e2, mc), rho = std::sqrt(p1 * p1 + p2 * p2);
+  ArcBound a;
+  a.p1 = dot(e1, mc);
+  a.p2 = dot(e2, mc);
+  const double rho = std::sqrt(a.p1 * a.p1 + a.p2 * a.p2);
   // |m - c + r_b u|^2 <= r^2  <=>  rho cos(t - t_p) <= kappa rho.
   const double num = r * r - dot(mc, mc) - rb * rb;
-  if (rho < 1e-300) return {0.0, num >= 0 ? std::numbers::pi : -1.0};
-  const double kappa = num / (2.0 * rb * rho);
-  if (kappa >= 1.0) return {0.0, std::numbers::pi};
-  if (kappa < -1.0) return {0.0, -1.0};
-  return {std::atan2(p2, p1) + std::numbers::pi, std::numbers::pi - std::acos(kappa)};
+  if (rho < 1e-300) {
+    a.kind = num >= 0 ? ArcBound::Whole : ArcBound::Empty;
+    return a;
+  }
+  a.kappa = num / (2.0 * rb * rho);
+  a.kind = a.kappa >= 1.0 ? ArcBound::Whole : a.kappa < -1.0 ? ArcBound::Empty : ArcBound::Partial;
+  return a;
+}
+/// Is arc c narrower than arc b (c.half() < b.half()), both non-empty, deciding without the
+/// acos where it can: a partial arc is narrower than the whole circle (acos(kappa) > 1e-8 for
+/// kappa < 1); the half-width pi - acos(kappa) increases with kappa, by at least the kappa
+/// difference (|acos'| >= 1), so kappas 1e-14 apart order the computed half-widths (each within
+/// ~1e-15 of exact); closer ones are decided on the half-widths themselves.
+bool narrower(const ArcBound& c, const ArcBound& b) {
+  if (c.kind == ArcBound::Whole) return false;
+  if (b.kind == ArcBound::Whole) return true;
+  if (c.kappa < b.kappa - 1e-14) return true;
+  if (c.kappa > b.kappa + 1e-14) return false;
+  return c.half() < b.half();
 }
 /// The narrowest of the arcs of the circle within `margin` of the other tablet's three spheres
 /// (bounding sphere and cap balls): the tablet lies in each, so a point of the circle within
-/// `margin` of it lies in all three arcs.
+/// `margin` of it lies in all three arcs. An empty arc ends the search (no point is in all).
 Arc arc_near_tablet(const Shape& s, const Vec3& m, const Vec3& e1, const Vec3& e2,
                     const Vec3& x_other, const Vec3& a_other, double r_bound, double margin) {
-  Arc best = arc_near(m, e1, e2, s.rb, x_other, r_bound + margin);
-  if (best.half < 0) return best;
+  ArcBound best = arc_near(m, e1, e2, s.rb, x_other, r_bound + margin);
+  if (best.kind == ArcBound::Empty) return {0.0, -1.0};
   for (double sc : {1.0, -1.0}) {
-    const Arc c = arc_near(m, e1, e2, s.rb, x_other - (s.d * sc) * a_other, s.rc + margin);
-    if (c.half < best.half) best = c;
+    const ArcBound c = arc_near(m, e1, e2, s.rb, x_other - (s.d * sc) * a_other, s.rc + margin);
+    if (c.kind == ArcBound::Empty) return {0.0, -1.0};
+    if (narrower(c, best)) best = c;
   }
-  return best;
+  return best.arc();
 }
 int samples_for(const Arc& arc, int full) {
   return std::max(2, static_cast<int>(std::ceil(full * arc.half / std::numbers::pi)));

@@ -62,6 +62,8 @@ bool Simulation::start(const std::string& settled_cache) {
     }
   }
   settled_out_ = file;
+  std::error_code ec;  // as an unwritable cache below: the run goes on without it
+  std::filesystem::create_directories(settled_cache, ec);
   return false;
 }
 

@@ -96,6 +96,29 @@ inline double inverse_effective_radius(double ra, double rb, double fallback) {
   return inv > 1.0 / (1e3 * fallback) ? inv : 1.0 / fallback;
 }
 
+/// The contact laws of one step's biconvex contacts by their features' radii (a tablet has two,
+/// R_c and r_b, so a step sees a few pairs): law_at computed once per pair of radii and step,
+/// the same values as computing it at every contact.
+class LawMemo {
+ public:
+  template <class Make>
+  const ContactLaw& at(double ra, double rb, const Make& make) {
+    for (int k = 0; k < n_; ++k)
+      if (ra_[k] == ra && rb_[k] == rb) return law_[k];
+    const int k = n_ < kSize ? n_++ : kSize - 1;  // full (never with two radii): the last slot
+    ra_[k] = ra;
+    rb_[k] = rb;
+    law_[k] = make();
+    return law_[k];
+  }
+
+ private:
+  static constexpr int kSize = 6;
+  int n_ = 0;
+  double ra_[kSize] = {}, rb_[kSize] = {};
+  ContactLaw law_[kSize];
+};
+
 /// Every per-particle array, in checkpoint order.
 template <class P>
 auto particle_fields(P& p) {
@@ -458,6 +481,13 @@ void World::forces_in_region(std::int64_t step) {
   const BiconvexGeometry& geo = cfg_.tablet;
   const TabletConstants& tc = support_;
   const double r_fallback = geo.cap_radius();
+  LawMemo pair_laws, wall_laws;
+  const auto law_for = [&](LawMemo& memo, const ContactLaw& ref,
+                           const ContactGeometry& cg) -> const ContactLaw& {
+    return memo.at(cg.radius_a, cg.radius_b, [&] {
+      return law_at(ref, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
+    });
+  };
   const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter, reuse = cfg_.contact_reuse;
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
@@ -546,8 +576,7 @@ void World::forces_in_region(std::int64_t step) {
       const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
       vmax = faster_max(vmax, -dot(v_rel, nrm));
-      const ContactLaw law =
-          law_at(tl, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
+      const ContactLaw& law = law_for(pair_laws, tl, cg);
       const ContactOut c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, wi - wj, 0.0,
                                      dt, i_pair, sp);
       ++contacts;
@@ -623,8 +652,7 @@ void World::forces_in_region(std::int64_t step) {
         const Vec3 v_rel = vi + cross(wi, ri) - wall_->velocity(cg.point, drum);
         const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
         vmax = faster_max(vmax, -dot(v_rel, nrm));
-        const ContactLaw law =
-            law_at(wl, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
+        const ContactLaw& law = law_for(wall_laws, wl, cg);
         c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, w_rel, 0.0, dt, inertia_,
                       spring);
         if (impacts_) impacts_->contact(i, nrm, cg.point, c.force);

@@ -290,7 +290,7 @@ TEST_CASE("one and two threads give bit-identical runs, for spheres and biconvex
 
 TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with and without it, with fewer fine checks") {
   DemConfig cfg = biconvex(small_config(40));
-  cfg.settle = 0.02;
+  cfg.settle = 0.05;  // landed: the vibration, where the stages are counted, has contacts
   cfg.t_end = 0.005;
   Simulation with(cfg);
   cfg.cap_filter = false;
@@ -310,9 +310,9 @@ TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with 
   MESSAGE("fine checks with / without the cap stage: " << a.fine << " / " << b.fine);
 }
 
-TEST_CASE("the certified cap-cap reuse is exact: a settling bed runs bit for bit as without it, and reuses fine checks") {
+TEST_CASE("the certified cap-cap reuse is exact: a bed settling then vibrating runs bit for bit as without it, and reuses fine checks") {
   DemConfig cfg = biconvex(small_config(40));
-  cfg.settle = 0.02;
+  cfg.settle = 0.05;  // landed: the vibration, where the stages are counted, has contacts
   cfg.t_end = 0.005;
   Simulation with(cfg);
   cfg.contact_reuse = false;
