@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
+#include "bench/discard_series.hpp"
 #include "dem_lite/biconvex_contact.hpp"
 #include "dem_lite/biconvex_filter.hpp"
 #include "dem_lite/biconvex_mass.hpp"
-#include "dem_lite/binary_io.hpp"
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/simulation.hpp"
 #include "dem_lite/spin_barrier.hpp"
@@ -49,20 +49,7 @@ DemConfig scene(WallKind wall, TabletShape shape = TabletShape::Sphere, bool cap
   return c;
 }
 
-/// The measurement series of a benchmark run go nowhere. Its checkpoints carry the sink's state
-/// (the two byte counts of the CLI's series files), so the CLI's checkpoints restore here.
-class DiscardSeries final : public vibrocoat::dem::SeriesSink {
- public:
-  void omega(const vibrocoat::dem::OmegaSample&) override {}
-  void centroid(const vibrocoat::dem::CentroidSample&) override {}
-  void save(std::string& out) const override {
-    for (int k = 0; k < 2; ++k) vibrocoat::dem::bin::put(out, std::uint64_t{0});
-  }
-  void load(const std::string& in, size_t& pos) override {
-    for (int k = 0; k < 2; ++k) vibrocoat::dem::bin::get<std::uint64_t>(in, pos);
-  }
-};
-DiscardSeries discard_series;
+vibrocoat::bench::DiscardSeries discard_series;  // the series of a benchmark run go nowhere
 
 /// A simulation of `c` whose series are streamed to nowhere (before any restore).
 struct BenchSimulation : Simulation {
@@ -161,8 +148,11 @@ void run(benchmark::State& state, WallKind wall, TabletShape shape = TabletShape
       static_cast<double>(state.iterations()) * steps * c.dt, benchmark::Counter::kIsRate);
   const auto after = sim.world().stage_counts();
   const double n_steps = static_cast<double>(state.iterations()) * steps;
-  // Tablet-tablet contacts per step, averaged over every measured step.
-  state.counters["contacts"] = double(after.contacts - before.contacts) / n_steps;
+  // Tablet-tablet contacts per step, averaged over every measured step (spheres: their
+  // bounding-sphere overlaps).
+  const bool sphere = shape == TabletShape::Sphere;
+  state.counters["contacts"] =
+      double(sphere ? after.bounding - before.bounding : after.contacts - before.contacts) / n_steps;
   if (c.threads == 2) state.counters["crossing_lines_per_step"] = crossing_lines(sim.world());
   if (shape == TabletShape::Biconvex) {
     state.counters["bounding_per_step"] = double(after.bounding - before.bounding) / n_steps;

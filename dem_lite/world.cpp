@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <tuple>
 
@@ -96,29 +97,6 @@ inline double inverse_effective_radius(double ra, double rb, double fallback) {
   return inv > 1.0 / (1e3 * fallback) ? inv : 1.0 / fallback;
 }
 
-/// The contact laws of one step's biconvex contacts by their features' radii (a tablet has two,
-/// R_c and r_b, so a step sees a few pairs): law_at computed once per pair of radii and step,
-/// the same values as computing it at every contact.
-class LawMemo {
- public:
-  template <class Make>
-  const ContactLaw& at(double ra, double rb, const Make& make) {
-    for (int k = 0; k < n_; ++k)
-      if (ra_[k] == ra && rb_[k] == rb) return law_[k];
-    const int k = n_ < kSize ? n_++ : kSize - 1;  // full (never with two radii): the last slot
-    ra_[k] = ra;
-    rb_[k] = rb;
-    law_[k] = make();
-    return law_[k];
-  }
-
- private:
-  static constexpr int kSize = 6;
-  int n_ = 0;
-  double ra_[kSize] = {}, rb_[kSize] = {};
-  ContactLaw law_[kSize];
-};
-
 /// Every per-particle array, in checkpoint order.
 template <class P>
 auto particle_fields(P& p) {
@@ -157,6 +135,15 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
                                    cfg_.rolling_resistance);
     wall_law_ = make_contact_law(cfg_.young, cfg_.poisson, rc, mass_, cfg_.e_wall,
                                  cfg_.e_ref_speed, cfg_.mu_wall, cfg_.rolling_resistance);
+    // The radii the fine detection returns (biconvex_contact.hpp): R_c, r_b; the wall's inf or -R.
+    wall_radius_ = cfg_.wall == WallKind::Plates ? std::numeric_limits<double>::infinity() : -cfg_.R;
+    const double radii[2] = {support_.rc, support_.rb};
+    for (int ia = 0; ia < 2; ++ia) {
+      for (int ib = 0; ib < 2; ++ib)
+        pair_laws_[ia][ib] =
+            law_at(tablet_law_, 1.0 / inverse_effective_radius(radii[ia], radii[ib], rc));
+      wall_laws_[ia] = law_at(wall_law_, 1.0 / inverse_effective_radius(radii[ia], wall_radius_, rc));
+    }
   } else {
     tablet_law_ = make_contact_law(cfg_.young, cfg_.poisson, 0.5 * radius_, 0.5 * mass_,
                                    cfg_.e_tablet, cfg_.e_ref_speed, cfg_.mu_tablet,
@@ -172,6 +159,13 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
                   cfg_.R + a + margin, cfg_.length};
   nbl_.configure(box, touch_ * (1.0 + cfg_.skin), threads_);
   per_thread_.assign(threads_, {});
+}
+
+ContactLaw World::feature_law(const ContactLaw& ref, double ra, double rb, bool wall) const {
+  const auto index = [this](double r) { return r == support_.rc ? 0 : r == support_.rb ? 1 : -1; };
+  const int ia = index(ra), ib = wall ? (rb == wall_radius_ ? 0 : -1) : index(rb);
+  if (ia >= 0 && ib >= 0) return wall ? wall_laws_[ia] : pair_laws_[ia][ib];
+  return law_at(ref, 1.0 / inverse_effective_radius(ra, rb, cfg_.tablet.cap_radius()));
 }
 
 ContactLaw World::law_at(const ContactLaw& ref, double r_star) const {
@@ -478,16 +472,7 @@ void World::forces_in_region(std::int64_t step) {
   const ContactLaw& tl = tablet_law_;
   const ContactLaw& wl = wall_law_;
   const double eta_t = tl.eta_coeff(), eta_w = wl.eta_coeff();
-  const BiconvexGeometry& geo = cfg_.tablet;
   const TabletConstants& tc = support_;
-  const double r_fallback = geo.cap_radius();
-  LawMemo pair_laws, wall_laws;
-  const auto law_for = [&](LawMemo& memo, const ContactLaw& ref,
-                           const ContactGeometry& cg) -> const ContactLaw& {
-    return memo.at(cg.radius_a, cg.radius_b, [&] {
-      return law_at(ref, 1.0 / inverse_effective_radius(cg.radius_a, cg.radius_b, r_fallback));
-    });
-  };
   const bool biconvex = biconvex_, cap_stage = cfg_.cap_filter, reuse = cfg_.contact_reuse;
   const auto& off = nbl_.offsets();
   const auto& nbr = nbl_.partners();
@@ -534,7 +519,6 @@ void World::forces_in_region(std::int64_t step) {
         const ContactOut c = apply_law(tl, eta_t, nrm, overlap, v_rel, wi - wj, lever, dt,
                                        i_pair, sp);
         ++contacts;
-        ++stages[5];
         const Vec3 ti = c.torque + c.roll, tj = c.torque - c.roll;
         touch[k] = 1;
         o[0] = c.force.x; o[1] = c.force.y; o[2] = c.force.z;
@@ -576,7 +560,7 @@ void World::forces_in_region(std::int64_t step) {
       const Vec3 wj{p.wx[j], p.wy[j], p.wz[j]};
       const Vec3 v_rel = vi + cross(wi, ri) - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wj, rj);
       vmax = faster_max(vmax, -dot(v_rel, nrm));
-      const ContactLaw& law = law_for(pair_laws, tl, cg);
+      const ContactLaw law = feature_law(tl, cg.radius_a, cg.radius_b, false);
       const ContactOut c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, wi - wj, 0.0,
                                      dt, i_pair, sp);
       ++contacts;
@@ -652,7 +636,7 @@ void World::forces_in_region(std::int64_t step) {
         const Vec3 v_rel = vi + cross(wi, ri) - wall_->velocity(cg.point, drum);
         const Vec3 w_rel{wi.x, wi.y, wi.z - drum.theta_dot};
         vmax = faster_max(vmax, -dot(v_rel, nrm));
-        const ContactLaw& law = law_for(wall_laws, wl, cg);
+        const ContactLaw law = feature_law(wl, cg.radius_a, cg.radius_b, true);
         c = apply_law(law, law.eta_coeff(), nrm, cg.overlap, v_rel, w_rel, 0.0, dt, inertia_,
                       spring);
         if (impacts_) impacts_->contact(i, nrm, cg.point, c.force);

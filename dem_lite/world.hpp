@@ -67,8 +67,8 @@ struct Energy {
 
 /// Tablet-tablet pairs counted at each stage of the biconvex contact detection, summed over
 /// every force evaluation since the vibration started (Simulation resets them there; integers:
-/// independent of the thread count). Spheres count listed pairs, bounding-sphere overlaps and
-/// contacts. Checkpoints keep every count but `reused`: the certificates themselves are not
+/// independent of the thread count). Spheres count listed pairs and bounding-sphere overlaps,
+/// which for them are the contacts. Checkpoints keep every count but `reused`: the certificates themselves are not
 /// checkpointed (a cache of the work, not of the state), so a restored run makes full checks
 /// where the uninterrupted one reused, with bit-identical results; its `reused` counts the
 /// reuses since the restore.
@@ -159,6 +159,10 @@ class World {
   TabletConstants support_;  // the biconvex detection's constants
   std::unique_ptr<Wall> wall_;
   ContactLaw tablet_law_, wall_law_;
+  /// Biconvex: law_at for the features' radii (R_c, r_b) against each other and the wall, once.
+  ContactLaw pair_laws_[2][2], wall_laws_[2];
+  double wall_radius_ = 0;  // the wall's radius of curvature in a contact (inf: plates, -R)
+  ContactLaw feature_law(const ContactLaw& ref, double ra, double rb, bool wall) const;
   int n_ = 0, threads_ = 1;
   double mass_ = 0, radius_ = 0, inertia_ = 0, inertia_axial_ = 0;
   TopInertia top_;  // biconvex: the moments and their inverses
