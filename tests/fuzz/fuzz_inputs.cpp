@@ -105,6 +105,11 @@ Run make_run(const std::vector<std::pair<std::string, std::string>>& keys, bool 
     const fs::path dir = fs::temp_directory_path() /
                          ("vibrocoat_fuzz_series_" + std::to_string(::getpid()));
     fs::create_directories(dir);
+    static const fs::path made = dir;  // removed at exit (the fuzzer ends with exit())
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(made, ec);
+    });
     for (const char* name : {vibrocoat::runs::kOmegaSamplesName, vibrocoat::runs::kCentroidName}) {
       std::ofstream(dir / name, std::ios::binary | std::ios::app).flush();
       fs::resize_file(dir / name, std::uintmax_t{1} << 30);
