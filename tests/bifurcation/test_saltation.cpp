@@ -224,7 +224,8 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
   for (double phase : {0.3, 0.9, 2.0})
     for (double u : {0.0, -2.0, 0.7, 0.2})
       for (double psi : {0.0, 0.3, 0.35}) starts.push_back({phase, u, psi});
-  for (const auto& [mu, e] : {std::pair{0.2, 0.0}, {0.2, 0.5}, {0.9, 0.0}, {0.9, 0.5}}) {
+  for (const auto& row : {std::pair{0.2, 0.0}, {0.2, 0.5}, {0.9, 0.0}, {0.9, 0.5}}) {
+    const double mu = row.first, e = row.second;  // not bound: clang 14 cannot capture bindings (CAPTURE)
     DrumTabletParams p;
     p.mu = mu;
     p.restitution = e;
@@ -234,7 +235,8 @@ TEST_CASE("drum tablet: the saltation matrix of every single event type agrees w
       const DrumTablet m(p);
       const double Tm = m.period();
       Simulator run(m, backend);
-      for (const auto& [phase, u, psi] : starts) {
+      for (const auto& s0 : starts) {
+        const double phase = s0.phase, u = s0.u, psi = s0.psi;  // not bound: clang 14 cannot capture bindings
         Vec x0(2), p0(2);
         x0 << psi, u;
         p0 << (u < 0 ? -1.0 : 1.0), 0.0;

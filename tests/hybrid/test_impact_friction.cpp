@@ -304,7 +304,8 @@ TEST_SUITE("hybrid.impact_friction") {
   TEST_CASE("limits: coulomb at mu 1e-12 equals kept to 1e-9 rad, and at mu 1e3 and 1e6 it approaches "
             "stick on the Fig. 8 grid (a/R 0.01-0.05, Fr 1-4, definition A) like 1 / mu: within "
             "1e-3 and 1e-6 sqrt(g/R)") {
-    for (auto [aR, Fr] : {std::pair{0.03, 3.0}, std::pair{0.02, 2.0}, std::pair{0.03, 5.0}}) {
+    for (const auto& row : {std::pair{0.03, 3.0}, std::pair{0.02, 2.0}, std::pair{0.03, 5.0}}) {
+      const double aR = row.first, Fr = row.second;  // not bound: clang 14 cannot capture bindings (CAPTURE)
       CAPTURE(aR);
       CAPTURE(Fr);
       auto coulomb = drum(aR, Fr, 1e-12), kept = coulomb;
@@ -350,7 +351,8 @@ TEST_SUITE("hybrid.impact_friction") {
   TEST_CASE_TEMPLATE("a coulomb trajectory at mu 0.4 has the events, at the times within 1e-9 s, of a "
                      "long-double oracle of rest, slide and flight with the coulomb reset",
                      B, TightCvode, Analytic) {
-    for (auto [aR, Fr] : {std::pair{0.03, 3.0}, std::pair{0.02, 2.0}}) {
+    for (const auto& row : {std::pair{0.03, 3.0}, std::pair{0.02, 2.0}}) {
+      const double aR = row.first, Fr = row.second;  // not bound: clang 14 cannot capture bindings (CAPTURE)
       CAPTURE(aR);
       CAPTURE(Fr);
       const auto prm = drum(aR, Fr, 0.4);
@@ -483,7 +485,8 @@ TEST_SUITE("hybrid.impact_friction") {
 
   TEST_CASE("floor with k = 0 runs the coulomb trajectory and with k = 1 the kept one, event for "
             "event and to the last bit") {
-    for (auto [aR, Fr, mu] : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.9}, std::tuple{0.03, 5.0, 0.1}}) {
+    for (const auto& row : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.9}, std::tuple{0.03, 5.0, 0.1}}) {
+      const double aR = std::get<0>(row), Fr = std::get<1>(row), mu = std::get<2>(row);  // not bound: clang 14 cannot capture bindings (CAPTURE)
       CAPTURE(aR);
       CAPTURE(Fr);
       CAPTURE(mu);
@@ -507,7 +510,8 @@ TEST_SUITE("hybrid.impact_friction") {
                      "long-double oracle of rest, slide and flight with the floor reset",
                      B, TightCvode, Analytic) {
     int keeping = 0, slipping = 0;
-    for (auto [aR, Fr, mu] : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.1}, std::tuple{0.03, 2.6, 0.1}}) {
+    for (const auto& row : {std::tuple{0.03, 3.0, 0.4}, std::tuple{0.02, 2.0, 0.1}, std::tuple{0.03, 2.6, 0.1}}) {
+      const double aR = std::get<0>(row), Fr = std::get<1>(row), mu = std::get<2>(row);  // not bound: clang 14 cannot capture bindings (CAPTURE)
       CAPTURE(aR);
       CAPTURE(Fr);
       CAPTURE(mu);

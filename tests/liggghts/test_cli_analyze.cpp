@@ -29,7 +29,7 @@ TEST_CASE("analyze of dem --dump-frames equals dem's summary (keys and values) a
                           "samples", "particles", "subharmonic_ratio", "fill_fraction", "solid_fraction",
                           "bed_packing", "bimodality", "subharmonic", "omega_circ_cycle_alternation", "shape"})
     CHECK_MESSAGE(a.at(key) == d.at(key), key << ": analyze " << a.at(key) << ", dem " << d.at(key));
-  for (const auto& [key, value] : d.items()) CHECK_MESSAGE(a.contains(key), "analyze lacks dem's key " << key);
+  for (const auto& item : d.items()) CHECK_MESSAGE(a.contains(item.key()), "analyze lacks dem's key " << item.key());
   CHECK(testing::slurp(dir / "an" / "omega_samples.csv") == testing::slurp(dir / "run" / "omega_samples.csv"));
   CHECK(testing::slurp(dir / "an" / "centroid.csv") == testing::slurp(dir / "run" / "centroid.csv"));
   // --spray over the frames: the sprayed mass is rate x coating time and all of it is deposited
