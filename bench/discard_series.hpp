@@ -20,6 +20,7 @@ class DiscardSeries final : public dem::SeriesSink {
   void load(const std::string& in, size_t& pos) override {
     for (int k = 0; k < 2; ++k) dem::bin::get<std::uint64_t>(in, pos);
   }
+  void commit_load() override {}
 };
 
 }  // namespace vibrocoat::bench

@@ -172,10 +172,9 @@ void CoatingObserver::save(std::string& out) const {
   bin::put_vec(out, cov_series_);
 }
 
-void CoatingObserver::load(const std::string& in, size_t& pos) {
+void CoatingObserver::load(const std::string& in, size_t& pos, std::int64_t step) {
   // One evaluation every every_ steps from s0_ + every_ on, up to the restored world's step.
-  const std::int64_t max_evaluations =
-      std::max<std::int64_t>(0, (world_->step_count() - s0_) / every_);
+  const std::int64_t max_evaluations = std::max<std::int64_t>(0, (step - s0_) / every_);
   const auto count = static_cast<size_t>(n_);
   const auto evaluations = bin::in_range(bin::get<std::int64_t>(in, pos), 0, max_evaluations,
                                          "the spray evaluation count");

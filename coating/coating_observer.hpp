@@ -46,7 +46,7 @@ class CoatingObserver final : public dem::Observer {
   void observe(const dem::World& world) override;
   std::string key() const override { return spray_.key(); }
   void save(std::string& out) const override;
-  void load(const std::string& in, size_t& pos) override;
+  void load(const std::string& in, size_t& pos, std::int64_t step) override;
 
   /// One evaluation on a bed given in the drum frame, ending at coating time t (tests call it
   /// directly on hand-built beds).

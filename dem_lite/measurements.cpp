@@ -253,7 +253,13 @@ void Measurements::load(const std::string& in, size_t& pos, std::int64_t step) {
   samples_ = std::move(samples);
   centroid_ = std::move(centroid);
   omega_moments_ = moments;
-  if (!streamed && sink_) stream_to(sink_);  // a run that kept them in memory continues streamed
+  loaded_streamed_ = streamed;
+}
+
+void Measurements::commit_load() {
+  if (!sink_) return;
+  if (loaded_streamed_) sink_->commit_load();
+  else stream_to(sink_);  // a run that kept them in memory continues streamed
 }
 
 Period2Verdict period2_verdict(const Subharmonic& s) {

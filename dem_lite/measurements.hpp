@@ -64,9 +64,13 @@ class SeriesSink {
   virtual ~SeriesSink() = default;
   virtual void omega(const OmegaSample& q) = 0;
   virtual void centroid(const CentroidSample& c) = 0;
-  /// Its state at a checkpoint (what it has written so far; flushed first), and back.
+  /// Its state at a checkpoint (what it has written so far; flushed first), and back: load()
+  /// reads and checks it (throwing std::runtime_error saying what) and keeps it aside;
+  /// commit_load() makes it the sink's, once the whole checkpoint is accepted
+  /// (Simulation::restore), so a refused checkpoint leaves the sink as it was.
   virtual void save(std::string& out) const = 0;
   virtual void load(const std::string& in, size_t& pos) = 0;
+  virtual void commit_load() = 0;
 };
 
 /// A biconvex tablet lies on a face when its axis is within this angle of the wall normal (rad).
@@ -108,7 +112,11 @@ class Measurements {
   /// The state save() wrote, into measurements of the same schedule; `step` is the restored
   /// world's step count, which bounds every count and sample time. Refuses (std::runtime_error,
   /// saying what) sizes of another scene, indices, flags or non-finite values no run leaves.
+  /// Load into a copy and let it replace the run's measurements only when the whole checkpoint
+  /// is accepted: a streamed checkpoint's sink state takes effect, and an in-memory series goes
+  /// to the sink, at commit_load(), not here.
   void load(const std::string& in, size_t& pos, std::int64_t step);
+  void commit_load();
 
  private:
   double dt_ = 0, R_ = 0, near_ = 0, lag_ = 0;
@@ -118,6 +126,7 @@ class Measurements {
   std::vector<double> phi_;        // (lag_samples + 1) x n ring of unwrapped angles
   std::vector<std::uint8_t> near_wall_;  // same ring: within one diameter of the wall
   SeriesSink* sink_ = nullptr;
+  bool loaded_streamed_ = false;  // load() read a streamed checkpoint: the sink commits it
   std::vector<OmegaSample> samples_;       // without a sink
   std::vector<CentroidSample> centroid_;   // without a sink
   RunningMoments omega_moments_;

@@ -158,32 +158,53 @@ std::string Simulation::checkpoint() const {
 }
 
 void Simulation::restore(const std::string& file) {
+  // Everything is read and checked into fresh state first; the run's own state is replaced only
+  // when the whole file is accepted, so a refused file leaves the run as it was.
   const std::string data = unwrap_checkpoint(file, kCheckpointVersion);
   size_t pos = 0;
   const std::string key = bin::get_str(data, pos);
   if (key != cfg_.physics_key())
     throw std::runtime_error("checkpoint was written with other parameters: " + key);
-  world_.load(data, pos);
-  if (world_.step_count() > total_steps_)
+  WorldState world = world_.read_state(data, pos);
+  if (world.step > total_steps_)
     throw std::runtime_error("checkpoint is inconsistent: it is at step " +
-                             std::to_string(world_.step_count()) + " of a run of " +
+                             std::to_string(world.step) + " of a run of " +
                              std::to_string(total_steps_) + " steps");
-  meas_.load(data, pos, world_.step_count());
-  bed_.measured = bin::get_flag<std::int32_t>(data, pos, "the settled-bed");
-  for (double* v : {&bed_.solid_fraction, &bed_.fill_fraction, &bed_.bed_packing,
-                    &bed_.surface_height})
+  Measurements meas = meas_;
+  meas.load(data, pos, world.step);
+  BedPacking bed;
+  bed.measured = bin::get_flag<std::int32_t>(data, pos, "the settled-bed");
+  for (double* v : {&bed.solid_fraction, &bed.fill_fraction, &bed.bed_packing, &bed.surface_height})
     *v = bin::finite(bin::get<double>(data, pos), "a settled-bed packing figure");
-  for (Observer* o : observers_) {
-    if (pos == data.size())
-      throw std::runtime_error("checkpoint holds no state of the observer " + o->key());
-    const std::string okey = bin::get_str(data, pos);
-    if (okey != o->key())
-      throw std::runtime_error("checkpoint's observer was " + okey + ", not " + o->key());
-    o->load(data, pos);
+  // The observers are not the run's to copy: each loads in place (leaving itself as it was if it
+  // refuses), and those already loaded take back their own state if a later part is refused.
+  std::vector<std::string> before(observers_.size());
+  size_t loaded = 0;
+  try {
+    for (Observer* o : observers_) {
+      if (pos == data.size())
+        throw std::runtime_error("checkpoint holds no state of the observer " + o->key());
+      const std::string okey = bin::get_str(data, pos);
+      if (okey != o->key())
+        throw std::runtime_error("checkpoint's observer was " + okey + ", not " + o->key());
+      o->save(before[loaded]);
+      o->load(data, pos, world.step);
+      ++loaded;
+    }
+    if (pos != data.size())
+      throw std::runtime_error("checkpoint holds observer state (e.g. the coating spray) that this "
+                               "run does not have");
+  } catch (const std::runtime_error&) {
+    for (size_t k = 0; k < loaded; ++k) {
+      size_t at = 0;
+      observers_[k]->load(before[k], at, world_.step_count());
+    }
+    throw;
   }
-  if (pos != data.size())
-    throw std::runtime_error("checkpoint holds observer state (e.g. the coating spray) that this "
-                             "run does not have");
+  world_.adopt(std::move(world));
+  meas_ = std::move(meas);
+  meas_.commit_load();
+  bed_ = bed;
 }
 
 }  // namespace vibrocoat::dem

@@ -56,7 +56,10 @@ class Observer {
   /// Text key of the observer's parameters: a checkpoint resumes only under the same key.
   virtual std::string key() const = 0;
   virtual void save(std::string& out) const = 0;
-  virtual void load(const std::string& in, size_t& pos) = 0;
+  /// The state save() wrote; `step` is the restored world's step, which bounds the steps it
+  /// holds (the world itself is replaced only once the whole checkpoint is accepted). Throws
+  /// std::runtime_error saying what is inconsistent, leaving the observer as it was.
+  virtual void load(const std::string& in, size_t& pos, std::int64_t step) = 0;
   /// Called by Simulation::attach with the run's world: an observer fed by the force loop (the
   /// wall-impact record) registers itself there.
   virtual void bind(World&) {}
@@ -100,7 +103,8 @@ class Simulation {
   std::string checkpoint() const;
   /// Restores a checkpoint; throws std::runtime_error if it is damaged (truncated, checksum), its
   /// version or physics differ, or its payload is inconsistent (counts, indices, sizes against
-  /// itself and the scene: dem_lite/checkpoint_checks.hpp), saying which.
+  /// itself and the scene: dem_lite/checkpoint_checks.hpp), saying which. Transactional: a
+  /// refused checkpoint leaves the world, measurements, sink and observers as they were.
   void restore(const std::string& data);
 
  private:

@@ -180,11 +180,10 @@ void check_restored(const WallImpact& r, std::int64_t i, std::int64_t step) {
 }
 }  // namespace
 
-void WallImpacts::load(const std::string& in, size_t& pos) {
+void WallImpacts::load(const std::string& in, size_t& pos, std::int64_t step) {
   if (bin::get<std::uint64_t>(in, pos) != tracks_.size())
     throw std::runtime_error("checkpoint's wall-impact record has another particle count");
-  // The world is restored first: its step bounds every step the record holds.
-  const std::int64_t step = world_->step_count();
+  // The restored step bounds every step the record holds.
   std::vector<Track> tracks(tracks_.size());
   for (size_t i = 0; i < tracks.size(); ++i) {
     Track& s = tracks[i];

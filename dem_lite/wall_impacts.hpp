@@ -118,7 +118,7 @@ class WallImpacts final : public Observer {
   void bind(World& world) override;
   std::string key() const override;
   void save(std::string& out) const override;
-  void load(const std::string& in, size_t& pos) override;
+  void load(const std::string& in, size_t& pos, std::int64_t step) override;
 
  private:
   static constexpr std::int64_t kNever = INT64_MIN / 4;

@@ -765,38 +765,42 @@ void World::save(std::string& out) const {
     bin::put(out, c);
 }
 
-void World::load(const std::string& in, size_t& pos) {
-  // Everything is read and checked before any of it replaces the current state.
-  const int n = bin::get<int>(in, pos);
-  if (n != cfg_.particles)
-    bin::inconsistent("it holds " + std::to_string(n) + " particles, the scene has " +
+WorldState World::read_state(const std::string& in, size_t& pos) const {
+  WorldState s;
+  s.n = bin::get<int>(in, pos);
+  if (s.n != cfg_.particles)
+    bin::inconsistent("it holds " + std::to_string(s.n) + " particles, the scene has " +
                       std::to_string(cfg_.particles));
-  const auto step = bin::get<std::int64_t>(in, pos);
-  const double vmax = bin::get<double>(in, pos);
-  const auto count = static_cast<size_t>(n);
-  ParticleArrays p;
-  for (auto* v : particle_fields(p)) *v = bin::get_vec_n<double>(in, pos, count, "a particle field");
-  check_restored_particles(cfg_, n, step, p);
-  auto slots = bin::get_vec_n<std::array<WallSlot, Wall::kMaxHits>>(in, pos, count,
-                                                                    "the wall-contact sets");
-  auto off = bin::get_vec_n<std::int32_t>(in, pos, count + 1, "the neighbour-list offsets");
-  auto nbr = bin::get_vec<std::int32_t>(in, pos);
-  auto hist = bin::get_vec_n<PairHistory>(in, pos, nbr.size(), "the pair histories");
-  check_restored_contacts(n, off, nbr, hist, slots, cfg_.wall == WallKind::Plates ? cfg_.plates : 1);
-  const long builds = bin::get<long>(in, pos);
-  std::array<long long, 6> stages{};
-  for (auto& c : stages) c = bin::get<long long>(in, pos);
-  if (!(vmax >= 0 && vmax < 1e300) || builds < 0 ||
-      std::any_of(stages.begin(), stages.end(), [](long long c) { return c < 0; }))
+  s.step = bin::get<std::int64_t>(in, pos);
+  s.max_impact_speed = bin::get<double>(in, pos);
+  const auto count = static_cast<size_t>(s.n);
+  for (auto* v : particle_fields(s.p))
+    *v = bin::get_vec_n<double>(in, pos, count, "a particle field");
+  check_restored_particles(cfg_, s.n, s.step, s.p);
+  s.wall_slots = bin::get_vec_n<std::array<WallSlot, Wall::kMaxHits>>(in, pos, count,
+                                                                      "the wall-contact sets");
+  s.offsets = bin::get_vec_n<std::int32_t>(in, pos, count + 1, "the neighbour-list offsets");
+  s.partners = bin::get_vec<std::int32_t>(in, pos);
+  s.history = bin::get_vec_n<PairHistory>(in, pos, s.partners.size(), "the pair histories");
+  check_restored_contacts(s.n, s.offsets, s.partners, s.history, s.wall_slots,
+                          cfg_.wall == WallKind::Plates ? cfg_.plates : 1);
+  s.builds = bin::get<long>(in, pos);
+  for (auto& c : s.stages) c = bin::get<long long>(in, pos);
+  if (!(s.max_impact_speed >= 0 && s.max_impact_speed < 1e300) || s.builds < 0 ||
+      std::any_of(s.stages.begin(), s.stages.end(), [](long long c) { return c < 0; }))
     throw std::runtime_error("checkpoint is inconsistent: negative or non-finite counters");
-  n_ = n;
-  step_ = step;
-  p_ = std::move(p);
-  wall_slots_ = std::move(slots);
-  nbl_.restore(std::move(off), std::move(nbr), std::move(hist), builds);
+  return s;
+}
+
+void World::adopt(WorldState&& s) {
+  n_ = s.n;
+  step_ = s.step;
+  p_ = std::move(s.p);
+  wall_slots_ = std::move(s.wall_slots);
+  nbl_.restore(std::move(s.offsets), std::move(s.partners), std::move(s.history), s.builds);
   per_thread_.assign(threads_, {});
-  per_thread_[0].vmax = vmax;
-  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = stages[c];  // reuses are not (world.hpp)
+  per_thread_[0].vmax = s.max_impact_speed;
+  for (int c = 0; c < 6; ++c) per_thread_[0].stages[c] = s.stages[c];  // reuses are not (world.hpp)
   index_pairs();  // the reverse index, pair slots and thread split follow from the restored state
   balance_threads();
 }

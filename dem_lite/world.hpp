@@ -59,6 +59,20 @@ struct ParticleArrays {
   void resize(int n);
 };
 
+/// A world's checkpointed state, read and checked (World::read_state) before it replaces the
+/// current one (World::adopt): a refused file leaves the world as it was.
+struct WorldState {
+  int n = 0;
+  std::int64_t step = 0;
+  double max_impact_speed = 0;
+  ParticleArrays p;
+  std::vector<std::array<WallSlot, Wall::kMaxHits>> wall_slots;
+  std::vector<std::int32_t> offsets, partners;  // the neighbour list
+  std::vector<PairHistory> history;
+  long builds = 0;
+  std::array<long long, 6> stages{};  // StageCounts without `reused`
+};
+
 /// Energy split of the current state (J), for the conservation test.
 struct Energy {
   double kinetic = 0, rotational = 0, potential = 0, elastic = 0;
@@ -145,7 +159,13 @@ class World {
 
   /// Binary state for checkpoints (everything that the future of the run depends on).
   void save(std::string& out) const;
-  void load(const std::string& in, size_t& pos);
+  /// Reads what save() wrote and checks it against itself and the scene
+  /// (dem_lite/checkpoint_checks.hpp); throws std::runtime_error saying what is inconsistent.
+  /// The world is unchanged.
+  WorldState read_state(const std::string& in, size_t& pos) const;
+  /// Replaces the state by one read_state() returned.
+  void adopt(WorldState&& s);
+  void load(const std::string& in, size_t& pos) { adopt(read_state(in, pos)); }
 
  private:
   void forces_in_region(std::int64_t step);

@@ -23,7 +23,7 @@ class FrameDump final : public dem::Observer {
   void observe(const dem::World& world) override;
   std::string key() const override { return "frame_dump v1"; }
   void save(std::string&) const override {}
-  void load(const std::string&, size_t&) override {}
+  void load(const std::string&, size_t&, std::int64_t) override {}
 
   /// The manifest of the run's frames (engine dem_lite).
   const RunManifest& manifest() const { return manifest_; }

@@ -61,9 +61,9 @@ void SeriesFiles::save(std::string& out) const {
 }
 
 void SeriesFiles::load(const std::string& in, size_t& pos) {
-  // Only checked here; the files move at the first write, so a restore that fails later
-  // leaves them as they were.
-  resume_.clear();
+  // Only checked here; the files move at the first write after commit_load(), so a restore
+  // that fails later leaves them as they were.
+  loaded_.clear();
   for (const AtomicFileStream* stream : {omega_.get(), centroid_.get()}) {
     const auto bytes = dem::bin::get<std::uint64_t>(in, pos);
     // The file the stopped (or finished) run committed, else one an earlier error left behind.
@@ -80,7 +80,7 @@ void SeriesFiles::load(const std::string& in, size_t& pos) {
       throw std::runtime_error(fmt::format(
           "the checkpoint continues {} from byte {}, but {}", stream->path().string(), bytes,
           ec ? std::string("it is missing") : fmt::format("it holds {} bytes", have)));
-    resume_.emplace_back(from, bytes);
+    loaded_.emplace_back(from, bytes);
   }
 }
 

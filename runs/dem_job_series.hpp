@@ -40,6 +40,7 @@ class SeriesFiles final : public dem::SeriesSink {
   void centroid(const dem::CentroidSample& c) override;
   void save(std::string& out) const override;
   void load(const std::string& in, size_t& pos) override;
+  void commit_load() override { resume_ = std::move(loaded_); }
   /// Renames both files into place (writing the headers of a series that got no sample).
   void commit();
 
@@ -48,6 +49,7 @@ class SeriesFiles final : public dem::SeriesSink {
   mutable std::unique_ptr<AtomicFileStream> omega_, centroid_;
   mutable bool started_ = false;
   std::vector<std::pair<std::filesystem::path, std::uint64_t>> resume_;  // files, lengths to keep
+  std::vector<std::pair<std::filesystem::path, std::uint64_t>> loaded_;  // load()'s, not yet committed
   void start() const;  // the headers of a fresh run, or the restored files continued
 };
 

@@ -17,6 +17,7 @@
 #include "dem_lite/binary_io.hpp"
 #include "dem_lite/checkpoint_container.hpp"
 #include "dem_lite/simulation.hpp"
+#include "dem_lite/wall_impacts.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
 #include "tests/support/process.hpp"
 
@@ -36,12 +37,16 @@ class CountingSink final : public SeriesSink {
     bin::put(out, centroid_);
   }
   void load(const std::string& in, size_t& pos) override {
-    omega_ = bin::get<std::uint64_t>(in, pos);
-    centroid_ = bin::get<std::uint64_t>(in, pos);
+    loaded_omega_ = bin::get<std::uint64_t>(in, pos);
+    loaded_centroid_ = bin::get<std::uint64_t>(in, pos);
+  }
+  void commit_load() override {
+    omega_ = loaded_omega_;
+    centroid_ = loaded_centroid_;
   }
 
  private:
-  std::uint64_t omega_ = 0, centroid_ = 0;
+  std::uint64_t omega_ = 0, centroid_ = 0, loaded_omega_ = 0, loaded_centroid_ = 0;
 };
 
 /// 12 spheres, measured from the vibration's start over a short lag: a checkpoint with omega and
@@ -226,6 +231,56 @@ TEST_CASE("every saved fuzzer finding (tests/fuzz/findings/checkpoint_*) is refu
     }
   }
   CHECK(findings >= 5);
+}
+
+TEST_CASE("a refused checkpoint leaves the run as it was: a file whose world and measurements read "
+          "but whose settled-bed figures or end are refused changes neither the checkpoint nor "
+          "the continued run (in memory, streamed, with an observer)") {
+  // The refused files hold the state at 3/4 of the run; the run stands at 1/4. Proved against
+  // the run's own checkpoint before the attempt (bytes) and a run never offered the file.
+  for (bool streamed : {false, true}) {
+    const std::string later = payload_of(streamed);
+    CAPTURE(streamed);
+    auto at_quarter = [&](Simulation& sim) {
+      sim.start();
+      sim.advance(sim.total_steps() / 4);
+    };
+    Simulation sim(scene()), ref(scene());
+    CountingSink sink, ref_sink;
+    if (streamed) {
+      sim.stream_series(&sink);
+      ref.stream_series(&ref_sink);
+    }
+    at_quarter(sim);
+    at_quarter(ref);
+    const std::string before = sim.checkpoint();
+    for (const std::string& bad : {later.substr(0, later.size() - 1), later + "x"}) {
+      CHECK_THROWS_AS(sim.restore(wrap_checkpoint(bad, kCheckpointVersion)), std::runtime_error);
+      CHECK(sim.checkpoint() == before);
+    }
+    sim.advance(200);
+    ref.advance(200);
+    CHECK(sim.checkpoint() == ref.checkpoint());
+  }
+  // An observer that accepted its part takes back its own state when the end is refused.
+  DemConfig cfg = scene();
+  Simulation writer(cfg);
+  WallImpacts writer_impacts(writer.world());
+  writer.attach(&writer_impacts);
+  writer.start();
+  writer.advance(writer.total_steps() * 3 / 4);
+  const std::string later = unwrap_checkpoint(writer.checkpoint(), kCheckpointVersion);
+  Simulation sim(cfg);
+  WallImpacts impacts(sim.world());
+  sim.attach(&impacts);
+  sim.start();
+  sim.advance(sim.total_steps() / 4);
+  const std::string before = sim.checkpoint();
+  CHECK_THROWS_WITH_AS(sim.restore(wrap_checkpoint(later + "x", kCheckpointVersion)),
+                       doctest::Contains("observer state"), std::runtime_error);
+  CHECK(sim.checkpoint() == before);
+  sim.restore(wrap_checkpoint(later, kCheckpointVersion));  // the whole file is accepted
+  CHECK(unwrap_checkpoint(sim.checkpoint(), kCheckpointVersion) == later);
 }
 
 TEST_CASE("a streamed checkpoint restores only into a streamed run, an in-memory one into both") {
