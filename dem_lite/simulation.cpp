@@ -27,44 +27,35 @@ std::string Simulation::settled_cache_file(const std::string& settled_cache) con
   return (std::filesystem::path(settled_cache) / name).string();
 }
 
-namespace {
-// The container version of a cached settled bed: follows the checkpoint format (the world's state).
-constexpr std::uint32_t kSettledVersion = 1000 + kCheckpointVersion;
-}
-
 bool Simulation::start(const std::string& settled_cache) {
   world_.insert();
   if (settled_cache.empty() || world_.settle_steps() == 0) return false;
   const std::string file = settled_cache_file(settled_cache);
-  std::ifstream in(file, std::ios::binary);
-  if (in) {
-    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::string payload;
-    size_t pos = 0;
-    try {
-      payload = unwrap_checkpoint(data, kSettledVersion);
-    } catch (const std::runtime_error&) {
-      payload.clear();  // damaged or of another format: settle and overwrite it
-    }
-    bool loaded = false;
-    if (!payload.empty() && bin::get_str(payload, pos) == cfg_.settling_key()) {
-      try {
-        world_.load(payload, pos);  // checked before it replaces the inserted bed
-        loaded = true;
-      } catch (const std::runtime_error&) {  // inconsistent: as damaged
-      }
-    }
-    if (loaded) {
-      if (pos != payload.size() || world_.step_count() != world_.settle_steps())
-        throw std::runtime_error(file + ": not a settled bed of this scene");
-      after_chunk();  // what the run does when its settling chunk ends (resets the stage counts)
-      return true;
-    }
+  if (load_settled(file)) {
+    after_chunk();  // what the run does when its settling chunk ends (resets the stage counts)
+    return true;
   }
   settled_out_ = file;
   std::error_code ec;  // as an unwritable cache below: the run goes on without it
   std::filesystem::create_directories(settled_cache, ec);
   return false;
+}
+
+bool Simulation::load_settled(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    const std::string payload = unwrap_checkpoint(data, kSettledBedVersion);
+    size_t pos = 0;
+    if (bin::get_str(payload, pos) != cfg_.settling_key()) return false;  // another scene's
+    WorldState bed = world_.read_state(payload, pos);
+    if (pos != payload.size() || bed.step != world_.settle_steps()) return false;
+    world_.adopt(std::move(bed));
+    return true;
+  } catch (const std::runtime_error&) {  // damaged, of another format or inconsistent
+    return false;
+  }
 }
 
 void Simulation::after_chunk() {
@@ -79,7 +70,7 @@ void Simulation::after_chunk() {
       const std::string tmp = settled_out_ + ".tmp" + std::to_string(::getpid());
       {
         std::ofstream out(tmp, std::ios::binary);
-        const std::string data = wrap_checkpoint(payload, kSettledVersion);
+        const std::string data = wrap_checkpoint(payload, kSettledBedVersion);
         out.write(data.data(), static_cast<std::streamsize>(data.size()));
       }
       std::error_code ec;  // a cache that cannot be written only costs the next run its time

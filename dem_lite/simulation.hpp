@@ -18,6 +18,9 @@ namespace vibrocoat::dem {
 /// 4: the measurements' running statistics (dem_lite/series_statistics.hpp) and, for streamed
 /// series, the sink's state instead of the series.
 inline constexpr std::uint32_t kCheckpointVersion = 4;
+/// The container version of a cached settled bed (Simulation::start): the settling key, then the
+/// world's state, so it follows the checkpoint format.
+inline constexpr std::uint32_t kSettledBedVersion = 1000 + kCheckpointVersion;
 
 struct RunSummary {
   double omega_mean = 0, omega_std = 0, omega_normalized_mean = 0, lag = 0;
@@ -73,8 +76,9 @@ class Simulation {
   /// a run of the same settling keys left it there (returns true: the run continues from the
   /// vibration's start, settling skipped), else it is written there (to a temporary name, then
   /// renamed) when this run's settling ends. A cached start equals the uncached run bit for bit
-  /// (the file holds the world's checkpoint state; tested); a damaged, inconsistent or foreign file is
-  /// ignored and overwritten.
+  /// (the file holds the world's checkpoint state; tested); an unreadable, damaged, inconsistent
+  /// or foreign file is ignored (the run settles from the inserted bed) and overwritten. Throws
+  /// only what insertion throws (ConfigError).
   bool start(const std::string& settled_cache = "");
   /// The file start() reads and writes in `settled_cache`.
   std::string settled_cache_file(const std::string& settled_cache) const;
@@ -116,6 +120,9 @@ class Simulation {
   BedPacking bed_;
   std::string settled_out_;  // where to write the settled bed when the settling ends ("": no)
   void after_chunk();
+  /// The settled bed in `file` replaces the inserted one if the file holds one of this scene
+  /// (true); a missing, damaged, foreign or inconsistent file changes nothing (false).
+  bool load_settled(const std::string& file);
 };
 
 }  // namespace vibrocoat::dem

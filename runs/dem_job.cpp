@@ -242,9 +242,6 @@ bool DemJob::start() {
     return sim_->start(settled_cache());
   } catch (const dem::ConfigError& e) {
     params::rethrow_config_error(params_, e);
-  } catch (const std::runtime_error& e) {  // a settled-bed file of another scene
-    throw params::InputError(fmt::format("{}: settled_cache: {}", params_.origin("settled_cache"),
-                                         e.what()));
   }
 }
 

@@ -3,9 +3,13 @@
 // settling keys (another Fr reuses it, another seed, friction or a/R does not).
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include "dem_lite/binary_io.hpp"
+#include "dem_lite/checkpoint_container.hpp"
 #include "dem_lite/simulation.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
 
@@ -124,6 +128,42 @@ TEST_CASE("a damaged settled-bed file is ignored and rewritten") {
   CHECK_FALSE(hit);
   CHECK(run_to_end(cfg, dir.string(), &hit) == run_to_end(cfg, ""));
   CHECK(hit);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a settled-bed file with an intact container but a cut key, extra bytes or another "
+          "step is ignored and rewritten: the run settles afresh, equal to the uncached run") {
+  DemConfig cfg = testing::small_config(60);
+  cfg.settle = 0.005;
+  cfg.t_end = 0.002;
+  const fs::path dir = fresh_dir("refused");
+  const std::string file = Simulation(cfg).settled_cache_file(dir.string());
+  bool hit = true;
+  const std::string uncached = run_to_end(cfg, "");
+  CHECK(run_to_end(cfg, dir.string(), &hit) == uncached);  // writes the file
+  CHECK_FALSE(hit);
+  std::string good;
+  {
+    std::ifstream in(file, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string payload = unwrap_checkpoint(good, kSettledBedVersion);
+  std::string other_step = payload;  // the world's step count follows the settling key
+  size_t at = 0;
+  bin::get_str(payload, at);
+  at += sizeof(int);
+  const auto step = bin::get<std::int64_t>(payload, at);
+  const std::int64_t earlier = step - 1;
+  std::memcpy(other_step.data() + at - sizeof step, &earlier, sizeof earlier);
+  for (const std::string& bad : {payload.substr(0, 12), payload + "x", other_step}) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc)
+        << wrap_checkpoint(bad, kSettledBedVersion);
+    hit = true;
+    CHECK(run_to_end(cfg, dir.string(), &hit) == uncached);
+    CHECK_FALSE(hit);
+    CHECK(run_to_end(cfg, dir.string(), &hit) == uncached);  // rewritten by the run before
+    CHECK(hit);
+  }
   fs::remove_all(dir);
 }
 
