@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace vibrocoat::dem {
 
@@ -15,21 +16,41 @@ void NeighborList::configure(const NeighborBox& box, double cutoff, int threads)
   cx_ = (box.x_hi - box.x_lo) / ncx_;
   cy_ = (box.y_hi - box.y_lo) / ncy_;
   cz_ = box.length / ncz_;
+  const double reach =
+      box.reach > 0 ? box.reach
+                    : std::max({box.x_hi - box.x_lo, box.y_hi - box.y_lo, box.length});
+  // The reach in cells on each axis: a position passes when its cell coordinate u satisfies
+  // -reach_c < u < n + reach_c, which the cast to int then represents exactly.
+  reach_cells_[0] = reach / cx_;
+  reach_cells_[1] = reach / cy_;
+  reach_cells_[2] = reach / cz_;
+  for (double r : reach_cells_)
+    if (!(r + std::max({ncx_, ncy_, ncz_}) < 1e9))
+      throw std::invalid_argument("neighbour grid: the reach spans more cells than an int holds");
 }
 
-void NeighborList::build(const double* x, const double* y, const double* z, int n) {
-  n_ = n;
+Unbinnable NeighborList::build(const double* x, const double* y, const double* z, int n) {
   const int ncells = ncx_ * ncy_ * ncz_;
   cell_of_.resize(n);
   cell_start_.assign(ncells + 1, 0);
-  auto clampi = [](int v, int hi) { return v < 0 ? 0 : (v >= hi ? hi - 1 : v); };
+  // The cell coordinate of one axis, clamped into the grid; a refused position (the comparisons
+  // are false for NaN) is never cast.
+  const int cells[3] = {ncx_, ncy_, ncz_};
+  auto cell = [&](int axis, double u, int& out) {
+    if (!(u > -reach_cells_[axis] && u < cells[axis] + reach_cells_[axis])) return false;
+    const int v = static_cast<int>(u);
+    out = v < 0 ? 0 : (v >= cells[axis] ? cells[axis] - 1 : v);
+    return true;
+  };
   for (int i = 0; i < n; ++i) {
-    const int ix = clampi(static_cast<int>((x[i] - box_.x_lo) / cx_), ncx_);
-    const int iy = clampi(static_cast<int>((y[i] - box_.y_lo) / cy_), ncy_);
-    const int iz = clampi(static_cast<int>(z[i] / cz_), ncz_);
-    cell_of_[i] = (iz * ncy_ + iy) * ncx_ + ix;
+    const double u[3] = {(x[i] - box_.x_lo) / cx_, (y[i] - box_.y_lo) / cy_, z[i] / cz_};
+    int c[3];
+    for (int a = 0; a < 3; ++a)
+      if (!cell(a, u[a], c[a])) return {i, a, a == 0 ? x[i] : a == 1 ? y[i] : z[i]};
+    cell_of_[i] = (c[2] * ncy_ + c[1]) * ncx_ + c[0];
     ++cell_start_[cell_of_[i] + 1];
   }
+  n_ = n;
   for (int c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
   {
@@ -87,6 +108,7 @@ void NeighborList::build(const double* x, const double* y, const double* z, int 
   partners_ = std::move(partners);
   history_ = std::move(history);
   ++builds_;
+  return {};
 }
 
 void NeighborList::restore(std::vector<std::int32_t> offsets, std::vector<std::int32_t> partners,

@@ -23,13 +23,25 @@ struct PairHistory {
 struct NeighborBox {
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  // non-periodic extent (particles clamped in)
   double length = 0;                              // periodic z extent [0, length)
+  /// How far outside the box (along any axis) a position may lie: farther, or not finite, it is
+  /// a blow-up that build() refuses (0: the box's largest extent).
+  double reach = 0;
+};
+
+/// A position build() cannot bin: not finite, or farther than the box's reach outside it.
+struct Unbinnable {
+  int particle = -1;  // -1: none
+  int axis = 0;       // 0, 1, 2: x, y, z
+  double value = 0;
 };
 
 class NeighborList {
  public:
   void configure(const NeighborBox& box, double cutoff, int threads);
   /// Rebuilds from positions (z in [0, length)); keeps the history of pairs that persist.
-  void build(const double* x, const double* y, const double* z, int n);
+  /// A position that is not finite or lies beyond the box's reach is refused before it is cast
+  /// to a cell index: the lowest such particle is returned and the list is left as it was.
+  Unbinnable build(const double* x, const double* y, const double* z, int n);
 
   int size() const { return n_; }
   const std::vector<std::int32_t>& offsets() const { return offsets_; }
@@ -50,6 +62,7 @@ class NeighborList {
   int threads_ = 1;
   int ncx_ = 1, ncy_ = 1, ncz_ = 1;
   double cx_ = 1, cy_ = 1, cz_ = 1;
+  double reach_cells_[3] = {1, 1, 1};  // the box's reach in cells, per axis
   int n_ = 0;
   long builds_ = 0;
   std::vector<std::int32_t> cell_start_, cell_items_, cell_of_;

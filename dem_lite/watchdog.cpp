@@ -1,5 +1,7 @@
 #include "dem_lite/watchdog.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <utility>
@@ -23,5 +25,16 @@ std::optional<NonFinite> first_non_finite(const ParticleArrays& p) {
   }
   return first;
 }
+
+std::string describe(const NonFinite& bad, double t, std::int64_t step) {
+  return fmt::format("particle {} has {} = {} at t = {:.6f} s (step {})", bad.particle,
+                     bad.quantity, bad.value, t, step);
+}
+
+BlowUp::BlowUp(NonFinite w, double time, std::int64_t at)
+    : std::runtime_error("DEM state blew up: " + describe(w, time, at)),
+      where(std::move(w)),
+      t(time),
+      step(at) {}
 
 }  // namespace vibrocoat::dem

@@ -15,6 +15,7 @@
 #include "dem_lite/rigid_body.hpp"
 #include "dem_lite/topology.hpp"
 #include "dem_lite/wall_impacts.hpp"
+#include "dem_lite/watchdog.hpp"
 
 namespace vibrocoat::dem {
 namespace {
@@ -155,8 +156,9 @@ World::World(const DemConfig& cfg) : cfg_(cfg), support_(cfg.tablet) {
   touch_ = cfg_.contact_diameter();
   settle_steps_ = std::llround(cfg_.settle / cfg_.dt);
   const double a = cfg_.amplitude(), margin = 2.0 * touch_;
+  // Beyond the reach a restored position is refused too (check_restored_particles).
   NeighborBox box{-a - margin, 2.0 * cfg_.R + a + margin, -cfg_.R - a - margin,
-                  cfg_.R + a + margin, cfg_.length};
+                  cfg_.R + a + margin, cfg_.length, kMaxReachRadii * cfg_.R};
   nbl_.configure(box, touch_ * (1.0 + cfg_.skin), threads_);
   per_thread_.assign(threads_, {});
 }
@@ -271,10 +273,17 @@ void World::insert() {
   prepare();
 }
 
-void World::build_neighbors() {
-  nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
+Unbinnable World::build_neighbors() {
+  const Unbinnable bad = nbl_.build(p_.x.data(), p_.y.data(), p_.z.data(), n_);
+  if (bad.particle >= 0) return bad;
   index_pairs();
   balance_threads();
+  return bad;
+}
+
+void World::blow_up(const Unbinnable& bad) const {
+  static constexpr const char* kAxes[3] = {"x", "y", "z"};
+  throw BlowUp({bad.particle, kAxes[bad.axis], bad.value}, time(), step_);
 }
 
 namespace {
@@ -353,7 +362,7 @@ void World::prepare() {
     update_spin(i);
   }
   refresh_axes();
-  build_neighbors();
+  if (const Unbinnable bad = build_neighbors(); bad.particle >= 0) blow_up(bad);
 #pragma omp parallel num_threads(threads_)
   forces_in_region(step_);
 }
@@ -381,6 +390,8 @@ void World::advance(std::int64_t steps) {
   auto& axis = axis_;
   const int n = n_;
   const std::int64_t first = step_;
+  Unbinnable bad;             // a position the list refused (written in the rebuild's `single`)
+  std::int64_t stopped = -1;  // ... at this step of the chunk
   // `spin`: derive omega from the new L. Inside a run only the closing half kick of the last
   // step needs it (the drift derives omega at the new orientation for the forces; the opening
   // kick's would be overwritten unread), so omega is up to date whenever advance() returns.
@@ -434,10 +445,11 @@ void World::advance(std::int64_t steps) {
         p.z[i] = z;
         if (top) rotate_drift(i);
         // Neighbour update test: moved more than skin / 2 since the last build (the bounding
-        // sphere is centred on the centroid, so rotation never invalidates the list).
+        // sphere is centred on the centroid, so rotation never invalidates the list), or not
+        // finite (NaN fails every comparison): the rebuild then refuses the position.
         const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
         const double dz = periodic_delta(z - p.z0[i], length);
-        moved = moved || (dx * dx + dy * dy + dz * dz > limit2);
+        moved = moved || !(dx * dx + dy * dy + dz * dz <= limit2);
       }
       per_thread_[t].moved = moved ? 1 : 0;
       barrier_.wait(team);
@@ -451,13 +463,19 @@ void World::advance(std::int64_t steps) {
             p.y0[i] = p.y[i];
             p.z0[i] = p.z[i];
           }
-          build_neighbors();
-        }
+          bad = build_neighbors();
+          if (bad.particle >= 0) stopped = s;
+        }  // the barrier closing `single` publishes `stopped` to every thread
+        if (stopped >= 0) break;
       }
       forces_in_region(first + s);
       for (int part = t; part < threads_; part += team)
         for (int i = split[part]; i < split[part + 1]; ++i) half_kick(i, s == steps);
     }
+  }
+  if (stopped >= 0) {
+    step_ = first + stopped;
+    blow_up(bad);
   }
   step_ = first + steps;
 }

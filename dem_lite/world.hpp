@@ -169,7 +169,9 @@ class World {
 
  private:
   void forces_in_region(std::int64_t step);
-  void build_neighbors();
+  /// Rebuilds the list; a position it cannot bin is returned (and the list left as it was).
+  Unbinnable build_neighbors();
+  [[noreturn]] void blow_up(const Unbinnable& bad) const;
   void index_pairs();
   void update_spin(int i);
   void refresh_axes();

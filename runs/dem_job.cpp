@@ -288,6 +288,13 @@ DemJobResult DemJob::run(const DemJobOptions& opt) {
   };
   DemJobResult result;
   fs::path last_checkpoint;
+  // The watchdog's report, for a non-finite value between chunks and a blow-up the neighbour
+  // list caught inside one (dem_lite/watchdog.hpp).
+  auto blew_up = [&](const dem::NonFinite& bad, double t, std::int64_t step) {
+    return std::runtime_error(fmt::format(
+        "DEM state blew up: {}; last good checkpoint: {}", dem::describe(bad, t, step),
+        last_checkpoint.empty() ? std::string("none") : last_checkpoint.string()));
+  };
   if (snap_every && start == 0) snapshot();
   const auto t0 = std::chrono::steady_clock::now();
   double io_seconds = 0;
@@ -297,13 +304,14 @@ DemJobResult DemJob::run(const DemJobOptions& opt) {
     std::int64_t next = std::min(total, now + chunk);
     if (snap_every) next = std::min(next, (now / snap_every + 1) * snap_every);
     if (ckpt_every) next = std::min(next, (now / ckpt_every + 1) * ckpt_every);
-    sim.advance(next - now);
+    try {
+      sim.advance(next - now);
+    } catch (const dem::BlowUp& e) {
+      throw blew_up(e.where, e.t, e.step);
+    }
     const std::int64_t at = sim.world().step_count();
     if (const auto bad = dem::first_non_finite(sim.world().particles()))
-      throw std::runtime_error(fmt::format(
-          "DEM state became non-finite: particle {} has {} = {} at t = {:.6f} s (step {}); last "
-          "good checkpoint: {}", bad->particle, bad->quantity, bad->value, sim.world().time(), at,
-          last_checkpoint.empty() ? std::string("none") : last_checkpoint.string()));
+      throw blew_up(*bad, sim.world().time(), at);
     const auto io0 = std::chrono::steady_clock::now();
     if (snap_every && at % snap_every == 0) snapshot();
     if (ckpt_every && at % ckpt_every == 0 && !sim.done())

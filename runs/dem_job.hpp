@@ -117,8 +117,8 @@ class DemJob {
   std::filesystem::path resume_latest(const std::filesystem::path& dir);
 
   /// Steps to the end or to a stop request (see DemJobOptions). A stop writes a checkpoint and
-  /// returns interrupted = true; a non-finite state throws std::runtime_error naming the particle
-  /// and the last good checkpoint.
+  /// returns interrupted = true; a non-finite state (or a position beyond any drum) throws
+  /// std::runtime_error naming the particle, quantity, time and the last good checkpoint.
   DemJobResult run(const DemJobOptions& options);
 
   /// summary.json of the run so far, `result` being what run() returned.
