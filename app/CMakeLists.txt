@@ -16,7 +16,6 @@ add_executable(vibrocoat
   cmd_bifurcation.cpp
   cmd_bench.cpp
   cmd_dem.cpp
-  cmd_dem_wall_impacts.cpp
   coating_output.cpp
   cmd_crosscheck.cpp
   cmd_contact.cpp

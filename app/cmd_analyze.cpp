@@ -23,6 +23,7 @@
 #include "liggghts/drum_mesh.hpp"
 #include "liggghts/run_analysis.hpp"
 #include "params/dem_keys.hpp"
+#include "runs/dem_coating.hpp"
 #include "runs/dem_job.hpp"
 
 namespace vibrocoat::app {
@@ -166,7 +167,11 @@ int run_analyze(const AnalyzeArgs& args) {
   write_measurement_files(out, a.measurements);
   write_file_atomic(out / "summary.json", runs::json_text(j) + "\n");
   if (!args.no_plot) run_plot_script("plot_dem.py", {out.string()});
-  if (spray) write_coating_outputs(out, spray->observer(), cfg, info.wall_seconds, !args.no_plot);
+  if (spray) {
+    const runs::CoatingResult coat = runs::coating_result(spray->observer(), cfg, info.wall_seconds);
+    runs::write_coating_files(out, coat);
+    report_coating(out, coat, !args.no_plot);
+  }
   const dem::RunSummary& s = a.summary;
   std::cout << fmt::format(
       "{}: omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples from {} frames, lag "

@@ -1,8 +1,8 @@
 // `vibrocoat dem [flags] | SCENE.toml` and scenes of kind "dem": the dem_lite DEM of the coater
 // driven through runs/dem_job.hpp (which writes the VTK snapshots, snapshots.pvd and the versioned
-// checkpoints that --resume continues). Here: the flags, the progress bar with ETA on stderr,
-// and summary.json, omega_hist.png and the coating files (the job streams omega_samples.csv and
-// centroid.csv).
+// checkpoints that --resume continues, and the result files: summary.json, omega_samples.csv,
+// centroid.csv, wall_impacts.csv and the coating files). Here: the flags, the progress bar with
+// ETA on stderr, the lines on stdout and the plots (omega_hist.png, scripts/plot_coating.py).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -14,7 +14,6 @@
 #include <iostream>
 
 #include "app/coating_output.hpp"
-#include "app/cmd_dem_wall_impacts.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/output.hpp"
@@ -77,14 +76,6 @@ class ProgressBar {
   int last_decile_ = -1;
 };
 
-void write_outputs(const fs::path& dir, const runs::DemJob& job, const runs::DemJobResult& result,
-                   const dem::WallImpacts* impacts, bool plot) {
-  nlohmann::ordered_json summary = job.summary(result);
-  if (impacts) summary["wall_impacts"] = write_wall_impacts(dir, *impacts, job.config().mu_wall);
-  write_file_atomic(dir / "summary.json", runs::json_text(summary) + "\n");
-  if (plot) run_plot_script("plot_dem.py", {dir.string()});
-}
-
 /// The scene of a run directory (scene.toml), read back by `vibrocoat analyze`.
 void write_scene(const fs::path& dir, const ParamSet& params) {
   write_file_atomic(dir / liggghts::kSceneName,
@@ -135,11 +126,6 @@ int run_dem(ParamSet& params, const std::string& out) {
     write_file_atomic(dir / liggghts::kManifestName, liggghts::manifest_json(frames->manifest()));
     write_scene(dir, params);
   }
-  std::unique_ptr<dem::WallImpacts> impacts;  // --record-wall-impacts: wall_impacts.csv
-  if (params.flag("record_wall_impacts")) {
-    impacts = std::make_unique<dem::WallImpacts>(job.simulation().world());
-    job.attach(impacts.get());
-  }
   job.stream_series(dir);  // omega_samples.csv, centroid.csv as the run goes
   if (params.flag("resume")) {
     const fs::path from = job.resume_latest(dir);
@@ -169,9 +155,10 @@ int run_dem(ParamSet& params, const std::string& out) {
         signal_name(result.signal), sim.world().time(), sim.world().step_count(),
         sim.total_steps(), result.checkpoint.string(), dir.string()));
   const DemConfig& cfg = job.config();
-  write_outputs(dir, job, result, impacts.get(), !params.flag("no_plot"));
-  if (job.coating())
-    write_coating_outputs(dir, *job.coating(), cfg, result.wall_seconds, !params.flag("no_plot"));
+  const runs::DemOutputs outputs = job.write_outputs(dir, result);
+  const bool plot = !params.flag("no_plot");
+  if (plot) run_plot_script("plot_dem.py", {dir.string()});
+  if (outputs.coating) report_coating(dir, *outputs.coating, plot);
   const dem::RunSummary s = sim.summarize();
   std::cout << fmt::format(
       "omega_circ = {:.4g} +- {:.4g} rad/s ({:.4g} sqrt(g/R)), {} samples, lag {:.4g} s; "

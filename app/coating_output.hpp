@@ -1,19 +1,15 @@
-/// `vibrocoat dem --spray`: the coating output files (the spray observer itself is attached by
-/// runs/dem_job.hpp): coating.csv (one row per tablet), passes.csv, cov_vs_time.csv,
-/// coating_summary.json and the plots of scripts/plot_coating.py.
+/// `vibrocoat dem --spray` and `vibrocoat analyze --spray`: the coating results' line on stdout
+/// and the plots of scripts/plot_coating.py (the files are written by runs/dem_coating.hpp).
 #pragma once
 #include <filesystem>
-#include <memory>
 
-#include "app/schema_flags.hpp"
-#include "coating/coating_observer.hpp"
-#include "dem_lite/simulation.hpp"
+#include "runs/dem_coating.hpp"
 
 namespace vibrocoat::app {
 
-/// Writes the coating files into dir; `cfg` is the run's scene, `wall_seconds` this run's DEM wall
-/// time (for the share spent in the spray).
-void write_coating_outputs(const std::filesystem::path& dir, const coating::CoatingObserver& obs,
-                           const dem::DemConfig& cfg, double wall_seconds, bool plot);
+/// Prints the coating line (CoV_inter now and extrapolated, passes per tablet) and, with `plot`,
+/// draws the figures of the coating files in dir.
+void report_coating(const std::filesystem::path& dir, const runs::CoatingResult& result,
+                    bool plot);
 
 }  // namespace vibrocoat::app

@@ -3,7 +3,8 @@
 // `trajectories(threads=0, **keys)` (keys given as sequences are swept, runs in parallel
 // threads), `_bifurcation(**keys)` (the result files' texts, parsed by vibrocoat/__init__.py) and
 // `dem(progress=None, out=..., **keys)` (the DEM job: progress callback, Ctrl-C writes a checkpoint
-// as SIGINT does for the CLI). Every run holds no GIL.
+// as SIGINT does for the CLI; the coating results and wall impacts as numpy arrays). Every run
+// holds no GIL.
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -12,6 +13,7 @@
 #include <array>
 #include <charconv>
 #include <fstream>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <atomic>
@@ -21,11 +23,13 @@
 #include <memory>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "params/bifurcation_keys.hpp"
 #include "params/dem_keys.hpp"
 #include "params/tablet_keys.hpp"
 #include "runs/bifurcation_job.hpp"
+#include "runs/dem_coating.hpp"
 #include "runs/dem_job.hpp"
 #include "runs/dem_job_series.hpp"
 #include "runs/json.hpp"
@@ -279,6 +283,74 @@ std::array<std::vector<double>, 3> read_series(const std::filesystem::path& file
   return cols;
 }
 
+/// A flag member of every row, as a numpy bool array.
+template <class Row, class T>
+py::array_t<bool> flag_column(const std::vector<Row>& rows, T Row::*member) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(rows.size()));
+  auto cells = a.mutable_unchecked<1>();
+  for (size_t i = 0; i < rows.size(); ++i) cells(static_cast<py::ssize_t>(i)) = rows[i].*member != 0;
+  return a;
+}
+
+/// coating.csv, passes.csv, cov_vs_time.csv (numpy arrays by their columns; NaN for an empty
+/// cell) and coating_summary.json, under the files' names; None each without the spray.
+void add_coating(py::dict& out, const std::optional<runs::CoatingResult>& c) {
+  if (!c) {
+    for (const char* name : {"coating", "passes", "cov_vs_time", "coating_summary"})
+      out[name] = py::none();
+    return;
+  }
+  using T = runs::CoatingTabletRow;
+  using P = runs::CoatingPassRow;
+  py::dict tablets, passes, cov;
+  tablets["particle"] = column(c->tablets, &T::particle);
+  tablets["mass"] = column(c->tablets, &T::mass);
+  tablets["mass_cap"] = column(c->tablets, &T::mass_cap);
+  tablets["mass_band"] = column(c->tablets, &T::mass_band);
+  tablets["passes"] = column(c->tablets, &T::passes);
+  tablets["complete_passes"] = column(c->tablets, &T::complete_passes);
+  tablets["exposure_time"] = column(c->tablets, &T::exposure_time);
+  tablets["residence_mean"] = column(c->tablets, &T::residence_mean);
+  tablets["cycle_mean"] = column(c->tablets, &T::cycle_mean);
+  passes["particle"] = column(c->passes, &P::particle);
+  passes["pass"] = column(c->passes, &P::pass);
+  passes["enter"] = column(c->passes, &P::enter);
+  passes["leave"] = column(c->passes, &P::leave);
+  passes["residence"] = column(c->passes, &P::residence);
+  passes["mass"] = column(c->passes, &P::mass);
+  passes["complete"] = flag_column(c->passes, &P::complete);
+  passes["cycle_to_next"] = column(c->passes, &P::cycle_to_next);
+  cov["t"] = column(c->cov_vs_time, &coating::CovPoint::t);
+  cov["cov_direct"] = column(c->cov_vs_time, &coating::CovPoint::cov);
+  out["coating"] = tablets;
+  out["passes"] = passes;
+  out["cov_vs_time"] = cov;
+  out["coating_summary"] = to_python(c->summary);
+}
+
+/// wall_impacts.csv's columns (axis_angle NaN for spheres; sticks, timed_out as bool).
+py::dict wall_impact_columns(const std::vector<dem::WallImpact>& rows, const std::string& shape) {
+  using W = dem::WallImpact;
+  py::dict d;
+  d["t"] = column(rows, &W::t);
+  d["particle"] = column(rows, &W::particle);
+  d["shape"] = py::module_::import("numpy").attr("full")(rows.size(), shape);
+  d["steps"] = column(rows, &W::steps);
+  for (const auto& [name, member] :
+       std::initializer_list<std::pair<const char*, double W::*>>{
+           {"psi", &W::psi}, {"vn_before", &W::vn_before}, {"vt_before", &W::vt_before},
+           {"vn_after", &W::vn_after}, {"vt_after", &W::vt_after},
+           {"vt_cross_after", &W::vt_cross_after}, {"slip_before", &W::slip_before},
+           {"slip_t_before", &W::slip_t_before}, {"slip_after", &W::slip_after},
+           {"slip_t_after", &W::slip_t_after}, {"slip_min", &W::slip_min},
+           {"impulse_n", &W::impulse_n}, {"impulse_t", &W::impulse_t},
+           {"axis_angle", &W::axis_angle}})
+    d[name] = column(rows, member);
+  d["sticks"] = flag_column(rows, &W::sticks);
+  d["timed_out"] = flag_column(rows, &W::timed_out);
+  return d;
+}
+
 py::dict run_dem(const py::kwargs& kw_all) {
   py::kwargs kw;
   py::object progress = py::none();
@@ -289,16 +361,16 @@ py::dict run_dem(const py::kwargs& kw_all) {
     else if (key == "out") out_dir = py::str(v).cast<std::string>();
     else kw[k] = v;
   }
-  // Keys whose outputs only the CLI writes (coating files, wall impacts, LIGGGHTS decks, frames):
+  // Keys whose outputs only the CLI writes (LIGGGHTS decks, frames for `vibrocoat analyze`):
   // refused rather than accepted and silently without effect.
   for (const auto& [k, v] : kw) {
     const std::string key = py::str(k).cast<std::string>();
-    for (const char* cli_only :
-         {"spray", "export_liggghts", "export_spheres", "dump_frames", "record_wall_impacts"})
-      if (key == cli_only || (std::string(cli_only) == "spray" && key.rfind("spray_", 0) == 0))
+    for (const char* cli_only : {"export_liggghts", "export_spheres", "dump_frames"})
+      if (key == cli_only)
         throw py::value_error(fmt::format(
             "dem: keyword {}: its outputs are written by the command line only (`vibrocoat dem "
-            "--set {}=...`); vibrocoat.dem returns the summary, omega samples and centroid",
+            "--set {}=...`); vibrocoat.dem returns the summary, the measurement series, the "
+            "coating results (spray) and the wall impacts (record_wall_impacts)",
             key, key));
   }
   const params::ParamSet p = keywords_to_params(params::dem_schema(), kw);
@@ -337,6 +409,7 @@ py::dict run_dem(const py::kwargs& kw_all) {
     };
   opt.stop_requested = [&stop] { return stop(); };
   runs::DemJobResult result;
+  runs::DemOutputs files;
   {
     py::gil_scoped_release release;
     // The series go to out/omega_samples.csv and out/centroid.csv as the CLI writes them, so a
@@ -345,6 +418,7 @@ py::dict run_dem(const py::kwargs& kw_all) {
     if (p.flag("resume")) resumed = job.resume_latest(dir).string();
     else job.start();
     result = job.run(opt);
+    if (!result.interrupted) files = job.write_outputs(dir, result);
   }
   if (result.interrupted && stop.raised()) stop.rethrow();
   // The whole series (also the part before a resume), read back from the files.
@@ -358,9 +432,13 @@ py::dict run_dem(const py::kwargs& kw_all) {
   centroid["t"] = owning_array(std::move(cent[0]));
   centroid["y"] = owning_array(std::move(cent[1]));
   centroid["y_drum"] = owning_array(std::move(cent[2]));
-  out["summary"] = to_python(job.summary(result));
+  out["summary"] = to_python(files.summary);
   out["omega_samples"] = samples;
   out["centroid"] = centroid;
+  add_coating(out, files.coating);
+  out["wall_impacts"] = job.wall_impacts()
+                            ? wall_impact_columns(files.wall_impacts, job.wall_impacts()->shape())
+                            : py::object(py::none());
   out["checkpoint"] = result.checkpoint.string();
   out["resumed_from"] = resumed.empty() ? py::object(py::none()) : py::str(resumed);
   out["dir"] = dir.string();
@@ -429,8 +507,14 @@ void bind_runs(py::module_& m) {
         "in progress) stops the run with a checkpoint written, as SIGINT does for the CLI; "
         "resume=True continues from the newest checkpoint in `out`, written by either front. "
         "The series are streamed to out/omega_samples.csv and out/centroid.csv as the CLI writes "
-        "them. Returns a dict: summary (summary.json), omega_samples and centroid (numpy arrays "
-        "of those files' columns, the whole run's), checkpoint, resumed_from, dir.");
+        "them; at the end summary.json, and with spray=True the coating files, with "
+        "record_wall_impacts=True wall_impacts.csv, are written to `out` as the CLI writes them. "
+        "Returns a dict: summary (summary.json), omega_samples and centroid (numpy arrays of "
+        "those files' columns, the whole run's), coating, passes, cov_vs_time (numpy arrays of "
+        "coating.csv's, passes.csv's and cov_vs_time.csv's columns, NaN for an empty cell) and "
+        "coating_summary (coating_summary.json), wall_impacts (numpy arrays of wall_impacts.csv's "
+        "columns; the fitted law is summary['wall_impacts']), each None when not asked for; "
+        "checkpoint, resumed_from, dir.");
 }
 
 }  // namespace vibrocoat::python

@@ -54,8 +54,8 @@ void bifurcation_point(ParamSet& p, const fs::path& dir) {
       study, p, dir, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
 }
 
-/// A point of kind `dem`: the run's checkpoints and snapshots and summary.json
-/// (runs/dem_job.hpp); the measurement CSVs and the coating files are the CLI's.
+/// A point of kind `dem`: the run's checkpoints and snapshots, summary.json and, with spray or
+/// record_wall_impacts, their files (runs/dem_job.hpp); the measurement CSVs are the CLI's.
 void dem_point(ParamSet& p, const fs::path& dir) {
   runs::DemJob job(p);
   job.start();
@@ -64,7 +64,7 @@ void dem_point(ParamSet& p, const fs::path& dir) {
   opt.snapshot_interval = p.real("snapshot_interval");
   opt.checkpoint_interval = p.real("checkpoint_interval");
   const runs::DemJobResult result = job.run(opt);
-  runs::write_file_atomic(dir / "summary.json", runs::json_text(job.summary(result)) + "\n");
+  job.write_outputs(dir, result);
 }
 
 sweep::Job point_job(const std::string& kind) {

@@ -1,6 +1,6 @@
 # The jobs both the CLI (app/) and the Python package drive: a single-tablet run, a bifurcation
-# study and a DEM run from
-# their resolved keys (params/), with their summary.json fields, checkpoints and snapshots, and the
+# study and a DEM run (with its coating and wall-impact results) from their resolved keys
+# (params/), with their summary.json fields, result files, checkpoints and snapshots, and the
 # result-file conventions (atomic writes, JSON). Never links app/.
 add_library(vibrocoat_runs
   json.cpp
@@ -10,7 +10,9 @@ add_library(vibrocoat_runs
   tablet_files.cpp
   bifurcation_job.cpp
   dem_job.cpp
-  dem_job_series.cpp)
+  dem_job_series.cpp
+  dem_coating.cpp
+  dem_wall_impacts.cpp)
 target_include_directories(vibrocoat_runs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_runs
   PUBLIC vibrocoat_params vibrocoat_hybrid vibrocoat_dem_lite vibrocoat_coating

@@ -13,6 +13,7 @@
 #include "params/input_error.hpp"
 #include "runs/atomic_file.hpp"
 #include "runs/dem_job_series.hpp"
+#include "runs/dem_wall_impacts.hpp"
 #include "runs/json.hpp"
 
 namespace vibrocoat::runs {
@@ -228,6 +229,14 @@ DemJob::DemJob(const ParamSet& params) : params_(params), cfg_(params::dem_confi
     coat_ = std::make_unique<coating::CoatingObserver>(spray, sim_->world());
     sim_->attach(coat_.get());
   }
+  if (params_.flag("record_wall_impacts"))
+    impacts_ = std::make_unique<dem::WallImpacts>(sim_->world());
+}
+
+void DemJob::attach_wall_impacts() {
+  if (!impacts_ || impacts_attached_) return;
+  sim_->attach(impacts_.get());
+  impacts_attached_ = true;
 }
 
 DemJob::~DemJob() = default;
@@ -238,6 +247,7 @@ void DemJob::stream_series(const fs::path& dir) {
 }
 
 bool DemJob::start() {
+  attach_wall_impacts();
   try {
     return sim_->start(settled_cache());
   } catch (const dem::ConfigError& e) {
@@ -254,6 +264,7 @@ std::string DemJob::settled_cache_file() const {
 }
 
 fs::path DemJob::resume_latest(const fs::path& dir) {
+  attach_wall_impacts();
   const auto cps = list_checkpoints(dir);
   if (cps.empty())
     throw params::InputError(fmt::format("{}: --resume: no checkpoint {}{}_*.bin in {}",
@@ -364,7 +375,25 @@ ordered_json DemJob::summary(const DemJobResult& result) const {
   info.threads = w.threads();
   info.tablet_law = w.tablet_law();
   info.wall_law = w.wall_law();
-  return dem_summary(params_, cfg_, sim_->summarize(), info);
+  ordered_json j = dem_summary(params_, cfg_, sim_->summarize(), info);
+  if (impacts_)
+    j["wall_impacts"] = wall_impacts_summary(impacts_->impacts(), impacts_->shape(), cfg_.mu_wall);
+  return j;
+}
+
+DemOutputs DemJob::write_outputs(const fs::path& dir, const DemJobResult& result) const {
+  DemOutputs out;
+  out.summary = summary(result);
+  if (impacts_) {
+    out.wall_impacts = impacts_->impacts();
+    write_wall_impacts_csv(dir, out.wall_impacts, impacts_->shape());
+  }
+  write_file_atomic(dir / "summary.json", json_text(out.summary) + "\n");
+  if (coat_) {
+    out.coating = coating_result(*coat_, cfg_, result.wall_seconds);
+    write_coating_files(dir, *out.coating);
+  }
+  return out;
 }
 
 }  // namespace vibrocoat::runs

@@ -1,7 +1,8 @@
 /// The DEM job shared by `vibrocoat dem` and the Python package: a dem_lite run built from its
-/// resolved keys (params/dem_keys.hpp), with the coating spray attached when `spray` is set,
-/// stepped in chunks between which it writes VTK snapshots and checkpoints, reports progress and
-/// asks whether to stop; and the fields of its summary.json.
+/// resolved keys (params/dem_keys.hpp), with the coating spray attached when `spray` is set and
+/// the wall-impact recorder when `record_wall_impacts` is, stepped in chunks between which it
+/// writes VTK snapshots and checkpoints, reports progress and asks whether to stop; and its
+/// result files.
 ///
 /// Files under the output directory `dir` (all written atomically, runs/atomic_file.hpp):
 ///   checkpoints/checkpoint_v<version>_<step>.bin  the newest two are kept; one is always written
@@ -10,27 +11,33 @@
 ///   snapshots.pvd                                  the ParaView time series, at the end
 ///   omega_samples.csv, centroid.csv                with stream_series(): the measurement series,
 ///                                                 written as the run goes (runs/dem_job_series.hpp)
-/// summary.json and the coating files are the caller's: the job returns the summary as JSON.
+///   summary.json                                   by write_outputs(), after the run, with
+///   wall_impacts.csv                               record_wall_impacts (dem_wall_impacts.hpp)
+///   coating.csv, passes.csv, cov_vs_time.csv,      spray (runs/dem_coating.hpp)
+///   coating_summary.json
 ///
 /// Typical use:
 ///   runs::DemJob job(params);                 // throws params::InputError on bad keys
 ///   if (resume) job.resume_latest(dir); else job.start();
 ///   runs::DemJobOptions opt{.dir = dir, ...};
 ///   const runs::DemJobResult r = job.run(opt);
-///   if (!r.interrupted) write(runs::json_text(job.summary(r)));
+///   if (!r.interrupted) job.write_outputs(dir, r);
 #pragma once
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coating/coating_observer.hpp"
 #include "dem_lite/contact_law.hpp"
 #include "dem_lite/simulation.hpp"
+#include "dem_lite/wall_impacts.hpp"
 #include "params/param_set.hpp"
+#include "runs/dem_coating.hpp"
 
 namespace vibrocoat::runs {
 
@@ -70,6 +77,13 @@ struct DemJobResult {
   std::filesystem::path checkpoint;    // the last checkpoint written (at the end or at the stop)
 };
 
+/// What DemJob::write_outputs wrote, typed.
+struct DemOutputs {
+  nlohmann::ordered_json summary;          // summary.json
+  std::optional<CoatingResult> coating;    // with `spray`: the coating files
+  std::vector<dem::WallImpact> wall_impacts;  // with `record_wall_impacts`: wall_impacts.csv's rows
+};
+
 /// summary.json's bookkeeping beyond dem::RunSummary (what a run, ours or another engine's,
 /// reports about itself).
 struct DemRunInfo {
@@ -98,7 +112,9 @@ class DemJob {
   DemJob& operator=(const DemJob&) = delete;
 
   /// Attaches another observer of the run (not owned; it must outlive the job), e.g. the frame
-  /// dump of liggghts/frame_dump.hpp. Before start() or resume_latest(): the checkpoint carries it.
+  /// dump of liggghts/frame_dump.hpp. Before start() or resume_latest(): the checkpoint carries
+  /// it. The checkpoint's order of observers: the spray, the attached ones, the wall-impact
+  /// recorder (attached by start() and resume_latest()).
   void attach(dem::Observer* observer) { sim_->attach(observer); }
   /// Streams the measurement series to dir/omega_samples.csv and dir/centroid.csv as the run goes
   /// instead of keeping them in memory (simulation().measurements() then holds none); run()
@@ -121,20 +137,29 @@ class DemJob {
   /// std::runtime_error naming the particle, quantity, time and the last good checkpoint.
   DemJobResult run(const DemJobOptions& options);
 
-  /// summary.json of the run so far, `result` being what run() returned.
+  /// summary.json of the run so far, `result` being what run() returned (with the wall_impacts
+  /// entry when recording them).
   nlohmann::ordered_json summary(const DemJobResult& result) const;
+  /// Writes summary.json, wall_impacts.csv (record_wall_impacts) and the coating files (spray)
+  /// into dir after run() has finished, and returns their contents.
+  DemOutputs write_outputs(const std::filesystem::path& dir, const DemJobResult& result) const;
 
   const dem::DemConfig& config() const { return cfg_; }
   const dem::Simulation& simulation() const { return *sim_; }
   /// The spray observer, nullptr without `spray`.
   const coating::CoatingObserver* coating() const { return coat_.get(); }
+  /// The wall-impact recorder, nullptr without `record_wall_impacts`.
+  const dem::WallImpacts* wall_impacts() const { return impacts_.get(); }
 
  private:
   std::string settled_cache() const;  // the key settled_cache, "" when unset
+  void attach_wall_impacts();         // once, after the caller's observers
   params::ParamSet params_;
   dem::DemConfig cfg_;
   std::unique_ptr<dem::Simulation> sim_;
   std::unique_ptr<coating::CoatingObserver> coat_;
+  std::unique_ptr<dem::WallImpacts> impacts_;
+  bool impacts_attached_ = false;
   std::unique_ptr<SeriesFiles> series_;
 };
 

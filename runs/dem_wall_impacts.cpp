@@ -1,4 +1,4 @@
-#include "app/cmd_dem_wall_impacts.hpp"
+#include "runs/dem_wall_impacts.hpp"
 
 #include <fmt/format.h>
 
@@ -7,27 +7,27 @@
 #include "runs/atomic_file.hpp"
 #include "runs/json.hpp"
 
-namespace vibrocoat::app {
+namespace vibrocoat::runs {
 
-nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
-                                          const dem::WallImpacts& record, double mu_wall) {
-  const std::vector<dem::WallImpact> impacts = record.impacts();
-  runs::AtomicFileStream csv(dir / "wall_impacts.csv");
-  csv.write("t,particle,shape,steps,psi,vn_before,vt_before,vn_after,vt_after,vt_cross_after,"
-            "slip_before,slip_t_before,slip_after,slip_t_after,slip_min,impulse_n,impulse_t,"
-            "axis_angle,sticks,timed_out\n");
+void write_wall_impacts_csv(const std::filesystem::path& dir,
+                            const std::vector<dem::WallImpact>& impacts, const std::string& shape) {
+  AtomicFileStream csv(dir / kWallImpactsName);
+  csv.write(kWallImpactsHeader);
   for (const auto& r : impacts)
     csv.write(fmt::format(
         "{:.9g},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
         "{:.6g},{:.9g},{:.9g},{},{},{}\n",
-        r.t, r.particle, record.shape(), r.steps, r.psi, r.vn_before, r.vt_before, r.vn_after,
+        r.t, r.particle, shape, r.steps, r.psi, r.vn_before, r.vt_before, r.vn_after,
         r.vt_after, r.vt_cross_after, r.slip_before, r.slip_t_before, r.slip_after,
         r.slip_t_after, r.slip_min, r.impulse_n, r.impulse_t,
         std::isnan(r.axis_angle) ? std::string() : fmt::format("{:.6g}", r.axis_angle), r.sticks,
         r.timed_out));
   csv.commit();
+}
+
+nlohmann::ordered_json wall_impacts_summary(const std::vector<dem::WallImpact>& impacts,
+                                            const std::string& shape, double mu_wall) {
   const dem::WallImpactStats s = dem::wall_impact_stats(impacts, mu_wall);
-  using runs::json_value;
   nlohmann::ordered_json j;
   j["method"] =
       "an impact starts at a wall contact after >= 1 ms without one and ends when the centre's "
@@ -37,8 +37,8 @@ nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
       "contact point (slip); P = the wall's measured normal impulse per unit mass; sticks: the "
       "contact point's slip along its initial direction reached zero; impacts starting at "
       "vibration time >= skip";
-  j["file"] = "wall_impacts.csv";
-  j["shape"] = record.shape();
+  j["file"] = kWallImpactsName;
+  j["shape"] = shape;
   j["impacts"] = s.impacts;
   j["sticking"] = s.sticking;
   j["slipping"] = s.slipping;
@@ -66,4 +66,4 @@ nlohmann::ordered_json write_wall_impacts(const std::filesystem::path& dir,
   return j;
 }
 
-}  // namespace vibrocoat::app
+}  // namespace vibrocoat::runs
