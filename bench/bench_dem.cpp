@@ -173,7 +173,7 @@ void BM_dem_800_biconvex_cylinder(benchmark::State& s) {
 void BM_dem_800_biconvex_cylinder_no_cap_stage(benchmark::State& s) {
   run(s, WallKind::Cylinder, TabletShape::Biconvex, false);
 }
-/// Without the certified reuse of cap-cap contacts (the same trajectory, every contact searched).
+/// Without the certified reuse of cap-cap and cap-rim contacts (the same trajectory, every contact searched).
 void BM_dem_800_biconvex_cylinder_no_reuse(benchmark::State& s) {
   run(s, WallKind::Cylinder, TabletShape::Biconvex, true, false);
 }

@@ -133,26 +133,47 @@ bool cone_meets_cone(const Vec3& dir_hat, double cos_beta, const Vec3& v, double
   return sum_past_pi || cg >= c_sum - kSlack;
 }
 
+/// One cap-rim candidate, or (0 fields) any: the ball's cap sc, the circle's rim sr, the circle
+/// point (side +1: nearest the ball's centre, -1: farthest) and n's sign along it (sgn +1: from
+/// the ball's centre toward the point).
+struct CapRimPick {
+  double sc = 0, sr = 0, side = 0, sgn = 0;
+  bool is(double c, double r, double sd, double sg) const {
+    return sc == c && sr == r && side == sd && sgn == sg;
+  }
+};
+
 /// Ball of one tablet (centre c) against the rim circles of the other (centre x, axis ax):
 /// the stationary directions join c to the nearest and farthest points of each circle. `toward`
-/// is +1 when the ball belongs to A (n from ball to circle), -1 when it belongs to B.
+/// is +1 when the ball belongs to A (n from ball to circle), -1 when it belongs to B. Only the
+/// candidate `only` when it is set (by the same arithmetic), never `except`.
 void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& xcirc,
-             const Vec3& acirc, double toward) {
+             const Vec3& acirc, double toward, const CapRimPick& only = {},
+             const CapRimPick& except = {}) {
   // f < best needs n . delta > phi_cap_min + rim_min - best (phi >= R_c - d on a cap): n in a
   // cone about delta that must reach the cap's cone and the rim's half-space.
   const double dist = norm(p.delta);
   const Vec3 dh = dist > 0 ? (1.0 / dist) * p.delta : Vec3{0, 0, 1};
   const double cos_beta = dist > 0 ? (p.s.rc - p.s.d + p.s.rim_min - p.best) / dist - kSlack : -2.0;
+  const bool picked = only.sc != 0;
   for (double sc : {1.0, -1.0}) {
+    if (picked && sc != only.sc) continue;
     const Vec3 c = xball - (p.s.d * sc) * aball;
     if (!cone_meets_cone(dh, cos_beta, (toward * sc) * aball, p.s.cos_alpha)) continue;
     for (double sr : {1.0, -1.0}) {
+      if (picked && sr != only.sr) continue;
       if (!cone_meets_half_space(dh, cos_beta, (-toward * sr) * acirc)) continue;
       const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
       const Vec3 w = perp_to(c - m, acirc);
       const double lw = norm(w);
+      // f = R_c - min over the circle's disk of o . (y - c) (o = toward n) >= R_c - the disk's
+      // distance from c at every candidate: a disk deeper in the ball than the best overlap
+      // cannot win.
+      const double h = dot(c - m, acirc), out = std::max(0.0, lw - p.s.rb);
+      if (!picked && p.s.rc - std::sqrt(out * out + h * h) >= p.best + kSlack) continue;
       const Vec3 e = lw > 1e-300 ? (1.0 / lw) * w : any_perp(acirc);
       for (double side : {1.0, -1.0}) {
+        if (picked && side != only.side) continue;
         const Vec3 q = m + (side * p.s.rb) * e;
         const Vec3 dq = q - c;
         const double len = norm(dq);
@@ -160,8 +181,10 @@ void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& x
         // n = +/- toward dq / len; the ball's tablet sees +/- dq / len along its own outward
         // direction (toward n for A, -n for B), so one sign can fit the cap region.
         const double cb = dot(dq, aball) / len, cc = dot(dq, acirc) / len;
-        for (double sgn_n : {1.0, -1.0})
+        for (double sgn_n : {1.0, -1.0}) {
+          if ((picked && sgn_n != only.sgn) || except.is(sc, sr, side, sgn_n)) continue;
           if (p.cap_ok(sgn_n * cb, sc) && p.rim_ok(-sgn_n * cc, sr)) p.consider((toward * sgn_n) * dq);
+        }
       }
     }
   }
@@ -492,6 +515,28 @@ double cap_cap_edge(const PairProblem& p, double sa, double sb) {
                                circle_max(D, -sb * p.b, s.cos_alpha, sin_alpha));
 }
 
+/// A lower bound of f on the boundary of the region of cap-rim branch (sc, sr): the cap sc of
+/// the ball's tablet (A's when `toward` is +1) against the rim sr of the other (circle centre m,
+/// axis u). With o = toward n, f there is F(o) = R_c + r_b |o perp u| - o . (m - c): on the
+/// rim's two region circles (o . u fixed: the band's and the cap's edge) F is linear in o, so
+/// its least value is closed form; on the cap's cone F = R_c - min over the circle's points q
+/// of o . (q - c) >= R_c - o . (q - c) at the circle's point q nearest c.
+double cap_rim_edge(const PairProblem& p, double toward, double sc, double sr) {
+  const Shape& s = p.s;
+  const bool ball_a = toward > 0;
+  const Vec3 &xball = ball_a ? p.xa : p.xb, &aball = ball_a ? p.a : p.b;
+  const Vec3 &xcirc = ball_a ? p.xb : p.xa, &acirc = ball_a ? p.b : p.a;
+  const Vec3 c = xball - (s.d * sc) * aball, m = xcirc + (s.hb * sr) * acirc;
+  const Vec3 w = perp_to(c - m, acirc);
+  const double lw = norm(w);
+  const Vec3 q = m + s.rb * (lw > 1e-300 ? (1.0 / lw) * w : any_perp(acirc));
+  const Vec3 u = -sr * acirc;  // the rim's region: 0 <= o . u <= cos(alpha)
+  const double sin_alpha = s.rb / s.rc;
+  return std::min({s.rc + s.rb - circle_max(m - c, u, 0.0, 1.0),
+                   s.rc + s.rb * sin_alpha - circle_max(m - c, u, s.cos_alpha, sin_alpha),
+                   s.rc - circle_max(q - c, sc * aball, s.cos_alpha, sin_alpha)});
+}
+
 /// Do value bounds leave every stationary point of a penetrating pair's rim-band and rim-rim
 /// families at or above `level` (no search)? Band of A against a rim of B: f >=
 /// band_rim_floor - |delta perpendicular to a| (B's band alike); rim against rim: rims_apart or
@@ -515,12 +560,12 @@ bool rim_families_above(const PairProblem& p, double level) {
   return true;
 }
 
-/// A lower bound of f at every stationary point of f but the one of cap-cap branch (sa, sb)
-/// (`overlap` its value), at most `ceiling`: the least closed-form candidate of every other
+/// A lower bound of f at every stationary point of f but the one of the branch m (`overlap` its
+/// value), at most `ceiling`: the least closed-form candidate of every other
 /// branch and feature pair, and the highest of the levels ceiling, overlap + (ceiling -
 /// overlap) / 4, / 16 that the rim families' value bounds clear (no search). `overlap` when
 /// none does (no certificate).
-double other_stationary_floor(const PairProblem& base, double sa, double sb, double overlap,
+double other_stationary_floor(const PairProblem& base, const ContactReuse& m, double overlap,
                               double ceiling) {
   PairProblem p{base.s, base.xa, base.xb, base.a, base.b, base.delta};
   double level = ceiling;
@@ -529,9 +574,12 @@ double other_stationary_floor(const PairProblem& base, double sa, double sb, dou
     if (level <= overlap + 0.05 * (ceiling - overlap)) return overlap;
   }
   p.best = level;
-  cap_cap(p, sa, sb);
-  cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0);
-  cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0);
+  const bool cap_cap_won = m.branch == ContactReuse::Branch::CapCap;
+  cap_cap(p, cap_cap_won ? m.sa : 0, cap_cap_won ? m.sb : 0);
+  const bool cap_rim_won = m.branch == ContactReuse::Branch::CapRim;
+  const CapRimPick won{double(m.sa), double(m.sb), 1.0, 1.0};
+  cap_rim(p, p.xa, p.a, p.xb, p.b, +1.0, {}, cap_rim_won && m.toward > 0 ? won : CapRimPick{});
+  cap_rim(p, p.xb, p.b, p.xa, p.a, -1.0, {}, cap_rim_won && m.toward < 0 ? won : CapRimPick{});
   band_cap(p, p.xa, p.a, p.xb, p.b, +1.0);
   band_cap(p, p.xb, p.b, p.xa, p.a, -1.0);
   band_band(p);
@@ -564,69 +612,116 @@ ContactGeometry biconvex_pair(const TabletConstants& s, const Pose& a, const Pos
 }
 
 namespace {
+using Branch = ContactReuse::Branch;
+
+/// Does certificate r prove its branch's point the global minimum of f at p's pose? Then p holds
+/// that point, computed by the full check's arithmetic (the region tests strictly inside, by
+/// 2 kSlack, where the full check accepts kSlack outside).
+bool certified(PairProblem& p, const ContactReuse& r) {
+  const Shape& s = p.s;
+  const double change =
+      norm(p.delta - r.delta) + s.bounding * (norm(p.a - r.a) + norm(p.b - r.b));
+  const double sa = r.sa, sb = r.sb, inner = s.cos_alpha + 2.0 * kSlack;
+  double edge = 0;
+  if (r.branch == Branch::CapCap) {
+    const auto inside = [&](const Vec3& n) {
+      return sa * dot(n, p.a) > inner && -sb * dot(n, p.b) > inner;
+    };
+    if (!inside(r.normal)) return false;
+    cap_cap_branch(p, sa, sb);
+    if (!(p.best > 0 && p.best < kInf && inside(p.best_n))) return false;
+    edge = cap_cap_edge(p, sa, sb);
+  } else {
+    const double toward = r.toward;
+    const bool ball_a = toward > 0;
+    const Vec3 &aball = ball_a ? p.a : p.b, &acirc = ball_a ? p.b : p.a;
+    const auto inside = [&](const Vec3& n) {
+      const Vec3 o = toward * n;
+      const double rim_c = -sb * dot(o, acirc);
+      return sa * dot(o, aball) > inner && rim_c > 2.0 * kSlack && rim_c < s.cos_alpha - 2.0 * kSlack;
+    };
+    if (!inside(r.normal)) return false;
+    cap_rim(p, ball_a ? p.xa : p.xb, aball, ball_a ? p.xb : p.xa, acirc, toward, {sa, sb, 1.0, 1.0});
+    if (!(p.best > 0 && p.best < kInf && inside(p.best_n))) return false;
+    edge = cap_rim_edge(p, toward, sa, sb);
+  }
+  return p.best < std::min(edge - 2.0 * change, r.floor - change) - kReuseRound;
+}
+
 /// After a certificate that could not be made or served no step: 1, 2, 4, ... 32 full checks
 /// before the next attempt (a served one resets the count).
-void back_off(CapCapReuse& reuse) {
+void back_off(ContactReuse& reuse) {
   reuse.wait = static_cast<std::uint8_t>(1u << reuse.misses);
   if (reuse.misses < 5) ++reuse.misses;
+}
+
+/// A certificate for the full check's result cg when its winner is a cap-cap branch or the
+/// nearest-point cap-rim candidate itself (not a neighbouring family's candidate).
+void certify(const Shape& s, const Pose& a, const Pose& b, const ContactGeometry& cg,
+             ContactReuse& reuse) {
+  PairProblem q = pair_problem(s, a, b);
+  ContactReuse m = reuse;
+  double edge = 0;
+  if (cg.feature_a == Feature::Cap && cg.feature_b == Feature::Cap) {
+    m.branch = Branch::CapCap;
+    m.sa = static_cast<signed char>(sgn(dot(cg.normal, q.a)));
+    m.sb = static_cast<signed char>(sgn(-dot(cg.normal, q.b)));
+    cap_cap_branch(q, m.sa, m.sb);
+    edge = cap_cap_edge(q, m.sa, m.sb);
+  } else if ((cg.feature_a == Feature::Cap && cg.feature_b == Feature::Rim) ||
+             (cg.feature_a == Feature::Rim && cg.feature_b == Feature::Cap)) {
+    m.branch = Branch::CapRim;
+    m.toward = cg.feature_a == Feature::Cap ? 1 : -1;
+    const bool ball_a = m.toward > 0;
+    const Vec3 &aball = ball_a ? q.a : q.b, &acirc = ball_a ? q.b : q.a;
+    const Vec3 o = double(m.toward) * cg.normal;
+    m.sa = static_cast<signed char>(sgn(dot(o, aball)));
+    m.sb = static_cast<signed char>(sgn(-dot(o, acirc)));
+    cap_rim(q, ball_a ? q.xa : q.xb, aball, ball_a ? q.xb : q.xa, acirc, m.toward,
+            {double(m.sa), double(m.sb), 1.0, 1.0});
+    edge = cap_rim_edge(q, m.toward, m.sa, m.sb);
+  } else {
+    return;
+  }
+  const Vec3 n = q.best_n;
+  if (!(q.best == cg.overlap && n.x == cg.normal.x && n.y == cg.normal.y && n.z == cg.normal.z))
+    return;
+  m.normal = n;
+  m.delta = q.delta;
+  m.a = q.a;
+  m.b = q.b;
+  // A floor above the region's edge never decides (the edge moves as f does): search to there.
+  const double ceiling = std::min(cg.overlap + kReuseCeiling, edge);
+  m.floor = other_stationary_floor(q, m, cg.overlap, ceiling);
+  if (m.floor > cg.overlap) {
+    m.used = 0;
+    reuse = m;
+  } else {
+    back_off(reuse);
+  }
 }
 }  // namespace
 
 ContactGeometry biconvex_pair_reusing(const TabletConstants& s, const Pose& a, const Pose& b,
-                                      CapCapReuse& reuse, bool& reused) {
+                                      ContactReuse& reuse, bool& reused) {
   reused = false;
-  if (reuse.sa != 0) {
+  if (reuse.branch != Branch::None) {
     PairProblem p = pair_problem(s, a, b);
-    const double sa = reuse.sa, sb = reuse.sb;
-    const double change =
-        norm(p.delta - reuse.delta) + s.bounding * (norm(p.a - reuse.a) + norm(p.b - reuse.b));
-    const double inner = s.cos_alpha + 2.0 * kSlack;  // strictly inside both caps' regions
-    const auto inside_caps = [&](const Vec3& n) {
-      return sa * dot(n, p.a) > inner && -sb * dot(n, p.b) > inner;
-    };
-    if (inside_caps(reuse.normal)) {
-      cap_cap_branch(p, sa, sb);  // the full check's arithmetic for this branch
-      if (p.best > 0 && p.best < kInf && inside_caps(p.best_n)) {
-        const double edge = cap_cap_edge(p, sa, sb);
-        if (p.best < std::min(edge - 2.0 * change, reuse.floor - change) - kReuseRound) {
-          reused = true;
-          reuse.used = 1;
-          reuse.misses = 0;
-          return finish_pair(p);
-        }
-      }
+    if (certified(p, reuse)) {
+      reused = true;
+      reuse.used = 1;
+      reuse.misses = 0;
+      return finish_pair(p);
     }
     if (!reuse.used) back_off(reuse);  // a certificate that served no step
   }
   const ContactGeometry cg = biconvex_pair(s, a, b);
-  reuse.sa = 0;
+  reuse.branch = Branch::None;
   if (reuse.wait > 0) {  // the last certificates were not worth their cost: try again later
     --reuse.wait;
     return cg;
   }
-  if (cg.overlap > 0 && cg.feature_a == Feature::Cap && cg.feature_b == Feature::Cap) {
-    PairProblem q = pair_problem(s, a, b);
-    const double sa = sgn(dot(cg.normal, q.a)), sb = sgn(-dot(cg.normal, q.b));
-    cap_cap_branch(q, sa, sb);
-    const Vec3 n = q.best_n;
-    // Certified only if the winner is that branch's point itself (not a neighbour's candidate).
-    if (q.best == cg.overlap && n.x == cg.normal.x && n.y == cg.normal.y && n.z == cg.normal.z) {
-      reuse.normal = n;
-      reuse.delta = q.delta;
-      reuse.a = q.a;
-      reuse.b = q.b;
-      // A floor above the region's edge never decides (the edge moves as f does): search to there.
-      const double ceiling = std::min(cg.overlap + kReuseCeiling, cap_cap_edge(q, sa, sb));
-      reuse.floor = other_stationary_floor(q, sa, sb, cg.overlap, ceiling);
-      if (reuse.floor > cg.overlap) {
-        reuse.sa = static_cast<signed char>(sa);
-        reuse.sb = static_cast<signed char>(sb);
-        reuse.used = 0;
-      } else {
-        back_off(reuse);
-      }
-    }
-  }
+  if (cg.overlap > 0) certify(s, a, b, cg, reuse);
   return cg;
 }
 

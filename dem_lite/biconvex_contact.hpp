@@ -100,30 +100,44 @@ struct TabletConstants {
 /// Tablet A against tablet B (same geometry). The detections take the tablet's constants (a
 /// BiconvexGeometry converts; hot loops pass constants computed once).
 ContactGeometry biconvex_pair(const TabletConstants& t, const Pose& a, const Pose& b);
-/// A persistent cap-on-cap contact's certificate, which lets the next steps' checks of the pair
-/// skip the search exactly (what the World keeps per listed pair; not part of the checkpoint:
-/// an empty one only costs a full check). With m the winning cap-cap branch (the caps facing
-/// sa a and sb b) and f the pair's f(n) at the certifying full check:
+/// A persistent contact's certificate, which lets the next steps' checks of the pair skip the
+/// search exactly (what the World keeps per listed pair; not part of the checkpoint: an empty
+/// one only costs a full check). Its branch m, the winner of the certifying full check, is
+///  - cap on cap: the caps facing sa a and sb b, where f is 2 R_c - n . (c_B - c_A) (c the cap
+///    balls' centres), whose one stationary point is the direction c_B - c_A;
+///  - cap on rim: the cap sa of the ball's tablet (A's when `toward` is +1, else B's) against
+///    the rim sb of the other's circle (centre m, axis u), where, with o = toward n the ball's
+///    tablet's outward direction, f is F(o) = R_c + r_b |o perp u| - o . (m - c) = R_c - min
+///    over the circle's points q of o . (q - c): minus a concave function, whose one local
+///    minimum on the sphere is o toward the circle's point nearest the ball's centre c.
+/// With f the pair's f(n) at the certifying full check:
 ///  - `floor` <= f at every stationary point of f but m's (every other candidate of the full
 ///    enumeration, the rims searched whole, pruned at overlap + 1 mm);
 ///  - since then f has moved by at most change = |delta' - delta| + r_bound (|a' - a| + |b' - b|)
 ///    at every n (a rotation moves each point of a tablet by at most r_bound |a' - a|);
-///  - on the boundary of the branch's region (the two caps' cones) f is the branch's
-///    2 R_c - n . (c_B - c_A), whose least value there, `edge`, is closed form.
-/// So outside the region f' >= min(edge - 2 change, floor - change); if the branch's point (its
-/// one stationary point) lies inside the region with f' below that, it is the global minimum,
-/// the result the full check would return, bit for bit.
-struct CapCapReuse {
+///  - on the boundary of m's region, f >= `edge`, closed form: cap-cap, the least of the
+///    branch's linear f on the two caps' cones; cap-rim, the least of F on the rim's two region
+///    circles (o . u fixed, F linear in o) and of R_c - o . (q - c) (q the nearest point, F >=
+///    that) on the cap's cone.
+/// So outside the region f' >= min(edge - 2 change, floor - change); if m's point (its region's
+/// only local minimum) lies inside the region with f' below that, it is the global minimum, the
+/// result the full check would return, bit for bit (computed by the same arithmetic).
+struct ContactReuse {
+  enum class Branch : std::uint8_t { None, CapCap, CapRim };
   Vec3 normal, delta, a, b;  // at the certifying check: its normal, x_B - x_A, unit axes
   double floor = 0;
-  signed char sa = 0, sb = 0;  // the winning caps (+1: the cap on +axis); 0: no certificate
+  Branch branch = Branch::None;  // None: no certificate
+  signed char sa = 0, sb = 0;    // cap-cap: the caps; cap-rim: the ball's cap, the circle's rim
+                                 // (+1: the feature on +axis)
+  signed char toward = 0;        // cap-rim: +1 the ball is A's, -1 B's
   std::uint8_t used = 0;               // the certificate served a step
   std::uint8_t wait = 0, misses = 0;  // full checks before the next certificate attempt (back-off)
 };
-/// biconvex_pair, reusing `reuse` where it proves the cap-cap branch still wins (`reused` true:
-/// no search), else the full check, which renews the certificate when a cap-cap branch wins.
+/// biconvex_pair, reusing `reuse` where it proves its branch still wins (`reused` true: no
+/// search), else the full check, which renews the certificate when a cap-cap branch or a
+/// cap-rim nearest point wins.
 ContactGeometry biconvex_pair_reusing(const TabletConstants& t, const Pose& a, const Pose& b,
-                                      CapCapReuse& reuse, bool& reused);
+                                      ContactReuse& reuse, bool& reused);
 /// Separating-axis test along the unit direction n (from A toward B): true when the tablets'
 /// extents along n do not overlap, f(n) = phi(n . a) + phi(n . b) - n . (x_B - x_A) <= 0 (phi
 /// the support function). The overlap biconvex_pair returns is min over n of f, so this is true

@@ -120,7 +120,7 @@ std::string DemConfig::method() const {
                        "behind bounding-sphere, ") +
            (cap_filter ? "cap-sphere and " : "") +
            "separating-axis filters" +
-           (contact_reuse ? ", persistent cap-cap contacts reused where certified exact" : "") +
+           (contact_reuse ? ", persistent cap-cap and cap-rim contacts reused where certified exact" : "") +
            "; Hertz + Kuwabara-Kono normal force with the curvature of "
            "the features in contact (damping calibrated to the restitution at e_ref_speed), "
            "forces at the contact point; kick-drift-kick with the exact free symmetric-top "

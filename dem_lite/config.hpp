@@ -50,7 +50,7 @@ struct DemConfig {
   TabletShape shape = TabletShape::Sphere;
   BiconvexGeometry tablet;  // Table I; the shape of biconvex tablets
   bool cap_filter = true;   // biconvex: cap-sphere stage between bounding spheres and fine checks
-  bool contact_reuse = true;  // biconvex: certified exact reuse of cap-cap contacts (for comparison)
+  bool contact_reuse = true;  // biconvex: certified exact reuse of cap-cap, cap-rim contacts
   // Contact laws
   double mu_wall = 0.9, mu_tablet = 0.2;      // Coulomb friction
   double e_wall = 0.8, e_tablet = 0.575;      // restitution at e_ref_speed

@@ -8,7 +8,7 @@
 /// wx, wy, wz hold the angular velocity derived from them. Contacts: the neighbour list on the
 /// bounding spheres, then the cap-sphere filter (biconvex_filter.hpp; switchable), then two
 /// separating-axis tests (the pair's last normal, the centre line: biconvex_separated_along),
-/// then the fine detection (biconvex_contact.hpp), which a persistent cap-on-cap contact skips
+/// then the fine detection (biconvex_contact.hpp), which a persistent cap-on-cap or cap-on-rim contact skips
 /// where its certificate proves the result unchanged (biconvex_pair_reusing; exact, so the
 /// trajectory does not depend on it). The Hertz law uses the contact's effective radius
 /// 1 / R* = 1 / r_a + 1 / r_b from the features' radii of curvature (cap R_c, band and rim r_b,
@@ -196,7 +196,7 @@ class World {
   std::vector<Vec3> axis_;  // biconvex: each tablet's world axis at the current orientation
   std::vector<double> pair_out_;  // per listed pair: force on i, torque on i, torque on j
   std::vector<std::uint8_t> pair_touch_;  // per listed pair: in contact (its slot is valid)
-  std::vector<CapCapReuse> pair_reuse_;   // per listed pair: its fine check's certificate
+  std::vector<ContactReuse> pair_reuse_;  // per listed pair: its fine check's certificate
   std::vector<std::int32_t> rev_off_, rev_pair_;  // pairs by second body (CSR, by first body)
   /// What each thread reports, one cache line each (no false sharing between the threads).
   struct alignas(64) ThreadSlot {

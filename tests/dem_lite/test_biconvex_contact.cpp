@@ -387,51 +387,68 @@ TEST_CASE("separated pairs: overlap is negative and no less than minus the dista
   }
 }
 
-TEST_CASE("a certified cap-cap reuse returns the full check's contact bit for bit along random small motions, and is taken") {
+TEST_CASE("a certified reuse returns the full check's contact bit for bit along random small motions, and is taken (cap on cap, cap on rim)") {
+  // From stacked pairs (B on A, both axes near +y, sideways offsets; the steeper tilts put a rim
+  // of one tablet on the other's cap), random small motions per step; at every step the reusing
+  // check (with its certificate carried along) against a fresh full check, every field compared
+  // exactly (tolerance 0). Reuse fractions are counted per certificate branch.
   const TabletConstants tc(kTableI);
-  std::mt19937_64 rng(4242);
-  std::uniform_real_distribution<double> ur(-1.0, 1.0);
-  long reused_steps = 0, steps = 0, cap_cap = 0;
-  for (int i = 0; i < 200; ++i) {
-    // B stacked on A (both axes near +y), offset sideways, overlap 1e-7 to 1e-4 m.
-    const auto tilted = [&](double max_tilt) {
-      return axis_angle(random_unit(rng), max_tilt * ur(rng)) * axis_angle({1, 0, 0}, -0.5 * std::numbers::pi);
-    };
-    Pose a{{0.001 * ur(rng), 0.0, 0.001 * ur(rng)}, tilted(0.3)};
-    const Vec3 side{0.004 * ur(rng), 1.0, 0.004 * ur(rng)};
-    Pose b = place(kTableI, a, tilted(0.3), (1.0 / norm(side)) * side, std::pow(10.0, -7.0 + 3.0 * (0.5 + 0.5 * ur(rng))));
-    CapCapReuse reuse;
-    bool reused = false;
-    const ContactGeometry first = biconvex_pair_reusing(tc, a, b, reuse, reused);
-    CHECK_FALSE(reused);
-    if (reuse.sa == 0) continue;
-    ++cap_cap;
-    CHECK(first.feature() == "cap-cap");
-    // Per step: translations up to 2e-7 m, rotations up to 4e-5 rad (1 m/s, 20 rad/s at dt 2e-6 s).
-    for (int k = 0; k < 60; ++k) {
-      a.x += 2e-7 * Vec3{ur(rng), ur(rng), ur(rng)};
-      b.x += 2e-7 * Vec3{ur(rng), ur(rng), ur(rng)};
-      a.q = normalized(axis_angle(random_unit(rng), 4e-5 * ur(rng)) * a.q);
-      b.q = normalized(axis_angle(random_unit(rng), 4e-5 * ur(rng)) * b.q);
-      const ContactGeometry full = biconvex_pair(tc, a, b);
-      const ContactGeometry got = biconvex_pair_reusing(tc, a, b, reuse, reused);
-      ++steps;
-      reused_steps += reused;
-      CHECK(got.overlap == full.overlap);
-      CHECK(got.normal.x == full.normal.x);
-      CHECK(got.normal.y == full.normal.y);
-      CHECK(got.normal.z == full.normal.z);
-      CHECK(got.point.x == full.point.x);
-      CHECK(got.point.y == full.point.y);
-      CHECK(got.point.z == full.point.z);
-      CHECK(got.feature() == full.feature());
-      CHECK(got.radius_a == full.radius_a);
-      CHECK(got.radius_b == full.radius_b);
+  using Branch = ContactReuse::Branch;
+  struct Counts {
+    long pairs = 0, steps = 0, reused = 0;
+  };
+  std::map<Branch, Counts> by;  // by the branch of the pair's first certificate
+  long mismatches = 0;
+  const auto run = [&](std::uint64_t seed, double max_tilt, double offset) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ur(-1.0, 1.0);
+    for (int i = 0; i < 200; ++i) {
+      const auto tilted = [&](double t) {
+        return axis_angle(random_unit(rng), t * ur(rng)) * axis_angle({1, 0, 0}, -0.5 * std::numbers::pi);
+      };
+      Pose a{{0.001 * ur(rng), 0.0, 0.001 * ur(rng)}, tilted(0.3)};
+      const Vec3 side{offset * ur(rng), 1.0, offset * ur(rng)};
+      Pose b = place(kTableI, a, tilted(max_tilt), (1.0 / norm(side)) * side,
+                     std::pow(10.0, -7.0 + 3.0 * (0.5 + 0.5 * ur(rng))));
+      ContactReuse reuse;
+      bool reused = false;
+      const ContactGeometry first = biconvex_pair_reusing(tc, a, b, reuse, reused);
+      CHECK_FALSE(reused);
+      if (reuse.branch == Branch::None) continue;
+      Counts& c = by[reuse.branch];
+      ++c.pairs;
+      CHECK(first.feature() == (reuse.branch == Branch::CapCap ? "cap-cap" : reuse.toward > 0 ? "cap-rim" : "rim-cap"));
+      // Per step: translations up to 2e-7 m, rotations up to 4e-5 rad (1 m/s, 20 rad/s at dt 2e-6 s).
+      for (int k = 0; k < 60; ++k) {
+        a.x += 2e-7 * Vec3{ur(rng), ur(rng), ur(rng)};
+        b.x += 2e-7 * Vec3{ur(rng), ur(rng), ur(rng)};
+        a.q = normalized(axis_angle(random_unit(rng), 4e-5 * ur(rng)) * a.q);
+        b.q = normalized(axis_angle(random_unit(rng), 4e-5 * ur(rng)) * b.q);
+        const ContactGeometry full = biconvex_pair(tc, a, b);
+        const ContactGeometry got = biconvex_pair_reusing(tc, a, b, reuse, reused);
+        ++c.steps;
+        c.reused += reused;
+        const bool same = got.overlap == full.overlap && got.normal.x == full.normal.x &&
+                          got.normal.y == full.normal.y && got.normal.z == full.normal.z &&
+                          got.point.x == full.point.x && got.point.y == full.point.y &&
+                          got.point.z == full.point.z && got.feature() == full.feature() &&
+                          got.point_unique == full.point_unique && got.radius_a == full.radius_a &&
+                          got.radius_b == full.radius_b;
+        mismatches += !same;
+      }
     }
-  }
-  MESSAGE("cap-cap pairs " << cap_cap << ", steps reused " << reused_steps << " of " << steps);
-  CHECK(cap_cap > 50);
-  CHECK(reused_steps > steps / 2);
+  };
+  run(4242, 0.3, 0.004);  // nearly parallel: cap on cap
+  run(777, 1.1, 0.003);   // B tilted up to 63 deg: its rim on A's cap, or A's rim on B's cap
+  CHECK(mismatches == 0);
+  const Counts cc = by[Branch::CapCap], cr = by[Branch::CapRim];
+  MESSAGE("cap-cap pairs " << cc.pairs << ", steps reused " << cc.reused << " of " << cc.steps
+                           << "; cap-rim pairs " << cr.pairs << ", steps reused " << cr.reused
+                           << " of " << cr.steps);
+  CHECK(cc.pairs > 50);
+  CHECK(cc.reused > cc.steps / 2);
+  CHECK(cr.pairs > 50);
+  CHECK(cr.reused > cr.steps / 2);
 }
 
 TEST_CASE("separating-axis test: false along every direction for pairs the oracle finds in contact, true along the oracle's normal for separated pairs") {

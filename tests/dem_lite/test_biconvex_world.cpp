@@ -310,22 +310,35 @@ TEST_CASE("the cap-sphere stage never drops a contact: the run is the same with 
   MESSAGE("fine checks with / without the cap stage: " << a.fine << " / " << b.fine);
 }
 
-TEST_CASE("the certified cap-cap reuse is exact: a bed settling then vibrating runs bit for bit as without it, and reuses fine checks") {
+TEST_CASE("the certified reuse (cap on cap, cap on rim) is exact: a bed settling then vibrating runs bit for bit as without it, on 1 and 2 threads and resumed, and reuses fine checks") {
+  // The reference is the run without reuse (every contact a full check); equality is exact
+  // (the whole checkpoint compared byte for byte).
   DemConfig cfg = biconvex(small_config(40));
   cfg.settle = 0.05;  // landed: the vibration, where the stages are counted, has contacts
   cfg.t_end = 0.005;
   Simulation with(cfg);
+  cfg.threads = 2;
+  Simulation with2(cfg);
+  cfg.threads = 1;
   cfg.contact_reuse = false;
   Simulation without(cfg);
-  with.start();
-  without.start();
-  with.advance(with.total_steps());
-  without.advance(without.total_steps());
+  for (Simulation* s : {&with, &with2, &without}) {
+    s->start();
+    s->advance(s->total_steps() / 2);
+  }
+  // A run resumed from the half-way checkpoint starts with no certificates.
+  cfg.contact_reuse = true;
+  Simulation resumed(cfg);
+  resumed.restore(with.checkpoint());
+  for (Simulation* s : {&with, &with2, &without, &resumed}) s->advance(s->total_steps());
   CHECK(with.checkpoint() == without.checkpoint());
+  CHECK(with2.checkpoint() == without.checkpoint());
+  CHECK(resumed.checkpoint() == without.checkpoint());
   const StageCounts a = with.world().stage_counts(), b = without.world().stage_counts();
   CHECK(a.contacts == b.contacts);
   CHECK(b.reused == 0);
   CHECK(a.reused > a.fine / 20);  // the reuse is exercised, not only allowed
+  CHECK(with2.world().stage_counts().reused == a.reused);
   MESSAGE("fine checks reused: " << a.reused << " of " << a.fine);
 }
 
