@@ -166,11 +166,6 @@ void cap_rim(PairProblem& p, const Vec3& xball, const Vec3& aball, const Vec3& x
       const Vec3 m = xcirc + (p.s.hb * sr) * acirc;
       const Vec3 w = perp_to(c - m, acirc);
       const double lw = norm(w);
-      // f = R_c - min over the circle's disk of o . (y - c) (o = toward n) >= R_c - the disk's
-      // distance from c at every candidate: a disk deeper in the ball than the best overlap
-      // cannot win.
-      const double h = dot(c - m, acirc), out = std::max(0.0, lw - p.s.rb);
-      if (!picked && p.s.rc - std::sqrt(out * out + h * h) >= p.best + kSlack) continue;
       const Vec3 e = lw > 1e-300 ? (1.0 / lw) * w : any_perp(acirc);
       for (double side : {1.0, -1.0}) {
         if (picked && side != only.side) continue;
