@@ -1,8 +1,9 @@
 /// One contact law for tablet-tablet and tablet-wall contacts (the article's Table II): Hertz
 /// normal force with Kuwabara-Kono viscoelastic damping,
 ///   F_n = max(0, k_n delta^(3/2) + c delta^(1/2) d(delta)/dt),  k_n = (4/3) E* sqrt(R*),
-/// and a Mindlin spring-slider in the tangent plane, k_t = 8 G* sqrt(R* delta), capped at
-/// mu F_n (Coulomb), so that resting contacts hold. The damping constant c is calibrated by
+/// and a Mindlin spring-slider in the tangent plane, k_t = 8 G* sqrt(R* delta), its force capped
+/// at mu F_n (Coulomb), so that resting contacts hold; the tangential damping acts only while the
+/// contact sticks (a sliding contact carries exactly mu F_n, none of it stored as spring). The damping constant c is calibrated by
 /// bisection on a numerically integrated two-body collision so that the restitution equals the
 /// target at a reference impact speed (Kuwabara-Kono restitution falls with speed, 1 - e ~ v^(1/5)).
 /// Sources: Kuwabara & Kono (1987), Brilliantov et al. (1996) PRE 53 5382, Mindlin (1949),

@@ -71,11 +71,17 @@ inline ContactOut apply_law(const ContactLaw& law, double eta_coeff, const Vec3&
     spring += dt * vt;
     const double kt = law.kt_coeff * sd;
     const double eta = eta_coeff * std::sqrt(sd);
-    ft = -kt * spring - eta * vt;
+    // The spring's force is capped at mu F_n (the slider: the spring then carries exactly the
+    // Coulomb force); the damping acts only while the contact sticks, so that no viscous force
+    // is stored as elastic displacement, which the spring would give back (LIGGGHTS'
+    // tangential_history).
+    ft = -kt * spring;
     const double ft2 = dot(ft, ft), cap = law.mu * fn;
     if (ft2 > cap * cap) {
       ft = (cap / std::sqrt(ft2)) * ft;
-      spring = (-1.0 / kt) * ft;  // the slider: the spring carries exactly the Coulomb force
+      spring = (-1.0 / kt) * ft;
+    } else {
+      ft -= eta * vt;
     }
     out.torque = -lever * cross(n, ft);
   }

@@ -110,7 +110,7 @@ TEST_CASE("a sphere without spin slipping through its impact loses mu (1 + e) v_
 // within 1 % of it (between 0.99 and 1.00); so 3 % either side. Where it stops the capped spring
 // takes over: the contact point rebounds elastically (Mindlin), so the centre keeps 5/7 of v_t
 // only near the threshold, where the spring has little left to return: |keep - 5/7| measured
-// 0.003 / 0.009 / 0.031 at 0.99 / 0.97 / 0.9 of it (and 0.64-1.08 deeper in: docs/dem.md).
+// 0.003 / 0.009 / 0.031 at 0.99 / 0.97 / 0.9 of it (and 0.64-0.86 deeper in: docs/dem.md).
 TEST_CASE("a sphere without spin stops slipping when |v_t| <= (7/2) mu (1 + e) v_n and its centre keeps 5/7 of v_t at that threshold") {
   for (const double vn : {0.1, 0.3}) {
     const DemConfig cfg = flat_config(0.9);
@@ -125,6 +125,33 @@ TEST_CASE("a sphere without spin stops slipping when |v_t| <= (7/2) mu (1 + e) v
     CHECK_NEAR(below.vt_after / below.vt_before, 5.0 / 7.0, 0.0, 0.02);
     CHECK_NEAR(above.vt_after / above.vt_before, 1.0 - 1.0 / (3.5 * 1.03), 1e-9, 0.0);
   }
+}
+
+// Energy: the wall's tangential force cannot give the sphere more tangential and rotational
+// kinetic energy than it brought in (it had no spin). Measured out / in: at most 0.787 with the
+// damped law, 0.972 elastic (e = 1, no damping); a law that capped the damped force and stored it
+// in the spring gave 1.19 at 0.05 of the threshold and 1.44 at 0.02 here. Bound 1 + 1e-3
+// (relative; the step's integration error is far below).
+TEST_CASE("an oblique impact below the rolling threshold gains no tangential or rotational kinetic energy, damped or elastic") {
+  const double vn = 0.3;
+  for (const bool elastic : {false, true})
+    for (const double share : {0.02, 0.05, 0.1, 0.2, 0.5, 0.9}) {
+      DemConfig cfg = flat_config(0.9);
+      if (elastic) cfg.e_wall = 1.0;
+      const double vt = share * rolling_threshold(cfg, vn);
+      World w(cfg);
+      w.set_particles({{0, 0, 0.5 * cfg.length}});
+      const WallImpact r = first_impact(w, cfg.radius(), vn, vt);
+      const auto& p = w.particles();  // in free flight after the impact (no gravity)
+      const double m = w.mass(), inertia = w.inertia_transverse();
+      const double out = 0.5 * m * (p.vx[0] * p.vx[0] + p.vz[0] * p.vz[0]) +
+                         0.5 * inertia * (p.wx[0] * p.wx[0] + p.wy[0] * p.wy[0] + p.wz[0] * p.wz[0]);
+      const double in = 0.5 * m * vt * vt;
+      CAPTURE(elastic);
+      CAPTURE(share);
+      CHECK(r.sticks == 1);
+      CHECK(out / in <= 1.0 + 1e-3);
+    }
 }
 
 TEST_CASE("a biconvex tablet sliding flat onto a plate loses mu P of the centre's v_t and records its axis angle") {
