@@ -99,6 +99,38 @@ def renewal(p, t, n, idx, t_eval=None):
     return float(v), np.nanpercentile(b, 2.5), np.nanpercentile(b, 97.5), mom
 
 
+def at_time(case_dir, t):
+    """Direct CoV and renewal prediction [95 %] of one case at coating time t (<= its own end)."""
+    with open(os.path.join(case_dir, "coating_summary.json")) as f:
+        n = int(json.load(f)["tablets"])
+    p = read_passes(os.path.join(case_dir, "passes.csv"))
+    idx = boot_idx(n, 20261224)
+    d = direct(masses_at(p, t, n), idx)
+    r = renewal(p, t, n, idx)
+    return {"t": float(t), "direct": d[0], "direct_lo": d[1], "direct_hi": d[2],
+            "renewal": r[0], "renewal_lo": r[1], "renewal_hi": r[2]}
+
+
+def cycle_memory(p):
+    """The renewal theory's independence assumption, measured: the correlation of a tablet's
+    successive cycles, and the variance of the per-tablet mean cycle (tablets with >= 3 cycles)
+    over what independent cycles of the same per-tablet variance would give (1: independent)."""
+    tab = p["particle"].astype(int)
+    order = np.lexsort((p["enter"], tab))
+    tab, enter, comp = tab[order], p["enter"][order], p["complete"][order]
+    pairs, per = [], []
+    for k in np.unique(tab):
+        sel = tab == k
+        cy = np.diff(enter[sel])[comp[sel][:-1] > 0]
+        pairs += list(zip(cy[:-1], cy[1:]))
+        if len(cy) >= 3:
+            per.append((cy.mean(), cy.var(ddof=1) / len(cy)))
+    pairs, per = np.array(pairs), np.array(per)
+    lag1 = float(np.corrcoef(pairs[:, 0], pairs[:, 1])[0, 1]) if len(pairs) > 2 else float("nan")
+    inflation = float(per[:, 0].var(ddof=1) / per[:, 1].mean()) if len(per) > 2 else float("nan")
+    return lag1, inflation
+
+
 def analyse(case_dir, out_dir):
     name = os.path.basename(os.path.normpath(case_dir))
     with open(os.path.join(case_dir, "coating_summary.json")) as f:
@@ -131,6 +163,11 @@ def analyse(case_dir, out_dir):
         v, lo, hi, _ = renewal(p, t_end, n, idx, t_eval=tp)
         batch[label] = {"value": v, "lo": lo, "hi": hi}
     _, _, _, (mt, st, mc, sc) = renewal(p, t_end, n, idx)
+    # Eq. 2 with its cycle term inflated by the measured variance inflation of the cycles
+    # (correlated cycles add to the variance of the pass count as (1 + 2 sum of correlations)).
+    lag1, inflation = cycle_memory(p)
+    corrected = {label: float(np.sqrt(mc / tp * ((st / mt) ** 2 + inflation * (sc / mc) ** 2)))
+                 for label, tp in (("t_end", t_end), *BATCH.items())}
     tab = p["particle"].astype(int)
     done = (p["complete"] > 0)
     res = (p["leave"] - p["enter"])[done]
@@ -151,6 +188,8 @@ def analyse(case_dir, out_dir):
         "check_renewal_vs_run": [last["renewal"], summ.get("cov_inter_renewal")],
         "residence_mean": float(mt), "residence_std": float(st),
         "cycle_mean": float(mc), "cycle_std": float(sc),
+        "cycle_lag1_correlation": lag1, "cycle_variance_inflation": inflation,
+        "renewal_inflated": corrected,
         "agree_from": agree_from, "final": last, "batch": batch, "series": rows,
         "residence": res.tolist(), "cycle": cyc.tolist(),
     }
@@ -198,6 +237,18 @@ def main(out_dir, cases):
     for r in results:
         print(f"{r['case']}: never coated {r['never_coated_share']:.3f} measured, "
               f"{r['never_coated_share_renewal']:.3g} by the renewal model of the measured cycles")
+    # The article's claim compared at one coating time, the shortest case's end.
+    t_common = min(r["coating_time"] for r in results)
+    for c, r in zip(cases, results):
+        r["at_common_time"] = at_time(c, t_common)
+        a = r["at_common_time"]
+        print(f"at {t_common:.2f} s {r['case']}: direct {a['direct']:.3f} [{a['direct_lo']:.3f}, "
+              f"{a['direct_hi']:.3f}], renewal {a['renewal']:.3f} [{a['renewal_lo']:.3f}, {a['renewal_hi']:.3f}]")
+    for r in results:
+        c = r["renewal_inflated"]
+        print(f"{r['case']}: successive cycles correlate {r['cycle_lag1_correlation']:.3f}, variance "
+              f"inflation {r['cycle_variance_inflation']:.2f}; Eq. 2 inflated: {c['t_end']:.3f} at the end "
+              f"(direct {r['final']['direct']:.3f}), 30 min {c['30 min']:.3f}, 2 h {c['2 h']:.3f}")
     for r in results:
         print(f"check {r['case']}: direct {r['check_direct_vs_run']}, renewal {r['check_renewal_vs_run']}")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
