@@ -9,6 +9,9 @@
 #   nice -n 19 data/coating/run_pieces.sh BIN [T_MAX=30.5] [STEP=2] [CASES=data/coating/cases.txt]
 #
 # BIN: the vibrocoat binary (a copy, so that rebuilding the tree does not change it mid-study).
+# STUDY_COMMIT (environment, optional): the commit BIN was built from; each case it advances gets
+# it in data/coating/<case>/STUDY_BINARY, and a case whose file names another commit is refused
+# (one binary per case; without the file a case is the top-level data/coating/STUDY_BINARY's).
 # Work directories: out/coating/<case> (not committed). Common flags of every case below; each
 # line of CASES adds the case's own (shape, Fr, a/R, mu_wall, seed).
 set -u
@@ -35,6 +38,12 @@ restore() {
   [ -f "$d/checkpoint.bin.gz" ] || return
   mkdir -p "out/coating/$c/checkpoints"
   gunzip -c "$d/checkpoint.bin.gz" > "out/coating/$c/checkpoints/$(cat "$d/checkpoint.name")"
+  # Format 4 streams the series: the checkpoint continues omega_samples.csv and centroid.csv from
+  # the lengths it records, so they come back beside it.
+  if [ -f "$d/omega_samples.csv.gz" ]; then
+    gunzip -c "$d/omega_samples.csv.gz" > "out/coating/$c/omega_samples.csv"
+    cp "$d/centroid.csv" "out/coating/$c/centroid.csv"
+  fi
 }
 
 publish() {
@@ -48,6 +57,13 @@ publish() {
   echo "$cps" | head -n -1 | xargs -r rm -f   # keep only the newest
   gzip -c "$newest" > "$d/checkpoint.bin.gz.tmp" && mv "$d/checkpoint.bin.gz.tmp" "$d/checkpoint.bin.gz"
   basename "$newest" > "$d/checkpoint.name"
+  case $(basename "$newest") in
+    checkpoint_v3_*) ;;  # format 3 keeps its series in the checkpoint
+    *) gzip -c "$o/omega_samples.csv" > "$d/omega_samples.csv.gz.tmp" &&
+         mv "$d/omega_samples.csv.gz.tmp" "$d/omega_samples.csv.gz" ;;
+  esac
+  [ -n "${STUDY_COMMIT:-}" ] && echo "$STUDY_COMMIT" > "$d/STUDY_BINARY"
+  return 0
 }
 
 while true; do
@@ -55,6 +71,10 @@ while true; do
   while IFS='|' read -r name flags; do
     name=$(echo "$name" | xargs); [ -z "$name" ] || [[ $name == \#* ]] && continue
     [ -f "$STOP_FILE" ] && exit 0
+    own=data/coating/$name/STUDY_BINARY
+    if [ -n "${STUDY_COMMIT:-}" ] && [ -f "$own" ] && [ "$(cat "$own")" != "$STUDY_COMMIT" ]; then
+      echo "run_pieces: $name was run by $(cat "$own"), not STUDY_COMMIT=$STUDY_COMMIT" >&2; exit 2
+    fi
     restore "$name"
     t=$(reached "$name")
     awk -v t="$t" -v m="$T_MAX" 'BEGIN { exit !(t < m - 1e-9) }' || continue
