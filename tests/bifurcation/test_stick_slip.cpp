@@ -89,6 +89,61 @@ PeriodicOrbit attractor(const DrumFrozenMap& map, double fr) {
   return o;
 }
 
+/// The frozen map's return from its period-1 attractor at fr with the Jacobian, checked: the
+/// return has signature `signature` and lands at least 1e-4 a omega from `surface`, and each
+/// Jacobian column equals the central difference of the map (step 1e-5, both stencil points of
+/// that signature and on the same side of the surface) within tol times the column's scale
+/// 1 + max |column|.
+MapStep check_jacobian_at_attractor(const DrumFrozenMap& map, double fr, const char* signature,
+                                    const char* surface, double tol) {
+  MapRequest jac;
+  jac.jacobian = true;
+  const PeriodicOrbit o = attractor(map, fr);
+  MapStep s = map.step(o.x, fr, jac);
+  CHECK(s.signature == signature);
+  const double margin = slip_margin(s, surface);
+  MESSAGE(fmt::format("Fr {}: margin {:.3e} a omega", fr, margin));
+  CHECK(std::abs(margin) > 1e-4);
+  for (int j = 0; j < 2; ++j) {
+    const double h = 1e-5;
+    Vec xp = o.x, xm = o.x;
+    xp[j] += h;
+    xm[j] -= h;
+    const MapStep up = map.step(xp, fr, {}), dn = map.step(xm, fr, {});
+    REQUIRE(up.signature == s.signature);
+    REQUIRE(dn.signature == s.signature);
+    REQUIRE(slip_margin(up, surface) * margin > 0);
+    REQUIRE(slip_margin(dn, surface) * margin > 0);
+    const Vec column = angle_difference(map, up.x, dn.x) / (2 * h);
+    const double scale = 1 + column.cwiseAbs().maxCoeff();
+    CAPTURE(j);
+    for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), column[i], 0.0, tol * scale);
+  }
+  return s;
+}
+
+/// The border collision with `surface` found by the continuation of the period-1 attractor over
+/// Fr in [from, to], checked: located (converged), gone through (it does not end the branch, the
+/// orbit has signature `signature` on both sides), and the branch ends only by leaving the range.
+SpecialPoint located_border(const DrumFrozenMap& map, double from, double to, const char* surface,
+                            const char* signature) {
+  ContinuationOptions o;
+  o.lambda_min = from;
+  o.lambda_max = to;
+  const Branch br = continue_branch(map, attractor(map, from), o);
+  const SpecialPoint* border = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::BorderCollision && sp.event.find(surface) != std::string::npos)
+      border = &sp;
+  REQUIRE(border != nullptr);
+  CHECK(border->converged);
+  CHECK_FALSE(border->ends_branch);
+  CHECK(border->signature_before == signature);
+  CHECK(border->signature_after == signature);
+  CHECK(br.end_reason == "left the parameter range");
+  return *border;
+}
+
 /// |v_t| / P at the landing of the mu = inf `stick` rule's period-1 orbit at Fr: the friction
 /// a coulomb landing of that orbit needs to stick. The stick rule's map (1-D, lift-off phase)
 /// solves the orbit; the landing comes from a direct simulation of one return.
@@ -132,40 +187,20 @@ TEST_SUITE("bifurcation") {
 TEST_CASE("drum map, coulomb: the Jacobian equals differences of the map on both sides of "
           "|v_t| = mu P, and its dpsi/dt row jumps from O(1) to 0 across") {
   const DrumFrozenMap map(coulomb(kMu), DrumParameter::Fr);
-  MapRequest jac;
-  jac.jacobian = true;
   Mat row1[2];
   for (int side = 0; side < 2; ++side) {
     const double fr = side == 0 ? 3.95 : 3.97;  // slips through : sticks
     CAPTURE(fr);
-    const PeriodicOrbit o = attractor(map, fr);
-    const MapStep s = map.step(o.x, fr, jac);
-    CHECK(s.signature == "IR");
-    const double margin = slip_margin(s);
-    CHECK(margin * (side == 0 ? 1 : -1) > 1e-4);  // 1.7e-3 / -5.4e-4 a omega
+    // A return without slides is exact parabolas and event roots to full precision, so the
+    // difference's round-off is ~2e-15 / h (measured: 2e-8 at h = 1e-7) and its truncation
+    // h^2 |P'''| / 6 ~ 5e-11 at h = 1e-5 (D(1e-4) - D(1e-5) = 5e-9); the impact reset's own
+    // fourth-order difference (relative step 2e-4) errs ~1e-9. Tolerance 1e-8 of each column's
+    // scale: 8 times that sum, and far below a wrong or missing saltation term (the jump between
+    // the sides is O(1)). The step moves the margin by ~1e-5, well inside |margin| >= 1e-4: both
+    // stencil points keep the side.
+    const MapStep s = check_jacobian_at_attractor(map, fr, "IR", kSurface, 1e-8);
+    CHECK(slip_margin(s) * (side == 0 ? 1 : -1) > 1e-4);  // 1.7e-3 / -5.4e-4 a omega
     row1[side] = s.jacobian.row(1);
-    for (int j = 0; j < 2; ++j) {
-      // The step: a return without slides is exact parabolas and event roots to full
-      // precision, so the difference's round-off is ~2e-15 / h (measured: 2e-8 at h = 1e-7)
-      // and its truncation h^2 |P'''| / 6 ~ 5e-11 at h = 1e-5 (D(1e-4) - D(1e-5) = 5e-9);
-      // the impact reset's own fourth-order difference (relative step 2e-4) errs ~1e-9.
-      // Tolerance 1e-8 of each column's scale: 8 times that sum, and far below a wrong or
-      // missing saltation term (the jump between the sides is O(1)). The step moves the
-      // margin by ~1e-5, well inside |margin| >= 1e-4: both stencil points keep the side.
-      const double h = 1e-5;
-      Vec xp = o.x, xm = o.x;
-      xp[j] += h;
-      xm[j] -= h;
-      const MapStep up = map.step(xp, fr, {}), dn = map.step(xm, fr, {});
-      REQUIRE(up.signature == s.signature);
-      REQUIRE(dn.signature == s.signature);
-      REQUIRE(slip_margin(up) * margin > 0);
-      REQUIRE(slip_margin(dn) * margin > 0);
-      const Vec column = angle_difference(map, up.x, dn.x) / (2 * h);
-      const double scale = 1 + column.cwiseAbs().maxCoeff();
-      CAPTURE(j);
-      for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), column[i], 0.0, 1e-8 * scale);
-    }
   }
   // The kink: dpsi/dt after the lift-off follows (phi, u) when slipping, and is 0 when sticking.
   CHECK(row1[0].cwiseAbs().maxCoeff() > 0.1);
@@ -191,25 +226,12 @@ TEST_CASE("the coulomb period-1 orbit's stick/slip border at mu 0.17 is where th
   MESSAGE(fmt::format("stick orbit: |v_t| / P = 0.17 at Fr {:.12f}", root));
 
   const DrumFrozenMap map(coulomb(kMu), DrumParameter::Fr);
-  ContinuationOptions o;
-  o.lambda_min = 3.9;
-  o.lambda_max = 4.05;
-  const Branch br = continue_branch(map, attractor(map, 3.9), o);
-  const SpecialPoint* border = nullptr;
-  for (const auto& sp : br.special)
-    if (sp.type == PointType::BorderCollision && sp.event.find(kSurface) != std::string::npos)
-      border = &sp;
-  REQUIRE(border != nullptr);
-  CHECK(border->converged);
-  CHECK_FALSE(border->ends_branch);
-  CHECK(border->signature_before == "IR");
-  CHECK(border->signature_after == "IR");
+  const SpecialPoint border = located_border(map, 3.9, 4.05, kSurface, "IR");
   // The bracket is 1e-10 (locate_tol); the root's 1e-12 plus the orbits' 1e-12 through a ratio
   // whose slope is ~0.03 per unit Fr: 1e-9 holds both.
-  CHECK_NEAR(border->lambda, root, 0.0, 1e-9);
-  MESSAGE(fmt::format("located {:.12f}, bracket {:.1e}", border->lambda,
-                      border->lambda_hi - border->lambda_lo));
-  CHECK(br.end_reason == "left the parameter range");
+  CHECK_NEAR(border.lambda, root, 0.0, 1e-9);
+  MESSAGE(fmt::format("located {:.12f}, bracket {:.1e}", border.lambda,
+                      border.lambda_hi - border.lambda_lo));
 }
 
 // Proves: the located border is the landing's switch in direct simulation: 1e-3 below it the
@@ -262,59 +284,23 @@ TEST_CASE("drum map, floor: the Jacobian equals differences of the map on both s
   p.impact_friction = models::ImpactFriction::Floor;
   p.impact_tangential_floor = 0.66;
   const DrumFrozenMap map(p, DrumParameter::Fr);
-  MapRequest jac;
-  jac.jacobian = true;
   Mat J[2];
   for (int side = 0; side < 2; ++side) {
     const double fr = side == 0 ? 2.66 : 2.70;
     CAPTURE(fr);
-    const PeriodicOrbit o = attractor(map, fr);
-    const MapStep s = map.step(o.x, fr, jac);
-    CHECK(s.signature == "IL");
-    const double margin = slip_margin(s, kFloorSurface);
-    MESSAGE(fmt::format("Fr {}: margin {:.3e} a omega", fr, margin));
-    CHECK(std::abs(margin) > 1e-4);
-    J[side] = s.jacobian;
-    for (int j = 0; j < 2; ++j) {
-      // The return has a slide (CVODE, rtol 1e-12 in the map): its error in the map ~1e-11, so
-      // the difference's round-off ~1e-11 / h = 1e-6 at h = 1e-5, and truncation ~5e-11;
-      // tolerance 1e-5 of the column's scale, far below the O(0.1) jump across the border.
-      const double h = 1e-5;
-      Vec xp = o.x, xm = o.x;
-      xp[j] += h;
-      xm[j] -= h;
-      const MapStep up = map.step(xp, fr, {}), dn = map.step(xm, fr, {});
-      REQUIRE(up.signature == s.signature);
-      REQUIRE(dn.signature == s.signature);
-      REQUIRE(slip_margin(up, kFloorSurface) * margin > 0);
-      REQUIRE(slip_margin(dn, kFloorSurface) * margin > 0);
-      const Vec column = angle_difference(map, up.x, dn.x) / (2 * h);
-      const double scale = 1 + column.cwiseAbs().maxCoeff();
-      CAPTURE(j);
-      for (int i = 0; i < 2; ++i) CHECK_NEAR(s.jacobian(i, j), column[i], 0.0, 1e-5 * scale);
-    }
+    // The return has a slide (CVODE, rtol 1e-12 in the map): its error in the map ~1e-11, so
+    // the difference's round-off ~1e-11 / h = 1e-6 at h = 1e-5, and truncation ~5e-11;
+    // tolerance 1e-5 of the column's scale, far below the O(0.1) jump across the border.
+    J[side] = check_jacobian_at_attractor(map, fr, "IL", kFloorSurface, 1e-5).jacobian;
   }
   CHECK((J[0] - J[1]).cwiseAbs().maxCoeff() > 0.05);
 
-  ContinuationOptions o;
-  o.lambda_min = 2.6;
-  o.lambda_max = 2.75;
-  const Branch br = continue_branch(map, attractor(map, 2.6), o);
-  const SpecialPoint* border = nullptr;
-  for (const auto& sp : br.special)
-    if (sp.type == PointType::BorderCollision && sp.event.find(kFloorSurface) != std::string::npos)
-      border = &sp;
-  REQUIRE(border != nullptr);
-  CHECK(border->converged);
-  CHECK_FALSE(border->ends_branch);
-  CHECK(border->signature_before == "IL");
-  CHECK(border->signature_after == "IL");
-  CHECK(br.end_reason == "left the parameter range");
-  p.Fr = border->lambda;
+  const SpecialPoint border = located_border(map, 2.6, 2.75, kFloorSurface, "IL");
+  p.Fr = border.lambda;
   double w_after = 0;
-  const double margin = simulated_landing(p, border->x[0], border->x[1], &w_after);
+  const double margin = simulated_landing(p, border.x[0], border.x[1], &w_after);
   MESSAGE(fmt::format("located Fr {:.10f}; simulated landing there: margin {:.2e} m/s, v_t' {:.4f} m/s",
-                      border->lambda, margin, w_after));
+                      border.lambda, margin, w_after));
   // The bracket 1e-10 in Fr moves the margin by ~1e-10 m/s (its slope is O(1) per unit Fr).
   CHECK_NEAR(margin, 0.0, 0.0, 1e-8);
 }

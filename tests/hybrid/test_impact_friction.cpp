@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -62,6 +63,70 @@ std::pair<double, double> after_reset(const DrumTablet& m, double t, double psi,
 /// normal speed vn into the wall: what the impact guard fires on.
 Transition landing(const DrumTablet& m, double t, double psi, double vt, double vn) {
   return m.leave_wall(t, psi, vt / m.params().R, -vn);
+}
+
+/// Checks the impact reset's Jacobian in the flight-velocity columns against central differences
+/// of the reset at two landings (t, psi, normal speed vn into the wall) whose tangential velocity
+/// is vt_border - 1e-7 m/s (side 0) and vt_border + 1e-7 m/s (side 1), each required on its side
+/// of the slip margin's zero; returns the jump of those columns between the sides (the kink).
+double check_reset_jacobian_either_side(const DrumTablet& model, double t, double psi, double vn,
+                                        double vt_border) {
+  Vec col[2][2];
+  for (int side = 0; side < 2; ++side) {
+    const double vt = vt_border + (side ? 1e-7 : -1e-7);
+    const Transition in = landing(model, t, psi, vt, vn);
+    REQUIRE(model.impact_slip_margin(t, in.x, in.p) * (side ? 1 : -1) > 0);
+    const hybrid::Mat J = model.reset_jacobian(kFlight, 0, t, in.x, in.p);
+    for (int c = 0; c < 2; ++c) {
+      const int j = 1 + 2 + c;  // y = (t, z (2), w (2), s, p): the flight velocity
+      // Keeps the side: the margin is >= 3.4e-8 m/s (1e-7 (1 - k), k <= 0.66), moved by < 1e-9.
+      const double h = 1e-9;
+      auto at = [&](double d) {
+        Vec x = in.x;
+        x[2 + c] += d;
+        const Transition out = model.reset(kFlight, 0, t, x, in.p);
+        return hybrid::extended_state(t, out.x, out.p);
+      };
+      const Vec fd = (at(h) - at(-h)) / (2 * h);
+      col[side][c] = J.col(j);
+      CAPTURE(side);
+      CAPTURE(c);
+      // Round-off of the difference ~ 1e-16 |y| / h ~ 1e-7 (|y| <= 1 m/s, 1 m).
+      for (int r = 0; r < fd.size(); ++r) CHECK_NEAR(J(r, j), fd[r], 1e-6, 1e-6);
+    }
+  }
+  return (col[0][0] - col[1][0]).norm() + (col[0][1] - col[1][1]).norm();
+}
+
+/// Resets landings at phases 0.1, 0.35 and 0.8 of the period, wall points psi 0, 0.3 and -0.2,
+/// normal speeds vn 0.05 and 0.3 m/s and v_t = +-ratio mu vn, and checks what every impact rule
+/// keeps: the impact is the first event, a rebound leaves at e v_n, and the kinetic energy relative
+/// to the wall never rises (1e-12 relative, 1e-14 m/s: the rotations to and from the inertial
+/// frame round at ~1e-16 of the velocities). `rule(vt, P, vt_after)` checks the rule's own
+/// tangential law, P = (1 + e) v_n.
+void check_landings(const DrumTablet& model, std::initializer_list<double> ratios,
+                    const std::function<void(double, double, double)>& rule) {
+  const double T = model.period(), e = model.params().restitution, mu = model.params().mu;
+  for (double phase : {0.1, 0.35, 0.8})
+    for (double psi : {0.0, 0.3, -0.2})
+      for (double vn : {0.05, 0.3})
+        for (double ratio : ratios)
+          for (double sgn : {1.0, -1.0}) {
+            const double t = phase * T, vt = sgn * ratio * mu * vn;
+            CAPTURE(e);
+            CAPTURE(phase);
+            CAPTURE(psi);
+            CAPTURE(vn);
+            CAPTURE(vt);
+            const Transition in = landing(model, t, psi, vt, vn);
+            const Transition out = model.reset(kFlight, 0, t, in.x, in.p);
+            const auto [vt_after, vn_after] = after_reset(model, t, psi, out);
+            rule(vt, (1 + e) * vn, vt_after);
+            if (out.mode == kFlight && out.events.back().name == "rebound")
+              CHECK_NEAR(vn_after, e * vn, 1e-12, 1e-14);
+            CHECK(vt_after * vt_after + vn_after * vn_after <= (vt * vt + vn * vn) * (1 + 1e-12));
+            CHECK(out.events.front().name == "impact");
+          }
 }
 
 // ---- The oracle: the three modes in long double, from Newton's law in the rocking frame ----
@@ -246,6 +311,33 @@ struct Oracle {
   }
 };
 
+/// Runs the tablet with prm on a fresh backend B over [0, t_end] s and checks its events, their
+/// names and their times within 1e-9 s, against the oracle of the same parameters (floor's k
+/// where prm is the floor rule); returns the oracle for its impact counts.
+template <class B>
+Oracle check_against_oracle(const DrumTabletParams& prm, double t_end) {
+  const DrumTablet model(prm);
+  B backend;
+  const auto run = run_tablet(model, backend, 0.0, t_end);
+  Oracle o{prm.R, prm.g, prm.mu, prm.a_over_R, std::sqrt(static_cast<LD>(prm.Fr) * prm.g / (prm.a_over_R * prm.R))};
+  if (prm.impact_friction == ImpactFriction::Floor) o.k = prm.impact_tangential_floor;
+  o.run(t_end);
+  std::vector<const hybrid::EventRecord*> ev;
+  for (const auto& e : run.trajectory.events)
+    if (e.kind >= 0) ev.push_back(&e);
+  while (!o.events.empty() && o.events.back().t > t_end) o.events.pop_back();
+  MESSAGE(prm.a_over_R << " " << prm.Fr << " " << prm.mu << ": " << ev.size() << " events, impacts "
+                       << (o.k < 0 ? "sticking " : "keeping k v_t ") << o.sticking_impacts
+                       << ", slipping through " << o.slipping_impacts);
+  REQUIRE(ev.size() == o.events.size());
+  for (size_t i = 0; i < ev.size(); ++i) {
+    CAPTURE(i);
+    CHECK(ev[i]->name == o.events[i].name);
+    CHECK_NEAR(ev[i]->t.seconds(model.period()), static_cast<double>(o.events[i].t), 0.0, 1e-9);
+  }
+  return o;
+}
+
 }  // namespace
 
 TEST_SUITE("hybrid.impact_friction") {
@@ -256,33 +348,14 @@ TEST_SUITE("hybrid.impact_friction") {
     for (double e : {0.0, 0.5}) {
       auto prm = drum(0.03, 3.0, mu);
       prm.restitution = e;
-      const DrumTablet model(prm);
-      const double T = model.period();
-      for (double phase : {0.1, 0.35, 0.8})
-        for (double psi : {0.0, 0.3, -0.2})
-          for (double vn : {0.05, 0.3})
-            for (double ratio : {0.2, 0.9, 1.2, 1.45, 3.0})  // v_t / (mu v_n)
-              for (double sgn : {1.0, -1.0}) {
-                const double t = phase * T, vt = sgn * ratio * mu * vn;
-                CAPTURE(e);
-                CAPTURE(phase);
-                CAPTURE(psi);
-                CAPTURE(vn);
-                CAPTURE(vt);
-                const Transition in = landing(model, t, psi, vt, vn);
-                const Transition out = model.reset(kFlight, 0, t, in.x, in.p);
-                const auto [vt_after, vn_after] = after_reset(model, t, psi, out);
-                // P = (1 + e) v_n: ratio 1.2 and 1.45 stick at e = 0.5 but slip at e = 0.
-                const double expected = coulomb_closed_form(vt, (1 + e) * vn, mu);
-                (expected == 0 ? sticks : slips)++;
-                // The rotations to and from the inertial frame round at ~1e-16 of the velocities.
-                CHECK_NEAR(vt_after, expected, 1e-12, 1e-14);
-                if (out.mode == kFlight && out.events.back().name == "rebound")
-                  CHECK_NEAR(vn_after, e * vn, 1e-12, 1e-14);
-                CHECK(vt_after * vt_after + vn_after * vn_after <= (vt * vt + vn * vn) * (1 + 1e-12));
-                CHECK(vt_after * (vt > 0 ? 1 : -1) >= -1e-14);  // never reversed (beyond round-off)
-                CHECK(out.events.front().name == "impact");
-              }
+      // P = (1 + e) v_n: ratio 1.2 and 1.45 stick at e = 0.5 but slip at e = 0.
+      const auto coulomb_law = [&](double vt, double P, double vt_after) {
+        const double expected = coulomb_closed_form(vt, P, mu);
+        (expected == 0 ? sticks : slips)++;
+        CHECK_NEAR(vt_after, expected, 1e-12, 1e-14);
+        CHECK(vt_after * (vt > 0 ? 1 : -1) >= -1e-14);  // never reversed (beyond round-off)
+      };
+      check_landings(DrumTablet(prm), {0.2, 0.9, 1.2, 1.45, 3.0}, coulomb_law);
     }
     CHECK(sticks > 0);
     CHECK(slips > 0);
@@ -355,25 +428,7 @@ TEST_SUITE("hybrid.impact_friction") {
       const double aR = row.first, Fr = row.second;  // not bound: clang 14 cannot capture bindings (CAPTURE)
       CAPTURE(aR);
       CAPTURE(Fr);
-      const auto prm = drum(aR, Fr, 0.4);
-      const DrumTablet model(prm);
-      B backend;
-      const double t_end = 0.2;
-      const auto run = run_tablet(model, backend, 0.0, t_end);
-      Oracle o{prm.R, prm.g, prm.mu, prm.a_over_R, std::sqrt(static_cast<LD>(prm.Fr) * prm.g / (prm.a_over_R * prm.R))};
-      o.run(t_end);
-      std::vector<const hybrid::EventRecord*> ev;
-      for (const auto& e : run.trajectory.events)
-        if (e.kind >= 0) ev.push_back(&e);
-      while (!o.events.empty() && o.events.back().t > t_end) o.events.pop_back();
-      MESSAGE(aR << " " << Fr << ": " << ev.size() << " events, impacts sticking " << o.sticking_impacts
-                  << ", slipping " << o.slipping_impacts);
-      REQUIRE(ev.size() == o.events.size());
-      for (size_t i = 0; i < ev.size(); ++i) {
-        CAPTURE(i);
-        CHECK(ev[i]->name == o.events[i].name);
-        CHECK_NEAR(ev[i]->t.seconds(model.period()), static_cast<double>(o.events[i].t), 0.0, 1e-9);
-      }
+      const Oracle o = check_against_oracle<B>(drum(aR, Fr, 0.4), 0.2);
       CHECK(o.slipping_impacts + o.sticking_impacts > 0);
     }
   }
@@ -384,31 +439,10 @@ TEST_SUITE("hybrid.impact_friction") {
     prm.restitution = 0.5;
     const DrumTablet model(prm);
     const double t = 0.3 * model.period(), psi = 0.2, vn = 0.3, P = 1.5 * vn;
-    Vec col[2][2];
-    for (int side = 0; side < 2; ++side) {
-      const double vt = prm.mu * P + (side ? 1e-7 : -1e-7);  // slips through : sticks
-      const Transition in = landing(model, t, psi, vt, vn);
-      REQUIRE(model.impact_slip_margin(t, in.x, in.p) * (side ? 1 : -1) > 0);
-      const hybrid::Mat J = model.reset_jacobian(kFlight, 0, t, in.x, in.p);
-      for (int c = 0; c < 2; ++c) {
-        const int j = 1 + 2 + c;  // y = (t, z (2), w (2), s, p): the flight velocity
-        const double h = 1e-9;    // keeps the side (margin 1e-7 m/s)
-        auto at = [&](double d) {
-          Vec x = in.x;
-          x[2 + c] += d;
-          const Transition out = model.reset(kFlight, 0, t, x, in.p);
-          return hybrid::extended_state(t, out.x, out.p);
-        };
-        const Vec fd = (at(h) - at(-h)) / (2 * h);
-        col[side][c] = J.col(j);
-        CAPTURE(side);
-        CAPTURE(c);
-        // Round-off of the difference ~ 1e-16 |y| / h ~ 1e-7 (|y| <= 1 m/s, 1 m).
-        for (int r = 0; r < fd.size(); ++r) CHECK_NEAR(J(r, j), fd[r], 1e-6, 1e-6);
-      }
-    }
+    // Side 0 sticks, side 1 slips through.
+    const double jump = check_reset_jacobian_either_side(model, t, psi, vn, prm.mu * P);
     // The kink: the two sides' columns differ by O(1).
-    CHECK((col[0][0] - col[1][0]).norm() + (col[0][1] - col[1][1]).norm() > 0.1);
+    CHECK(jump > 0.1);
   }
 }
 
@@ -420,35 +454,15 @@ TEST_SUITE("hybrid.impact_friction") {
     for (double e : {0.0, 0.5}) {
       auto prm = floor_rule(drum(0.03, 3.0, mu), k);
       prm.restitution = e;
-      const DrumTablet model(prm);
-      const double T = model.period();
-      for (double phase : {0.1, 0.35, 0.8})
-        for (double psi : {0.0, 0.3, -0.2})
-          for (double vn : {0.05, 0.3})
-            // v_t / (mu v_n); the border is at 1 / (1 - k) = 2.94 (e = 0) and 4.41 (e = 0.5).
-            for (double ratio : {0.2, 1.2, 2.8, 3.1, 4.3, 4.5, 8.0})
-              for (double sgn : {1.0, -1.0}) {
-                const double t = phase * T, vt = sgn * ratio * mu * vn;
-                CAPTURE(e);
-                CAPTURE(phase);
-                CAPTURE(psi);
-                CAPTURE(vn);
-                CAPTURE(vt);
-                const Transition in = landing(model, t, psi, vt, vn);
-                const Transition out = model.reset(kFlight, 0, t, in.x, in.p);
-                const auto [vt_after, vn_after] = after_reset(model, t, psi, out);
-                const double P = (1 + e) * vn;
-                const bool slip = std::fabs(vt) * (1 - k) > mu * P;
-                (slip ? slips : keeps)++;
-                const double expected = slip ? vt - (vt > 0 ? 1 : -1) * mu * P : k * vt;
-                // The rotations to and from the inertial frame round at ~1e-16 of the velocities.
-                CHECK_NEAR(vt_after, expected, 1e-12, 1e-14);
-                if (out.mode == kFlight && out.events.back().name == "rebound")
-                  CHECK_NEAR(vn_after, e * vn, 1e-12, 1e-14);
-                CHECK(vt_after * vt_after + vn_after * vn_after <= (vt * vt + vn * vn) * (1 + 1e-12));
-                CHECK(vt_after * (vt > 0 ? 1 : -1) >= k * std::fabs(vt) * (1 - 1e-12));  // the floor
-                CHECK(out.events.front().name == "impact");
-              }
+      // v_t / (mu v_n); the border is at 1 / (1 - k) = 2.94 (e = 0) and 4.41 (e = 0.5).
+      const auto floor_law = [&](double vt, double P, double vt_after) {
+        const bool slip = std::fabs(vt) * (1 - k) > mu * P;
+        (slip ? slips : keeps)++;
+        const double expected = slip ? vt - (vt > 0 ? 1 : -1) * mu * P : k * vt;
+        CHECK_NEAR(vt_after, expected, 1e-12, 1e-14);
+        CHECK(vt_after * (vt > 0 ? 1 : -1) >= k * std::fabs(vt) * (1 - 1e-12));  // the floor
+      };
+      check_landings(DrumTablet(prm), {0.2, 1.2, 2.8, 3.1, 4.3, 4.5, 8.0}, floor_law);
     }
     CHECK(keeps > 0);
     CHECK(slips > 0);
@@ -515,28 +529,9 @@ TEST_SUITE("hybrid.impact_friction") {
       CAPTURE(aR);
       CAPTURE(Fr);
       CAPTURE(mu);
-      const auto prm = floor_rule(drum(aR, Fr, mu), 0.66);
-      const DrumTablet model(prm);
-      B backend;
-      const double t_end = 0.2;
-      const auto run = run_tablet(model, backend, 0.0, t_end);
-      Oracle o{prm.R, prm.g, prm.mu, prm.a_over_R, std::sqrt(static_cast<LD>(prm.Fr) * prm.g / (prm.a_over_R * prm.R))};
-      o.k = prm.impact_tangential_floor;
-      o.run(t_end);
-      std::vector<const hybrid::EventRecord*> ev;
-      for (const auto& e : run.trajectory.events)
-        if (e.kind >= 0) ev.push_back(&e);
-      while (!o.events.empty() && o.events.back().t > t_end) o.events.pop_back();
-      MESSAGE(aR << " " << Fr << " " << mu << ": " << ev.size() << " events, impacts keeping k v_t "
-                  << o.sticking_impacts << ", slipping through " << o.slipping_impacts);
+      const Oracle o = check_against_oracle<B>(floor_rule(drum(aR, Fr, mu), 0.66), 0.2);
       keeping += o.sticking_impacts;
       slipping += o.slipping_impacts;
-      REQUIRE(ev.size() == o.events.size());
-      for (size_t i = 0; i < ev.size(); ++i) {
-        CAPTURE(i);
-        CHECK(ev[i]->name == o.events[i].name);
-        CHECK_NEAR(ev[i]->t.seconds(model.period()), static_cast<double>(o.events[i].t), 0.0, 1e-9);
-      }
     }
     CHECK(keeping > 0);
     CHECK(slipping > 0);
@@ -548,29 +543,9 @@ TEST_SUITE("hybrid.impact_friction") {
     prm.restitution = 0.5;  // a rebound follows on both sides
     const DrumTablet model(prm);
     const double t = 0.3 * model.period(), psi = 0.2, vn = 0.3, P = 1.5 * vn;
-    Vec col[2][2];
-    for (int side = 0; side < 2; ++side) {
-      const double vt = prm.mu * P / (1 - prm.impact_tangential_floor) + (side ? 1e-7 : -1e-7);
-      const Transition in = landing(model, t, psi, vt, vn);
-      REQUIRE(model.impact_slip_margin(t, in.x, in.p) * (side ? 1 : -1) > 0);
-      const hybrid::Mat J = model.reset_jacobian(kFlight, 0, t, in.x, in.p);
-      for (int c = 0; c < 2; ++c) {
-        const int j = 1 + 2 + c;  // y = (t, z (2), w (2), s, p): the flight velocity
-        const double h = 1e-9;    // keeps the side (margin 3.4e-8 m/s, moved by < 1e-9)
-        auto at = [&](double d) {
-          Vec x = in.x;
-          x[2 + c] += d;
-          const Transition out = model.reset(kFlight, 0, t, x, in.p);
-          return hybrid::extended_state(t, out.x, out.p);
-        };
-        const Vec fd = (at(h) - at(-h)) / (2 * h);
-        col[side][c] = J.col(j);
-        CAPTURE(side);
-        CAPTURE(c);
-        // Round-off of the difference ~ 1e-16 |y| / h ~ 1e-7 (|y| <= 1 m/s, 1 m).
-        for (int r = 0; r < fd.size(); ++r) CHECK_NEAR(J(r, j), fd[r], 1e-6, 1e-6);
-      }
-    }
-    CHECK((col[0][0] - col[1][0]).norm() + (col[0][1] - col[1][1]).norm() > 0.1);
+    // Side 0 keeps k v_t, side 1 slips through.
+    const double vt_border = prm.mu * P / (1 - prm.impact_tangential_floor);
+    const double jump = check_reset_jacobian_either_side(model, t, psi, vn, vt_border);
+    CHECK(jump > 0.1);
   }
 }
