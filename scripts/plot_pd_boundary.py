@@ -7,13 +7,11 @@ left, Fr at the period doubling against a/R (the article's operating window shad
 limit sqrt(4 + pi^2) drawn); right, against the wall friction mu at a/R 0.03.
 usage: plot_pd_boundary.py DIR OUT.csv OUT.png
 """
-import csv
 import json
 import math
 import os
-import sys
 
-from plot_common import plt, read_csv
+from plot_common import pd_axes, plt, read_csv, save_figure, script_main, write_csv
 
 CURVES = [  # directory, label, colour
     ("stick", "mu = inf, stick (v_t zeroed at impact)", "tab:red"),
@@ -50,13 +48,7 @@ def main(d, out_csv, out_png):
                 "converged_one_parameter": r["converged_one_parameter"],
                 "type_one_parameter": r["type_one_parameter"], "method": r["method"],
             })
-    os.makedirs(os.path.dirname(out_csv), exist_ok=True)
-    tmp = out_csv + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=FIELDS)
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, out_csv)
+    write_csv(out_csv, rows, FIELDS)
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.8))
     a1.fill_between([0.02, 0.04], [2, 2], [5, 5], color="tab:green", alpha=0.15,
@@ -75,28 +67,16 @@ def main(d, out_csv, out_png):
     stick = [num(r["Fr"]) for r in rows if r["curve"] == "stick" and num(r["a_over_R"]) == 0.03]
     if stick:
         a2.axhline(stick[0], color="tab:red", lw=1.5, label=f"mu = inf, stick: {stick[0]:.4f}")
-    flat = math.sqrt(4 + math.pi ** 2)
-    for ax in (a1, a2):
-        ax.axhline(flat, color="0.3", ls=":", label=f"flat wall sqrt(4 + pi^2) = {flat:.4f}")
-        ax.set_ylabel("Fr at the period doubling")
+    pd_axes(a1, "period-1 orbit doubles (psi* = 0, e = 0): Fr against a/R", xlabel="a/R", log_x=False)
+    pd_axes(a2, "a/R 0.03: Fr against mu (the orbit never slides)")
     a1.plot([], [], "o", color="k", mfc="none", label="one-parameter location at each value")
-    a1.set_xlabel("a/R")
     a1.set_xlim(0.008, 0.052)
-    a1.set_ylim(3.6, 4.8)
-    a1.set_title("period-1 orbit doubles (psi* = 0, e = 0): Fr against a/R")
-    a1.legend(fontsize=7, loc="upper left")
-    a2.set_xscale("log")
-    a2.set_xlabel("wall friction mu")
-    a2.set_ylim(3.6, 4.8)
-    a2.set_title("a/R 0.03: Fr against mu (the orbit never slides)")
-    a2.legend(fontsize=7, loc="upper left")
+    for ax in (a1, a2):
+        ax.set_ylim(3.6, 4.8)
+        ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
-    tmp = out_png + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, out_png)
+    save_figure(fig, out_png)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
-        sys.exit(__doc__)
-    main(*sys.argv[1:])
+    script_main(main, __doc__, 3)

@@ -12,14 +12,11 @@ usage: plot_pd_boundary_mu.py DIR OUT.csv OUT.png
 """
 import csv
 import glob
-import math
 import os
-import sys
 
-from plot_common import plt, read_csv
+from plot_common import pd_axes, plt, read_csv, save_figure, script_main, write_csv
 
 STICK_003 = 4.24160744  # mu = inf, stick, a/R 0.03 (docs/bifurcation.md)
-FLAT = math.sqrt(4 + math.pi ** 2)
 BORDER_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "bifurcation",
                           "stick_slip_border_mu.csv")
 
@@ -44,12 +41,7 @@ def main(d, out_csv, out_png):
                              "converged_one_parameter": r["converged_one_parameter"],
                              "run": os.path.basename(run)})
     rows.sort(key=lambda r: (r["impact_friction"], float(r["mu"])))
-    tmp = out_csv + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, out_csv)
+    write_csv(out_csv, rows, list(rows[0].keys()))
 
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for rule, colour in (("kept", "tab:blue"), ("coulomb", "tab:orange"), ("floor", "tab:purple")):
@@ -64,19 +56,11 @@ def main(d, out_csv, out_png):
     ax.plot([m for m, _ in border], [fr for _, fr in border], "s-", color="tab:green", ms=3,
             lw=1.2, label="coulomb: period-1 stick/slip border (sticks above)")
     ax.axhline(STICK_003, color="tab:red", lw=1, ls="--", label=f"mu = inf, stick: {STICK_003}")
-    ax.axhline(FLAT, color="0.3", ls=":", label=f"flat wall sqrt(4 + pi^2) = {FLAT:.4f}")
-    ax.set_xscale("log")
-    ax.set_xlabel("wall friction mu")
-    ax.set_ylabel("Fr at the period doubling")
-    ax.set_title("a/R 0.03, psi* = 0, e = 0: period-1 orbit doubles")
+    pd_axes(ax, "a/R 0.03, psi* = 0, e = 0: period-1 orbit doubles")
     ax.legend(fontsize=7, loc="center right")
     fig.tight_layout()
-    tmp = out_png + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, out_png)
+    save_figure(fig, out_png)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
-        sys.exit(__doc__)
-    main(*sys.argv[1:])
+    script_main(main, __doc__, 3)
