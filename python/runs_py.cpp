@@ -19,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <ctime>
 #include <exception>
 #include <memory>
 #include <optional>
@@ -478,9 +479,10 @@ void bind_runs(py::module_& m) {
         "dict of arrays: the swept keys, omega_circ, omega_circ_normalized, psi_end, events, "
         "wall_seconds.");
   m.def("_bifurcation", &bifurcation_texts);
-  // For python/bench/overhead.py: mean wall time of the same job called `calls` times in C++,
-  // the baseline of trajectory()'s per-call overhead; resolve_keys: the keys are resolved into a
-  // ParamSet inside each call too (as the CLI does once per run), else once before.
+  // For python/bench/overhead.py: the mean CPU time of this thread (the clock of Python's
+  // time.thread_time) of the same job called `calls` times in C++, the baseline of
+  // trajectory()'s per-call overhead; resolve_keys: the keys are resolved into a ParamSet inside
+  // each call too (as the CLI does once per run), else once before.
   m.def("_job_seconds", [](int calls, bool resolve_keys, py::kwargs kw) {
     const params::ParamSet resolved = keywords_to_params(params::tablet_schema(), kw);
     std::vector<std::pair<std::string, std::string>> given;
@@ -488,7 +490,12 @@ void bind_runs(py::module_& m) {
       for (const auto& [key, text] : resolved.as_text())
         if (key == py::str(k).cast<std::string>()) given.emplace_back(key, text);
     py::gil_scoped_release release;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto thread_cpu_seconds = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
+    const double t0 = thread_cpu_seconds();
     for (int i = 0; i < calls; ++i) {
       if (!resolve_keys) {
         run_tablet_job(resolved);
@@ -498,7 +505,7 @@ void bind_runs(py::module_& m) {
       for (const auto& [key, text] : given) p.set_text(key, text, "keyword " + key);
       run_tablet_job(p);
     }
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / calls;
+    return (thread_cpu_seconds() - t0) / calls;
   });
   m.def("dem", &run_dem,
         "dem(progress=None, out='out/dem', **keys): the DEM job of `vibrocoat dem` (keys of "
