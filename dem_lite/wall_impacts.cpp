@@ -249,13 +249,17 @@ std::pair<double, double> best_coulomb_mu(const std::vector<WallImpact>& impacts
 WallImpactStats wall_impact_stats(const std::vector<WallImpact>& impacts, double mu_wall,
                                   double min_speed) {
   WallImpactStats st;
-  double sum_e = 0, sum_dp = 0, sum_pp = 0, sum_keep = 0, sum_keep2 = 0;
+  double sum_vn_after = 0, sum_vn_before = 0, sum_dp = 0, sum_pp = 0, sum_keep = 0, sum_keep2 = 0;
   double sq_coulomb = 0, sq_vt = 0;
   long directed = 0;
   std::vector<const WallImpact*> slipping;
   for (const WallImpact& r : impacts) {
     ++st.impacts;
-    if (r.vn_before > 0) sum_e += r.vn_after / r.vn_before;
+    if (r.vn_before > 0) {
+      ++st.restitution_impacts;
+      sum_vn_before += r.vn_before;
+      sum_vn_after += r.vn_after;
+    }
     if (r.vt_before <= min_speed) continue;
     ++directed;
     const double coulomb = std::max(0.0, r.vt_before - mu_wall * r.impulse_n);
@@ -273,7 +277,7 @@ WallImpactStats wall_impact_stats(const std::vector<WallImpact>& impacts, double
       slipping.push_back(&r);
     }
   }
-  st.restitution = st.impacts > 0 ? sum_e / static_cast<double>(st.impacts) : NAN;
+  st.restitution = st.restitution_impacts > 0 ? sum_vn_after / sum_vn_before : NAN;
   const double nd = static_cast<double>(directed);
   st.stick_share = directed > 0 ? static_cast<double>(st.sticking) / nd : NAN;
   st.stick_share_se = directed > 0 ? std::sqrt(st.stick_share * (1 - st.stick_share) / nd) : NAN;

@@ -64,8 +64,12 @@ struct WallImpactStats {
   /// Mean and standard error of vt_after / vt_before over the sticking impacts (the point-mass
   /// rule's stick gives 0, a sphere rolling without spin 5/7).
   double stick_keep = 0, stick_keep_se = 0;
-  /// Mean of vn_after / vn_before (the measured restitution of the centre).
+  /// The centre's restitution: sum of vn_after over sum of vn_before, over the impacts whose centre
+  /// moves into the wall (vn_before > 0; a biconvex rim can strike while the centre recedes).
+  /// A v_n-weighted mean of vn_after / vn_before: grazing landings (vn_before -> 0) do not
+  /// dominate it as they would a plain mean of ratios. `restitution_impacts` counts them.
   double restitution = 0;
+  long restitution_impacts = 0;
   /// RMS over all impacts of the measured vt_after minus the point-mass coulomb reset
   /// max(0, vt_before - mu impulse_n) at the wall's mu, and the RMS of vt_before for scale (m/s).
   double coulomb_rms = 0, vt_before_rms = 0;

@@ -50,6 +50,7 @@ nlohmann::ordered_json wall_impacts_summary(const std::vector<dem::WallImpact>& 
   j["stick_keep"] = json_value(s.stick_keep);
   j["stick_keep_se"] = json_value(s.stick_keep_se);
   j["restitution"] = json_value(s.restitution);
+  j["restitution_impacts"] = s.restitution_impacts;
   j["mu_wall"] = json_value(mu_wall);
   j["coulomb_rms"] = json_value(s.coulomb_rms);
   j["fitted_rms"] = json_value(s.fitted_rms);

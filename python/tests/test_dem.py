@@ -242,7 +242,8 @@ def test_each_wall_impact_pushes_a_sphere_that_moved_into_the_wall(sprayed):
     directed = w["vt_before"] > 1e-6
     assert s["sticking"] == (w["sticks"] & directed).sum()
     assert s["slipping"] == (~w["sticks"] & directed).sum()
-    assert math.isclose((w["vn_after"] / w["vn_before"]).mean(), s["restitution"], rel_tol=1e-12)
+    assert s["restitution_impacts"] == len(w["vn_before"])
+    assert math.isclose(w["vn_after"].sum() / w["vn_before"].sum(), s["restitution"], rel_tol=1e-12)
     slip = ~w["sticks"] & directed
     mu = -np.sum((w["vt_after"] - w["vt_before"])[slip] * w["impulse_n"][slip]) / np.sum(
         w["impulse_n"][slip] ** 2)
