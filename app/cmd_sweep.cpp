@@ -1,6 +1,6 @@
 // `vibrocoat sweep`: any scene at every point of a grid, locally, one shard or as a Slurm job array
 // (sweep/sweep.hpp), and the scene kinds "sweep" (omega_circ against one parameter, one curve per
-// value of another: the article's Fig. 8; a trajectory grid run by the same machinery) and
+// value of another: the article's Fig. 8, sweep/circulation_curves.hpp) and
 // "compare" (the paths of several runs in one picture: Figs. 9-11, 13).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,47 +10,18 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/tablet_scene.hpp"
+#include "params/sweep_keys.hpp"
+#include "sweep/circulation_curves.hpp"
 #include "sweep/merge.hpp"
 #include "sweep/sbatch.hpp"
 #include "sweep/sweep.hpp"
 
 namespace vibrocoat::app {
 namespace {
-
-const std::vector<std::string> kVaried = {"a_over_R", "Fr", "mu", "psi0", "restitution"};
-
-std::vector<ParamSpec> compare_schema() {
-  auto schema = tablet_schema();
-  schema.push_back({"series_param", ParamKind::Choice, "Fr", "parameter that differs between curves", 0, 0, false, false, kVaried});
-  schema.push_back({"series", ParamKind::Text, "", "its values (list)"});
-  schema.push_back({"no_plot", ParamKind::Flag, "", "do not draw the figure"});
-  return schema;
-}
-
-std::vector<ParamSpec> sweep_schema() {
-  auto schema = compare_schema();
-  schema.push_back({"x_param", ParamKind::Choice, "a_over_R", "parameter on the x axis", 0, 0, false, false, kVaried});
-  schema.push_back({"x_values", ParamKind::Text, "", "its values (list)"});
-  return schema;
-}
-
-std::vector<std::string> split_list(const ParamSet& p, const std::string& key) {
-  if (!p.has(key))
-    throw InputError(fmt::format("key '{}' is required (a list of values)", key));
-  std::vector<std::string> out;
-  std::stringstream ss(p.text(key));
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  if (out.empty()) throw InputError(fmt::format("{}: key '{}': empty list", p.origin(key), key));
-  return out;
-}
 
 // A copy of `base` with `key` set to `value` (validated against its range, reported at the list).
 ParamSet with_value(const ParamSet& base, const std::string& key, const std::string& value,
@@ -65,7 +36,7 @@ int run_compare(ParamSet& params, const std::string& out_dir) {
   const std::string key = params.text("series_param");
   std::vector<std::string> plot_args{(out / "compare.png").string(), fmt::format("{}", params.real("R"))};
   std::string table = fmt::format("{},omega_circ,omega_circ_normalized,events,dir\n", key);
-  for (const auto& value : split_list(params, "series")) {
+  for (const auto& value : list_values(params, "series")) {
     const ParamSet p = with_value(params, key, value, "series");
     const hybrid::models::DrumTablet model(tablet_params(p));
     auto backend = make_backend(p);
@@ -96,26 +67,10 @@ sweep::Job sweep_job(const std::string& kind) {
           }};
 }
 
-// A list key of a `sweep` scene (series, x_values) as a grid axis of `key`, each value checked
-// against the key's range and reported at the list's line.
-sweep::Axis scene_axis(const ParamSet& scene, const ParamSet& base, const std::string& key,
-                       const std::string& list_key) {
-  sweep::Axis axis{key, split_list(scene, list_key)};
-  ParamSet check = base;
-  for (const auto& v : axis.values) check.set_text(key, v, scene.origin(list_key) + " (" + list_key + ")");
-  return axis;
-}
-
-// The single-tablet keys of a `sweep` scene in the trajectory command's schema (origins kept),
-// and its two lists as the grid series x x_values (x varying fastest).
+// The trajectory points of a `sweep` scene (sweep/circulation_curves.hpp) in the trajectory
+// command's schema.
 std::pair<ParamSet, sweep::Grid> trajectory_grid(const ParamSet& scene) {
-  ParamSet base(find_scene_job("trajectory")->schema());
-  for (const auto& [key, value] : scene.as_text())
-    for (const auto& spec : base.schema())
-      if (spec.key == key) base.set_text(key, value, scene.origin(key));
-  sweep::Grid grid{scene_axis(scene, base, scene.text("series_param"), "series"),
-                   scene_axis(scene, base, scene.text("x_param"), "x_values")};
-  return {std::move(base), std::move(grid)};
+  return sweep::curves_grid(scene, find_scene_job("trajectory")->schema());
 }
 
 std::string describe(const sweep::Grid& grid, std::size_t k) {
@@ -162,23 +117,10 @@ sweep::RunReport run_plan(const sweep::Plan& plan, const std::filesystem::path& 
 // point under DIR/points, resumable), then tabulated in sweep.csv and drawn in sweep.png.
 int run_sweep(ParamSet& params, const std::string& out_dir) {
   const std::filesystem::path out(out_dir);
-  const std::string skey = params.text("series_param"), xkey = params.text("x_param");
   auto [base, grid] = trajectory_grid(params);
   const sweep::Plan plan = sweep::make_plan(sweep_job("trajectory"), base, grid);
   run_plan(plan, out, {}, 0);
-  std::string table = fmt::format("series_param,series_value,x_param,x_value,omega_circ,"
-                                  "omega_circ_normalized,psi_end,events,backend,rtol,atol,t_end\n");
-  for (std::size_t k = 0; k < plan.points.size(); ++k) {
-    const auto values = sweep::point_values(grid, k);
-    const auto j = nlohmann::json::parse(
-        read_file_text(sweep::point_dir(out, k, plan.points.size()) / "summary.json"));
-    table += fmt::format("{},{},{},{},{:.12g},{:.12g},{:.12g},{},{},{:g},{:g},{:g}\n", skey,
-                         values[0].second, xkey, values[1].second, j.at("omega_circ").get<double>(),
-                         j.at("omega_circ_normalized").get<double>(), j.at("psi_end").get<double>(),
-                         j.at("events").get<long>(), j.at("backend").get<std::string>(),
-                         params.real("rtol"), params.real("atol"), params.real("t_end"));
-  }
-  write_file_atomic(out / "sweep.csv", table);
+  write_file_atomic(out / "sweep.csv", sweep::read_curves(plan, params, out).csv());
   if (!params.flag("no_plot"))
     run_plot_script("plot_sweep.py", {(out / "sweep.csv").string(), (out / "sweep.png").string()});
   return 0;

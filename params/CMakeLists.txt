@@ -7,6 +7,7 @@ add_library(vibrocoat_params
   dem_keys.cpp
   bifurcation_keys.cpp
   crosscheck_keys.cpp
+  sweep_keys.cpp
   scene_writer.cpp)
 target_include_directories(vibrocoat_params PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vibrocoat_params

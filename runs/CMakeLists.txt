@@ -1,5 +1,6 @@
 # The jobs both the CLI (app/) and the Python package drive: a single-tablet run, a bifurcation
-# study and a DEM run (with its coating and wall-impact results) from their resolved keys
+# study, a DEM run (with its coating and wall-impact results) and the cross-check of the single
+# tablet against the DEM, from their resolved keys
 # (params/), with their summary.json fields, result files, checkpoints and snapshots, and the
 # result-file conventions (atomic writes, JSON). Never links app/.
 add_library(vibrocoat_runs
@@ -9,6 +10,7 @@ add_library(vibrocoat_runs
   tablet_tables.cpp
   tablet_files.cpp
   bifurcation_job.cpp
+  crosscheck_job.cpp
   dem_job.cpp
   dem_job_series.cpp
   dem_coating.cpp
