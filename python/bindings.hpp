@@ -4,6 +4,7 @@
 #pragma once
 #include <pybind11/pybind11.h>
 
+#include <string>
 #include <vector>
 
 #include "params/param_set.hpp"
@@ -19,6 +20,10 @@ namespace py = pybind11;
 params::ParamSet keywords_to_params(std::vector<params::ParamSpec> schema, const py::kwargs& kw);
 /// The same for keywords over keys already set (a scene file's): each keyword wins.
 void apply_keywords(params::ParamSet& params, const py::dict& kw);
+/// A ParamSet of `schema` from the scene file `scene` (none when empty) with the keywords over
+/// it: defaults < scene < keywords. A missing or bad scene throws params::InputError.
+params::ParamSet scene_and_keywords(std::vector<params::ParamSpec> schema, const std::string& scene,
+                                    const py::dict& kw);
 
 /// The resolved keys as a dict (key -> value), for results that record their parameters.
 py::dict params_dict(const params::ParamSet& params);

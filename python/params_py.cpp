@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "bifurcation/poincare_map.hpp"
 #include "dem_lite/config.hpp"
@@ -13,6 +14,7 @@
 #include "params/crosscheck_keys.hpp"
 #include "params/dem_keys.hpp"
 #include "params/input_error.hpp"
+#include "params/sweep_keys.hpp"
 #include "params/tablet_keys.hpp"
 #include "python/bindings.hpp"
 
@@ -46,14 +48,26 @@ std::vector<params::ParamSpec> schema_of(const std::string& command) {
   if (command == "poincare_map") return params::poincare_map_schema();
   if (command == "dem") return params::dem_schema();
   if (command == "crosscheck") return params::crosscheck_schema();
+  if (command == "sweep") return params::sweep_schema();
   throw py::value_error(fmt::format("parameters: unknown command '{}' (allowed: trajectory, "
-                                    "poincare_map, bifurcation, dem, crosscheck)", command));
+                                    "poincare_map, bifurcation, dem, crosscheck, sweep)", command));
 }
 
 }  // namespace
 
 params::ParamSet keywords_to_params(std::vector<params::ParamSpec> schema, const py::kwargs& kw) {
   params::ParamSet p(std::move(schema));
+  apply_keywords(p, kw);
+  return p;
+}
+
+params::ParamSet scene_and_keywords(std::vector<params::ParamSpec> schema, const std::string& scene,
+                                    const py::dict& kw) {
+  params::ParamSet p(std::move(schema));
+  if (!scene.empty()) {
+    if (!std::filesystem::exists(scene)) throw InputError(fmt::format("{}: scene file not found", scene));
+    params::load_scene(p, scene);
+  }
   apply_keywords(p, kw);
   return p;
 }
@@ -134,7 +148,8 @@ void bind_params(py::module_& m) {
           return out;
         },
         py::arg("command"),
-        "The keys of a command (trajectory, poincare_map, bifurcation, dem, crosscheck): key, "
+        "The keys of a command (trajectory, poincare_map, bifurcation, dem, crosscheck; sweep: the "
+        "keys of a `sweep` scene): key, "
         "kind, default (as text), help and allowed range, from the same schema as the CLI's flags "
         "and scene files.");
 }

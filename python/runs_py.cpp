@@ -3,8 +3,9 @@
 // `trajectories(threads=0, **keys)` (keys given as sequences are swept, runs in parallel
 // threads), `_bifurcation(**keys)` (the result files' texts, parsed by vibrocoat/__init__.py) and
 // `dem(progress=None, out=..., **keys)` (the DEM job: progress callback, Ctrl-C writes a checkpoint
-// as SIGINT does for the CLI; the coating results and wall impacts as numpy arrays). Every run
-// holds no GIL.
+// as SIGINT does for the CLI; the coating results and wall impacts as numpy arrays) and
+// `_crosscheck(scene, out, keys)` (the cross-check's crosscheck.csv text and summary, parsed by
+// vibrocoat/__init__.py). Every run holds no GIL.
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -27,9 +28,11 @@
 #include <utility>
 
 #include "params/bifurcation_keys.hpp"
+#include "params/crosscheck_keys.hpp"
 #include "params/dem_keys.hpp"
 #include "params/tablet_keys.hpp"
 #include "runs/bifurcation_job.hpp"
+#include "runs/crosscheck_job.hpp"
 #include "runs/dem_coating.hpp"
 #include "runs/dem_job.hpp"
 #include "runs/dem_job_series.hpp"
@@ -446,6 +449,27 @@ py::dict run_dem(const py::kwargs& kw_all) {
   return out;
 }
 
+/// The cross-check of the keys (defaults < the scene file < the keywords): crosscheck.csv's text
+/// and summary.json, both also written into `out` unless it is empty; Ctrl-C stops it between
+/// DEM chunks (out/crosscheck_partial.csv keeps the finished rows) and raises KeyboardInterrupt.
+py::dict crosscheck(const std::string& scene, const std::string& out, const py::dict& keys) {
+  const runs::CrosscheckJob job(scene_and_keywords(params::crosscheck_schema(), scene, keys));
+  PythonStop stop;
+  runs::CrosscheckOptions options;
+  options.stop_requested = [&stop] { return stop(); };
+  runs::CrosscheckResult r;
+  {
+    py::gil_scoped_release release;
+    r = job.run(options);
+    if (!out.empty()) job.write_outputs(out, r);
+  }
+  if (r.interrupted && stop.raised()) stop.rethrow();
+  py::dict d;
+  d["crosscheck.csv"] = r.csv;
+  d["summary"] = to_python(r.summary);
+  return d;
+}
+
 }  // namespace
 
 void bind_runs(py::module_& m) {
@@ -479,6 +503,7 @@ void bind_runs(py::module_& m) {
         "dict of arrays: the swept keys, omega_circ, omega_circ_normalized, psi_end, events, "
         "wall_seconds.");
   m.def("_bifurcation", &bifurcation_texts);
+  m.def("_crosscheck", &crosscheck, py::arg("scene"), py::arg("out"), py::arg("keys"));
   // For python/bench/overhead.py: the mean CPU time of this thread (the clock of Python's
   // time.thread_time) of the same job called `calls` times in C++, the baseline of
   // trajectory()'s per-call overhead; resolve_keys: the keys are resolved into a ParamSet inside

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import vibrocoat
-from conftest import SOURCE_DIR, run_cli
+from conftest import SOURCE_DIR, assert_table_is_the_csv, run_cli
 
 SCENES = SOURCE_DIR / "data" / "scenes"
 
@@ -21,24 +21,6 @@ def cli_sweep(cli, out, scene, grid, keys):
     rc, _, err = run_cli(cli, *args)
     assert rc == 0, err
     return (out / "merged.csv").read_text()
-
-
-def assert_table_is_the_csv(table, text):
-    """Every column of the returned table holds the CSV's cells read back exactly."""
-    rows = list(csv.DictReader(text.splitlines()))
-    assert list(table) == list(rows[0])
-    for name, column in table.items():
-        cells = [r[name] for r in rows]
-        if column.dtype == bool:
-            assert [("true" if x else "false") for x in column] == cells, name
-        elif column.dtype.kind in "iu":
-            assert [int(c) for c in cells] == column.tolist(), name
-        elif column.dtype.kind == "f":
-            # bit for bit: the same doubles (nan where the CSV says nan)
-            expect = np.array([float(c) if c else np.nan for c in cells])
-            assert np.array_equal(column, expect, equal_nan=True), name
-        else:
-            assert column.tolist() == cells, name
 
 
 @pytest.mark.parametrize("scene,grid,keys", [
@@ -99,6 +81,54 @@ def test_bad_grid_values_and_keys_raise_value_error_before_anything_runs(tmp_pat
         vibrocoat.sweep(grid={"Fr": [2]}, t_ned=1, out=tmp_path / "b")
     with pytest.raises(ValueError, match="grid is empty"):
         vibrocoat.sweep(grid={}, out=tmp_path / "c")
-    with pytest.raises(ValueError, match="kind 'sweep'"):
-        vibrocoat.sweep(SCENES / "fig08.toml", grid={"Fr": [2]}, out=tmp_path / "d")
-    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+    with pytest.raises(ValueError, match=r"keyword shard: value '2/2' is not allowed \(allowed: I/N "
+                                         r"with 0 <= I < N\)"):
+        vibrocoat.sweep(grid={"Fr": [2]}, shard="2/2", out=tmp_path / "d")
+    with pytest.raises(ValueError, match="keyword shard: '0/2' needs out"):
+        vibrocoat.sweep(grid={"Fr": [2]}, shard="0/2")
+    with pytest.raises(ValueError, match=r"x_values \(x_values\): key 'a_over_R': value '-3' is not "
+                                         r"allowed \(allowed: 0 < X < 0.5\)"):
+        vibrocoat.sweep(SCENES / "fig08.toml", x_values=[0.02, -3], out=tmp_path / "e")
+    for d in "abde":
+        assert not (tmp_path / d).exists(), d
+
+
+# The crosscheck points' DEM: a dozen spheres for 0.08 s on one thread (under a CPU-second each).
+TINY_CROSSCHECK = {"particles": 12, "settle": 0.02, "dem_t_end": 0.08, "skip": 0.01,
+                   "map_iterations": 24, "t_end": 0.2, "threads": 1}
+
+
+@pytest.mark.parametrize("scene,grid,keys", [
+    ("crosscheck_quick.toml", {"mu_wall": "0.3,0.9"}, TINY_CROSSCHECK),
+    # a sweep scene's own series x x_values grid, extended by grid as --grid extends it
+    ("fig08.toml", {"restitution": "0,0.3"}, {"t_end": 0.1, "series": "2,3", "x_values": "0.02,0.04"}),
+])
+def test_crosscheck_and_sweep_scenes_merge_to_the_clis_merged_csv_byte_for_byte(cli, tmp_path, scene,
+                                                                             grid, keys):
+    ref = cli_sweep(cli, tmp_path / "cli", SCENES / scene, grid, keys)
+    table = vibrocoat.sweep(SCENES / scene, grid=grid, out=tmp_path / "py", jobs=2, **keys)
+    assert (tmp_path / "py" / "merged.csv").read_text() == ref
+    assert_table_is_the_csv(table, ref)
+    # crosscheck: Fr 3 and 5 per point (2 rows); sweep: 2 series x 2 x values x 2 restitutions
+    assert len(table["point"]) == (2 if scene.startswith("crosscheck") else 8)
+    if scene.startswith("crosscheck"):
+        for k in range(2):  # each point holds the CLI's files
+            for name in ("crosscheck.csv", "summary.json"):
+                assert ((tmp_path / "py" / "points" / f"{k:04d}" / name).read_bytes() ==
+                        (tmp_path / "cli" / "points" / f"{k:04d}" / name).read_bytes()), name
+
+
+def test_shards_of_a_grid_run_their_points_only_and_together_merge_to_the_unsharded_table(tmp_path):
+    keys = dict(grid={"Fr": [2, 3, 4], "a_over_R": [0.02, 0.04]}, t_end=0.1, mu="inf")
+    vibrocoat.sweep(out=tmp_path / "whole", **keys)
+    out = tmp_path / "sharded"
+    done = []
+    for i in range(3):
+        table = vibrocoat.sweep(out=out, shard=f"{i}/3", **keys)
+        done += list(range(i, 6, 3))  # point k belongs to shard k mod 3
+        assert sorted(p.name for p in (out / "points").iterdir()) == [f"{k:04d}" for k in sorted(done)]
+        assert table["point"].tolist() == sorted(done)  # every point done so far, all shards'
+        assert (out / "merged.csv").exists() == (i == 2)  # written once all are done
+    ref = (tmp_path / "whole" / "merged.csv").read_text()
+    assert (out / "merged.csv").read_text() == ref
+    assert_table_is_the_csv(table, ref)

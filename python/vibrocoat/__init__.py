@@ -18,7 +18,8 @@ from ._core import (Guard, HybridSystem, Mode, PoincareMap, Trajectory, contact,
 from . import _core
 
 __all__ = ["Guard", "HybridSystem", "Mode", "PoincareMap", "Trajectory", "bifurcation",
-           "contact", "dem", "parameters", "poincare_map", "sweep", "trajectories", "trajectory"]
+           "contact", "crosscheck", "dem", "parameters", "poincare_map", "sweep", "trajectories",
+           "trajectory"]
 
 
 _INTEGER = _re.compile(r"-?[0-9]+")
@@ -64,6 +65,25 @@ def bifurcation(**keys):
     }
 
 
+def crosscheck(scene=None, *, out=None, **keys):
+    """crosscheck(scene=None, *, out=None, **keys): the CLI's `crosscheck` (keys of
+    parameters('crosscheck'), over the keys of the scene file `scene`, of kind crosscheck): the
+    single-tablet model (definitions A and B, under the impact rules kept, coulomb and floor) and
+    the DEM at every (mu_wall, a/R, Fr) of the lists and shape of dem_shapes, side by side.
+    Returns a dict: crosscheck (crosscheck.csv as a dict of numpy arrays by its columns, one entry
+    per row) and summary (summary.json). out: a directory that receives crosscheck.csv and
+    summary.json as the CLI writes them (None: no files). Ctrl-C stops the DEM within a chunk of
+    steps and raises KeyboardInterrupt (with out, crosscheck_partial.csv keeps the rows done)."""
+    if scene is not None:
+        kind = _scene_kind(scene)
+        if kind is not None and kind != "crosscheck":
+            raise ValueError(f"crosscheck: {scene}: key 'kind': value '{kind}' is not allowed "
+                             "(allowed: crosscheck)")
+    r = _core._crosscheck("" if scene is None else str(scene), "" if out is None else str(out),
+                          keys)
+    return {"crosscheck": _columns(r["crosscheck.csv"]), "summary": r["summary"]}
+
+
 def _value_text(v):
     """A grid value as the text a scene file or --grid would give it (floats: the shortest text
     that reads back to the same double)."""
@@ -88,36 +108,39 @@ def _scene_kind(scene):
     return kind if isinstance(kind, str) else None
 
 
-def sweep(scene=None, *, grid, kind=None, out=None, jobs=0, **keys):
-    """sweep(scene=None, *, grid, kind=None, out=None, jobs=0, **keys): the CLI's `vibrocoat
-    sweep`: a scene run at every point of a grid, each point into its own directory under `out`
-    (resumable: the same call again runs only the points not done), `jobs` points at once in
-    threads (0: the cores available). Returns merged.csv as a dict of numpy arrays by its
-    columns (`point`, the grid keys, every number of the points' summary.json), the same
-    numbers as `vibrocoat sweep --merge`.
+def sweep(scene=None, *, grid=None, kind=None, out=None, jobs=0, shard=None, **keys):
+    """sweep(scene=None, *, grid=None, kind=None, out=None, jobs=0, shard=None, **keys): the
+    CLI's `vibrocoat sweep`: a scene run at every point of a grid, each point into its own
+    directory under `out` (resumable: the same call again runs only the points not done), `jobs`
+    points at once in threads (0: the cores available). Returns merged.csv as a dict of numpy
+    arrays by its columns (`point`, the grid keys, every number of the points' summary.json), the
+    same numbers as `vibrocoat sweep --merge`.
 
-    scene: a TOML scene of kind trajectory, bifurcation or dem (its `kind` names the job), or
-    None: `kind` (default "trajectory") and the keys alone. keys: scene keys, over the scene's.
-    grid: {KEY: VALUES, ...}, the last key varying fastest; VALUES a sequence (numbers or text)
-    or a string "a:b:step" / "v1,v2,...", parsed as --grid parses them. out: the sweep directory
-    (sweep.json, points.csv, points/NNNN/, merged.csv, runs.csv); None: a temporary one, removed
-    afterwards. Bad keys or values raise ValueError before anything runs; a failed point raises
-    (the others are kept in `out`); Ctrl-C lets the points under way finish, then raises
-    KeyboardInterrupt."""
+    scene: a TOML scene of kind trajectory, bifurcation, dem, crosscheck or sweep (its `kind`
+    names the job; a `sweep` scene's points are trajectories over its own grid series x x_values,
+    which `grid` extends), or None: `kind` (default "trajectory") and the keys alone. keys: scene
+    keys, over the scene's. grid: {KEY: VALUES, ...}, the last key varying fastest; VALUES a
+    sequence (numbers or text) or a string "a:b:step" / "v1,v2,...", parsed as --grid parses
+    them. out: the sweep directory (sweep.json, points.csv, points/NNNN/, merged.csv, runs.csv);
+    None: a temporary one, removed afterwards. shard: "I/N" runs only the points k with
+    k mod N = I, as --shard does (out required: the shards share it); the table then holds every
+    point done in `out` so far, and merged.csv and runs.csv are written once all are. Bad keys or
+    values raise ValueError before anything runs; a failed point raises (the others are kept in
+    `out`); Ctrl-C lets the points under way finish, then raises KeyboardInterrupt."""
     file_kind = _scene_kind(scene) if scene is not None else None
     if kind is not None and file_kind is not None and kind != file_kind:
         raise ValueError(f"sweep: kind '{kind}' given, the scene {scene} is of kind '{file_kind}'")
     kind = kind or file_kind or "trajectory"
-    if kind == "sweep":
-        raise ValueError(f"sweep: {scene} is of kind 'sweep' (the CLI's series x x_values grid); "
-                         "from Python pass a trajectory scene and grid={series_param: series, "
-                         "x_param: x_values}")
-    if not grid:
+    if not grid and kind != "sweep":
         raise ValueError("sweep: grid is empty (give grid={KEY: VALUES, ...})")
+    if shard is not None and out is None:
+        raise ValueError(f"sweep: keyword shard: '{shard}' needs out (the sweep directory the "
+                         "shards share)")
     args = [f"{k}={v}" if isinstance(v, str) else f"{k}=" + ",".join(map(_value_text, v))
-            for k, v in grid.items()]
+            for k, v in (grid or {}).items()]
     scene = "" if scene is None else str(scene)
+    shard = "" if shard is None else str(shard)
     if out is None:
         with _tempfile.TemporaryDirectory(prefix="vibrocoat_sweep_") as tmp:
-            return _columns(_core._sweep(kind, scene, args, tmp, jobs, keys))
-    return _columns(_core._sweep(kind, scene, args, str(out), jobs, keys))
+            return _columns(_core._sweep(kind, scene, args, tmp, jobs, keys, shard))
+    return _columns(_core._sweep(kind, scene, args, str(out), jobs, keys, shard))
