@@ -142,6 +142,9 @@ TEST_SUITE("runs.crosscheck") {
                       "(allowed: a table holding every row asked for)", table.string()));
     CHECK(error_of(tiny({{"dem_results", (table.parent_path() / "none.csv").string()}})).find(
               "key 'dem_results': file") != std::string::npos);
+    // The DEM's limits are stated in crosscheck's own key names (its t_end is dem_t_end).
+    CHECK(error_of(tiny({{"skip", "0.08"}})) ==
+          "test: key 'skip': value '0.08' is not allowed (allowed: 0 <= X < dem_t_end)");
     CHECK(error_of(tiny({{"Fr_values", "3,4"}})).empty());
   }
 
