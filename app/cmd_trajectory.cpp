@@ -12,14 +12,6 @@
 namespace vibrocoat::app {
 namespace {
 
-std::vector<ParamSpec> trajectory_schema() {
-  auto schema = tablet_schema();
-  schema.push_back({"repeat", ParamKind::Integer, "1",
-                    "compute the same trajectory N times (outputs from the last) for timing", 1, 1e9});
-  schema.push_back({"no_plot", ParamKind::Flag, "", "do not draw trajectory.png"});
-  return schema;
-}
-
 int run_trajectory(ParamSet& params, const std::string& out_dir) {
   const hybrid::models::DrumTablet model(tablet_params(params));
   auto backend = make_backend(params);
@@ -47,7 +39,7 @@ int run_trajectory(ParamSet& params, const std::string& out_dir) {
 
 void add_trajectory_command(CLI::App& root) {
   add_scene_command(root, "trajectory", "One tablet in the rocking drum, every event located exactly",
-                    trajectory_schema, run_trajectory);
+                    params::trajectory_schema, run_trajectory);
 }
 
 }  // namespace vibrocoat::app

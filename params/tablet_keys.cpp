@@ -57,6 +57,14 @@ std::vector<ParamSpec> tablet_schema() {
   return all;
 }
 
+std::vector<ParamSpec> trajectory_schema() {
+  auto schema = tablet_schema();
+  schema.push_back({"repeat", ParamKind::Integer, "1",
+                    "compute the same trajectory N times (outputs from the last) for timing", 1, 1e9});
+  schema.push_back({"no_plot", ParamKind::Flag, "", "do not draw trajectory.png"});
+  return schema;
+}
+
 void check_impact_rules(const ParamSet& p) {
   if (!std::isinf(p.real("mu")) || p.origin("impact_friction") == "default") return;
   // stick is coulomb's mu -> inf limit, limit is kept's; floor's keeps k v_t, which is stick's

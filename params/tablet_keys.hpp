@@ -21,6 +21,10 @@ std::vector<ParamSpec> backend_schema();
 std::vector<ParamSpec> tablet_run_schema();
 /// All of the above.
 std::vector<ParamSpec> tablet_schema();
+/// The keys of a scene of kind trajectory (`vibrocoat trajectory` and every trajectory point of a
+/// sweep, from the CLI or Python, so both write the same sweep.json): tablet_schema, repeat (the
+/// same run N times for timing, the files from the last) and no_plot (no trajectory.png).
+std::vector<ParamSpec> trajectory_schema();
 
 /// The model's parameters. At mu = inf an impact_friction given explicitly (not by default) must
 /// agree with mu_inf_impact (coulomb with stick, kept with limit, floor with stick at k = 0 or

@@ -42,11 +42,11 @@ using params::InputError;
 using params::ParamSet;
 
 /// A point of kind `trajectory`: events.csv, trajectory.csv and summary.json, as the CLI writes
-/// them (runs/tablet_files.hpp).
+/// them (runs/tablet_files.hpp); never a figure (no_plot is the CLI's).
 void trajectory_point(ParamSet& p, const fs::path& dir) {
   const hybrid::models::DrumTablet model(params::tablet_params(p));
   auto backend = params::make_backend(p);
-  runs::write_tablet_run(dir, model, *backend, p, 1);
+  runs::write_tablet_run(dir, model, *backend, p, static_cast<int>(p.integer("repeat")));
 }
 
 /// A point of kind `bifurcation`: the result files and summary.json (runs/bifurcation_job.hpp).
@@ -83,7 +83,7 @@ void crosscheck_point(ParamSet& p, const fs::path& dir) {
 /// The job at each point of a sweep of scenes of `kind` (a `sweep` scene's points are
 /// trajectories).
 sweep::Job point_job(const std::string& kind) {
-  if (kind == "trajectory" || kind == "sweep") return {"trajectory", params::tablet_schema, trajectory_point};
+  if (kind == "trajectory" || kind == "sweep") return {"trajectory", params::trajectory_schema, trajectory_point};
   if (kind == "bifurcation") return {kind, params::bifurcation_schema, bifurcation_point};
   if (kind == "dem") return {kind, params::dem_schema, dem_point};
   if (kind == "crosscheck") return {kind, params::crosscheck_schema, crosscheck_point};

@@ -58,6 +58,8 @@ std::string first_difference(const ojson& was, const ojson& now) {
     if (!old_base.contains(k) || old_base[k] != v)
       return fmt::format("key '{}' was {}, is now {}", k,
                          old_base.contains(k) ? old_base[k].dump() : "unset", v.dump());
+  for (const auto& [k, v] : old_base.items())
+    if (!now["base"].contains(k)) return fmt::format("key '{}' was {}, is now unset", k, v.dump());
   return "its keys differ";
 }
 

@@ -41,9 +41,9 @@ def test_merged_table_equals_the_clis_merged_csv_byte_for_byte_for_each_kind(cli
     points = len(list(csv.DictReader(ref.splitlines())))
     assert points == np.prod([len(v.split(",")) for v in grid.values()])
     assert table["point"].tolist() == list(range(points))
+    # both fronts describe the same sweep (so either can continue the other's directory)
+    assert (tmp_path / "py" / "sweep.json").read_text() == (tmp_path / "cli" / "sweep.json").read_text()
     if scene == "default.toml":
-        with pytest.raises(ValueError, match="holds a different sweep"):  # the CLI's own keys
-            vibrocoat.sweep(SCENES / scene, grid=grid, out=tmp_path / "cli", **py_keys)
         # the points hold the CLI's files too, the streamed tables byte for byte
         for name in ("events.csv", "trajectory.csv"):
             for k in range(points):
@@ -108,6 +108,7 @@ def test_crosscheck_and_sweep_scenes_merge_to_the_clis_merged_csv_byte_for_byte(
     ref = cli_sweep(cli, tmp_path / "cli", SCENES / scene, grid, keys)
     table = vibrocoat.sweep(SCENES / scene, grid=grid, out=tmp_path / "py", jobs=2, **keys)
     assert (tmp_path / "py" / "merged.csv").read_text() == ref
+    assert (tmp_path / "py" / "sweep.json").read_text() == (tmp_path / "cli" / "sweep.json").read_text()
     assert_table_is_the_csv(table, ref)
     # crosscheck: Fr 3 and 5 per point (2 rows); sweep: 2 series x 2 x values x 2 restitutions
     assert len(table["point"]) == (2 if scene.startswith("crosscheck") else 8)
@@ -132,3 +133,41 @@ def test_shards_of_a_grid_run_their_points_only_and_together_merge_to_the_unshar
     ref = (tmp_path / "whole" / "merged.csv").read_text()
     assert (out / "merged.csv").read_text() == ref
     assert_table_is_the_csv(table, ref)
+
+
+@pytest.mark.parametrize("scene,grid,keys", [
+    ("default.toml", {"Fr": "2,3", "a_over_R": "0.02,0.04"}, {"t_end": 0.1, "mu": 0.4}),
+    # a sweep scene: its own series x x_values grid, extended by grid
+    ("fig08.toml", {"restitution": "0,0.3"}, {"t_end": 0.1, "series": "2,3", "x_values": "0.02"}),
+])
+def test_a_directory_half_run_by_either_front_is_finished_by_the_other_to_the_unsharded_merge(
+        cli, tmp_path, scene, grid, keys):
+    """The CLI's --shard 0/2 finished by Python's shard="1/2", and Python's shard="0/2" finished by
+    the CLI's --shard 1/2 (then --merge), each merged.csv byte for byte the unsharded sweep's."""
+    ref = cli_sweep(cli, tmp_path / "whole", SCENES / scene, grid, keys)
+    points = len(ref.splitlines()) - 1
+    sets = [a for k, v in keys.items() for a in ("--set", f"{k}={v}")]
+    grids = [a for k, v in grid.items() for a in ("--grid", f"{k}={v}")]
+
+    def cli_shard(out, shard):
+        rc, _, err = run_cli(cli, "sweep", SCENES / scene, "--out", out, "--shard", shard, "--jobs",
+                             1, *grids, *sets)
+        assert rc == 0, err
+
+    cli_first = tmp_path / "cli_first"
+    cli_shard(cli_first, "0/2")
+    assert sorted(p.name for p in (cli_first / "points").iterdir()) == \
+        [f"{k:04d}" for k in range(0, points, 2)]
+    table = vibrocoat.sweep(SCENES / scene, grid=grid, out=cli_first, shard="1/2", jobs=1, **keys)
+    assert table["point"].tolist() == list(range(points))
+    assert (cli_first / "merged.csv").read_text() == ref
+
+    py_first = tmp_path / "py_first"
+    vibrocoat.sweep(SCENES / scene, grid=grid, out=py_first, shard="0/2", jobs=1, **keys)
+    assert not (py_first / "merged.csv").exists()  # written once every point is done
+    cli_shard(py_first, "1/2")
+    rc, _, err = run_cli(cli, "sweep", "--merge", py_first)
+    assert rc == 0, err
+    assert (py_first / "merged.csv").read_text() == ref
+    for d in (cli_first, py_first):
+        assert (d / "sweep.json").read_text() == (tmp_path / "whole" / "sweep.json").read_text()
