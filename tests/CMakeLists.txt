@@ -83,7 +83,8 @@ vibrocoat_test(test_coating
           coating/test_observer_checkpoint.cpp
   LIBS vibrocoat_coating)
 vibrocoat_test(test_dem_biconvex SOURCES dem_lite/test_biconvex_world.cpp LIBS vibrocoat_dem_lite)
-vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp runs/test_crosscheck_job.cpp LIBS vibrocoat_runs fmt::fmt)
+vibrocoat_test(test_runs SOURCES runs/test_dem_job.cpp runs/test_crosscheck_job.cpp
+          runs/test_work_precision_job.cpp LIBS vibrocoat_runs fmt::fmt)
 vibrocoat_test(test_sweep SOURCES sweep/test_grid.cpp sweep/test_cli_sweep.cpp sweep/test_cli_sweep_dem.cpp
           sweep/test_circulation_curves.cpp
   LIBS vibrocoat_sweep vibrocoat_runs vibrocoat_params)

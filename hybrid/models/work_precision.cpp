@@ -14,13 +14,14 @@
 
 namespace vibrocoat::hybrid::models {
 
-std::vector<WorkPrecisionScene> reference_scenes(ImpactFriction rule) {
-  auto scene = [rule](double a_over_R, double Fr, double mu) {
+std::vector<WorkPrecisionScene> reference_scenes(ImpactFriction rule, double floor_k) {
+  auto scene = [rule, floor_k](double a_over_R, double Fr, double mu) {
     DrumTabletParams p;
     p.a_over_R = a_over_R;
     p.Fr = Fr;
     p.mu = mu;
     p.impact_friction = rule;
+    p.impact_tangential_floor = floor_k;
     const std::string mu_text = std::isinf(mu) ? "inf" : fmt::format("{:g}", mu);
     return WorkPrecisionScene{fmt::format("aR{:g}_Fr{:g}_mu{}", a_over_R, Fr, mu_text), p};
   };

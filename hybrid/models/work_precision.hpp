@@ -1,6 +1,6 @@
 /// The work-precision study of the single tablet (issue 3): the reference scenes, the backends
 /// by name and tolerance, and the errors of one run against a reference run. Timing and output
-/// are the caller's (app/cmd_bench.cpp, bench/work_precision.cpp).
+/// are the caller's (runs/work_precision_job.hpp, bench/work_precision.cpp).
 #pragma once
 #include <memory>
 #include <string>
@@ -17,8 +17,10 @@ struct WorkPrecisionScene {
 };
 
 /// a/R 0.03 with Fr 2, 3, 5 and mu = inf (stick rule); the realistic sliding scene a/R 0.03,
-/// Fr 3, mu 0.4; a/R 0.02, Fr 2, mu 0.4 (last); the finite-mu ones with impact rule `rule`.
-std::vector<WorkPrecisionScene> reference_scenes(ImpactFriction rule = ImpactFriction::Coulomb);
+/// Fr 3, mu 0.4; a/R 0.02, Fr 2, mu 0.4 (last); the finite-mu ones with impact rule `rule`
+/// (`floor_k`: the floor rule's k).
+std::vector<WorkPrecisionScene> reference_scenes(ImpactFriction rule = ImpactFriction::Coulomb,
+                                                 double floor_k = kBiconvexTangentialFloor);
 
 enum class WpMethod { CvodeAdams, CvodeBdf, Odeint, Euler, Analytic };
 
