@@ -92,13 +92,19 @@ TEST_SUITE("app.long_runs") {
     ::unsetenv("VIBROCOAT_TEST_FREE_BYTES");
     // The 1e7 s run without dense output needs about 1e7 / T * 4 * 225 B: refused or started
     // according to the real free space, but never silently: a refusal names both numbers.
-    r = run_vibrocoat({"trajectory", "--Fr", "3", "--t-end", "1e7", "--samples-per-period",
-                       "0", "--no-plot", "--out", out.string()}, {}, 0.5);
-    if (!r.timed_out) {
-      CHECK(r.status == 2);
-      CHECK(r.err.find("free") != std::string::npos);
-    } else {
-      CHECK(r.err.find("will write about") != std::string::npos);
+    {
+      Process p({vibrocoat::testing::vibrocoat_bin(), "trajectory", "--Fr", "3", "--t-end", "1e7",
+                 "--samples-per-period", "0", "--no-plot", "--out", out.string()});
+      const bool started = p.wait_for_stderr("will write about");
+      if (started) p.send(SIGKILL);
+      r = p.wait();
+      CAPTURE(r.err);
+      if (started) {
+        CHECK(r.signal == SIGKILL);
+      } else {
+        CHECK(r.status == 2);
+        CHECK(r.err.find("free") != std::string::npos);
+      }
     }
     fs::remove_all(out);
   }

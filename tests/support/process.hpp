@@ -104,6 +104,17 @@ class Process {
     }
     return false;
   }
+  /// Waits until the child's stderr so far contains `text` (true), or it ended or `timeout_s`
+  /// passed (false): for a message a long run prints before its work, whatever the machine's load.
+  bool wait_for_stderr(const std::string& text, double timeout_s = 60) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (slurp(err_path_).find(text) != std::string::npos) return true;
+      if (finished()) return slurp(err_path_).find(text) != std::string::npos;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
   /// True once the child has ended (reaps it).
   bool finished() {
     if (reaped_) return true;
