@@ -11,15 +11,7 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_csv
-
-
-def save_atomic(fig, path):
-    """Writes the figure under a temporary name and renames it into place (no half-written PNG)."""
-    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp.png")
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    os.replace(tmp, path)
+from plot_common import plt, read_csv, save_figure
 
 
 def column(rows, key, only_complete=False):
@@ -93,7 +85,7 @@ def main(out):
     fig.suptitle(f"coating: {s['exposure']}, interval {s['interval']:.3g} s, "
                  f"{s['ray_count']} rays", fontsize=10)
     fig.tight_layout()
-    save_atomic(fig, os.path.join(out, "coating.png"))
+    save_figure(fig, os.path.join(out, "coating.png"))
 
 
 if __name__ == "__main__":

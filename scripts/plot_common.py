@@ -52,9 +52,11 @@ def write_csv(path, rows, fields):
 
 
 def save_figure(fig, path, dpi=120):
-    """fig to path as PNG: written to a temporary name, then renamed."""
-    tmp = path + ".tmp.png"
+    """fig to path as PNG, then closed: written to a hidden temporary name beside it and renamed
+    (no half-written PNG)."""
+    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp.png")
     fig.savefig(tmp, dpi=dpi)
+    plt.close(fig)
     os.replace(tmp, path)
 
 

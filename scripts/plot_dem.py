@@ -10,15 +10,7 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_csv
-
-
-def save_atomic(fig, path):
-    """Writes the figure under a temporary name and renames it into place (no half-written PNG)."""
-    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp.png")
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    os.replace(tmp, path)
+from plot_common import plt, read_csv, save_figure
 
 
 def gaussian(x, mean, std, weight):
@@ -50,7 +42,7 @@ def omega_hist(out, summary):
     if omega.size:
         ax.legend(fontsize=8)
     fig.tight_layout()
-    save_atomic(fig, os.path.join(out, "omega_hist.png"))
+    save_figure(fig, os.path.join(out, "omega_hist.png"))
 
 
 def centroid(out, summary):
@@ -72,7 +64,7 @@ def centroid(out, summary):
                  f"{summary['subharmonic']['strobe_alternation']:.2f}", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    save_atomic(fig, os.path.join(out, "centroid.png"))
+    save_figure(fig, os.path.join(out, "centroid.png"))
 
 
 def main():
