@@ -13,6 +13,7 @@
 #include "dem_lite/checkpoint_container.hpp"
 #include "dem_lite/watchdog.hpp"
 #include "tests/dem_lite/dem_test_util.hpp"
+#include "tests/support/near.hpp"
 
 using namespace vibrocoat::dem;
 
@@ -80,7 +81,7 @@ TEST_CASE("a blow-up inside a chunk stops World::advance at the step whose drift
       CHECK(std::isnan(nan->where.value));
       CHECK(nan->step == 11);
       CHECK(nan_world.step_count() == 11);
-      CHECK(nan->t == doctest::Approx(11 * cfg.dt).epsilon(1e-12));
+      CHECK_NEAR(nan->t, 11 * cfg.dt, 1e-12, 0.0);
       CHECK(std::string(nan->what()) ==
             "DEM state blew up: particle 1 has x = nan at t = 0.000022 s (step 11)");
       World far_world(cfg);  // x = 2e294 m after one step: a cast to int of that is undefined

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hybrid/models/work_precision.hpp"
+#include "tests/support/near.hpp"
 #include "runs/work_precision_job.hpp"
 
 namespace {
@@ -71,13 +72,13 @@ TEST_SUITE("runs/work_precision_job") {
     // No row reaches 1e-12: the 1e-9 row at order 5, 2e-5 s (1e-9 / 1e-12)^(1/5) = 2e-5 10^0.6.
     const runs::CostAtError at12 = runs::cost_at_error(pointers(cvode), 1e-12, 5);
     CHECK(at12.extrapolated);
-    CHECK(at12.seconds == doctest::Approx(2e-5 * 3.981071705534972).epsilon(1e-12));
+    CHECK_NEAR(at12.seconds, 2e-5 * 3.981071705534972, 1e-12, 0.0);
     // First order (euler): 1e-3 s at 1e-3 rad costs 1e-3 s x (1e-3 / 1e-4) = 1e-2 s at 1e-4 rad.
     const std::vector<runs::WorkPrecisionRow> euler = {row("euler", "semi_implicit", 1e-3, 1e-2, 1e-4),
                                                        row("euler", "semi_implicit", 1e-4, 1e-3, 1e-3)};
     const runs::CostAtError eu = runs::cost_at_error(pointers(euler), 1e-4, 1);
     CHECK(eu.extrapolated);
-    CHECK(eu.seconds == doctest::Approx(1e-2).epsilon(1e-12));
+    CHECK_NEAR(eu.seconds, 1e-2, 1e-12, 0.0);
     // Nothing ok: no cost.
     CHECK(std::isnan(runs::cost_at_error(pointers({cvode.back()}), 1e-6, 5).seconds));
   }
@@ -95,15 +96,15 @@ TEST_SUITE("runs/work_precision_job") {
     CHECK(goals["impact_friction_rule"] == "coulomb (the finite-mu scenes)");
     const auto& g = goals["goals"][0];
     REQUIRE(g["scene"] == "aR0.03_Fr2_muinf");
-    CHECK(g["cvode_seconds_at_err_psi_1e-6"].get<double>() == doctest::Approx(4e-5).epsilon(1e-12));
+    CHECK_NEAR(g["cvode_seconds_at_err_psi_1e-6"].get<double>(), 4e-5, 1e-12, 0.0);
     // euler reaches 2e-4 at best (3e-3 s): 3e-3 (2e-4 / 1e-6) = 0.6 s at first order.
-    CHECK(g["euler_seconds_at_err_psi_1e-6"].get<double>() == doctest::Approx(0.6).epsilon(1e-12));
+    CHECK_NEAR(g["euler_seconds_at_err_psi_1e-6"].get<double>(), 0.6, 1e-12, 0.0);
     CHECK(g["euler_extrapolated"] == true);
-    CHECK(g["speedup_at_1e-6"].get<double>() == doctest::Approx(0.6 / 4e-5).epsilon(1e-12));
+    CHECK_NEAR(g["speedup_at_1e-6"].get<double>(), 0.6 / 4e-5, 1e-12, 0.0);
     CHECK(g["speedup_goal_met"] == true);
     // At euler's dt 1e-4 cost (3e-4 s) cvode's best is 1e-11 rad: gain 2e-3 / 1e-11 = 2e8.
     CHECK(g["cvode_err_psi_at_that_cost"].get<double>() == 1e-11);
-    CHECK(g["accuracy_gain"].get<double>() == doctest::Approx(2e8).epsilon(1e-12));
+    CHECK_NEAR(g["accuracy_gain"].get<double>(), 2e8, 1e-12, 0.0);
     CHECK(g["analytic_seconds"].get<double>() == 1.5e-5);
     CHECK(g["error_reaches_1e-10"] == true);
     // the other scenes have no rows: no costs
