@@ -24,6 +24,8 @@ struct BenchArgs {
   std::string out;
   bool no_plot = false;
   std::string impact_friction = "coulomb";
+  double impact_tangential_floor = 0;
+  CLI::Option* floor_flag = nullptr;
   runs::WorkPrecisionOptions options;
 };
 
@@ -33,6 +35,7 @@ int run_work_precision(BenchArgs& args) {
   o.impact_friction = args.impact_friction == "kept"    ? ImpactFriction::Kept
                       : args.impact_friction == "floor" ? ImpactFriction::Floor
                                                         : ImpactFriction::Coulomb;
+  if (args.floor_flag->count() > 0) o.impact_tangential_floor = args.impact_tangential_floor;
   // A signal ends the study after the point being timed; the points done are written.
   const InterruptScope interrupts;
   o.stop_requested = [] { return interrupt_requested(); };
@@ -68,10 +71,11 @@ void add_bench_command(CLI::App& root) {
   cmd->add_option("--impact-friction", args->impact_friction,
                   "tangential impact rule of the finite-mu scenes: coulomb (default), kept or floor")
       ->check(CLI::IsMember({"coulomb", "kept", "floor"}));
-  cmd->add_option("--impact-tangential-floor", args->options.impact_tangential_floor,
-                  "the floor rule's k, the kept fraction of the tangential velocity (default 0.66, "
-                  "the biconvex bed's)")
-      ->check(CLI::Range(0.0, 1.0));
+  args->floor_flag = cmd->add_option("--impact-tangential-floor", args->impact_tangential_floor,
+                                     "the floor rule's k, the kept fraction of the tangential "
+                                     "velocity (default 0.66, the biconvex bed's; only with "
+                                     "--impact-friction floor)")
+                         ->check(CLI::Range(0.0, 1.0));
   cmd->callback([args] {
     const int rc = run_work_precision(*args);
     if (rc) throw CLI::RuntimeError(rc);

@@ -84,6 +84,7 @@ void check_used_keys(const ParamSet& p, const BifurcationSetup& s) {
     if (s.section != "strobe") reject_if_set(p, "strobe_phase", "unless section = strobe");
     return;
   }
+  check_floor_applies(p);
   if (s.param == "mu") reject_if_set(p, "mu", "with param mu (from and to give its range)");
   if (s.boundary_param == "a_over_R" && in_schema(p, "boundary_from"))
     for (const char* key : {"boundary_from", "boundary_to"})
@@ -156,7 +157,8 @@ BifurcationSetup bifurcation_setup(const ParamSet& p) {
   BifurcationSetup s;
   s.model = p.text("model");
   s.param = p.text("param");
-  s.tablet = tablet_params(p, s.param == "mu");
+  // The floor key's check waits for check_used_keys, so that model flat names itself first.
+  s.tablet = tablet_params(p, s.param == "mu", FloorKey::AlwaysUsed);
   const bool by_e = s.param == "restitution";
   if (by_e) s.tablet.restitution = p.has("from") ? p.real("from") : 0.1;  // e > 0: impact section
   s.section = p.has("section") ? p.text("section")

@@ -23,7 +23,7 @@ std::vector<ParamSpec> tablet_model_schema() {
       {"mu", ParamKind::RealOrInf, "inf", "tablet-wall Coulomb friction (inf: never slides)", 0, 1e300},
       {"mu_inf_impact", ParamKind::Choice, "stick", "impact rule when mu = inf (docs/model.md)", 0, 0, false, false, {"stick", "limit"}},
       {"impact_friction", ParamKind::Choice, "coulomb", "tangential impact rule at finite mu: coulomb (friction of the normal impulse), kept (the article's) or floor (coulomb keeping at least impact_tangential_floor of v_t, the DEM bed's landings); at mu = inf mu_inf_impact decides (docs/model.md)", 0, 0, false, false, {"coulomb", "kept", "floor"}},
-      {"impact_tangential_floor", ParamKind::Real, fmt::format("{}", hybrid::models::kBiconvexTangentialFloor), "floor rule's k: the fraction of the tangential velocity a landing keeps where its contact point sticks, v_t' = sign(v_t) max(|v_t| - mu P, k |v_t|) (0: coulomb, 1: kept; default the biconvex bed's measured fit, spheres 0.83: docs/crosscheck.md)", 0, 1},
+      {"impact_tangential_floor", ParamKind::Real, fmt::format("{}", hybrid::models::kBiconvexTangentialFloor), "floor rule's k: the fraction of the tangential velocity a landing keeps where its contact point sticks, v_t' = sign(v_t) max(|v_t| - mu P, k |v_t|) (0: coulomb, 1: kept; only with impact_friction floor, except in a crosscheck, whose floor columns take it; default the biconvex bed's measured fit, spheres 0.83: docs/crosscheck.md)", 0, 1},
       {"restitution", ParamKind::Real, "0", "normal restitution at impact", 0, 1, false, true},
       {"R", ParamKind::Real, "0.1", "drum radius (m)", 0, 1e300, true},
       {"g", ParamKind::Real, "9.81", "gravity (m/s^2)", 0, 1e300, true},
@@ -91,7 +91,18 @@ void check_impact_rules(const ParamSet& p) {
       p.origin("impact_friction"), rule, at_inf, p.origin("mu_inf_impact"), rule, agrees));
 }
 
-DrumTabletParams tablet_params(const ParamSet& p, bool mu_is_swept) {
+void check_floor_applies(const ParamSet& p) {
+  const std::string& rule = p.text("impact_friction");
+  if (rule == "floor" || p.origin("impact_tangential_floor") == "default") return;
+  throw InputError(fmt::format(
+      "{}: key 'impact_tangential_floor' applies only to impact_friction = floor, and "
+      "impact_friction is '{}' ({}) (allowed: impact_tangential_floor with impact_friction floor, "
+      "or unset)",
+      p.origin("impact_tangential_floor"), rule, p.origin("impact_friction")));
+}
+
+DrumTabletParams tablet_params(const ParamSet& p, bool mu_is_swept, FloorKey floor_key) {
+  if (floor_key == FloorKey::OnlyWithFloorRule) check_floor_applies(p);
   if (!mu_is_swept) check_impact_rules(p);
   DrumTabletParams d;
   d.a_over_R = p.real("a_over_R");

@@ -26,13 +26,23 @@ std::vector<ParamSpec> tablet_schema();
 /// same run N times for timing, the files from the last) and no_plot (no trajectory.png).
 std::vector<ParamSpec> trajectory_schema();
 
+/// Whether impact_tangential_floor may be given with a rule other than floor: a scene of one
+/// rule refuses it (the key would be ignored), the crosscheck uses it for its floor columns
+/// whatever impact_friction says.
+enum class FloorKey { OnlyWithFloorRule, AlwaysUsed };
+
 /// The model's parameters. At mu = inf an impact_friction given explicitly (not by default) must
 /// agree with mu_inf_impact (coulomb with stick, kept with limit, floor with stick at k = 0 or
-/// limit at k = 1), else InputError naming both;
-/// `mu_is_swept` (mu comes from a range, not from the key) skips that check.
-hybrid::models::DrumTabletParams tablet_params(const ParamSet& params, bool mu_is_swept = false);
-/// That check alone.
+/// limit at k = 1), else InputError naming both; `mu_is_swept` (mu comes from a range, not from
+/// the key) skips that check. With FloorKey::OnlyWithFloorRule an impact_tangential_floor given
+/// explicitly with another rule is an InputError (check_floor_applies).
+hybrid::models::DrumTabletParams tablet_params(const ParamSet& params, bool mu_is_swept = false,
+                                               FloorKey floor_key = FloorKey::OnlyWithFloorRule);
+/// The mu = inf check alone.
 void check_impact_rules(const ParamSet& params);
+/// An impact_tangential_floor given explicitly (not by default) needs impact_friction floor, else
+/// InputError naming both keys.
+void check_floor_applies(const ParamSet& params);
 std::unique_ptr<hybrid::Backend> make_backend(const ParamSet& params);
 hybrid::SimulatorOptions simulator_options(const ParamSet& params,
                                            const hybrid::models::DrumTablet& model);

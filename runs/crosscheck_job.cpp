@@ -253,7 +253,7 @@ CrosscheckJob::CrosscheckJob(const ParamSet& params) : plan_(std::make_unique<Pl
         p.set_text("Fr", fv, params.has("Fr_values") ? params.origin("Fr_values") : "Fr");
         p.set_text("mu_wall", mv, params.has("mu_wall_values") ? params.origin("mu_wall_values") : params.origin("mu_wall"));
         if (plan.mu_from_dem) p.set_text("mu", mv, "mu_wall");
-        Point point{mv, av, fv, p, params::tablet_params(p, true), {}, {}};
+        Point point{mv, av, fv, p, params::tablet_params(p, true, params::FloorKey::AlwaysUsed), {}, {}};
         for (const auto& shape : plan.shapes) {
           if (!plan.reuse) {
             point.dem.push_back(dem_config_for(p, av, fv, shape));

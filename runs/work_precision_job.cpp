@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 
+#include "params/input_error.hpp"
 #include "runs/atomic_file.hpp"
 #include "runs/json.hpp"
 
@@ -178,11 +179,17 @@ CostAtError cost_at_error(const std::vector<const WorkPrecisionRow*>& rows, doub
 WorkPrecisionResult run_work_precision(const WorkPrecisionOptions& o) {
   WorkPrecisionResult result;
   result.impact_friction = o.impact_friction;
-  result.impact_tangential_floor = o.impact_tangential_floor;
+  if (o.impact_tangential_floor && o.impact_friction != wp::ImpactFriction::Floor)
+    throw params::InputError(fmt::format(
+        "work-precision: key 'impact_tangential_floor': value {} applies only to impact_friction "
+        "floor, and impact_friction is '{}' (allowed: impact_tangential_floor with impact_friction "
+        "floor, or unset)",
+        *o.impact_tangential_floor, o.impact_friction == wp::ImpactFriction::Kept ? "kept" : "coulomb"));
+  result.impact_tangential_floor = o.impact_tangential_floor.value_or(hybrid::models::kBiconvexTangentialFloor);
   auto stop = [&] {
     return o.stop_requested ? (result.stopped_by = o.stop_requested()) : 0;
   };
-  for (const auto& scene : wp::reference_scenes(o.impact_friction, o.impact_tangential_floor)) {
+  for (const auto& scene : wp::reference_scenes(o.impact_friction, result.impact_tangential_floor)) {
     if (stop()) break;
     const wp::DrumTablet model(scene.params);
     const double T = model.period();

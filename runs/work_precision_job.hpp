@@ -4,7 +4,7 @@
 ///
 /// Inputs (WorkPrecisionOptions): the timing budget per point and its most repeats, and the
 /// finite-mu scenes' tangential impact rule (coulomb, kept or floor with its k; the mu = inf
-/// scenes stick). Per scene:
+/// scenes stick; a k without floor is a params::InputError). Per scene:
 ///   - the reference, the analytic backend (reference_config), timed like every point and checked
 ///     against CVODE Adams and odeint at rtol 1e-12 (its row's errors are its distance to odeint);
 ///   - every point of default_sweep(), timed (time_runs) and compared with the reference; a point
@@ -29,6 +29,7 @@
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,7 +45,9 @@ struct WorkPrecisionOptions {
   double budget = 0.2;  // s of timed runs per point (wall time)
   int max_repeats = 201;
   hybrid::models::ImpactFriction impact_friction = hybrid::models::ImpactFriction::Coulomb;
-  double impact_tangential_floor = hybrid::models::kBiconvexTangentialFloor;  // floor's k
+  /// floor's k (unset: kBiconvexTangentialFloor); given with another rule it is an InputError,
+  /// since it would be ignored.
+  std::optional<double> impact_tangential_floor;
   /// Checked before each point: a signal number ends the study after the point being timed (the
   /// points done are kept), 0 goes on.
   std::function<int()> stop_requested;

@@ -172,6 +172,34 @@ TEST_SUITE("app.cli") {
     }
   }
 
+  TEST_CASE("impact_tangential_floor without the floor rule exits 2 naming both keys (it would be "
+            "ignored), in a trajectory, a scene, a bifurcation and the work-precision bench") {
+    Result r = run("trajectory --mu 0.4 --impact-tangential-floor 0.5 --t-end 0.01 --no-plot --out " +
+                   (scratch() / "nf1").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--impact-tangential-floor") != std::string::npos);
+    CHECK(r.err.find("impact_friction is 'coulomb'") != std::string::npos);
+    const auto s = scene("no_floor.toml", "kind = \"trajectory\"\nmu = 0.4\nimpact_friction = \"kept\"\n"
+                                          "impact_tangential_floor = 0.5\n");
+    r = run("run " + s.string() + " --out " + (scratch() / "nf2").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("no_floor.toml:4") != std::string::npos);
+    CHECK(r.err.find("impact_friction is 'kept'") != std::string::npos);
+    r = run("bifurcation --impact-tangential-floor 0.5 --no-plot --out " + (scratch() / "nf3").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("impact_friction is 'coulomb'") != std::string::npos);
+    // model flat names itself first: it takes no tangential key at all
+    r = run("bifurcation --model flat --impact-tangential-floor 0.5 --no-plot --out " +
+            (scratch() / "nf4").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("model flat") != std::string::npos);
+    r = run("bench work-precision --impact-friction kept --impact-tangential-floor 0.5 --no-plot --out " +
+            (scratch() / "nf5").string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("impact_friction is 'kept'") != std::string::npos);
+    CHECK_FALSE(fs::exists(scratch() / "nf5" / "work_precision.csv"));
+  }
+
   TEST_CASE("a missing scene file exits 2 naming the file") {
     const Result r = run("run /nonexistent/scene.toml");
     CHECK(r.status == 2);

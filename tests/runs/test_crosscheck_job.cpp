@@ -146,6 +146,8 @@ TEST_SUITE("runs.crosscheck") {
     CHECK(error_of(tiny({{"skip", "0.08"}})) ==
           "test: key 'skip': value '0.08' is not allowed (allowed: 0 <= X < dem_t_end)");
     CHECK(error_of(tiny({{"Fr_values", "3,4"}})).empty());
+    // The floor columns take impact_tangential_floor whatever impact_friction says.
+    CHECK(error_of(tiny({{"impact_tangential_floor", "0.5"}, {"impact_friction", "coulomb"}})) == "");
   }
 
   TEST_CASE("a stop during the second row's DEM returns the first row only, which write_outputs "

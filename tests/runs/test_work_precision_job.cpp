@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hybrid/models/work_precision.hpp"
+#include "params/input_error.hpp"
 #include "tests/support/near.hpp"
 #include "runs/work_precision_job.hpp"
 
@@ -112,6 +113,19 @@ TEST_SUITE("runs/work_precision_job") {
     r.impact_friction = wp::ImpactFriction::Floor;
     r.impact_tangential_floor = 0.5;
     CHECK(runs::work_precision_goals(r)["impact_friction_rule"] == "floor k 0.5 (the finite-mu scenes)");
+  }
+
+  TEST_CASE("a floor k with the coulomb or kept rule throws InputError before any point runs") {
+    // Proves the k is refused, not ignored: no stop check (one per point) is reached.
+    for (const auto rule : {wp::ImpactFriction::Coulomb, wp::ImpactFriction::Kept}) {
+      runs::WorkPrecisionOptions o;
+      o.impact_friction = rule;
+      o.impact_tangential_floor = 0.5;
+      int checks = 0;
+      o.stop_requested = [&checks] { return ++checks, 0; };
+      CHECK_THROWS_AS(runs::run_work_precision(o), vibrocoat::params::InputError);
+      CHECK(checks == 0);
+    }
   }
 
   TEST_CASE("a stop ends the study after the point being timed, the points done kept") {
