@@ -61,6 +61,13 @@ def test_grid_of_numbers_and_a_range_string_give_the_points_the_cli_numbers(cli,
     assert table["a_over_R"].tolist() == [0.02, 0.04] * 3
 
 
+def test_a_real_key_is_a_float_column_even_where_every_value_is_whole_an_integer_key_int64():
+    table = vibrocoat.sweep(grid={"Fr": [2, 3], "samples_per_period": [8]}, t_end=0.1)
+    assert table["Fr"].dtype == np.float64 and table["Fr"].tolist() == [2.0, 3.0]
+    assert table["samples_per_period"].dtype == np.int64
+    assert table["point"].dtype == np.int64
+
+
 def test_a_second_call_runs_no_point_again_and_returns_the_same_table(tmp_path):
     keys = dict(grid={"Fr": [2, 3]}, t_end=0.2, out=tmp_path / "s")
     first = vibrocoat.sweep(**keys)

@@ -25,18 +25,27 @@ __all__ = ["Guard", "HybridSystem", "Mode", "PoincareMap", "Trajectory", "bifurc
 _INTEGER = _re.compile(r"-?[0-9]+")
 
 
-def _columns(text):
+def _real_keys(*commands):
+    """The keys of kind real (or real or inf) of the commands' schemas."""
+    return frozenset(p["key"] for c in commands for p in _core.parameters(c)
+                     if p["kind"] in ("real", "real or inf"))
+
+
+def _columns(text, reals=frozenset()):
     """A CSV text (merged.csv, the bifurcation tables) as a dict of numpy arrays by its header,
-    the cells read back exactly: bool where every cell is true/false, int64 where every cell is
-    an integer, float64 where every cell is a number (nan, inf; an empty cell, such as a key one
-    point's summary lacks, is nan), text otherwise."""
+    the cells read back exactly: float64 for a column named in `reals` (a real key of the
+    command's schema, such as Fr, even where every value is whole), else bool where every cell is
+    true/false, int64 where every cell is an integer, float64 where every cell is a number (nan,
+    inf; an empty cell, such as a key one point's summary lacks, is nan), text otherwise."""
     import numpy as np
     rows = list(_csv.reader(_io.StringIO(text)))
     header, body = rows[0], rows[1:]
     out = {}
     for j, name in enumerate(header):
         cells = [r[j] if j < len(r) else "" for r in body]
-        if cells and all(c in ("true", "false") for c in cells):
+        if name in reals:
+            out[name] = np.array([float(c) if c else float("nan") for c in cells], dtype=float)
+        elif cells and all(c in ("true", "false") for c in cells):
             out[name] = np.array([c == "true" for c in cells], dtype=bool)
         elif all(_INTEGER.fullmatch(c) for c in cells):
             out[name] = np.array([int(c) for c in cells], dtype=np.int64)
@@ -55,12 +64,13 @@ def bifurcation(**keys):
     branches, pd_boundary, pd_curve (dicts of numpy arrays by the CSV columns), bifurcations
     (the list of special points of bifurcations.json) and summary (summary.json)."""
     texts = _core._bifurcation(**keys)
+    reals = _real_keys("bifurcation")
     return {
-        "orbit_diagram": _columns(texts["orbit_diagram.csv"]),
-        "branches": _columns(texts["branches.csv"]),
+        "orbit_diagram": _columns(texts["orbit_diagram.csv"], reals),
+        "branches": _columns(texts["branches.csv"], reals),
         "bifurcations": _json.loads(texts["bifurcations.json"]),
-        "pd_boundary": _columns(texts["pd_boundary.csv"]),
-        "pd_curve": _columns(texts["pd_curve.csv"]),
+        "pd_boundary": _columns(texts["pd_boundary.csv"], reals),
+        "pd_curve": _columns(texts["pd_curve.csv"], reals),
         "summary": texts["summary"],
     }
 
@@ -81,7 +91,8 @@ def crosscheck(scene=None, *, out=None, **keys):
                              "(allowed: crosscheck)")
     r = _core._crosscheck("" if scene is None else str(scene), "" if out is None else str(out),
                           keys)
-    return {"crosscheck": _columns(r["crosscheck.csv"]), "summary": r["summary"]}
+    return {"crosscheck": _columns(r["crosscheck.csv"], _real_keys("crosscheck")),
+            "summary": r["summary"]}
 
 
 def _value_text(v):
@@ -140,7 +151,9 @@ def sweep(scene=None, *, grid=None, kind=None, out=None, jobs=0, shard=None, **k
             for k, v in (grid or {}).items()]
     scene = "" if scene is None else str(scene)
     shard = "" if shard is None else str(shard)
+    # a sweep scene's points are trajectories
+    reals = _real_keys(kind, "trajectory") if kind == "sweep" else _real_keys(kind)
     if out is None:
         with _tempfile.TemporaryDirectory(prefix="vibrocoat_sweep_") as tmp:
-            return _columns(_core._sweep(kind, scene, args, tmp, jobs, keys, shard))
-    return _columns(_core._sweep(kind, scene, args, str(out), jobs, keys, shard))
+            return _columns(_core._sweep(kind, scene, args, tmp, jobs, keys, shard), reals)
+    return _columns(_core._sweep(kind, scene, args, str(out), jobs, keys, shard), reals)
