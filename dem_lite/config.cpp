@@ -7,14 +7,46 @@
 namespace vibrocoat::dem {
 namespace {
 
+std::string renamed(const std::string& key, const std::map<std::string, std::string>& renames) {
+  const auto it = renames.find(key);
+  return it == renames.end() ? key : it->second;
+}
+
+std::string range_message(const std::string& key, const std::string& value, const std::string& range,
+                          const std::map<std::string, std::string>& renames) {
+  std::string allowed;
+  for (std::size_t i = 0; i < range.size();) {
+    const std::size_t open = range.find('{', i);
+    if (open == std::string::npos) {
+      allowed += range.substr(i);
+      break;
+    }
+    const std::size_t close = range.find('}', open);
+    allowed += range.substr(i, open - i) + renamed(range.substr(open + 1, close - open - 1), renames);
+    i = close + 1;
+  }
+  return "key '" + renamed(key, renames) + "': value '" + value + "' is not allowed (allowed: " +
+         allowed + ")";
+}
+
 [[noreturn]] void reject(const char* key, double value, const char* range) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "key '%s': value '%g' is not allowed (allowed: %s)", key, value,
-                range);
-  throw ConfigError(key, buf);
+  throw ConfigError::out_of_range(key, value, range);
 }
 
 }  // namespace
+
+ConfigError ConfigError::out_of_range(const std::string& key, double value, const std::string& range) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", value);
+  ConfigError e(key, range_message(key, buf, range, {}));
+  e.value_ = buf;
+  e.range_ = range;
+  return e;
+}
+
+std::string ConfigError::message(const std::map<std::string, std::string>& renames) const {
+  return range_.empty() ? what() : range_message(key_, value_, range_, renames);
+}
 
 double biconvex_equivalent_diameter(double band_diameter, double band_thickness,
                                     double cap_height) {
@@ -41,18 +73,18 @@ void DemConfig::validate() const {
   if (!(R > 0)) reject("R", R, "X > 0");
   if (!(g > 0)) reject("g", g, "X > 0");
   if (!(density > 0)) reject("density", density, "X > 0");
-  if (!(diameter > 0 && diameter < R)) reject("diameter", diameter, "0 < X < R");
+  if (!(diameter > 0 && diameter < R)) reject("diameter", diameter, "0 < X < {R}");
   if (shape == TabletShape::Biconvex) {
     const double bd = tablet.band_diameter, bt = tablet.band_thickness, hc = tablet.cap_height;
-    if (!(bd > 0 && bd < R)) reject("band_diameter", bd, "0 < X < R");
-    if (!(bt > 0 && bt < R)) reject("band_thickness", bt, "0 < X < R");
-    if (!(hc > 0 && hc <= 0.5 * bd)) reject("cap_height", hc, "0 < X <= band_diameter / 2");
+    if (!(bd > 0 && bd < R)) reject("band_diameter", bd, "0 < X < {R}");
+    if (!(bt > 0 && bt < R)) reject("band_thickness", bt, "0 < X < {R}");
+    if (!(hc > 0 && hc <= 0.5 * bd)) reject("cap_height", hc, "0 < X <= {band_diameter} / 2");
     if (!(contact_diameter() < R))
       reject("band_diameter", bd, "a tablet whose bounding sphere fits in the drum");
   }
   if (!(length >= 2.0 * contact_diameter() * (1.0 + skin)))
     reject("length", length,
-           "X >= 2 (1 + skin) bounding diameter (periodic images must not overlap)");
+           "X >= 2 (1 + {skin}) bounding diameter (periodic images must not overlap)");
   if (!(mu_wall >= 0 && mu_wall <= kMaxFriction)) reject("mu_wall", mu_wall, "0 <= X <= 1e6");
   if (!(mu_tablet >= 0 && mu_tablet <= kMaxFriction))
     reject("mu_tablet", mu_tablet, "0 <= X <= 1e6");
@@ -67,13 +99,13 @@ void DemConfig::validate() const {
   if (!(dt > 0 && dt <= 1e-3)) reject("dt", dt, "0 < X <= 1e-3");
   if (!(settle >= 0)) reject("settle", settle, "X >= 0");
   if (!(t_end > 0)) reject("t_end", t_end, "X > 0");
-  if (!(skip >= 0 && skip < t_end)) reject("skip", skip, "0 <= X < t_end");
+  if (!(skip >= 0 && skip < t_end)) reject("skip", skip, "0 <= X < {t_end}");
   if (!(lag >= 0)) reject("lag", lag, "X >= 0 (0: one period)");
   if (!(skin > 0 && skin <= 1)) reject("skin", skin, "0 < X <= 1");
   if (samples_per_lag < 1) reject("samples_per_lag", samples_per_lag, "1 <= X");
   if (centroid_per_period < 4) reject("centroid_per_period", centroid_per_period, "4 <= X");
   if (threads < 0 || threads > 1024) reject("threads", threads, "0 <= X <= 1024");
-  if (lag_seconds() < dt) reject("lag", lag_seconds(), "X >= dt");
+  if (lag_seconds() < dt) reject("lag", lag_seconds(), "X >= {dt}");
 }
 
 std::string DemConfig::physics_key() const {

@@ -2,6 +2,7 @@
 /// units, plus the numerical knobs. Plain data; `validate` checks ranges and throws ConfigError.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,10 +18,18 @@ class ConfigError : public std::invalid_argument {
   explicit ConfigError(const std::string& what) : std::invalid_argument(what) {}
   ConfigError(std::string key, const std::string& what)
       : std::invalid_argument(what), key_(std::move(key)) {}
+  /// "key 'K': value 'V' is not allowed (allowed: RANGE)", where RANGE names other keys in braces
+  /// ("0 <= X < {t_end}"), so that a front end calling them otherwise can rename every key
+  /// (`message`); what() names them as DemConfig does.
+  static ConfigError out_of_range(const std::string& key, double value, const std::string& range);
   const std::string& key() const { return key_; }
+  /// The message with the keys that `renames` maps (DemConfig name -> the front end's) renamed:
+  /// the offending key and those its range names. A message not made by out_of_range is what().
+  std::string message(const std::map<std::string, std::string>& renames) const;
 
  private:
   std::string key_;
+  std::string value_, range_;  // out_of_range's parts (range_ empty otherwise)
 };
 
 /// Allowed friction coefficients (tablet-wall and tablet-tablet), shared by every front end.

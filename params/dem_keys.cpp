@@ -163,10 +163,10 @@ coating::SprayConfig spray_config(const ParamSet& p) {
   return s;
 }
 
-/// Re-raises a library range error as an InputError at the source of the offending key.
-[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e) {
+[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e,
+                                       const std::map<std::string, std::string>& renames) {
   const std::string origin = p.has(e.key()) ? p.origin(e.key()) : "parameters";
-  throw InputError(origin + ": " + e.what());
+  throw InputError(origin + ": " + e.message(renames));
 }
 
 }  // namespace vibrocoat::params

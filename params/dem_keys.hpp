@@ -2,6 +2,8 @@
 /// spray_* keys among them, and the DemConfig and SprayConfig they build; shared by `dem`,
 /// `crosscheck` and the Python package.
 #pragma once
+#include <map>
+#include <string>
 #include <vector>
 
 #include "coating/spray.hpp"
@@ -14,7 +16,9 @@ std::vector<ParamSpec> dem_schema();
 dem::DemConfig dem_config(const ParamSet& p);
 /// The spray of `dem --spray` (validated against the drum by the observer that uses it).
 coating::SprayConfig spray_config(const ParamSet& p);
-/// Re-raises a library range error as an InputError at the source of the offending key.
-[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e);
+/// Re-raises a library range error as an InputError at the source of the offending key, its
+/// keys renamed by `renames` (DemConfig name -> the front end's, as crosscheck's dem_t_end).
+[[noreturn]] void rethrow_config_error(const ParamSet& p, const dem::ConfigError& e,
+                                       const std::map<std::string, std::string>& renames = {});
 
 }  // namespace vibrocoat::params

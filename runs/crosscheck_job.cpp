@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "bifurcation/local_circulation.hpp"
@@ -71,10 +70,8 @@ dem::DemConfig dem_config_for(const ParamSet& p, const std::string& a_over_R, co
     c.validate();
     return c;
   } catch (const dem::ConfigError& e) {
-    // The DEM's message names its own keys; here two of them are dem_t_end and dem_dt.
-    const std::string what =
-        std::regex_replace(e.what(), std::regex("\\b(t_end|dt)\\b"), "dem_$1");
-    params::rethrow_config_error(d, dem::ConfigError(e.key(), what));
+    // The DEM's t_end and dt are crosscheck's dem_t_end and dem_dt.
+    params::rethrow_config_error(d, e, {{"t_end", "dem_t_end"}, {"dt", "dem_dt"}});
   }
 }
 

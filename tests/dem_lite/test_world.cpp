@@ -171,6 +171,26 @@ TEST_CASE("out-of-range parameters are rejected with the key and the allowed ran
   CHECK_THROWS_AS(w.insert(), ConfigError);
 }
 
+TEST_CASE("a range error's message renames the offending key and the keys its range names, and "
+          "what() names them as DemConfig does") {
+  DemConfig c;
+  c.t_end = 1.0;
+  c.skip = 2.0;
+  try {
+    c.validate();
+    FAIL("skip >= t_end passed");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "skip");
+    CHECK(std::string(e.what()) == "key 'skip': value '2' is not allowed (allowed: 0 <= X < t_end)");
+    CHECK(e.message({}) == e.what());
+    CHECK(e.message({{"t_end", "dem_t_end"}, {"skip", "dem_skip"}}) ==
+          "key 'dem_skip': value '2' is not allowed (allowed: 0 <= X < dem_t_end)");
+  }
+  // a message not made from a range is what() whatever the renames
+  const ConfigError plain("particles", "key 'particles': 5000 do not fit");
+  CHECK(plain.message({{"particles", "n"}}) == plain.what());
+}
+
 TEST_CASE("vibrocoat dem rejects bad values with exit status 2 naming the source") {
   const std::string bin = cli_binary();
   const auto dir = std::filesystem::temp_directory_path() /
