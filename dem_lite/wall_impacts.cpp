@@ -255,7 +255,7 @@ WallImpactStats wall_impact_stats(const std::vector<WallImpact>& impacts, double
   std::vector<const WallImpact*> slipping;
   for (const WallImpact& r : impacts) {
     ++st.impacts;
-    if (r.vn_before > 0) {
+    if (r.vn_before > 0 && !r.timed_out) {
       ++st.restitution_impacts;
       sum_vn_before += r.vn_before;
       sum_vn_after += r.vn_after;

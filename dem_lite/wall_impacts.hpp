@@ -65,7 +65,9 @@ struct WallImpactStats {
   /// rule's stick gives 0, a sphere rolling without spin 5/7).
   double stick_keep = 0, stick_keep_se = 0;
   /// The centre's restitution: sum of vn_after over sum of vn_before, over the impacts whose centre
-  /// moves into the wall (vn_before > 0; a biconvex rim can strike while the centre recedes).
+  /// moves into the wall (vn_before > 0; a biconvex rim can strike while the centre recedes) and
+  /// that rebound (not timed_out: a landing that became a lasting contact, or a rim strike still
+  /// turning the face in, ends with the centre moving in and has no restitution).
   /// A v_n-weighted mean of vn_after / vn_before: grazing landings (vn_before -> 0) do not
   /// dominate it as they would a plain mean of ratios. `restitution_impacts` counts them.
   double restitution = 0;

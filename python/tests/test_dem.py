@@ -233,8 +233,8 @@ def test_the_coating_tables_conserve_mass_and_count_the_summary_passes(sprayed):
 
 def test_each_wall_impact_pushes_a_sphere_that_moved_into_the_wall(sprayed):
     # Proves: every recorded sphere impact moves into the wall before (vn_before > 0) and gets a
-    # positive normal impulse; the summary's counts, restitution and mu_eff recomputed from the
-    # arrays (rel 1e-12: sums in another order).
+    # positive normal impulse; the summary's counts, restitution (over the impacts that rebound,
+    # not timed_out) and mu_eff recomputed from the arrays (rel 1e-12: sums in another order).
     _, r = sprayed
     w, s = r["wall_impacts"], r["summary"]["wall_impacts"]
     assert (w["shape"] == "sphere").all() and np.isnan(w["axis_angle"]).all()
@@ -242,8 +242,10 @@ def test_each_wall_impact_pushes_a_sphere_that_moved_into_the_wall(sprayed):
     directed = w["vt_before"] > 1e-6
     assert s["sticking"] == (w["sticks"] & directed).sum()
     assert s["slipping"] == (~w["sticks"] & directed).sum()
-    assert s["restitution_impacts"] == len(w["vn_before"])
-    assert math.isclose(w["vn_after"].sum() / w["vn_before"].sum(), s["restitution"], rel_tol=1e-12)
+    rebound = ~w["timed_out"]
+    assert s["restitution_impacts"] == rebound.sum()
+    assert math.isclose(w["vn_after"][rebound].sum() / w["vn_before"][rebound].sum(),
+                        s["restitution"], rel_tol=1e-12)
     slip = ~w["sticks"] & directed
     mu = -np.sum((w["vt_after"] - w["vt_before"])[slip] * w["impulse_n"][slip]) / np.sum(
         w["impulse_n"][slip] ** 2)

@@ -207,17 +207,20 @@ TEST_CASE("the wall-impact record of a vibrating bed does not depend on the thre
   }
 }
 
-TEST_CASE("the centre's restitution is the v_n-weighted mean over the impacts that move into the wall") {
+TEST_CASE("the centre's restitution is the v_n-weighted mean over the impacts that move into the "
+          "wall and rebound") {
   // Hand sums: 0.4 + 0.1 + 0.001 after over 1.0 + 0.2 + 1e-4 before; the receding impact
-  // (vn_before < 0) is left out, the grazing one (1e-4 -> 1e-3, ratio 10) weighs by its v_n.
-  std::vector<WallImpact> rs(4);
-  const double before[] = {1.0, 0.2, 1e-4, -0.05}, after[] = {0.4, 0.1, 1e-3, 0.02};
-  for (int k = 0; k < 4; ++k) {
+  // (vn_before < 0) is left out, the grazing one (1e-4 -> 1e-3, ratio 10) weighs by its v_n, and
+  // the one ended by the two-contact-time bound (still moving in: -0.3) is left out.
+  std::vector<WallImpact> rs(5);
+  const double before[] = {1.0, 0.2, 1e-4, -0.05, 0.5}, after[] = {0.4, 0.1, 1e-3, 0.02, -0.3};
+  for (int k = 0; k < 5; ++k) {
     rs[k].vn_before = before[k];
     rs[k].vn_after = after[k];
   }
+  rs[4].timed_out = 1;
   const WallImpactStats s = wall_impact_stats(rs, 0.9);
-  CHECK(s.impacts == 4);
+  CHECK(s.impacts == 5);
   CHECK(s.restitution_impacts == 3);
   CHECK_NEAR(s.restitution, (0.4 + 0.1 + 1e-3) / (1.0 + 0.2 + 1e-4), 1e-14, 0.0);
   // No impact into the wall: no restitution.
