@@ -8,12 +8,9 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <regex>
-#include <sstream>
 
 #include "app/coating_output.hpp"
 #include "app/commands.hpp"
@@ -77,36 +74,6 @@ class FrameSpray {
   std::int64_t every_ = 1, s0_ = 0;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// What the engine says about its own run: wall time, ranks or threads, steps.
-void engine_bookkeeping(const fs::path& dir, const liggghts::RunManifest& m, runs::DemRunInfo& info) {
-  if (m.engine == "liggghts") {  // LIGGGHTS' log: "Loop time of T on P procs for S steps ..."
-    const std::string log = slurp(dir / "log.liggghts");
-    const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps)");
-    for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it) {
-      info.wall_seconds += std::stod((*it)[1]);
-      info.threads = std::stoi((*it)[2]);
-      info.steps_this_run += std::stol((*it)[3]);
-    }
-    return;
-  }
-  if (fs::exists(dir / "summary.json")) {  // a dem run's own summary
-    try {
-      const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
-      info.wall_seconds = j.value("wall_seconds", 0.0);
-      info.threads = j.value("threads", 1);
-      info.steps_this_run = j.value("steps_this_run", 0L);
-    } catch (const nlohmann::json::exception&) {
-    }
-  }
-}
-
 int run_analyze(const AnalyzeArgs& args) {
   const fs::path dir(args.dir), out(args.out.empty() ? args.dir : args.out);
   ParamSet params(dem_schema());
@@ -135,7 +102,10 @@ int run_analyze(const AnalyzeArgs& args) {
   info.simulated_time = static_cast<double>(a.last_step) * cfg.dt;
   info.tablet_law = world.tablet_law();
   info.wall_law = world.wall_law();
-  engine_bookkeeping(dir, m, info);
+  const liggghts::EngineRunCost cost = liggghts::engine_run_cost(dir, m);
+  info.wall_seconds = cost.wall_seconds;
+  info.threads = cost.threads;
+  info.steps_this_run = static_cast<long>(cost.steps);
   ordered_json j = runs::dem_summary(params, cfg, a.summary, info);
   if (lig) {
     // LIGGGHTS' hertz damping is built from e itself: the restitution is e at every speed.

@@ -2,6 +2,8 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 
 namespace vibrocoat::liggghts {
@@ -53,6 +55,33 @@ RunManifest read_manifest(const std::filesystem::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path.string() + ": malformed run manifest: " + e.what());
   }
+}
+
+EngineRunCost engine_run_cost(const std::filesystem::path& dir, const RunManifest& m) {
+  EngineRunCost c;
+  if (m.engine == "liggghts") {
+    std::ifstream in(dir / "log.liggghts");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string log = ss.str();
+    const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps)");
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it) {
+      c.wall_seconds += std::stod((*it)[1]);
+      c.threads = std::stoi((*it)[2]);
+      c.steps += std::stoll((*it)[3]);
+    }
+    return c;
+  }
+  std::ifstream in(dir / "summary.json");
+  if (!in) return c;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    c.wall_seconds = j.value("wall_seconds", 0.0);
+    c.threads = j.value("threads", 1);
+    c.steps = j.value("steps_this_run", std::int64_t{0});
+  } catch (const nlohmann::json::exception&) {
+  }
+  return c;
 }
 
 }  // namespace vibrocoat::liggghts

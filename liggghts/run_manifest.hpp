@@ -31,4 +31,16 @@ std::string manifest_json(const RunManifest& m);
 /// Throws std::runtime_error naming the file on a missing or malformed manifest.
 RunManifest read_manifest(const std::filesystem::path& dir);
 
+/// What the engine says about its own run: wall time, ranks or threads, steps.
+struct EngineRunCost {
+  double wall_seconds = 0;
+  int threads = 1;  // LIGGGHTS: MPI ranks
+  std::int64_t steps = 0;
+};
+/// LIGGGHTS: the sums over its log's "Loop time of T on P procs for S steps" lines (one per run
+/// command; P of the last), in `dir`/log.liggghts. dem_lite: its summary.json's wall_seconds,
+/// threads and steps_this_run. A missing or unreadable file leaves the zeros (the cost is not
+/// part of the analysis).
+EngineRunCost engine_run_cost(const std::filesystem::path& dir, const RunManifest& m);
+
 }  // namespace vibrocoat::liggghts

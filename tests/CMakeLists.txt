@@ -100,6 +100,7 @@ set_tests_properties("test_slurm: a 6-point sweep as a Slurm job array merges to
 vibrocoat_test(test_liggghts
   SOURCES liggghts/test_multisphere_fit.cpp liggghts/test_drum_mesh.cpp liggghts/test_deck.cpp
           liggghts/test_dump_format.cpp liggghts/test_run_analysis.cpp liggghts/test_cli_analyze.cpp
+          liggghts/test_run_manifest.cpp
   LIBS vibrocoat_liggghts)
 # The real engine (liggghts, mpirun): one ctest test, SKIPPED (exit 77) where they are absent.
 add_executable(test_liggghts_engine liggghts/test_liggghts_engine.cpp)
