@@ -11,12 +11,15 @@ namespace vibrocoat::app {
 void report_coating(const std::filesystem::path& dir, const runs::CoatingResult& r, bool plot) {
   const coating::Estimate& direct = r.cov_direct;
   const coating::Estimate& renewal = r.cov_renewal;
+  const coating::Estimate& memory = r.cov_renewal_memory;
   const size_t n = r.tablets.size();
   std::cout << fmt::format(
       "coating: {:.3g} s, CoV_inter direct {:.3g} [{:.3g}, {:.3g}], renewal {:.3g} [{:.3g}, "
-      "{:.3g}]; at {:.0f} s: {:.3g} / {:.3g}; {:.3g} passes per tablet\n",
+      "{:.3g}], with the cycles' memory {:.3g} [{:.3g}, {:.3g}]; at {:.0f} s: {:.3g} / {:.3g} / "
+      "{:.3g}; {:.3g} passes per tablet\n",
       r.coating_time, direct.value, direct.lo, direct.hi, renewal.value, renewal.lo, renewal.hi,
-      r.production_time, direct.value * r.to_production, renewal.value * r.to_production,
+      memory.value, memory.lo, memory.hi, r.production_time, direct.value * r.to_production,
+      renewal.value * r.to_production, memory.value * r.to_production,
       n ? static_cast<double>(r.passes.size()) / static_cast<double>(n) : 0.0);
   if (plot) run_plot_script("plot_coating.py", {dir.string()});
 }

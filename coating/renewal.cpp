@@ -96,16 +96,23 @@ Estimate cov_direct(const std::vector<double>& masses, int resamples, std::uint6
   return e;
 }
 
-Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
-                     int resamples, std::uint64_t seed) {
-  // Per tablet: count, sum and sum of squares of its rewards and of its cycles, so that a
-  // bootstrap sample pools tablets in O(tablets).
-  struct Sums {
-    double n = 0, s = 0, q = 0;
-    void add(double x) { n += 1, s += x, q += x * x; }
-    void add(const Sums& o) { n += o.n, s += o.s, q += o.q; }
-  };
-  std::vector<Sums> reward(tablets), cycle(tablets);
+namespace {
+
+/// Count, sum and sum of squares: a tablet's rewards or cycles, so that a bootstrap sample pools
+/// tablets in O(tablets).
+struct Sums {
+  double n = 0, s = 0, q = 0;
+  void add(double x) { n += 1, s += x, q += x * x; }
+  void add(const Sums& o) { n += o.n, s += o.s, q += o.q; }
+  double mean() const { return s / n; }
+  double variance() const { return std::max(0.0, (q - n * mean() * mean()) / (n - 1)); }
+};
+
+/// Per tablet: the sums of its complete passes' rewards and of the cycles that start at them.
+void per_tablet_sums(const std::vector<Pass>& passes, int tablets, bool use_mass,
+                     std::vector<Sums>& reward, std::vector<Sums>& cycle) {
+  reward.assign(tablets, {});
+  cycle.assign(tablets, {});
   for (size_t k = 0; k < passes.size(); ++k) {
     const Pass& p = passes[k];
     if (!p.complete) continue;
@@ -113,17 +120,50 @@ Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, boo
     if (k + 1 < passes.size() && passes[k + 1].tablet == p.tablet)
       cycle[p.tablet].add(passes[k + 1].enter - p.enter);
   }
-  auto predict = [&](const Sums& r, const Sums& c) {
-    if (r.n < 2 || c.n < 2) return kNaN;
-    const double mr = r.s / r.n, mc = c.s / c.n;
-    const double vr = std::max(0.0, (r.q - r.n * mr * mr) / (r.n - 1)),
-                 vc = std::max(0.0, (c.q - c.n * mc * mc) / (c.n - 1));
-    return renewal_cov(mc, std::sqrt(vc), mr, std::sqrt(vr), t);
-  };
+}
+
+/// Eq. 2 from pooled sums, the cycle term times `inflation`; NaN below two of either.
+double predict(const Sums& r, const Sums& c, double inflation, double t) {
+  if (r.n < 2 || c.n < 2) return kNaN;
+  const double a = std::sqrt(r.variance()) / r.mean(), b = std::sqrt(c.variance()) / c.mean();
+  return std::sqrt(c.mean() / t) * std::sqrt(a * a + inflation * b * b);
+}
+
+/// A tablet's contribution to the variance inflation: its mean cycle and the variance of that
+/// mean were its cycles independent (variance / count); only tablets with >= 3 cycles count.
+struct TabletCycles {
+  double mean = 0, mean_variance = 0;
+  bool counted = false;
+};
+TabletCycles tablet_cycles(const Sums& c) {
+  if (c.n < 3) return {};
+  return {c.mean(), c.variance() / c.n, true};
+}
+
+/// Pooled F: the variance (n - 1) of the counted tablets' means over their mean mean_variance.
+struct InflationSums {
+  Sums means;
+  double mean_variance = 0;
+  void add(const TabletCycles& t) {
+    if (!t.counted) return;
+    means.add(t.mean);
+    mean_variance += t.mean_variance;
+  }
+  double inflation() const {
+    return means.n >= 3 ? means.variance() / (mean_variance / means.n) : kNaN;
+  }
+};
+
+}  // namespace
+
+Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
+                     int resamples, std::uint64_t seed) {
+  std::vector<Sums> reward, cycle;
+  per_tablet_sums(passes, tablets, use_mass, reward, cycle);
   Sums r_all, c_all;
   for (int i = 0; i < tablets; ++i) r_all.add(reward[i]), c_all.add(cycle[i]);
   Estimate e;
-  e.value = predict(r_all, c_all);
+  e.value = predict(r_all, c_all, 1.0, t);
   std::vector<double> boot;
   for (int b = 0; b < resamples && tablets > 1; ++b) {
     Sums r, c;
@@ -132,7 +172,59 @@ Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, boo
       r.add(reward[i]);
       c.add(cycle[i]);
     }
-    boot.push_back(predict(r, c));
+    boot.push_back(predict(r, c, 1.0, t));
+  }
+  percentiles(boot, e.lo, e.hi);
+  return e;
+}
+
+CycleMemory cycle_memory(const std::vector<Pass>& passes) {
+  // Successive cycles: passes k and k + 1 complete, k + 1 and k + 2 of the same tablet.
+  Sums x, y;
+  double xy = 0;
+  for (size_t k = 0; k + 2 < passes.size(); ++k) {
+    const Pass &a = passes[k], &b = passes[k + 1], &c = passes[k + 2];
+    if (!a.complete || !b.complete || a.tablet != b.tablet || b.tablet != c.tablet) continue;
+    const double c1 = b.enter - a.enter, c2 = c.enter - b.enter;
+    x.add(c1), y.add(c2), xy += c1 * c2;
+  }
+  CycleMemory m;
+  m.lag1_correlation =
+      x.n >= 3 ? (xy - x.n * x.mean() * y.mean()) / ((x.n - 1) * std::sqrt(x.variance() * y.variance()))
+               : kNaN;
+  int tablets = 0;
+  for (const Pass& p : passes) tablets = std::max(tablets, p.tablet + 1);
+  std::vector<Sums> reward, cycle;
+  per_tablet_sums(passes, tablets, false, reward, cycle);
+  InflationSums f;
+  for (const Sums& c : cycle) f.add(tablet_cycles(c));
+  m.variance_inflation = f.inflation();
+  m.tablets = static_cast<long>(f.means.n);
+  return m;
+}
+
+Estimate cov_renewal_memory(const std::vector<Pass>& passes, int tablets, double t, int resamples,
+                            std::uint64_t seed) {
+  std::vector<Sums> reward, cycle;
+  per_tablet_sums(passes, tablets, false, reward, cycle);
+  std::vector<TabletCycles> per(tablets);
+  Sums r_all, c_all;
+  InflationSums f_all;
+  for (int i = 0; i < tablets; ++i) {
+    per[i] = tablet_cycles(cycle[i]);
+    r_all.add(reward[i]), c_all.add(cycle[i]), f_all.add(per[i]);
+  }
+  Estimate e;
+  e.value = predict(r_all, c_all, f_all.inflation(), t);
+  std::vector<double> boot;
+  for (int b = 0; b < resamples && tablets > 1; ++b) {
+    Sums r, c;
+    InflationSums f;
+    for (int k = 0; k < tablets; ++k) {
+      const int i = draw(seed, b, k, tablets);
+      r.add(reward[i]), c.add(cycle[i]), f.add(per[i]);
+    }
+    boot.push_back(predict(r, c, f.inflation(), t));
   }
   percentiles(boot, e.lo, e.hi);
   return e;

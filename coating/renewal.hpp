@@ -17,6 +17,17 @@
 /// CoV falls as t^(-1/2): the extrapolation to a production time t_p is CoV(t_p) =
 /// CoV(t) sqrt(t / t_p).
 ///
+/// Memory between cycles. The DEM beds break the first assumption: a tablet's successive cycles
+/// correlate (one that returns through the surface layer keeps returning fast). For stationary
+/// cycles with autocorrelations rho_k the pass count's variance is that of independent cycles
+/// times the long-run factor F = 1 + 2 sum_k rho_k, so Eq. 2 becomes
+///   CoV^2 = (mu_C / t) ((sigma_T / mu_T)^2 + F (sigma_C / mu_C)^2)          (Eq. 2 with memory),
+/// with F measured as the variance over tablets of the per-tablet mean cycle over the mean of
+/// the per-tablet (cycle variance / cycle count), which is 1 for independent cycles and tends to
+/// 1 + 2 sum_k rho_k once a tablet's cycles outnumber the memory. Tablets that differ for good
+/// (a memory longer than the window) raise F with the window: then the batch value is a lower
+/// bound still.
+///
 /// Confidence intervals: percentile bootstrap over tablets (resampling whole tablets with their
 /// passes, so correlation between a tablet's passes is kept), seeded.
 #pragma once
@@ -57,5 +68,21 @@ Estimate cov_direct(const std::vector<double>& masses, int resamples, std::uint6
 /// residence time (Eq. 2: use_mass = false) or the per-pass mass (Eq. 1) as the reward.
 Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
                      int resamples, std::uint64_t seed);
+
+/// The independence of a tablet's cycles, measured on the passes (the cycles of pass_statistics,
+/// per tablet in entry order): the Pearson correlation of successive cycles over all tablets'
+/// pairs, and the variance inflation F over the `tablets` with at least 3 cycles (NaN where
+/// fewer than 3 pairs or tablets).
+struct CycleMemory {
+  double lag1_correlation = 0;
+  double variance_inflation = 0;
+  long tablets = 0;
+};
+CycleMemory cycle_memory(const std::vector<Pass>& passes);
+
+/// Eq. 2 with memory at coating time t (residence time as the reward, F from cycle_memory), F
+/// and the moments recomputed in every bootstrap resample of whole tablets.
+Estimate cov_renewal_memory(const std::vector<Pass>& passes, int tablets, double t, int resamples,
+                            std::uint64_t seed);
 
 }  // namespace vibrocoat::coating

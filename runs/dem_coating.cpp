@@ -71,7 +71,18 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
   prod.add("production_time", r.production_time)
       .add_json("cov_inter_direct", estimate_json(scaled(r.cov_direct, r.to_production)))
       .add_json("cov_inter_renewal", estimate_json(scaled(r.cov_renewal, r.to_production)))
+      .add_json("cov_inter_renewal_memory",
+                estimate_json(scaled(r.cov_renewal_memory, r.to_production)))
       .add("rule", "CoV(t_p) = CoV(t) sqrt(t / t_p): the t^(-1/2) law of many passes");
+  JsonObject memory;
+  memory.add("lag1_correlation", r.cycle_memory.lag1_correlation)
+      .add("variance_inflation", r.cycle_memory.variance_inflation)
+      .add("tablets", r.cycle_memory.tablets)
+      .add("definition",
+           "lag1_correlation: Pearson correlation of a tablet's successive cycles over all "
+           "tablets; variance_inflation F: variance over tablets of the per-tablet mean cycle "
+           "over the mean per-tablet cycle variance / cycle count (tablets with >= 3 cycles; 1 "
+           "for independent cycles)");
   JsonObject j;
   j.add("method",
         rays ? fmt::format("discrete drop: {} rays per interval, uniform in solid angle in the "
@@ -108,10 +119,14 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
       .add_json("cov_inter_renewal_ci", estimate_json(r.cov_renewal))
       .add("cov_inter_renewal_pass_mass", renewal_mass.value)
       .add_json("cov_inter_renewal_pass_mass_ci", estimate_json(renewal_mass))
+      .add("cov_inter_renewal_memory", r.cov_renewal_memory.value)
+      .add_json("cov_inter_renewal_memory_ci", estimate_json(r.cov_renewal_memory))
+      .add_json("cycle_memory", memory.json())
       .add("renewal_formula",
            "CoV = sqrt(mu_C / t) sqrt((sigma_T / mu_T)^2 + (sigma_C / mu_C)^2) (Mann; Eq. 2), "
            "and with the per-pass mass for T (Eq. 1); assumes i.i.d. passes independent of the "
-           "cycle and many passes per tablet")
+           "cycle and many passes per tablet. With memory: the cycle term times "
+           "cycle_memory.variance_inflation (coating/renewal.hpp)")
       .add("ci_method",
            fmt::format("95 % percentile bootstrap over tablets, {} resamples", kBootstrap))
       .add_json("extrapolation", prod.json())
@@ -172,6 +187,9 @@ CoatingResult coating_result(const coating::CoatingObserver& obs, const dem::Dem
   r.cov_direct = coating::cov_direct(obs.mass(), kBootstrap, kBootstrapSeed);
   r.cov_renewal =
       coating::cov_renewal(passes, n, r.coating_time, false, kBootstrap, kBootstrapSeed + 1);
+  r.cov_renewal_memory =
+      coating::cov_renewal_memory(passes, n, r.coating_time, kBootstrap, kBootstrapSeed + 3);
+  r.cycle_memory = coating::cycle_memory(passes);
   r.summary = coating_summary(obs, cfg, wall_seconds, passes, r);
   return r;
 }

@@ -48,6 +48,8 @@ struct CoatingResult {
   double production_time = 0;    // s, the extrapolation's (spray_production_time)
   double to_production = 0;      // sqrt(coating_time / production_time): CoV(t_p) = CoV(t) * it
   coating::Estimate cov_direct, cov_renewal;  // CoV_inter with its 95 % bootstrap interval
+  coating::Estimate cov_renewal_memory;       // Eq. 2 with the cycles' measured memory
+  coating::CycleMemory cycle_memory;
   nlohmann::ordered_json summary;  // coating_summary.json (runs/json.hpp's conventions)
 };
 

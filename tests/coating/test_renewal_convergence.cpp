@@ -5,8 +5,10 @@
 // CoV_inter must converge to the closed form of Eq. 2 (from the distributions' exact moments) and
 // to the renewal prediction from the measured passes, each within the other's 95 % bootstrap
 // interval. At two passes per tablet the renewal estimate is still low: the window truncates the
-// long cycles (a cycle longer than the time sprayed so far cannot be observed). A short DEM spray
-// run checks the wiring from the DEM to the same estimators.
+// long cycles (a cycle longer than the time sprayed so far cannot be observed). A process whose
+// successive cycles correlate converges to Eq. 2 with memory instead, and cycle_memory measures
+// the correlation and the variance inflation. A short DEM spray run checks the wiring from the
+// DEM to the same estimators.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -30,16 +32,26 @@ constexpr double kTlo = 0.1, kThi = 0.5, kCmin = 0.55, kShape = 2.0, kScale = 0.
 const double kMuT = 0.5 * (kTlo + kThi), kSdT = (kThi - kTlo) / std::sqrt(12.0);
 const double kMuC = kCmin + kShape * kScale, kSdC = std::sqrt(kShape) * kScale;
 
+// Cycles with memory: a two-state Markov chain per tablet, short (0.6 s) or long (1.4 s), keeping
+// its state with probability 0.75 (stationary: half each, mu_C 1 s, sigma_C 0.4 s, rho_k 0.5^k,
+// so F = 1 + 2 sum_k rho_k = (1 + 0.5) / (1 - 0.5) = 3), independent of T.
+constexpr double kShort = 0.6, kLong = 1.4, kStay = 0.75;
+constexpr double kMarkovMuC = 0.5 * (kShort + kLong), kMarkovSdC = 0.5 * (kLong - kShort);
+constexpr double kMarkovRho = 2 * kStay - 1, kMarkovF = (1 + kMarkovRho) / (1 - kMarkovRho);
+
 struct Tablet {
   double enter = 0, leave = 0;  // the current or next pass
+  bool long_cycles = false;     // the Markov chain's state
 };
 
 struct Synthetic {
   int n;
   double h;  // evaluation interval (s)
+  bool memory;  // Markov cycles (else the memoryless gamma ones)
   std::mt19937_64 rng;
   std::uniform_real_distribution<double> residence{kTlo, kThi};
   std::gamma_distribution<double> off{kShape, kScale};
+  std::bernoulli_distribution stay{kStay};
   std::vector<Tablet> tab;
   std::vector<double> mass;  // cumulative per tablet (the direct CoV's input)
   PassTracker tracker;
@@ -47,15 +59,23 @@ struct Synthetic {
   std::vector<double> received;
   std::int64_t evaluations = 0;
 
-  Synthetic(int tablets, double interval, std::uint64_t seed)
-      : n(tablets), h(interval), rng(seed), tab(tablets), mass(tablets, 0),
+  Synthetic(int tablets, double interval, std::uint64_t seed, bool with_memory = false)
+      : n(tablets), h(interval), memory(with_memory), rng(seed), tab(tablets), mass(tablets, 0),
         tracker(tablets, interval, 2 * interval), exposed(tablets), received(tablets) {
-    // First entries spread uniformly over one mean cycle (the start's bias decays as mu_C / t).
-    std::uniform_real_distribution<double> first(0, kMuC);
+    // First entries spread uniformly over one mean cycle (the start's bias decays as mu_C / t),
+    // the Markov states drawn from the stationary half and half.
+    std::uniform_real_distribution<double> first(0, memory ? kMarkovMuC : kMuC);
+    std::bernoulli_distribution half(0.5);
     for (auto& t : tab) {
       t.enter = first(rng);
       t.leave = t.enter + residence(rng);
+      t.long_cycles = half(rng);
     }
+  }
+  double next_cycle(Tablet& p) {
+    if (!memory) return kCmin + off(rng);
+    if (!stay(rng)) p.long_cycles = !p.long_cycles;
+    return p.long_cycles ? kLong : kShort;
   }
   /// Advances to coating time t (a multiple of h): the flux is 1 kg/s per tablet in the spray.
   void run_to(double t) {
@@ -66,8 +86,9 @@ struct Synthetic {
         for (Tablet& p = tab[i]; p.enter < e;) {
           got += std::max(0.0, std::min(e, p.leave) - std::max(b, p.enter));
           if (p.leave > e) break;
-          const double next = p.enter + kCmin + off(rng);  // the next entry, one cycle on
-          p = {next, next + residence(rng)};
+          const double next = p.enter + next_cycle(p);  // the next entry, one cycle on
+          p.enter = next;
+          p.leave = next + residence(rng);
         }
         exposed[i] = got > 0;
         received[i] = got;
@@ -126,6 +147,56 @@ TEST_SUITE("coating renewal convergence") {
     const auto err = [](const Row& w) { return std::abs(w.renewal.value / w.closed - 1); };
     CHECK(err(rows[1]) < err(rows[0]));
     CHECK(err(rows[4]) < err(rows[1]));
+    // Independent cycles measure as such: rho 0 (225,000 pairs: SE ~0.002) and F 1 (1500
+    // tablets: the variance of their means has SE sqrt(2 / 1499) = 3.7 %), so Eq. 2 with memory
+    // is Eq. 2 to within F's error.
+    const std::vector<Pass> passes = s.tracker.passes(true);
+    const CycleMemory m = cycle_memory(passes);
+    MESSAGE("memoryless: rho " << m.lag1_correlation << ", F " << m.variance_inflation);
+    CHECK(m.tablets == s.n);
+    CHECK_NEAR(m.lag1_correlation, 0.0, 0, 0.01);
+    CHECK_NEAR(m.variance_inflation, 1.0, 0.12, 0);
+    CHECK_NEAR(cov_renewal_memory(passes, s.n, 150.0, 0, 1).value, rows[4].renewal.value, 0.06, 0);
+  }
+
+  TEST_CASE("synthetic process with memory (successive cycles correlate 0.5): the direct CoV converges to Eq. 2 with memory (F = 3), not to Eq. 2, and cycle_memory measures rho and F") {
+    // The Markov cycles above, 1500 tablets to 150 s (~150 cycles each). Closed forms: Eq. 2
+    // with the exact moments and F = 3 (with memory) or F = 1 (Eq. 2); the direct CoV's interval
+    // is compared at twice its half-width, as above. F's estimate at 150 cycles per tablet: 2.97
+    // over 0.987 (the finite-n bias of both variances) = 3.01 expected, SE 3.7 % (11 % allowed);
+    // rho's estimate from 225,000 dependent pairs: SE ~0.004 (0.02 allowed).
+    Synthetic s(1500, 2e-3, 7, true);
+    const auto closed = [](double F, double t) {
+      const double a = kSdT / kMuT, b = kMarkovSdC / kMarkovMuC;
+      return std::sqrt(kMarkovMuC / t) * std::sqrt(a * a + F * b * b);
+    };
+    const auto in_direct = [](const Estimate& d, double x) {
+      return std::abs(x - 0.5 * (d.lo + d.hi)) <= d.hi - d.lo;
+    };
+    for (double t : {50.0, 150.0}) {
+      s.run_to(t);
+      const std::vector<Pass> passes = s.tracker.passes(true);
+      const Estimate direct = cov_direct(s.mass, 400, 11);
+      const Estimate plain = cov_renewal(passes, s.n, t, false, 400, 12);
+      const Estimate memory = cov_renewal_memory(passes, s.n, t, 400, 13);
+      MESSAGE("t " << t << " s: direct " << direct.value << " [" << direct.lo << ", " << direct.hi
+                   << "], with memory " << memory.value << " [" << memory.lo << ", " << memory.hi
+                   << "] (closed " << closed(kMarkovF, t) << "), Eq. 2 " << plain.value
+                   << " (closed " << closed(1, t) << ")");
+      CAPTURE(t);
+      CHECK(in_direct(direct, closed(kMarkovF, t)));
+      CHECK(in_direct(direct, memory.value));
+      CHECK_NEAR(memory.value, closed(kMarkovF, t), 0.05, 0);
+      CHECK(memory.lo <= memory.value);
+      CHECK(memory.value <= memory.hi);
+      // Eq. 2 misses the memory: 0.72 of the direct CoV, its whole interval below the direct's.
+      CHECK(plain.hi < direct.lo);
+      CHECK_NEAR(plain.value, closed(1, t), 0.03, 0);
+    }
+    const CycleMemory m = cycle_memory(s.tracker.passes(true));
+    MESSAGE("Markov: rho " << m.lag1_correlation << ", F " << m.variance_inflation);
+    CHECK_NEAR(m.lag1_correlation, kMarkovRho, 0, 0.02);
+    CHECK_NEAR(m.variance_inflation, kMarkovF, 0.11, 0);
   }
 
   TEST_CASE("a short DEM spray run: the passes partition each tablet's mass and both CoV paths agree") {
