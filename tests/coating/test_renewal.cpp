@@ -1,9 +1,16 @@
 // The renewal formula (Eq. 1-2) against a Monte-Carlo renewal process with known cycle and
-// residence distributions, and the pass-based estimator against the distributions' moments.
+// residence distributions, the pass-based estimator against the distributions' moments, and the
+// cycles' memory against data/coating/analyse.py's numpy implementation on a committed DEM run.
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "coating/renewal.hpp"
@@ -89,6 +96,48 @@ TEST_SUITE("coating renewal") {
     const Process b = simulate(
         4000, 400, [&](auto& g) { return c(g); }, [&](auto& g) { return r(g); }, 4);
     CHECK_NEAR(cov(b.mass) / cov(a.mass), 0.5, 0.06, 0);
+  }
+
+  TEST_CASE("cycle_memory and Eq. 2 with memory on a committed sphere run's passes equal analyse.py's numpy values") {
+    // Proves the library's memory estimates against a second implementation sharing no code
+    // (numpy, two-pass variances), both reading the same passes.csv (9 significant digits):
+    // agreement to round-off, 1e-9 relative.
+    const char* src = std::getenv("VIBROCOAT_SOURCE");
+    REQUIRE_MESSAGE(src != nullptr, "VIBROCOAT_SOURCE is not set (run the test through ctest)");
+    const std::filesystem::path dir = std::filesystem::path(src) / "data/coating";
+    std::ifstream csv(dir / "sphere_fr2/passes.csv");
+    REQUIRE(csv);
+    std::string line;
+    std::getline(csv, line);
+    REQUIRE(line == "particle,pass,enter,leave,residence,mass,complete,cycle_to_next");
+    std::vector<Pass> passes;
+    int tablets = 0;
+    while (std::getline(csv, line)) {
+      std::stringstream row(line);
+      std::string cell[8];
+      for (auto& c : cell) std::getline(row, c, ',');
+      Pass p;
+      p.tablet = std::stoi(cell[0]);
+      p.enter = std::stod(cell[2]);
+      p.leave = std::stod(cell[3]);
+      p.mass = std::stod(cell[5]);
+      p.complete = std::stoi(cell[6]);
+      passes.push_back(p);
+      tablets = std::max(tablets, p.tablet + 1);
+    }
+    std::ifstream in(dir / "analysis/analysis.json");
+    const auto all = nlohmann::json::parse(in);
+    const nlohmann::json* ref = nullptr;
+    for (const auto& c : all)
+      if (c.at("case") == "sphere_fr2") ref = &c;
+    REQUIRE(ref != nullptr);
+    REQUIRE(tablets == ref->at("tablets").get<int>());
+    const CycleMemory m = cycle_memory(passes);
+    CHECK_NEAR(m.lag1_correlation, ref->at("cycle_lag1_correlation").get<double>(), 1e-9, 0);
+    CHECK_NEAR(m.variance_inflation, ref->at("cycle_variance_inflation").get<double>(), 1e-9, 0);
+    const double t = ref->at("coating_time").get<double>();
+    CHECK_NEAR(cov_renewal_memory(passes, tablets, t, 0, 1).value,
+               ref->at("renewal_inflated").at("t_end").get<double>(), 1e-9, 0);
   }
 
   TEST_CASE("moments and the direct CoV of a hand-computed sample") {
