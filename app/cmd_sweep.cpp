@@ -208,7 +208,15 @@ void sweep_command(const SweepArgs& a) {
   std::cout << fmt::format("shard {}/{}: {} points ran, {} were done before ({} of {} in the grid) "
                            "-> {}\n", shard.index, shard.count, r.ran, r.skipped, r.selected,
                            r.total, a.out);
-  if (shard.count == 1) merge_command(a.out);
+  const std::filesystem::path dir(a.out);
+  const sweep::Merged m = sweep::merge_if_complete(dir);
+  if (m.missing.empty())
+    std::cout << fmt::format("all {} points done -> {} and {}\n", m.total,
+                             (dir / "merged.csv").string(), (dir / "runs.csv").string());
+  else
+    std::cout << fmt::format("{} of {} points not done yet (other shards): the run that completes "
+                             "the grid writes merged.csv, or `vibrocoat sweep --merge {}`\n",
+                             m.missing.size(), m.total, a.out);
 }
 
 }  // namespace

@@ -118,10 +118,7 @@ std::string run_sweep(const std::string& kind, const std::string& scene,
     options.stop_requested = [&stop] { return stop() != 0; };
     report = sweep::run(plan, options);
     // merged.csv and runs.csv once every point is done (by this call or the other shards').
-    if (!stop.raised() && report.failed.empty()) {
-      merged = sweep::merge(out);
-      if (merged.missing.empty()) merged = sweep::merge_and_write(out);
-    }
+    if (!stop.raised() && report.failed.empty()) merged = sweep::merge_if_complete(out);
   }
   if (stop.raised()) stop.rethrow();  // the points under way finished; the rest run next time
   if (!report.failed.empty()) {

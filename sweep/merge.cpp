@@ -162,10 +162,22 @@ Merged merge(const fs::path& dir) {
   return m;
 }
 
-Merged merge_and_write(const fs::path& dir) {
-  Merged m = merge(dir);
+namespace {
+void write_merged(const fs::path& dir, const Merged& m) {
   runs::write_file_atomic(dir / "merged.csv", m.merged.csv());
   runs::write_file_atomic(dir / "runs.csv", m.runs.csv());
+}
+}  // namespace
+
+Merged merge_and_write(const fs::path& dir) {
+  Merged m = merge(dir);
+  write_merged(dir, m);
+  return m;
+}
+
+Merged merge_if_complete(const fs::path& dir) {
+  Merged m = merge(dir);
+  if (m.missing.empty()) write_merged(dir, m);
   return m;
 }
 

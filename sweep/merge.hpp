@@ -37,6 +37,11 @@ Merged merge(const std::filesystem::path& dir);
 /// merge(), then writes DIR/merged.csv and DIR/runs.csv (atomically).
 Merged merge_and_write(const std::filesystem::path& dir);
 
+/// merge(), writing the two files only when no point is missing: what a run does after its
+/// points, so that the run that completes the grid merges it, whichever shard it is (shards
+/// finishing together may both write: the same bytes, each file renamed into place).
+Merged merge_if_complete(const std::filesystem::path& dir);
+
 /// True for the summary keys that go to runs.csv (how the run went, not what it computed).
 bool is_run_key(const std::string& leaf_key);
 

@@ -150,7 +150,8 @@ def test_shards_of_a_grid_run_their_points_only_and_together_merge_to_the_unshar
 def test_a_directory_half_run_by_either_front_is_finished_by_the_other_to_the_unsharded_merge(
         cli, tmp_path, scene, grid, keys):
     """The CLI's --shard 0/2 finished by Python's shard="1/2", and Python's shard="0/2" finished by
-    the CLI's --shard 1/2 (then --merge), each merged.csv byte for byte the unsharded sweep's."""
+    the CLI's --shard 1/2 (which merges, as the run that completes the grid), each merged.csv byte
+    for byte the unsharded sweep's."""
     ref = cli_sweep(cli, tmp_path / "whole", SCENES / scene, grid, keys)
     points = len(ref.splitlines()) - 1
     sets = [a for k, v in keys.items() for a in ("--set", f"{k}={v}")]
@@ -173,8 +174,6 @@ def test_a_directory_half_run_by_either_front_is_finished_by_the_other_to_the_un
     vibrocoat.sweep(SCENES / scene, grid=grid, out=py_first, shard="0/2", jobs=1, **keys)
     assert not (py_first / "merged.csv").exists()  # written once every point is done
     cli_shard(py_first, "1/2")
-    rc, _, err = run_cli(cli, "sweep", "--merge", py_first)
-    assert rc == 0, err
     assert (py_first / "merged.csv").read_text() == ref
     for d in (cli_first, py_first):
         assert (d / "sweep.json").read_text() == (tmp_path / "whole" / "sweep.json").read_text()

@@ -69,7 +69,7 @@ std::size_t column(const std::vector<std::string>& header, const std::string& na
 }  // namespace
 
 TEST_SUITE("sweep.cli") {
-  TEST_CASE("a 3-shard sweep merges to the unsharded run's merged.csv byte for byte, and each row is the trajectory command's summary") {
+  TEST_CASE("a 3-shard sweep merges to the unsharded run's merged.csv byte for byte (the shard that completes the grid writes it), and each row is the trajectory command's summary") {
     const fs::path scene = trajectory_scene();
     const fs::path whole = scratch("whole"), sharded = scratch("sharded");
     const auto r = run_vibrocoat(sweep_args(scene, whole, {"--jobs", "2"}));
@@ -87,7 +87,9 @@ TEST_SUITE("sweep.cli") {
       const auto s = p->wait(120);
       CHECK_MESSAGE(s.status == 0, s.err);
     }
-    CHECK(!fs::exists(sharded / "merged.csv"));  // a shard does not merge
+    // The last shard to finish found every point done and merged.
+    REQUIRE(fs::exists(sharded / "merged.csv"));
+    CHECK(slurp(sharded / "merged.csv") == slurp(whole / "merged.csv"));
     const auto m = run_vibrocoat({"sweep", "--merge", sharded.string()});
     REQUIRE_MESSAGE(m.status == 0, m.err);
     CHECK(slurp(sharded / "merged.csv") == slurp(whole / "merged.csv"));
@@ -122,6 +124,22 @@ TEST_SUITE("sweep.cli") {
     const std::size_t shard_col = column(runs[0], "shard");
     for (std::size_t k = 0; k < 6; ++k) CHECK(runs[k + 1][shard_col] == std::to_string(k % 3) + "/3");
     CHECK(column(runs[0], "wall_seconds") > 0);
+  }
+
+  TEST_CASE("a shard that leaves points to others writes no merged.csv and says so, and the one that completes the grid writes it") {
+    const fs::path scene = trajectory_scene();
+    const fs::path out = scratch("two_shards");
+    const auto first = run_vibrocoat(sweep_args(scene, out, {"--shard", "0/2"}));
+    REQUIRE_MESSAGE(first.status == 0, first.err);
+    CHECK(!fs::exists(out / "merged.csv"));
+    CHECK(!fs::exists(out / "runs.csv"));
+    CHECK(first.out.find("3 of 6 points not done yet") != std::string::npos);
+    const auto second = run_vibrocoat(sweep_args(scene, out, {"--shard", "1/2"}));
+    REQUIRE_MESSAGE(second.status == 0, second.err);
+    CHECK(second.out.find("all 6 points done") != std::string::npos);
+    REQUIRE(fs::exists(out / "merged.csv"));
+    CHECK(read_csv(out / "merged.csv").size() == 7);
+    CHECK(fs::exists(out / "runs.csv"));
   }
 
   TEST_CASE("a rerun skips finished points and runs only the missing one, and stale temporaries go") {
