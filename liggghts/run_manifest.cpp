@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -64,11 +63,20 @@ EngineRunCost engine_run_cost(const std::filesystem::path& dir, const RunManifes
     std::ostringstream ss;
     ss << in.rdbuf();
     const std::string log = ss.str();
-    const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps)");
-    for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it) {
-      c.wall_seconds += std::stod((*it)[1]);
-      c.threads = std::stoi((*it)[2]);
-      c.steps += std::stoll((*it)[3]);
+    // "Loop time of T on P procs for S steps ..."
+    const std::string head = "Loop time of ";
+    for (size_t at = log.find(head); at != std::string::npos; at = log.find(head, at + 1)) {
+      std::istringstream line(log.substr(at + head.size(), log.find('\n', at) - at - head.size()));
+      double seconds = 0;
+      int procs = 0;
+      std::int64_t steps = 0;
+      std::string on, procs_word, for_word, steps_word;
+      if (line >> seconds >> on >> procs >> procs_word >> for_word >> steps >> steps_word &&
+          on == "on" && procs_word == "procs" && for_word == "for" && steps_word == "steps") {
+        c.wall_seconds += seconds;
+        c.threads = procs;
+        c.steps += steps;
+      }
     }
     return c;
   }

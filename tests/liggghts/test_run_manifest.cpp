@@ -63,7 +63,8 @@ TEST_CASE("engine_run_cost sums LIGGGHTS' loop lines (ranks of the last), reads 
   const fs::path d = scratch("liggghts");
   std::ofstream(d / "log.liggghts")
       << "run 150000\nLoop time of 12.5 on 2 procs for 150000 steps with 800 atoms\n"
-         "run 250000 upto\nLoop time of 2.25e1 on 4 procs for 250000 steps with 800 atoms\n";
+         "Loop time of nothing that parses\n"
+         "run 250000 upto\nLoop time of 2.25e1 on 4 procs for 250000 steps with 800 atoms";
   const EngineRunCost c = engine_run_cost(d, lig);
   CHECK(c.wall_seconds == 35.0);  // 12.5 + 22.5, both exact in binary
   CHECK(c.threads == 4);
