@@ -192,8 +192,13 @@ TEST_SUITE("hybrid.hard_cases") {
     const DrumTablet model(drum(0.03, 3.0));
     TightCvode backend;
     const auto run = run_tablet(model, backend, 0.0, 0.5);
+    long unflagged_slips = 0;
     for (const auto& e : run.trajectory.events)
-      if (e.name == "slip") CHECK(e.ambiguous);
+      if (e.name == "slip" && !e.ambiguous) ++unflagged_slips;
+    CHECK(unflagged_slips == 0);
+    // the half second is hopping (one lift-off and one impact per cycle at Fr 3), not idle
+    CHECK(events_named(run.trajectory, "liftoff").size() >= 5);
+    CHECK(events_named(run.trajectory, "impact").size() >= 5);
   }
 
   TEST_CASE("6. e > 0: bounce sequences accumulate and the capture policy ends each one") {
