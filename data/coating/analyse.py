@@ -11,7 +11,9 @@ coating_summary.json at the final time): the per-tablet mass at t sums the passe
 t and a linear share of a pass open at t (passes are resolved to the 2 ms evaluation interval).
 The renewal estimate at t uses the passes complete by t (neither left-censored nor still open)
 and the cycles between a complete pass's entry and the tablet's next entry by t. Bootstrap:
-1000 resamples of whole tablets (seeded), percentiles 2.5 and 97.5.
+1000 resamples of whole tablets (seeded), percentiles 2.5 and 97.5. Eq. 2 with memory (the cycle
+term times the variance inflation F, coating/renewal.hpp) with F and the moments recomputed in
+every resample, as the library's cov_renewal_memory.
 """
 import csv
 import json
@@ -91,6 +93,38 @@ def eq2(res, cyc, t):
     return np.where((nt >= 2) & (nc >= 2), val, np.nan), (mt, st, mc, sc)
 
 
+@np.errstate(invalid="ignore", divide="ignore")
+def inflation_of(cyc):
+    """The variance inflation F from per-tablet cycle sums (axis 0: count, sum, sum of squares;
+    axis 1 tablets, or axis 1 resamples and axis 2 tablets): the variance of the per-tablet mean
+    cycle over the mean per-tablet (variance / count), over the tablets with >= 3 cycles."""
+    n, a, q = cyc
+    ok = n >= 3
+    m = np.where(ok, a / np.where(ok, n, 1), 0.0)
+    v = np.where(ok, (q - n * m * m) / np.where(ok, n - 1, 1) / np.where(ok, n, 1), 0.0)
+    k = ok.sum(axis=-1)
+    mean_m = m.sum(axis=-1) / k
+    var_m = (np.where(ok, m * m, 0.0).sum(axis=-1) - k * mean_m ** 2) / (k - 1)
+    return np.where(k >= 3, var_m / (v.sum(axis=-1) / k), np.nan)
+
+
+def renewal_memory(p, t, n, idx, t_evals):
+    """Eq. 2 with memory (the cycle term times F), F and the moments recomputed in every
+    resample; one estimate [95 %] per evaluation time (the extrapolations of the same window)."""
+    s = renewal_sums(p, t, n)
+    f = inflation_of(s["cyc"])
+    fb = inflation_of(s["cyc"][:, idx])
+    _, (mt, st, mc, sc) = eq2(s["res"].sum(axis=1), s["cyc"].sum(axis=1), t)
+    _, (bmt, bst, bmc, bsc) = eq2(s["res"][:, idx].sum(axis=2), s["cyc"][:, idx].sum(axis=2), t)
+    out = {}
+    for label, te in t_evals.items():
+        v = np.sqrt(mc / te * ((st / mt) ** 2 + f * (sc / mc) ** 2))
+        b = np.sqrt(bmc / te * ((bst / bmt) ** 2 + fb * (bsc / bmc) ** 2))
+        out[label] = {"value": float(v), "lo": float(np.nanpercentile(b, 2.5)),
+                      "hi": float(np.nanpercentile(b, 97.5))}
+    return out
+
+
 def renewal(p, t, n, idx, t_eval=None):
     s = renewal_sums(p, t, n)
     te = t if t_eval is None else t_eval
@@ -168,6 +202,7 @@ def analyse(case_dir, out_dir):
     lag1, inflation = cycle_memory(p)
     corrected = {label: float(np.sqrt(mc / tp * ((st / mt) ** 2 + inflation * (sc / mc) ** 2)))
                  for label, tp in (("t_end", t_end), *BATCH.items())}
+    memory = renewal_memory(p, t_end, n, idx, {"t_end": t_end, **BATCH})
     tab = p["particle"].astype(int)
     done = (p["complete"] > 0)
     res = (p["leave"] - p["enter"])[done]
@@ -189,7 +224,7 @@ def analyse(case_dir, out_dir):
         "residence_mean": float(mt), "residence_std": float(st),
         "cycle_mean": float(mc), "cycle_std": float(sc),
         "cycle_lag1_correlation": lag1, "cycle_variance_inflation": inflation,
-        "renewal_inflated": corrected,
+        "renewal_inflated": corrected, "renewal_memory": memory,
         "agree_from": agree_from, "final": last, "batch": batch, "series": rows,
         "residence": res.tolist(), "cycle": cyc.tolist(),
     }
@@ -244,6 +279,14 @@ def main(out_dir, cases):
         a = r["at_common_time"]
         print(f"at {t_common:.2f} s {r['case']}: direct {a['direct']:.3f} [{a['direct_lo']:.3f}, "
               f"{a['direct_hi']:.3f}], renewal {a['renewal']:.3f} [{a['renewal_lo']:.3f}, {a['renewal_hi']:.3f}]")
+    print("| case | successive cycles correlate | variance inflation F | Eq. 2 with memory at the end [95 %] "
+          "| direct CoV [95 %] | 30 min batch (with memory) [95 %] | 2 h batch [95 %] |")
+    print("|---|---|---|---|---|---|---|")
+    for r in results:
+        m, f = r["renewal_memory"], r["final"]
+        print(f"| {r['case']} | {r['cycle_lag1_correlation']:.2f} | {r['cycle_variance_inflation']:.2f} | "
+              f"{fmt(m['t_end'])} | {f['direct']:.3g} [{f['direct_lo']:.3g}, {f['direct_hi']:.3g}] | "
+              f"{fmt(m['30 min'])} | {fmt(m['2 h'])} |")
     for r in results:
         c = r["renewal_inflated"]
         print(f"{r['case']}: successive cycles correlate {r['cycle_lag1_correlation']:.3f}, variance "
