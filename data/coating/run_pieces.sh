@@ -15,6 +15,7 @@
 # Work directories: out/coating/<case> (not committed). Common flags of every case below; each
 # line of CASES adds the case's own (shape, Fr, a/R, mu_wall, seed).
 set -u
+TIMEFORMAT="%R s wall %U s user"
 BIN=$1; T_MAX=${2:-30.5}; STEP=${3:-2}; CASES=${4:-data/coating/cases.txt}
 STOP_FILE=${STOP_FILE:-out/coating/STOP}
 # The settled beds are shared through out/settled (keyed by the settling keys; bit-identical).
@@ -82,9 +83,10 @@ while true; do
     resume=(); [ "$t" != 0 ] && resume=(--resume)
     echo "$(date -u +%H:%M:%S) $name: t $t -> $target" >> out/coating/log.txt
     # shellcheck disable=SC2086
-    /usr/bin/time -f "%e s wall %U s user" -a -o out/coating/log.txt \
-      "$BIN" "${COMMON[@]}" $flags --t-end "$target" "${resume[@]}" --out "out/coating/$name" \
-      >> "out/coating/$name.log" 2>&1 < /dev/null
+    # bash's own `time`: the piece is this script's only child, so a SIGTERM to the vibrocoat
+    # process (pkill -f "$BIN dem") ends the piece, and publish waits for its checkpoint.
+    { time "$BIN" "${COMMON[@]}" $flags --t-end "$target" "${resume[@]}" --out "out/coating/$name" \
+        >> "out/coating/$name.log" 2>&1 < /dev/null; } 2>> out/coating/log.txt
     rc=$?
     echo "$(date -u +%H:%M:%S) $name: exit $rc" >> out/coating/log.txt
     publish "$name"
