@@ -156,26 +156,42 @@ struct InflationSums {
 
 }  // namespace
 
-Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
-                     int resamples, std::uint64_t seed) {
+namespace {
+
+/// Eq. 2 (or Eq. 1 with use_mass) from the passes with its bootstrap interval; with_memory
+/// multiplies the cycle term by the variance inflation F, recomputed in every resample.
+Estimate renewal_estimate(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
+                          bool with_memory, int resamples, std::uint64_t seed) {
   std::vector<Sums> reward, cycle;
   per_tablet_sums(passes, tablets, use_mass, reward, cycle);
+  std::vector<TabletCycles> per(tablets);
   Sums r_all, c_all;
-  for (int i = 0; i < tablets; ++i) r_all.add(reward[i]), c_all.add(cycle[i]);
+  InflationSums f_all;
+  for (int i = 0; i < tablets; ++i) {
+    per[i] = tablet_cycles(cycle[i]);
+    r_all.add(reward[i]), c_all.add(cycle[i]), f_all.add(per[i]);
+  }
   Estimate e;
-  e.value = predict(r_all, c_all, 1.0, t);
+  e.value = predict(r_all, c_all, with_memory ? f_all.inflation() : 1.0, t);
   std::vector<double> boot;
   for (int b = 0; b < resamples && tablets > 1; ++b) {
     Sums r, c;
+    InflationSums f;
     for (int k = 0; k < tablets; ++k) {
       const int i = draw(seed, b, k, tablets);
-      r.add(reward[i]);
-      c.add(cycle[i]);
+      r.add(reward[i]), c.add(cycle[i]), f.add(per[i]);
     }
-    boot.push_back(predict(r, c, 1.0, t));
+    boot.push_back(predict(r, c, with_memory ? f.inflation() : 1.0, t));
   }
   percentiles(boot, e.lo, e.hi);
   return e;
+}
+
+}  // namespace
+
+Estimate cov_renewal(const std::vector<Pass>& passes, int tablets, double t, bool use_mass,
+                     int resamples, std::uint64_t seed) {
+  return renewal_estimate(passes, tablets, t, use_mass, false, resamples, seed);
 }
 
 CycleMemory cycle_memory(const std::vector<Pass>& passes) {
@@ -205,29 +221,7 @@ CycleMemory cycle_memory(const std::vector<Pass>& passes) {
 
 Estimate cov_renewal_memory(const std::vector<Pass>& passes, int tablets, double t, int resamples,
                             std::uint64_t seed) {
-  std::vector<Sums> reward, cycle;
-  per_tablet_sums(passes, tablets, false, reward, cycle);
-  std::vector<TabletCycles> per(tablets);
-  Sums r_all, c_all;
-  InflationSums f_all;
-  for (int i = 0; i < tablets; ++i) {
-    per[i] = tablet_cycles(cycle[i]);
-    r_all.add(reward[i]), c_all.add(cycle[i]), f_all.add(per[i]);
-  }
-  Estimate e;
-  e.value = predict(r_all, c_all, f_all.inflation(), t);
-  std::vector<double> boot;
-  for (int b = 0; b < resamples && tablets > 1; ++b) {
-    Sums r, c;
-    InflationSums f;
-    for (int k = 0; k < tablets; ++k) {
-      const int i = draw(seed, b, k, tablets);
-      r.add(reward[i]), c.add(cycle[i]), f.add(per[i]);
-    }
-    boot.push_back(predict(r, c, f.inflation(), t));
-  }
-  percentiles(boot, e.lo, e.hi);
-  return e;
+  return renewal_estimate(passes, tablets, t, false, true, resamples, seed);
 }
 
 }  // namespace vibrocoat::coating
