@@ -11,6 +11,16 @@ namespace vibrocoat::coating {
 
 namespace bin = dem::bin;
 
+std::vector<double> masses_at(const std::vector<Pass>& passes, int tablets, double t) {
+  std::vector<double> m(tablets, 0.0);
+  for (const Pass& p : passes) {
+    if (p.enter >= t) continue;
+    const double span = p.leave - p.enter;
+    m[p.tablet] += p.leave <= t || span <= 0 ? p.mass : p.mass * (t - p.enter) / span;
+  }
+  return m;
+}
+
 PassTracker::PassTracker(int tablets, double interval, double gap)
     : interval_(interval), gap_(gap), open_(tablets, 0), enter_(tablets, 0),
       last_end_(tablets, 0), mass_(tablets, 0) {}

@@ -25,6 +25,11 @@ struct Pass {  // no padding: checkpoints hold it byte for byte
   double residence() const { return leave - enter; }
 };
 
+/// Each of `tablets` tablets' mass at coating time t from its passes: the passes ended by t, and
+/// the share (t - enter) / residence of a pass open at t (a uniform flux within a pass). At the
+/// time of the passes' last evaluation (with the open ones) it is the mass the tablets received.
+std::vector<double> masses_at(const std::vector<Pass>& passes, int tablets, double t);
+
 class PassTracker {
  public:
   PassTracker() = default;

@@ -224,4 +224,35 @@ Estimate cov_renewal_memory(const std::vector<Pass>& passes, int tablets, double
   return renewal_estimate(passes, tablets, t, false, true, resamples, seed);
 }
 
+WindowDecay window_decay(const std::vector<Pass>& passes, int tablets, double t, int resamples,
+                         std::uint64_t seed) {
+  WindowDecay d;
+  d.from = 0.25 * t, d.to = t;
+  const double mid = 0.5 * (d.from + d.to);
+  const std::vector<double> m0 = masses_at(passes, tablets, d.from),
+                            m1 = masses_at(passes, tablets, mid), m2 = masses_at(passes, tablets, t);
+  std::vector<double> first(tablets), second(tablets), span(tablets);
+  for (int i = 0; i < tablets; ++i)
+    first[i] = m1[i] - m0[i], second[i] = m2[i] - m1[i], span[i] = m2[i] - m0[i];
+  // p from the span's CoV and the mean squared CoV of its halves
+  const auto exponent = [](double c_span, double c_first, double c_second) {
+    return std::log(c_span / std::sqrt(0.5 * (c_first * c_first + c_second * c_second))) /
+           std::log(2.0);
+  };
+  d.cov_span.value = cov(span);
+  d.exponent.value = exponent(d.cov_span.value, cov(first), cov(second));
+  std::vector<double> boot_cov, boot_p, a(tablets), b(tablets), c(tablets);
+  for (int r = 0; r < resamples && tablets > 1; ++r) {
+    for (int k = 0; k < tablets; ++k) {
+      const int i = draw(seed, r, k, tablets);
+      a[k] = first[i], b[k] = second[i], c[k] = span[i];
+    }
+    boot_cov.push_back(cov(c));
+    boot_p.push_back(exponent(boot_cov.back(), cov(a), cov(b)));
+  }
+  percentiles(boot_cov, d.cov_span.lo, d.cov_span.hi);
+  percentiles(boot_p, d.exponent.lo, d.exponent.hi);
+  return d;
+}
+
 }  // namespace vibrocoat::coating

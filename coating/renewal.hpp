@@ -80,6 +80,24 @@ struct CycleMemory {
 };
 CycleMemory cycle_memory(const std::vector<Pass>& passes);
 
+/// How the CoV of the coating received in a window falls with the window's length, once the
+/// start is past: the windows lie in [t / 4, t] (the first quarter left out, while the tablets'
+/// first passes are still spread), w = 3 t / 4 the whole span and w / 2 its two halves, the masses
+/// received from masses_at. The exponent p = ln(CoV(w) / CoV(w / 2)) / ln 2, CoV(w / 2)^2 the
+/// mean over the two halves, with its interval from the same resamples of whole tablets for both.
+/// A stationary coating of alike tablets that forget their past within w / 2 gives -1/2, the law
+/// the batch extrapolation rests on, with no other assumption of the renewal theory; differences
+/// between tablets that outlast the window give more (0 if they last for good), and then the
+/// span's CoV carried to a batch as t^(-1/2), CoV(w) sqrt(w / t_batch), is a lower bound. NaN
+/// where a CoV is undefined (no mass received in a window).
+struct WindowDecay {
+  double from = 0, to = 0;  // the span (coating time, s)
+  Estimate cov_span;        // CoV of the mass received over the span
+  Estimate exponent;        // p
+};
+WindowDecay window_decay(const std::vector<Pass>& passes, int tablets, double t, int resamples,
+                         std::uint64_t seed);
+
 /// Eq. 2 with memory at coating time t (residence time as the reward, F from cycle_memory), F
 /// and the moments recomputed in every bootstrap resample of whole tablets.
 Estimate cov_renewal_memory(const std::vector<Pass>& passes, int tablets, double t, int resamples,

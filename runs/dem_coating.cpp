@@ -67,13 +67,32 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
       .add("zone_bottom_y", sp.zone_bottom)
       .add("seed", static_cast<long>(sp.seed))
       .add("frame", "drum frame (docs/model.md): pivot at the origin, drum centre at (R, 0)");
+  const coating::WindowDecay& wd = r.window_decay;
+  const double window_to_production = std::sqrt((wd.to - wd.from) / r.production_time);
   JsonObject prod;
   prod.add("production_time", r.production_time)
       .add_json("cov_inter_direct", estimate_json(scaled(r.cov_direct, r.to_production)))
       .add_json("cov_inter_renewal", estimate_json(scaled(r.cov_renewal, r.to_production)))
       .add_json("cov_inter_renewal_memory",
                 estimate_json(scaled(r.cov_renewal_memory, r.to_production)))
-      .add("rule", "CoV(t_p) = CoV(t) sqrt(t / t_p): the t^(-1/2) law of many passes");
+      .add("rule", "CoV(t_p) = CoV(t) sqrt(t / t_p): the t^(-1/2) law of many passes")
+      .add_json("cov_inter_window", estimate_json(scaled(wd.cov_span, window_to_production)))
+      .add("window_rule",
+           "the CoV of the mass received over window_decay's span, carried as t^(-1/2) from the "
+           "span's length: a lower bound while window_decay.exponent is above -0.5")
+      .add("t_half_law_within_interval", wd.exponent.lo <= -0.5 && -0.5 <= wd.exponent.hi);
+  JsonObject decay;
+  decay.add("from", wd.from)
+      .add("to", wd.to)
+      .add("exponent", wd.exponent.value)
+      .add_json("exponent_ci", estimate_json(wd.exponent))
+      .add("cov_span", wd.cov_span.value)
+      .add_json("cov_span_ci", estimate_json(wd.cov_span))
+      .add("definition",
+           "the mass each tablet received over [from, to] (the first quarter of the coating time "
+           "left out) and over its two halves (masses rebuilt from the passes); exponent p = "
+           "ln(CoV(span) / CoV(half)) / ln 2, CoV(half)^2 the mean of the halves': -0.5 for alike "
+           "tablets that forget their past within half the span");
   JsonObject memory;
   memory.add("lag1_correlation", r.cycle_memory.lag1_correlation)
       .add("variance_inflation", r.cycle_memory.variance_inflation)
@@ -122,6 +141,7 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
       .add("cov_inter_renewal_memory", r.cov_renewal_memory.value)
       .add_json("cov_inter_renewal_memory_ci", estimate_json(r.cov_renewal_memory))
       .add_json("cycle_memory", memory.json())
+      .add_json("window_decay", decay.json())
       .add("renewal_formula",
            "CoV = sqrt(mu_C / t) sqrt((sigma_T / mu_T)^2 + (sigma_C / mu_C)^2) (Mann; Eq. 2), "
            "and with the per-pass mass for T (Eq. 1); assumes i.i.d. passes independent of the "
@@ -190,6 +210,8 @@ CoatingResult coating_result(const coating::CoatingObserver& obs, const dem::Dem
   r.cov_renewal_memory =
       coating::cov_renewal_memory(passes, n, r.coating_time, kBootstrap, kBootstrapSeed + 3);
   r.cycle_memory = coating::cycle_memory(passes);
+  r.window_decay =
+      coating::window_decay(passes, n, r.coating_time, kBootstrap, kBootstrapSeed + 4);
   r.summary = coating_summary(obs, cfg, wall_seconds, passes, r);
   return r;
 }

@@ -50,6 +50,7 @@ struct CoatingResult {
   coating::Estimate cov_direct, cov_renewal;  // CoV_inter with its 95 % bootstrap interval
   coating::Estimate cov_renewal_memory;       // Eq. 2 with the cycles' measured memory
   coating::CycleMemory cycle_memory;
+  coating::WindowDecay window_decay;  // the CoV of windows after the start against their length
   nlohmann::ordered_json summary;  // coating_summary.json (runs/json.hpp's conventions)
 };
 

@@ -13,7 +13,11 @@ The renewal estimate at t uses the passes complete by t (neither left-censored n
 and the cycles between a complete pass's entry and the tablet's next entry by t. Bootstrap:
 1000 resamples of whole tablets (seeded), percentiles 2.5 and 97.5. Eq. 2 with memory (the cycle
 term times the variance inflation F, coating/renewal.hpp) with F and the moments recomputed in
-every resample, as the library's cov_renewal_memory.
+every resample, as the library's cov_renewal_memory. The window CoV's decay after the start (the
+library's window_decay) and the variance-time curve K(w), and the correlation of a tablet's
+first cycle with its later ones over one set of tablets, and the correlation across tablets of
+what they got in two adjacent windows (how long the memory lasts); both also for the null, a
+memoryless renewal process of alike tablets with the case's moments.
 """
 import csv
 import json
@@ -27,6 +31,8 @@ import matplotlib.pyplot as plt
 
 RESAMPLES = 1000
 BATCH = {"30 min": 1800.0, "2 h": 7200.0}
+LAG_CYCLES = 7  # cycle_lags: the first 7 cycles of the tablets that have them
+NULL_SEED = 1  # memoryless_passes
 
 
 def read_passes(path):
@@ -165,6 +171,115 @@ def cycle_memory(p):
     return lag1, inflation
 
 
+def window_decay(p, t, n, idx):
+    """The window CoV's decay after the start (coating/renewal.hpp's window_decay): the mass
+    received over the span [t / 4, t] and over its two halves; p = ln(CoV(span) / CoV(half)) /
+    ln 2, CoV(half)^2 the halves' mean, [95 %] from the same resamples: -1/2 for alike tablets
+    that forget their past within half the span."""
+    t0, t2 = 0.25 * t, t
+    t1 = 0.5 * (t0 + t2)
+    m0, m1, m2 = (masses_at(p, x, n) for x in (t0, t1, t2))
+    first, second, span = m1 - m0, m2 - m1, m2 - m0
+
+    def cv(x, axis=None):
+        return np.std(x, axis=axis, ddof=1) / np.mean(x, axis=axis)
+
+    def exponent(cs, c1, c2):
+        return np.log(cs / np.sqrt(0.5 * (c1 ** 2 + c2 ** 2))) / np.log(2)
+
+    with np.errstate(invalid="ignore", divide="ignore"):
+        bc = cv(span[idx], 1)
+        bp = exponent(bc, cv(first[idx], 1), cv(second[idx], 1))
+    return {"from": t0, "to": t2, "value": float(exponent(cv(span), cv(first), cv(second))),
+            "lo": float(np.nanpercentile(bp, 2.5)), "hi": float(np.nanpercentile(bp, 97.5)),
+            "cov_span": float(cv(span)), "cov_span_lo": float(np.nanpercentile(bc, 2.5)),
+            "cov_span_hi": float(np.nanpercentile(bc, 97.5))}
+
+
+def variance_time(p, t, n):
+    """The variance-time curve after the start: for windows of length w in [t / 4, t] (starting
+    every w / 2), K(w) = sqrt(mean over the windows of CoV(w)^2 * w). K tends to a constant once w
+    outgrows the memory (then the batch CoV is K / sqrt(t_batch)); while it rises, K at the longest
+    window over sqrt(t_batch) is a lower bound."""
+    t0 = 0.25 * t
+    out = []
+    for frac in (1 / 32, 1 / 16, 1 / 8, 1 / 4, 1 / 2, 1.0):
+        w = (t - t0) * frac
+        k2 = []
+        for s0 in np.arange(t0, t - w + 1e-9 * t, w / 2):
+            m = masses_at(p, s0 + w, n) - masses_at(p, s0, n)
+            k2.append(np.var(m, ddof=1) / np.mean(m) ** 2 * w)
+        out.append({"w": float(w), "K": float(np.sqrt(np.mean(k2)))})
+    return out
+
+
+def cycle_lags(p, k=LAG_CYCLES):
+    """How long a tablet's cycles remember: the correlation of its first complete cycle with its
+    (1 + L)-th, L = 1 .. k - 1, over the tablets with at least k cycles (one set for every lag,
+    so that the slow tablets do not drop out at the long lags)."""
+    tab = p["particle"].astype(int)
+    order = np.lexsort((p["enter"], tab))
+    tab, enter, comp = tab[order], p["enter"][order], p["complete"][order]
+    rows = []
+    for j in np.unique(tab):
+        sel = tab == j
+        cy = np.diff(enter[sel])[comp[sel][:-1] > 0]
+        if len(cy) >= k:
+            rows.append(cy[:k])
+    s = np.array(rows)
+    lags = [float(np.corrcoef(s[:, 0], s[:, L])[0, 1]) for L in range(1, k)] if len(s) > 2 else []
+    return {"tablets": len(rows), "cycles": k, "correlation": lags}
+
+
+def window_memory(p, t, n):
+    """Whether tablets differ for longer than the run: across tablets, the correlation of what
+    they got in two adjacent windows, [t / 4, 5 t / 8) and [5 t / 8, t] (the first quarter left
+    out as the start): the mass, the number of passes entered, and the mean residence of the
+    complete passes (tablets with one in both). A renewal process of alike tablets with a short
+    memory gives ~0; differences that outlast the windows give a positive correlation."""
+    t0, t1 = 0.25 * t, 0.625 * t
+    m0, m1, m2 = (masses_at(p, x, n) for x in (t0, t1, t))
+    tab = p["particle"].astype(int)
+    res = p["leave"] - p["enter"]
+
+    def window(lo, hi):
+        entered = (p["enter"] >= lo) & (p["enter"] < hi)
+        done = entered & (p["leave"] < hi) & (p["complete"] > 0)
+        k = np.bincount(tab[done], minlength=n)
+        mean = np.bincount(tab[done], weights=res[done], minlength=n) / np.maximum(k, 1)
+        return np.bincount(tab[entered], minlength=n), np.where(k > 0, mean, np.nan)
+
+    (na, ra), (nb, rb) = window(t0, t1), window(t1, t)
+    ok = np.isfinite(ra) & np.isfinite(rb)
+    return {"windows": [t0, t1, t], "mass": float(np.corrcoef(m1 - m0, m2 - m1)[0, 1]),
+            "passes": float(np.corrcoef(na, nb)[0, 1]),
+            "mean_residence": float(np.corrcoef(ra[ok], rb[ok])[0, 1]), "tablets_residence": int(ok.sum())}
+
+
+def memoryless_passes(n, t, res_mean, res_std, cyc_mean, cyc_std, seed):
+    """The null of window_memory and decay: n alike tablets whose passes form a memoryless
+    renewal process with the case's moments (gamma cycles, residence normal clipped to
+    [0.01 s, 0.9 mu_C] and at least 0.05 s before the next entry), unit flux, to time t."""
+    rng = np.random.default_rng(seed)
+    k, theta = (cyc_mean / cyc_std) ** 2, cyc_std ** 2 / cyc_mean
+    rows = []
+    for i in range(n):
+        e = rng.uniform(0, cyc_mean)
+        while e < t:
+            r = min(max(rng.normal(res_mean, res_std), 0.01), 0.9 * cyc_mean)
+            leave = min(e + r, t)
+            rows.append((i, e, leave, leave - e, float(e + r < t)))
+            e += max(rng.gamma(k, theta), r + 0.05)
+    a = np.array(rows)
+    return {"particle": a[:, 0], "enter": a[:, 1], "leave": a[:, 2], "mass": a[:, 3], "complete": a[:, 4]}
+
+
+def null_of(n, t, res_mean, res_std, cyc_mean, cyc_std, idx):
+    q = memoryless_passes(n, t, res_mean, res_std, cyc_mean, cyc_std, NULL_SEED)
+    return {"window_decay": window_decay(q, t, n, idx), "window_memory": window_memory(q, t, n),
+            "variance_time": variance_time(q, t, n)}
+
+
 def analyse(case_dir, out_dir):
     name = os.path.basename(os.path.normpath(case_dir))
     with open(os.path.join(case_dir, "coating_summary.json")) as f:
@@ -215,6 +330,7 @@ def analyse(case_dir, out_dir):
     # "all tablets alike, t >> mu_C" assumption.
     cs = np.sort(cyc)
     never_pred = float(np.sum(np.maximum(cs - t_end, 0.0)) / np.sum(cs)) if len(cs) else float("nan")
+    dec = window_decay(p, t_end, n, idx)
     result = {
         "never_coated_share": last["never_coated"] / n, "never_coated_share_renewal": never_pred,
         "case": name, "coating_time": t_end, "tablets": n,
@@ -225,6 +341,15 @@ def analyse(case_dir, out_dir):
         "cycle_mean": float(mc), "cycle_std": float(sc),
         "cycle_lag1_correlation": lag1, "cycle_variance_inflation": inflation,
         "renewal_inflated": corrected, "renewal_memory": memory,
+        "window_decay": dec, "cycle_lags": cycle_lags(p),
+        "window_memory": window_memory(p, t_end, n),
+        "memoryless_null": null_of(n, t_end, mt, st, mc, sc, idx),
+        # the span's CoV carried to the batch as t^(-1/2): a lower bound while p > -1/2
+        "batch_window": {label: {k: float(dec[kc] * np.sqrt((dec["to"] - dec["from"]) / tp))
+                                 for k, kc in (("value", "cov_span"), ("lo", "cov_span_lo"),
+                                               ("hi", "cov_span_hi"))}
+                         for label, tp in BATCH.items()},
+        "variance_time": variance_time(p, t_end, n),
         "agree_from": agree_from, "final": last, "batch": batch, "series": rows,
         "residence": res.tolist(), "cycle": cyc.tolist(),
     }
@@ -292,6 +417,38 @@ def main(out_dir, cases):
         print(f"{r['case']}: successive cycles correlate {r['cycle_lag1_correlation']:.3f}, variance "
               f"inflation {r['cycle_variance_inflation']:.2f}; Eq. 2 inflated: {c['t_end']:.3f} at the end "
               f"(direct {r['final']['direct']:.3f}), 30 min {c['30 min']:.3f}, 2 h {c['2 h']:.3f}")
+    print(f"| case | window CoV ~ w^p after the start [95 %] (null) | span's CoV carried to 30 min, 2 h "
+          f"[95 %] | K(w) = CoV(w) sqrt(w) at w = span / 8, / 4, / 2, span (null) | two windows' mass, passes, "
+          f"mean residence correlate (null) | cycle 1 with cycle 1 + L, L = 1 .. {LAG_CYCLES - 1} (tablets) |")
+    print("|---|---|---|---|---|---|")
+    for r in results:
+        d, g, w = r["window_decay"], r["cycle_lags"], r["window_memory"]
+        nl = r["memoryless_null"]
+        nd, nw = nl["window_decay"], nl["window_memory"]
+        k = " ".join(f"{x['K']:.2f}" for x in r["variance_time"][2:])
+        kn = " ".join(f"{x['K']:.2f}" for x in nl["variance_time"][2:])
+        print(f"| {r['case']} | {d['value']:.2f} [{d['lo']:.2f}, {d['hi']:.2f}] ({d['from']:.1f}-{d['to']:.1f} s; "
+              f"{nd['value']:.2f}) | {fmt(r['batch_window']['30 min'])}, {fmt(r['batch_window']['2 h'])} | "
+              f"{k} ({kn}) | {w['mass']:.2f}, {w['passes']:.2f}, {w['mean_residence']:.2f} "
+              f"({nw['mass']:.2f}, {nw['passes']:.2f}, {nw['mean_residence']:.2f}) | "
+              f"{' '.join(f'{x:.2f}' for x in g['correlation'])} ({g['tablets']}) |")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
+    for r in results:
+        ax = axes[0] if r["case"].startswith("sphere") else axes[1]
+        line, = ax.plot([x["w"] for x in r["variance_time"]], [x["K"] for x in r["variance_time"]],
+                        "o-", ms=3, label=r["case"])
+        ax.plot([x["w"] for x in r["memoryless_null"]["variance_time"]],
+                [x["K"] for x in r["memoryless_null"]["variance_time"]], ":", color=line.get_color())
+    for ax, title in zip(axes, ("spheres", "biconvex tablets")):
+        ax.set_xscale("log")
+        ax.set_xlabel("window w after the first quarter (s)")
+        ax.set_ylabel(r"K(w) = CoV(w) $\sqrt{w}$ (s$^{1/2}$)")
+        ax.set_title(f"{title}: data (solid), memoryless null (dotted)", fontsize=9)
+        ax.legend(fontsize=6)
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "variance_time.png"), dpi=110)
+    plt.close(fig)
     for r in results:
         print(f"check {r['case']}: direct {r['check_direct_vs_run']}, renewal {r['check_renewal_vs_run']}")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))

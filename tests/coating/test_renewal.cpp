@@ -98,10 +98,10 @@ TEST_SUITE("coating renewal") {
     CHECK_NEAR(cov(b.mass) / cov(a.mass), 0.5, 0.06, 0);
   }
 
-  TEST_CASE("cycle_memory and Eq. 2 with memory on a committed sphere run's passes equal analyse.py's numpy values") {
-    // Proves the library's memory estimates against a second implementation sharing no code
-    // (numpy, two-pass variances), both reading the same passes.csv (9 significant digits):
-    // agreement to round-off, 1e-9 relative.
+  TEST_CASE("cycle_memory, Eq. 2 with memory and the window decay on a committed sphere run's passes equal analyse.py's numpy values") {
+    // Proves the library's memory estimates and window decay against a second implementation
+    // sharing no code (numpy, two-pass variances), both reading the same passes.csv (9
+    // significant digits): agreement to round-off, 1e-9 relative.
     const char* src = std::getenv("VIBROCOAT_SOURCE");
     REQUIRE_MESSAGE(src != nullptr, "VIBROCOAT_SOURCE is not set (run the test through ctest)");
     const std::filesystem::path dir = std::filesystem::path(src) / "data/coating";
@@ -138,6 +138,9 @@ TEST_SUITE("coating renewal") {
     const double t = ref->at("coating_time").get<double>();
     CHECK_NEAR(cov_renewal_memory(passes, tablets, t, 0, 1).value,
                ref->at("renewal_inflated").at("t_end").get<double>(), 1e-9, 0);
+    const WindowDecay d = window_decay(passes, tablets, t, 0, 1);
+    CHECK_NEAR(d.exponent.value, ref->at("window_decay").at("value").get<double>(), 1e-9, 0);
+    CHECK_NEAR(d.cov_span.value, ref->at("window_decay").at("cov_span").get<double>(), 1e-9, 0);
   }
 
   TEST_CASE("moments and the direct CoV of a hand-computed sample") {

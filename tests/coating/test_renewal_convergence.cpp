@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "coating/coating_observer.hpp"
@@ -51,7 +52,7 @@ struct Synthetic {
   std::mt19937_64 rng;
   std::uniform_real_distribution<double> residence{kTlo, kThi};
   std::gamma_distribution<double> off{kShape, kScale};
-  std::bernoulli_distribution stay{kStay};
+  std::bernoulli_distribution stay;
   std::vector<Tablet> tab;
   std::vector<double> mass;  // cumulative per tablet (the direct CoV's input)
   PassTracker tracker;
@@ -59,8 +60,11 @@ struct Synthetic {
   std::vector<double> received;
   std::int64_t evaluations = 0;
 
-  Synthetic(int tablets, double interval, std::uint64_t seed, bool with_memory = false)
-      : n(tablets), h(interval), memory(with_memory), rng(seed), tab(tablets), mass(tablets, 0),
+  // keep: the Markov chain's probability of keeping its state (1: tablets differ for good).
+  Synthetic(int tablets, double interval, std::uint64_t seed, bool with_memory = false,
+            double keep = kStay)
+      : n(tablets), h(interval), memory(with_memory), rng(seed), stay(keep), tab(tablets),
+        mass(tablets, 0),
         tracker(tablets, interval, 2 * interval), exposed(tablets), received(tablets) {
     // First entries spread uniformly over one mean cycle (the start's bias decays as mu_C / t),
     // the Markov states drawn from the stationary half and half.
@@ -240,5 +244,75 @@ TEST_SUITE("coating renewal convergence") {
     CHECK(e.value <= e.hi);
     MESSAGE(passes.size() << " passes, " << st.cycle_m.n << " cycles: CoV direct " << cov(obs.mass())
                           << ", renewal " << e.value);
+  }
+}
+
+TEST_SUITE("coating window decay") {
+  TEST_CASE("the window CoV's decay exponent is -1/2 for independent and for Markov cycles, and the closed form's ~0 for tablets that differ for good, and masses_at rebuilds the earlier masses") {
+    // 1500 tablets to 120 s (~120 cycles each): the span [30, 120] s and its halves. Independent
+    // and Markov cycles (a memory of a few cycles) are stationary after the first quarter and
+    // forget within the 45 s halves: p = -1/2 to O(mu_C / w) = 2 %; the bootstrap interval is
+    // +-0.04 (SE ~0.02; seeds 5, 6, 9: -0.523, -0.490, -0.489 independent, -0.515, -0.508,
+    // -0.496 Markov), and -1/2 must lie within twice its half-width of its centre, as the direct
+    // CoV's checks above. Permanent classes (keep 1: half the tablets cycle every 0.6 s,
+    // half every 1.4 s, for good): a window of length w gets CoV^2 = tau^2 + a / w with tau^2 =
+    // Var(r) / mean(r)^2 of the rates r = 1 / C (0.16 at an even split) and a = sigma_T^2 /
+    // (mu_T^2 mean(r)) (0.125 s), so p = ln((tau^2 + a / w) / (tau^2 + 2 a / w)) / (2 ln 2) =
+    // -0.0062 at w = 90 s; its interval is ~+-0.0005 (the span and its halves share the classes'
+    // spread, which cancels in p), and the closed form leaves out the phase's O(1 / w^2) term
+    // (< 1e-3): 0.002 absolute allowed.
+    struct Case {
+      const char* name;
+      bool memory;
+      double keep, expected;
+      bool permanent;
+    };
+    const double r_mean = 0.5 * (1 / kShort + 1 / kLong), r_half = 0.5 * (1 / kShort - 1 / kLong);
+    const double tau2 = r_half * r_half / (r_mean * r_mean);
+    const double a = kSdT * kSdT / (kMuT * kMuT * r_mean), t = 120, w = 0.75 * t;
+    const double permanent = std::log((tau2 + a / w) / (tau2 + 2 * a / w)) / (2 * std::log(2.0));
+    for (const Case& c : {Case{"independent", false, kStay, -0.5, false},
+                          Case{"Markov", true, kStay, -0.5, false},
+                          Case{"permanent", true, 1.0, permanent, true}}) {
+      const std::string name = c.name;
+      CAPTURE(name);
+      Synthetic s(1500, 2e-3, 5, c.memory, c.keep);
+      s.run_to(0.5 * t);
+      const std::vector<double> half = s.mass;
+      s.run_to(t);
+      const std::vector<Pass> passes = s.tracker.passes(true);
+      // masses_at: at t the passes partition the mass (sums of ~100 terms: 1e-12 relative); at
+      // t / 2 the linear share of a pass open then differs from the true mass only in that
+      // pass's first and last intervals: at most 2 h of the 1 kg/s flux.
+      const std::vector<double> now = masses_at(passes, s.n, t), then = masses_at(passes, s.n, 0.5 * t);
+      double worst_now = 0, worst_then = 0;
+      for (int i = 0; i < s.n; ++i) {
+        worst_now = std::max(worst_now, std::abs(now[i] / s.mass[i] - 1));
+        worst_then = std::max(worst_then, std::abs(then[i] - half[i]));
+      }
+      CHECK(worst_now <= 1e-12);
+      CHECK(worst_then <= 2 * s.h);
+      const WindowDecay d = window_decay(passes, s.n, t, 400, 21);
+      const Estimate& p = d.exponent;
+      MESSAGE(name << ": the window CoV ~ w^" << p.value << " [" << p.lo << ", " << p.hi
+                   << "], expected " << c.expected << "; span CoV " << d.cov_span.value
+                   << "; masses_at at t / 2 off by " << worst_then << " kg at most");
+      CHECK_NEAR(d.from, 0.25 * t, 1e-15, 0);
+      CHECK_NEAR(d.to, t, 1e-15, 0);
+      CHECK(p.lo <= p.value);
+      CHECK(p.value <= p.hi);
+      CHECK(d.cov_span.lo <= d.cov_span.value);
+      CHECK(d.cov_span.value <= d.cov_span.hi);
+      if (c.permanent) {
+        CHECK_NEAR(p.value, c.expected, 0, 0.002);
+        CHECK(p.lo > -0.1);  // far from the t^(-1/2) law
+        // and the span's CoV is the classes' spread tau (the within term a / w adds 0.4 %; the
+        // realized split moves tau by ~1/sqrt(1500) relative to its 0.5, ~5 %)
+        CHECK_NEAR(d.cov_span.value, std::sqrt(tau2 + a / w), 0.06, 0);
+      } else {
+        CHECK(std::abs(c.expected - 0.5 * (p.lo + p.hi)) <= p.hi - p.lo);
+        CHECK(p.hi - p.lo < 0.15);  // narrow enough to tell -1/2 from 0
+      }
+    }
   }
 }
