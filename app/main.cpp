@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     root.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return root.exit(e);
+  } catch (const CLI::RuntimeError& e) {  // a command's own non-zero status (a ParseError in CLI11)
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     std::cerr << "vibrocoat: error: ";  // CLI11's message names the flag or subcommand
     root.exit(e);
