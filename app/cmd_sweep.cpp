@@ -174,7 +174,7 @@ void print_sbatch(const SweepArgs& a, const sweep::Plan& plan) {
 int merge_command(const std::filesystem::path& dir) {
   const sweep::Merged m = sweep::merge_and_write(dir);
   std::cout << fmt::format("{} of {} points -> {} and {}\n", m.merged.rows.size(), m.total,
-                           (dir / "merged.csv").string(), (dir / "runs.csv").string());
+                           m.merged_file.string(), m.runs_file.string());
   if (m.missing.empty()) return 0;
   std::string list;
   for (std::size_t i = 0; i < m.missing.size() && i < 20; ++i)
@@ -212,10 +212,10 @@ void sweep_command(const SweepArgs& a) {
   const sweep::Merged m = sweep::merge_if_complete(dir);
   if (m.missing.empty())
     std::cout << fmt::format("all {} points done -> {} and {}\n", m.total,
-                             (dir / "merged.csv").string(), (dir / "runs.csv").string());
+                             m.merged_file.string(), m.runs_file.string());
   else
     std::cout << fmt::format("{} of {} points not done yet (other shards): the run that completes "
-                             "the grid writes merged.csv, or `vibrocoat sweep --merge {}`\n",
+                             "the grid writes merged.csv, or `vibrocoat sweep --merge {}` the partial tables\n",
                              m.missing.size(), m.total, a.out);
 }
 
@@ -239,7 +239,8 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option("--jobs", a->jobs, "points run at once (default: the cores available; "
                                      "SLURM_CPUS_PER_TASK in a Slurm job)");
   cmd->add_option("--merge", a->merge, "join DIR's finished points into DIR/merged.csv and "
-                                       "DIR/runs.csv (run nothing)");
+                                       "DIR/runs.csv, or merged.partial.csv and runs.partial.csv "
+                                       "while points are missing (run nothing)");
   cmd->add_flag("--print-sbatch", a->print_sbatch, "prepare --out and print the Slurm job-array "
                                                    "script of the grid (run nothing)");
   cmd->add_option("--tasks", a->tasks, "with --print-sbatch: array tasks N (default: one per point)");

@@ -163,21 +163,30 @@ Merged merge(const fs::path& dir) {
 }
 
 namespace {
-void write_merged(const fs::path& dir, const Merged& m) {
-  runs::write_file_atomic(dir / "merged.csv", m.merged.csv());
-  runs::write_file_atomic(dir / "runs.csv", m.runs.csv());
+void write_tables(Merged& m, const fs::path& merged_file, const fs::path& runs_file) {
+  runs::write_file_atomic(merged_file, m.merged.csv());
+  runs::write_file_atomic(runs_file, m.runs.csv());
+  m.merged_file = merged_file, m.runs_file = runs_file;
+}
+void write_complete(const fs::path& dir, Merged& m) {
+  write_tables(m, dir / "merged.csv", dir / "runs.csv");
+  fs::remove(dir / "merged.partial.csv");
+  fs::remove(dir / "runs.partial.csv");
 }
 }  // namespace
 
 Merged merge_and_write(const fs::path& dir) {
   Merged m = merge(dir);
-  write_merged(dir, m);
+  if (m.missing.empty())
+    write_complete(dir, m);
+  else
+    write_tables(m, dir / "merged.partial.csv", dir / "runs.partial.csv");
   return m;
 }
 
 Merged merge_if_complete(const fs::path& dir) {
   Merged m = merge(dir);
-  if (m.missing.empty()) write_merged(dir, m);
+  if (m.missing.empty()) write_complete(dir, m);
   return m;
 }
 

@@ -1,6 +1,7 @@
 /// Joining a sweep's points (sweep/sweep.hpp) into tables.
 ///
-/// merged.csv: one row per finished point, in point order: `point`, the grid keys, then every
+/// merged.csv: one row per point of the grid, in point order (written once every point is done;
+/// a merge before that writes merged.partial.csv, the finished points only): `point`, the grid keys, then every
 /// number of the point's summary.json but its `parameters` (the inputs, which sweep.json and the
 /// grid columns hold) (nested objects and arrays flattened as `outer.inner` and `list.0`; booleans as
 /// true/false; "inf" and null (NaN) kept) in the order the keys first appear. Numbers that say how
@@ -27,6 +28,7 @@ struct Merged {
   Table runs;    // DIR/runs.csv: point, dir, host, pid, shard, Slurm ids, start, wall seconds, ...
   std::size_t total = 0;
   std::vector<std::size_t> missing;  // points without a finished directory
+  std::filesystem::path merged_file, runs_file;  // where the tables went (empty: not written)
 };
 
 /// Reads DIR (sweep.json, points.csv, points/*/summary.json and run.json). Throws
@@ -34,10 +36,12 @@ struct Merged {
 /// summary.
 Merged merge(const std::filesystem::path& dir);
 
-/// merge(), then writes DIR/merged.csv and DIR/runs.csv (atomically).
+/// merge(), then writes the tables (atomically): DIR/merged.csv and DIR/runs.csv when every
+/// point is done (removing older partial tables), else DIR/merged.partial.csv and
+/// DIR/runs.partial.csv, so that merged.csv always holds the whole grid.
 Merged merge_and_write(const std::filesystem::path& dir);
 
-/// merge(), writing the two files only when no point is missing: what a run does after its
+/// merge(), writing merged.csv and runs.csv only when no point is missing: what a run does after its
 /// points, so that the run that completes the grid merges it, whichever shard it is (shards
 /// finishing together may both write: the same bytes, each file renamed into place).
 Merged merge_if_complete(const std::filesystem::path& dir);

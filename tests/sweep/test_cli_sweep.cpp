@@ -126,7 +126,7 @@ TEST_SUITE("sweep.cli") {
     CHECK(column(runs[0], "wall_seconds") > 0);
   }
 
-  TEST_CASE("a shard that leaves points to others writes no merged.csv and says so, and the one that completes the grid writes it") {
+  TEST_CASE("a shard that leaves points to others writes no merged.csv and says so, --merge then writes only the partial tables and exits 1, and the shard that completes the grid writes merged.csv and drops them") {
     const fs::path scene = trajectory_scene();
     const fs::path out = scratch("two_shards");
     const auto first = run_vibrocoat(sweep_args(scene, out, {"--shard", "0/2"}));
@@ -134,12 +134,21 @@ TEST_SUITE("sweep.cli") {
     CHECK(!fs::exists(out / "merged.csv"));
     CHECK(!fs::exists(out / "runs.csv"));
     CHECK(first.out.find("3 of 6 points not done yet") != std::string::npos);
+    const auto partial = run_vibrocoat({"sweep", "--merge", out.string()});
+    CHECK_MESSAGE(partial.status == 1, partial.err);
+    CHECK(partial.err.find("3 points not done yet: 1, 3, 5") != std::string::npos);
+    CHECK(!fs::exists(out / "merged.csv"));
+    REQUIRE(fs::exists(out / "merged.partial.csv"));
+    CHECK(read_csv(out / "merged.partial.csv").size() == 4);  // the header and points 0, 2, 4
+    CHECK(fs::exists(out / "runs.partial.csv"));
     const auto second = run_vibrocoat(sweep_args(scene, out, {"--shard", "1/2"}));
     REQUIRE_MESSAGE(second.status == 0, second.err);
     CHECK(second.out.find("all 6 points done") != std::string::npos);
     REQUIRE(fs::exists(out / "merged.csv"));
     CHECK(read_csv(out / "merged.csv").size() == 7);
     CHECK(fs::exists(out / "runs.csv"));
+    CHECK(!fs::exists(out / "merged.partial.csv"));
+    CHECK(!fs::exists(out / "runs.partial.csv"));
   }
 
   TEST_CASE("a rerun skips finished points and runs only the missing one, and stale temporaries go") {
