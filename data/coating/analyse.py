@@ -17,7 +17,8 @@ every resample, as the library's cov_renewal_memory. The window CoV's decay afte
 library's window_decay) and the variance-time curve K(w), and the correlation of a tablet's
 first cycle with its later ones over one set of tablets, and the correlation across tablets of
 what they got in two adjacent windows (how long the memory lasts); both also for the null, a
-memoryless renewal process of alike tablets with the case's moments.
+memoryless renewal process of alike tablets with the case's moments; and Eq. 2's reward
+assumption (the mass a pass delivers against its residence; grazing passes) with Eq. 1.
 """
 import csv
 import json
@@ -62,13 +63,14 @@ def direct(m, idx):
     return cov(m), np.nanpercentile(b, 2.5), np.nanpercentile(b, 97.5)
 
 
-def renewal_sums(p, t, n):
-    """Per-tablet (count, sum, sum of squares) of complete residences and of cycles, by time t."""
+def renewal_sums(p, t, n, use_mass=False):
+    """Per-tablet (count, sum, sum of squares) of the complete passes' rewards (residence, or the
+    mass received for Eq. 1) and of cycles, by time t."""
     tab = p["particle"].astype(int)
     order = np.lexsort((p["enter"], tab))
     tab, enter, leave, comp = tab[order], p["enter"][order], p["leave"][order], p["complete"][order]
     done = (comp > 0) & (leave <= t) & (enter <= t)
-    r = leave - enter
+    r = p["mass"][order] if use_mass else leave - enter
     nxt_same = np.zeros_like(done)
     nxt_same[:-1] = tab[1:] == tab[:-1]
     cyc = np.full(len(tab), np.nan)
@@ -114,10 +116,10 @@ def inflation_of(cyc):
     return np.where(k >= 3, var_m / (v.sum(axis=-1) / k), np.nan)
 
 
-def renewal_memory(p, t, n, idx, t_evals):
-    """Eq. 2 with memory (the cycle term times F), F and the moments recomputed in every
-    resample; one estimate [95 %] per evaluation time (the extrapolations of the same window)."""
-    s = renewal_sums(p, t, n)
+def renewal_memory(p, t, n, idx, t_evals, use_mass=False):
+    """Eq. 2 (or Eq. 1) with memory (the cycle term times F), F and the moments recomputed in
+    every resample; one estimate [95 %] per evaluation time (the extrapolations of the window)."""
+    s = renewal_sums(p, t, n, use_mass)
     f = inflation_of(s["cyc"])
     fb = inflation_of(s["cyc"][:, idx])
     _, (mt, st, mc, sc) = eq2(s["res"].sum(axis=1), s["cyc"].sum(axis=1), t)
@@ -131,8 +133,8 @@ def renewal_memory(p, t, n, idx, t_evals):
     return out
 
 
-def renewal(p, t, n, idx, t_eval=None):
-    s = renewal_sums(p, t, n)
+def renewal(p, t, n, idx, t_eval=None, use_mass=False):
+    s = renewal_sums(p, t, n, use_mass)
     te = t if t_eval is None else t_eval
     v, mom = eq2(s["res"].sum(axis=1), s["cyc"].sum(axis=1), te)
     b, _ = eq2(s["res"][:, idx].sum(axis=2), s["cyc"][:, idx].sum(axis=2), te)
@@ -229,6 +231,22 @@ def cycle_lags(p, k=LAG_CYCLES):
     s = np.array(rows)
     lags = [float(np.corrcoef(s[:, 0], s[:, L])[0, 1]) for L in range(1, k)] if len(s) > 2 else []
     return {"tablets": len(rows), "cycles": k, "correlation": lags}
+
+
+def pass_mass_view(p, n, t, idx):
+    """Eq. 2's reward assumption, measured: how far the mass a pass delivers follows its
+    residence (their correlation over the complete passes), the share of passes that deliver
+    under 1 % of the mean pass mass (grazing: a few rays) and their share of the mass; and Eq. 1,
+    the renewal prediction with the pass mass itself as the reward [95 %]."""
+    done = p["complete"] > 0
+    m, res = p["mass"][done], (p["leave"] - p["enter"])[done]
+    grazing = p["mass"] < 0.01 * p["mass"].mean()
+    v, lo, hi, _ = renewal(p, t, n, idx, use_mass=True)
+    return {"mass_residence_correlation": float(np.corrcoef(m, res)[0, 1]),
+            "grazing_share": float(grazing.mean()),
+            "grazing_mass_share": float(p["mass"][grazing].sum() / p["mass"].sum()),
+            "eq1": {"value": v, "lo": float(lo), "hi": float(hi)},
+            "eq1_memory": renewal_memory(p, t, n, idx, {"t_end": t, **BATCH}, use_mass=True)}
 
 
 def window_memory(p, t, n):
@@ -342,7 +360,9 @@ def analyse(case_dir, out_dir):
         "cycle_lag1_correlation": lag1, "cycle_variance_inflation": inflation,
         "renewal_inflated": corrected, "renewal_memory": memory,
         "window_decay": dec, "cycle_lags": cycle_lags(p),
-        "window_memory": window_memory(p, t_end, n),
+        "window_memory": window_memory(p, t_end, n), "pass_mass": pass_mass_view(p, n, t_end, idx),
+        "check_eq1_vs_run": [renewal(p, t_end, n, idx, use_mass=True)[0],
+                             summ.get("cov_inter_renewal_pass_mass")],
         "memoryless_null": null_of(n, t_end, mt, st, mc, sc, idx),
         # the span's CoV carried to the batch as t^(-1/2): a lower bound while p > -1/2
         "batch_window": {label: {k: float(dec[kc] * np.sqrt((dec["to"] - dec["from"]) / tp))
@@ -449,6 +469,18 @@ def main(out_dir, cases):
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "variance_time.png"), dpi=110)
     plt.close(fig)
+    print("| case | pass mass and residence correlate | passes under 1 % of the mean pass mass (their "
+          "mass share) | Eq. 1 (pass mass as the reward) [95 %] | Eq. 1 with memory [95 %] | Eq. 2 | "
+          "Eq. 2 with memory | direct [95 %] | Eq. 1 with memory: 30 min, 2 h [95 %] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        g, f, e = r["pass_mass"], r["final"], r["pass_mass"]["eq1_memory"]
+        print(f"| {r['case']} | {g['mass_residence_correlation']:.2f} | {g['grazing_share']:.2f} "
+              f"({g['grazing_mass_share']:.3f}) | {fmt(g['eq1'])} | {fmt(e['t_end'])} | {f['renewal']:.3g} | "
+              f"{r['renewal_memory']['t_end']['value']:.3g} | {f['direct']:.3g} [{f['direct_lo']:.3g}, "
+              f"{f['direct_hi']:.3g}] | {fmt(e['30 min'])}, {fmt(e['2 h'])} |")
+    for r in results:
+        print(f"check {r['case']}: Eq. 1 {r['check_eq1_vs_run']}")
     for r in results:
         print(f"check {r['case']}: direct {r['check_direct_vs_run']}, renewal {r['check_renewal_vs_run']}")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
