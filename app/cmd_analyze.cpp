@@ -74,7 +74,7 @@ class FrameSpray {
   std::int64_t every_ = 1, s0_ = 0;
 };
 
-int run_analyze(const AnalyzeArgs& args) {
+void run_analyze(const AnalyzeArgs& args) {
   const fs::path dir(args.dir), out(args.out.empty() ? args.dir : args.out);
   ParamSet params(dem_schema());
   load_scene(params, (dir / liggghts::kSceneName).string());
@@ -149,7 +149,6 @@ int run_analyze(const AnalyzeArgs& args) {
       m.engine, s.omega_mean, s.omega_std, s.omega_normalized_mean, s.samples, a.frames, s.lag,
       s.subharmonic.ratio, !v.decided ? "undecided" : v.doubled ? "yes" : "no",
       s.bed.fill_fraction, (out / "summary.json").string());
-  return 0;
 }
 
 }  // namespace
@@ -165,8 +164,7 @@ void add_analyze_command(CLI::App& root) {
   cmd->add_flag("--spray", args->spray, "also run the coating spray (the scene's spray_* keys) over the frames: "
                                         "coating.csv, passes.csv, coating_summary.json");
   cmd->callback([args] {
-    const int rc = run_analyze(*args);
-    if (rc) throw CLI::RuntimeError(rc);
+    run_analyze(*args);
   });
 }
 

@@ -29,7 +29,7 @@ struct BenchArgs {
   runs::WorkPrecisionOptions options;
 };
 
-int run_work_precision(BenchArgs& args) {
+void run_work_precision(BenchArgs& args) {
   const std::filesystem::path dir = args.out.empty() ? default_out_dir("work_precision") : args.out;
   runs::WorkPrecisionOptions& o = args.options;
   o.impact_friction = args.impact_friction == "kept"    ? ImpactFriction::Kept
@@ -51,7 +51,6 @@ int run_work_precision(BenchArgs& args) {
                     {(dir / "work_precision.csv").string(), (dir / "work_precision.png").string()});
   std::cout << fmt::format("work-precision: {} runs over {} scenes -> {}\n", r.rows.size(),
                            hybrid::models::reference_scenes().size(), dir.string());
-  return 0;
 }
 
 }  // namespace
@@ -77,8 +76,7 @@ void add_bench_command(CLI::App& root) {
                                      "--impact-friction floor)")
                          ->check(CLI::Range(0.0, 1.0));
   cmd->callback([args] {
-    const int rc = run_work_precision(*args);
-    if (rc) throw CLI::RuntimeError(rc);
+    run_work_precision(*args);
   });
 }
 

@@ -29,7 +29,7 @@ std::string json_vec(const Vec3& v) {  // + 0.0 prints -0 as 0
   return fmt::format("[{}, {}, {}]", json_number(v.x + 0.0), json_number(v.y + 0.0), json_number(v.z + 0.0));
 }
 
-int run_contact(const ContactArgs& args) {
+void run_contact(const ContactArgs& args) {
   if (args.b.empty() == args.wall.empty())
     throw InputError("contact: give exactly one of --b POSE (a second tablet) and --wall plane|cylinder");
   dem::ContactQuery q;
@@ -64,7 +64,6 @@ int run_contact(const ContactArgs& args) {
       .add("root_tolerance_rad", 1e-15)
       .add_raw("geometry", geometry.str(0));
   std::cout << out.str() << "\n";
-  return 0;
 }
 
 }  // namespace
@@ -91,8 +90,7 @@ void add_contact_command(CLI::App& root) {
   cmd->callback([args, radius] {
     if (radius->count() > 0 && args->wall != "cylinder")
       throw InputError("--radius: only with --wall cylinder");
-    const int rc = run_contact(*args);
-    if (rc) throw CLI::RuntimeError(rc);
+    run_contact(*args);
   });
 }
 
