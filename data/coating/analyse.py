@@ -18,7 +18,8 @@ library's window_decay) and the variance-time curve K(w), and the correlation of
 first cycle with its later ones over one set of tablets, and the correlation across tablets of
 what they got in two adjacent windows (how long the memory lasts); both also for the null, a
 memoryless renewal process of alike tablets with the case's moments; and Eq. 2's reward
-assumption (the mass a pass delivers against its residence; grazing passes) with Eq. 1.
+assumption (the mass a pass delivers against its residence; grazing passes) with Eq. 1, and the
+renewal statistics of the visits alone (the passes that are not grazing).
 """
 import csv
 import json
@@ -34,6 +35,7 @@ RESAMPLES = 1000
 BATCH = {"30 min": 1800.0, "2 h": 7200.0}
 LAG_CYCLES = 7  # cycle_lags: the first 7 cycles of the tablets that have them
 NULL_SEED = 1  # memoryless_passes
+VISIT_SHARE = 0.01  # visits_view: a pass of less than 1 % of the mean pass mass is a glimpse
 
 
 def read_passes(path):
@@ -249,6 +251,19 @@ def pass_mass_view(p, n, t, idx):
             "eq1_memory": renewal_memory(p, t, n, idx, {"t_end": t, **BATCH}, use_mass=True)}
 
 
+def visits_view(p, n, t, idx):
+    """The renewal statistics without the grazing passes: only the visits, passes that deliver at
+    least VISIT_SHARE of the mean pass mass (the others' mass still counts in the direct CoV, not
+    as passes): their share of the passes, the successive visits' cycle correlation and F, and
+    Eq. 2 and Eq. 1 from them."""
+    keep = p["mass"] >= VISIT_SHARE * p["mass"].mean()
+    q = {k: v[keep] for k, v in p.items()}
+    lag1, inflation = cycle_memory(q)
+    return {"share": float(keep.mean()), "cycle_lag1_correlation": lag1,
+            "cycle_variance_inflation": inflation, "eq2": renewal(q, t, n, idx)[0],
+            "eq1": renewal(q, t, n, idx, use_mass=True)[0]}
+
+
 def window_memory(p, t, n):
     """Whether tablets differ for longer than the run: across tablets, the correlation of what
     they got in two adjacent windows, [t / 4, 5 t / 8) and [5 t / 8, t] (the first quarter left
@@ -361,6 +376,7 @@ def analyse(case_dir, out_dir):
         "renewal_inflated": corrected, "renewal_memory": memory,
         "window_decay": dec, "cycle_lags": cycle_lags(p),
         "window_memory": window_memory(p, t_end, n), "pass_mass": pass_mass_view(p, n, t_end, idx),
+        "visits": visits_view(p, n, t_end, idx),
         "check_eq1_vs_run": [renewal(p, t_end, n, idx, use_mass=True)[0],
                              summ.get("cov_inter_renewal_pass_mass")],
         "memoryless_null": null_of(n, t_end, mt, st, mc, sc, idx),
@@ -479,6 +495,15 @@ def main(out_dir, cases):
               f"({g['grazing_mass_share']:.3f}) | {fmt(g['eq1'])} | {fmt(e['t_end'])} | {f['renewal']:.3g} | "
               f"{r['renewal_memory']['t_end']['value']:.3g} | {f['direct']:.3g} [{f['direct_lo']:.3g}, "
               f"{f['direct_hi']:.3g}] | {fmt(e['30 min'])}, {fmt(e['2 h'])} |")
+    print(f"| case | visits (passes of at least {VISIT_SHARE:.0%} of the mean pass mass) | successive "
+          f"cycles correlate: all passes, visits | F: all passes, visits | Eq. 2 from the visits | "
+          f"Eq. 1 from the visits | direct |")
+    print("|---|---|---|---|---|---|---|")
+    for r in results:
+        v = r["visits"]
+        print(f"| {r['case']} | {v['share']:.2f} | {r['cycle_lag1_correlation']:.2f}, "
+              f"{v['cycle_lag1_correlation']:.2f} | {r['cycle_variance_inflation']:.2f}, "
+              f"{v['cycle_variance_inflation']:.2f} | {v['eq2']:.3g} | {v['eq1']:.3g} | {r['final']['direct']:.3g} |")
     for r in results:
         print(f"check {r['case']}: Eq. 1 {r['check_eq1_vs_run']}")
     for r in results:
