@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <string>
 
 #include "dem_lite/binary_io.hpp"
@@ -19,6 +20,16 @@ std::vector<double> masses_at(const std::vector<Pass>& passes, int tablets, doub
     m[p.tablet] += p.leave <= t || span <= 0 ? p.mass : p.mass * (t - p.enter) / span;
   }
   return m;
+}
+
+std::vector<Pass> visits(const std::vector<Pass>& passes, double share) {
+  double total = 0;
+  for (const Pass& p : passes) total += p.mass;
+  const double floor = passes.empty() ? 0 : share * total / static_cast<double>(passes.size());
+  std::vector<Pass> out;
+  std::copy_if(passes.begin(), passes.end(), std::back_inserter(out),
+               [floor](const Pass& p) { return p.mass >= floor; });
+  return out;
 }
 
 PassTracker::PassTracker(int tablets, double interval, double gap)

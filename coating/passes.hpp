@@ -30,6 +30,13 @@ struct Pass {  // no padding: checkpoints hold it byte for byte
 /// time of the passes' last evaluation (with the open ones) it is the mass the tablets received.
 std::vector<double> masses_at(const std::vector<Pass>& passes, int tablets, double t);
 
+/// The visits to the spray among `passes`: those delivering at least `share` of the mean pass
+/// mass, in the same order. The rest are glimpses, a ray or a few reaching a tablet below the
+/// surface through the bed's gaps (most of a sphere bed's passes with the ray spray): each is a
+/// pass with its own residence and cycle, which the visits' statistics leave out. Their mass
+/// still belongs to the tablets (masses_at and the direct CoV count it).
+std::vector<Pass> visits(const std::vector<Pass>& passes, double share);
+
 class PassTracker {
  public:
   PassTracker() = default;

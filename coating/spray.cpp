@@ -29,6 +29,7 @@ void SprayConfig::validate(double R) const {
   if (!(start >= 0 && std::isfinite(start))) bad("start", start, "[0, inf) s");
   if (!(gap >= 0 && std::isfinite(gap))) bad("gap", gap, "[0, inf) s");
   if (!(production_time > 0)) bad("production_time", production_time, "(0, inf) s");
+  if (!(visit_share >= 0 && visit_share < 1)) bad("visit_share", visit_share, "[0, 1)");
   if (norm(direction) == 0) bad("dir_y", direction.y, "a non-zero direction (dir_x, dir_y, dir_z)");
   const double rho = std::hypot(nozzle.x - R, nozzle.y);
   if (!(rho < R)) bad("y", nozzle.y, "a nozzle inside the drum: hypot(x - R, y) < R");

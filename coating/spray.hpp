@@ -43,6 +43,8 @@ struct SprayConfig {
   double zone_bottom = -0.03;      // zone method: lower face of the zone (drum frame y, m)
   std::uint64_t seed = 1;          // ray sampling seed
   double production_time = 3600;   // coating time of the extrapolation (s)
+  double visit_share = 0.01;       // a pass of less than this share of the mean pass mass is a
+                                   // glimpse, not a visit (the visits' statistics; coating/passes.hpp)
 
   /// Throws dem::ConfigError naming the key (spray_<field>), value and allowed range; the
   /// nozzle must lie inside the drum of radius R.

@@ -95,6 +95,7 @@ std::vector<ParamSpec> dem_schema() {
       spec("spray_zone_bottom", K::Real, "-0.03", "zone method: the zone's lower face y, drum frame (m)", -inf, inf),
       spec("spray_seed", K::Integer, "1", "ray sampling seed", 0, 9e15),
       spec("spray_production_time", K::Real, "3600", "coating time of the CoV extrapolation (s)", 0, inf, true),
+      spec("spray_visit_share", K::Real, "0.01", "a pass delivering less than this share of the mean pass mass is a glimpse, not a visit (the visits' statistics)", 0, 1, false, true),
   };
 }
 
@@ -160,6 +161,7 @@ coating::SprayConfig spray_config(const ParamSet& p) {
   s.zone_bottom = p.real("spray_zone_bottom");
   s.seed = static_cast<std::uint64_t>(p.integer("spray_seed"));
   s.production_time = p.real("spray_production_time");
+  s.visit_share = p.real("spray_visit_share");
   return s;
 }
 

@@ -96,6 +96,10 @@ TEST_SUITE("coating cli") {
     r = run(base + " --spray-cone-angle 180 --out " + out.string());
     CHECK(r.status == 2);
     CHECK(r.err.find("spray_cone_angle") != std::string::npos);
+    r = run(base + " --spray-visit-share 1 --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("spray_visit_share") != std::string::npos);
+    CHECK(r.err.find("0 <= X < 1") != std::string::npos);
     CHECK(!fs::exists(out / "coating.csv"));
   }
 }

@@ -98,8 +98,8 @@ TEST_SUITE("coating renewal") {
     CHECK_NEAR(cov(b.mass) / cov(a.mass), 0.5, 0.06, 0);
   }
 
-  TEST_CASE("cycle_memory, Eq. 2 with memory and the window decay on a committed sphere run's passes equal analyse.py's numpy values") {
-    // Proves the library's memory estimates and window decay against a second implementation
+  TEST_CASE("cycle_memory, Eq. 2 with memory, the window decay and the visits' renewal statistics on a committed sphere run's passes equal analyse.py's numpy values") {
+    // Proves the library's memory estimates, window decay and visits against a second implementation
     // sharing no code (numpy, two-pass variances), both reading the same passes.csv (9
     // significant digits): agreement to round-off, 1e-9 relative.
     const char* src = std::getenv("VIBROCOAT_SOURCE");
@@ -141,6 +141,15 @@ TEST_SUITE("coating renewal") {
     const WindowDecay d = window_decay(passes, tablets, t, 0, 1);
     CHECK_NEAR(d.exponent.value, ref->at("window_decay").at("value").get<double>(), 1e-9, 0);
     CHECK_NEAR(d.cov_span.value, ref->at("window_decay").at("cov_span").get<double>(), 1e-9, 0);
+    // the visits (analyse.py's VISIT_SHARE 0.01, the spray's default visit_share)
+    const std::vector<Pass> seen = visits(passes, 0.01);
+    const nlohmann::json& v = ref->at("visits");
+    CHECK_NEAR(static_cast<double>(seen.size()) / static_cast<double>(passes.size()),
+               v.at("share").get<double>(), 1e-12, 0);
+    CHECK_NEAR(cov_renewal(seen, tablets, t, false, 0, 1).value, v.at("eq2").get<double>(), 1e-9, 0);
+    CHECK_NEAR(cov_renewal(seen, tablets, t, true, 0, 1).value, v.at("eq1").get<double>(), 1e-9, 0);
+    CHECK_NEAR(cycle_memory(seen).variance_inflation,
+               v.at("cycle_variance_inflation").get<double>(), 1e-9, 0);
   }
 
   TEST_CASE("moments and the direct CoV of a hand-computed sample") {
