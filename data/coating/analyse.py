@@ -19,7 +19,8 @@ first cycle with its later ones over one set of tablets, and the correlation acr
 what they got in two adjacent windows (how long the memory lasts); both also for the null, a
 memoryless renewal process of alike tablets with the case's moments; and Eq. 2's reward
 assumption (the mass a pass delivers against its residence; grazing passes) with Eq. 1, and the
-renewal statistics of the visits alone (the passes that are not grazing).
+renewal statistics of the visits alone (the passes that are not grazing); the correlation of what
+a tablet receives in windows a lag apart, and the long-run K from it.
 """
 import csv
 import json
@@ -36,6 +37,7 @@ BATCH = {"30 min": 1800.0, "2 h": 7200.0}
 LAG_CYCLES = 7  # cycle_lags: the first 7 cycles of the tablets that have them
 NULL_SEED = 1  # memoryless_passes
 VISIT_SHARE = 0.01  # visits_view: a pass of less than 1 % of the mean pass mass is a glimpse
+LAG_WINDOWS = 16  # window_lags: the span after the start in 16 windows
 
 
 def read_passes(path):
@@ -251,6 +253,30 @@ def pass_mass_view(p, n, t, idx):
             "eq1_memory": renewal_memory(p, t, n, idx, {"t_end": t, **BATCH}, use_mass=True)}
 
 
+def window_lags(p, t, n, windows=LAG_WINDOWS):
+    """The memory of what a tablet receives, by lag: the span [t / 4, t] cut into `windows`
+    windows of length w, D_i the masses received in window i; rho_L = mean over i of
+    Cov(D_i, D_(i+L)) / mean over i of Var(D_i) across tablets. A renewal process of alike tablets
+    gives ~0 at every lag; a regular circulation peaks at the revolution time. The long-run K,
+    K(w) sqrt(1 + 2 sum of rho_L up to a lag cut), is the variance-time curve's plateau if the
+    correlation is gone by the cut (then the batch CoV is K / sqrt(t_batch)): given for cuts at
+    half and three quarters of the span."""
+    t0 = 0.25 * t
+    w = (t - t0) / windows
+    m = np.array([masses_at(p, t0 + k * w, n) for k in range(windows + 1)])
+    d = np.diff(m, axis=0)
+    mu = d.mean()
+    c0 = np.mean(np.var(d, axis=1, ddof=1)) / mu ** 2
+    rho = [float(np.mean([np.cov(d[i], d[i + L])[0, 1] for i in range(windows - L)]) / mu ** 2 / c0)
+           for L in range(1, windows)]
+    k_w = float(np.sqrt(c0 * w))
+
+    def long_run(frac):
+        return float(k_w * np.sqrt(1 + 2 * np.sum(rho[:int(frac * windows)])))
+    return {"window": w, "lags": [L * w for L in range(1, windows)], "correlation": rho,
+            "K_window": k_w, "K_long_run_half": long_run(0.5), "K_long_run_three_quarters": long_run(0.75)}
+
+
 def visits_view(p, n, t, idx):
     """The renewal statistics without the grazing passes: only the visits, passes that deliver at
     least VISIT_SHARE of the mean pass mass (the others' mass still counts in the direct CoV, not
@@ -376,7 +402,8 @@ def analyse(case_dir, out_dir):
         "renewal_inflated": corrected, "renewal_memory": memory,
         "window_decay": dec, "cycle_lags": cycle_lags(p),
         "window_memory": window_memory(p, t_end, n), "pass_mass": pass_mass_view(p, n, t_end, idx),
-        "visits": visits_view(p, n, t_end, idx),
+        "visits": visits_view(p, n, t_end, idx), "window_lags": window_lags(p, t_end, n),
+        "revolution_time": 2 * np.pi / dem["omega_circ_mean"] if dem.get("omega_circ_mean") else None,
         "check_eq1_vs_run": [renewal(p, t_end, n, idx, use_mass=True)[0],
                              summ.get("cov_inter_renewal_pass_mass")],
         "memoryless_null": null_of(n, t_end, mt, st, mc, sc, idx),
@@ -504,6 +531,34 @@ def main(out_dir, cases):
         print(f"| {r['case']} | {v['share']:.2f} | {r['cycle_lag1_correlation']:.2f}, "
               f"{v['cycle_lag1_correlation']:.2f} | {r['cycle_variance_inflation']:.2f}, "
               f"{v['cycle_variance_inflation']:.2f} | {v['eq2']:.3g} | {v['eq1']:.3g} | {r['final']['direct']:.3g} |")
+    print("| case | window w (s) | correlation at lag w, 2w, ... (up to half the span) | the bed's revolution (s) | "
+          "K(w), long-run K to half / three quarters of the span (s^1/2) | 30 min, 2 h batch CoV from the long-run K (half) |")
+    print("|---|---|---|---|---|---|")
+    for r in results:
+        g = r["window_lags"]
+        half = LAG_WINDOWS // 2
+        rev = f"{r['revolution_time']:.2f}" if r["revolution_time"] else "-"
+        b = [g["K_long_run_half"] / np.sqrt(tp) for tp in BATCH.values()]
+        print(f"| {r['case']} | {g['window']:.2f} | {' '.join(f'{x:.2f}' for x in g['correlation'][:half])} | {rev} | "
+              f"{g['K_window']:.2f}, {g['K_long_run_half']:.2f} / {g['K_long_run_three_quarters']:.2f} | "
+              f"{b[0]:.3f}, {b[1]:.3f} |")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for r in results:
+        ax = axes[0] if r["case"].startswith("sphere") else axes[1]
+        g = r["window_lags"]
+        line, = ax.plot(g["lags"], g["correlation"], "o-", ms=3, label=r["case"])
+        if r["revolution_time"]:
+            ax.axvline(r["revolution_time"], color=line.get_color(), ls=":", lw=0.8)
+    for ax, title in zip(axes, ("spheres", "biconvex tablets")):
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xlabel("lag between the windows (s)")
+        ax.set_ylabel("correlation across tablets of the mass received")
+        ax.set_title(f"{title}: dotted, the bed's revolution 2 pi / omega_circ", fontsize=9)
+        ax.legend(fontsize=6)
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "window_correlation.png"), dpi=110)
+    plt.close(fig)
     for r in results:
         print(f"check {r['case']}: Eq. 1 {r['check_eq1_vs_run']}")
     for r in results:
