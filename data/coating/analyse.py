@@ -271,8 +271,9 @@ def window_lags(p, t, n, windows=LAG_WINDOWS):
            for L in range(1, windows)]
     k_w = float(np.sqrt(c0 * w))
 
-    def long_run(frac):
-        return float(k_w * np.sqrt(1 + 2 * np.sum(rho[:int(frac * windows)])))
+    def long_run(frac):  # NaN where anti-correlations make the factor non-positive (short runs)
+        f = 1 + 2 * np.sum(rho[:int(frac * windows)])
+        return float(k_w * np.sqrt(f)) if f > 0 else float("nan")
     return {"window": w, "lags": [L * w for L in range(1, windows)], "correlation": rho,
             "K_window": k_w, "K_long_run_half": long_run(0.5), "K_long_run_three_quarters": long_run(0.75)}
 
@@ -439,6 +440,17 @@ def analyse(case_dir, out_dir):
     return result
 
 
+def strict_json(x):
+    """x with every NaN or infinity as None (null), so that analysis.json is valid JSON."""
+    if isinstance(x, dict):
+        return {k: strict_json(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [strict_json(v) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return float(x) if np.isfinite(x) else None
+    return x
+
+
 def fmt(e):
     return f"{e['value']:.3g} [{e['lo']:.3g}, {e['hi']:.3g}]"
 
@@ -578,8 +590,8 @@ def main(out_dir, cases):
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "distributions.png"), dpi=110)
     with open(os.path.join(out_dir, "analysis.json"), "w") as f:
-        json.dump([{k: v for k, v in r.items() if k not in ("residence", "cycle")} for r in results],
-                  f, indent=1, default=float)
+        json.dump(strict_json([{k: v for k, v in r.items() if k not in ("residence", "cycle")}
+                               for r in results]), f, indent=1, default=float, allow_nan=False)
 
 
 if __name__ == "__main__":
