@@ -20,7 +20,8 @@ what they got in two adjacent windows (how long the memory lasts); both also for
 memoryless renewal process of alike tablets with the case's moments; and Eq. 2's reward
 assumption (the mass a pass delivers against its residence; grazing passes) with Eq. 1, and the
 renewal statistics of the visits alone (the passes that are not grazing); the correlation of what
-a tablet receives in windows a lag apart, and the long-run K from it.
+a tablet receives in windows a lag apart, the long-run K from it, and the time a tablet takes to
+come back to the spray (that correlation's peak).
 """
 import csv
 import json
@@ -38,6 +39,7 @@ LAG_CYCLES = 7  # cycle_lags: the first 7 cycles of the tablets that have them
 NULL_SEED = 1  # memoryless_passes
 VISIT_SHARE = 0.01  # visits_view: a pass of less than 1 % of the mean pass mass is a glimpse
 LAG_WINDOWS = 16  # window_lags: the span after the start in 16 windows
+LOOP_WINDOWS = 48  # spray_loop: finer windows, to place the correlation's peak
 
 
 def read_passes(path):
@@ -278,6 +280,18 @@ def window_lags(p, t, n, windows=LAG_WINDOWS):
             "K_window": k_w, "K_long_run_half": long_run(0.5), "K_long_run_three_quarters": long_run(0.75)}
 
 
+def spray_loop(p, t, n, windows=LOOP_WINDOWS):
+    """The time a tablet takes to come back to the spray, measured as the lag of the first
+    maximum of window_lags' correlation after its first minimum, on fine windows (the span after
+    the start in `windows`): the period of the regular loop through the spray."""
+    g = window_lags(p, t, n, windows)
+    r = np.array(g["correlation"])
+    first_min = int(np.argmin(r[: windows // 3]))
+    peak = first_min + int(np.argmax(r[first_min: first_min + windows // 3]))
+    return {"window": g["window"], "time": g["lags"][peak], "correlation": float(r[peak]),
+            "trough_time": g["lags"][first_min], "trough_correlation": float(r[first_min])}
+
+
 def visits_view(p, n, t, idx):
     """The renewal statistics without the grazing passes: only the visits, passes that deliver at
     least VISIT_SHARE of the mean pass mass (the others' mass still counts in the direct CoV, not
@@ -404,6 +418,7 @@ def analyse(case_dir, out_dir):
         "window_decay": dec, "cycle_lags": cycle_lags(p),
         "window_memory": window_memory(p, t_end, n), "pass_mass": pass_mass_view(p, n, t_end, idx),
         "visits": visits_view(p, n, t_end, idx), "window_lags": window_lags(p, t_end, n),
+        "spray_loop": spray_loop(p, t_end, n),
         "revolution_time": 2 * np.pi / dem["omega_circ_mean"] if dem.get("omega_circ_mean") else None,
         "check_eq1_vs_run": [renewal(p, t_end, n, idx, use_mass=True)[0],
                              summ.get("cov_inter_renewal_pass_mass")],
@@ -554,6 +569,14 @@ def main(out_dir, cases):
         print(f"| {r['case']} | {g['window']:.2f} | {' '.join(f'{x:.2f}' for x in g['correlation'][:half])} | {rev} | "
               f"{g['K_window']:.2f}, {g['K_long_run_half']:.2f} / {g['K_long_run_three_quarters']:.2f} | "
               f"{b[0]:.3f}, {b[1]:.3f} |")
+    print("| case | back to the spray after (s): the window correlation's peak [its value] | its trough "
+          "before [value] | the bed's revolution at omega_circ (s) | fine window (s) |")
+    print("|---|---|---|---|---|")
+    for r in results:
+        lp = r["spray_loop"]
+        rev = f"{r['revolution_time']:.2f}" if r["revolution_time"] else "-"
+        print(f"| {r['case']} | {lp['time']:.2f} [{lp['correlation']:.2f}] | {lp['trough_time']:.2f} "
+              f"[{lp['trough_correlation']:.2f}] | {rev} | {lp['window']:.2f} |")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for r in results:
         ax = axes[0] if r["case"].startswith("sphere") else axes[1]
