@@ -66,7 +66,8 @@ TEST_SUITE("coating cli") {
     const std::string summary = slurp(a / "coating_summary.json");
     for (const char* k :
          {"\"sprayed_mass\"", "\"deposited_mass\"", "\"missed_mass\"", "\"cov_inter_direct\"",
-          "\"cov_inter_renewal\"", "\"interval\"", "\"ray_count\": 300"})
+          "\"cov_inter_renewal\"", "\"interval\"", "\"ray_count\": 300", "\"window_decay\"",
+          "\"visits\"", "\"min_share_of_mean_pass_mass\": 0.01", "\"cov_inter_window\""})
       CHECK_MESSAGE(summary.find(k) != std::string::npos, k);
     // Half the run, then --resume to the end: the final coating state is the same bit for bit.
     REQUIRE(run(kSmall + " --t-end 0.015 --out " + b.string()).status == 0);
