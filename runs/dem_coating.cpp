@@ -36,6 +36,41 @@ coating::Estimate scaled(coating::Estimate e, double f) {
 /// A CSV cell: empty for NaN (a mean over nothing), else 9 significant digits.
 std::string cell(double x) { return std::isnan(x) ? std::string() : fmt::format("{:.9g}", x); }
 
+/// coating_summary.json's `visits`: the statistics of the passes of at least `share` of the
+/// mean pass mass (coating::visits).
+nlohmann::ordered_json visits_json(const std::vector<coating::Pass>& passes, double share, int n,
+                                   double t) {
+  const std::vector<coating::Pass> seen = coating::visits(passes, share);
+  const coating::PassStatistics vst = coating::pass_statistics(seen);
+  const coating::CycleMemory vmem = coating::cycle_memory(seen);
+  const coating::Estimate v_renewal =
+      coating::cov_renewal(seen, n, t, false, kBootstrap, kBootstrapSeed + 5);
+  const coating::Estimate v_renewal_mass =
+      coating::cov_renewal(seen, n, t, true, kBootstrap, kBootstrapSeed + 6);
+  double all_mass = 0, seen_mass = 0;
+  for (const coating::Pass& p : passes) all_mass += p.mass;
+  for (const coating::Pass& p : seen) seen_mass += p.mass;
+  JsonObject visit;
+  visit.add("min_share_of_mean_pass_mass", share)
+      .add("passes", static_cast<long>(seen.size()))
+      .add("share_of_passes",
+           passes.empty() ? NAN : static_cast<double>(seen.size()) / static_cast<double>(passes.size()))
+      .add("share_of_pass_mass", all_mass > 0 ? seen_mass / all_mass : NAN)
+      .add_json("residence_time", moments_json(vst.residence_m))
+      .add_json("cycle_time", moments_json(vst.cycle_m))
+      .add("lag1_correlation", vmem.lag1_correlation)
+      .add("variance_inflation", vmem.variance_inflation)
+      .add("cov_inter_renewal", v_renewal.value)
+      .add_json("cov_inter_renewal_ci", estimate_json(v_renewal))
+      .add("cov_inter_renewal_pass_mass", v_renewal_mass.value)
+      .add_json("cov_inter_renewal_pass_mass_ci", estimate_json(v_renewal_mass))
+      .add("definition",
+           "the passes delivering at least min_share_of_mean_pass_mass of the mean pass mass; the "
+           "others are glimpses (a few rays through the bed's gaps), left out of these pass, "
+           "cycle and renewal statistics (their mass still counts in the direct CoV)");
+  return visit.json();
+}
+
 nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
                                        const dem::DemConfig& cfg, double wall_seconds,
                                        const std::vector<coating::Pass>& passes,
@@ -93,33 +128,6 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
            "left out) and over its two halves (masses rebuilt from the passes); exponent p = "
            "ln(CoV(span) / CoV(half)) / ln 2, CoV(half)^2 the mean of the halves': -0.5 for alike "
            "tablets that forget their past within half the span");
-  const std::vector<coating::Pass> seen = coating::visits(passes, sp.visit_share);
-  const coating::PassStatistics vst = coating::pass_statistics(seen);
-  const coating::CycleMemory vmem = coating::cycle_memory(seen);
-  const coating::Estimate v_renewal =
-      coating::cov_renewal(seen, n, t, false, kBootstrap, kBootstrapSeed + 5);
-  const coating::Estimate v_renewal_mass =
-      coating::cov_renewal(seen, n, t, true, kBootstrap, kBootstrapSeed + 6);
-  double all_mass = 0, seen_mass = 0;
-  for (const coating::Pass& p : passes) all_mass += p.mass;
-  for (const coating::Pass& p : seen) seen_mass += p.mass;
-  JsonObject visit;
-  visit.add("min_share_of_mean_pass_mass", sp.visit_share)
-      .add("passes", static_cast<long>(seen.size()))
-      .add("share_of_passes", passes.empty() ? NAN : static_cast<double>(seen.size()) / passes.size())
-      .add("share_of_pass_mass", all_mass > 0 ? seen_mass / all_mass : NAN)
-      .add_json("residence_time", moments_json(vst.residence_m))
-      .add_json("cycle_time", moments_json(vst.cycle_m))
-      .add("lag1_correlation", vmem.lag1_correlation)
-      .add("variance_inflation", vmem.variance_inflation)
-      .add("cov_inter_renewal", v_renewal.value)
-      .add_json("cov_inter_renewal_ci", estimate_json(v_renewal))
-      .add("cov_inter_renewal_pass_mass", v_renewal_mass.value)
-      .add_json("cov_inter_renewal_pass_mass_ci", estimate_json(v_renewal_mass))
-      .add("definition",
-           "the passes delivering at least min_share_of_mean_pass_mass of the mean pass mass; the "
-           "others are glimpses (a few rays through the bed's gaps), left out of these pass, "
-           "cycle and renewal statistics (their mass still counts in the direct CoV)");
   JsonObject memory;
   memory.add("lag1_correlation", r.cycle_memory.lag1_correlation)
       .add("variance_inflation", r.cycle_memory.variance_inflation)
@@ -169,7 +177,7 @@ nlohmann::ordered_json coating_summary(const coating::CoatingObserver& obs,
       .add_json("cov_inter_renewal_memory_ci", estimate_json(r.cov_renewal_memory))
       .add_json("cycle_memory", memory.json())
       .add_json("window_decay", decay.json())
-      .add_json("visits", visit.json())
+      .add_json("visits", visits_json(passes, sp.visit_share, n, t))
       .add("renewal_formula",
            "CoV = sqrt(mu_C / t) sqrt((sigma_T / mu_T)^2 + (sigma_C / mu_C)^2) (Mann; Eq. 2), "
            "and with the per-pass mass for T (Eq. 1); assumes i.i.d. passes independent of the "
