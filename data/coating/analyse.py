@@ -466,6 +466,26 @@ def strict_json(x):
     return x
 
 
+def shape_panels(results, path, curve, style):
+    """A figure of two panels, the sphere cases left and the biconvex ones right: curve(ax, r)
+    draws one case, style(ax, title) labels a panel; saved to path."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for r in results:
+        curve(axes[0] if r["case"].startswith("sphere") else axes[1], r)
+    for ax, title in zip(axes, ("spheres", "biconvex tablets")):
+        style(ax, title)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def print_header(header):
+    """A markdown table's header row ("| a | b |") and its separator."""
+    print(header)
+    print("|" + "---|" * (header.count(" | ") + 1))
+
+
 def fmt(e):
     return f"{e['value']:.3g} [{e['lo']:.3g}, {e['hi']:.3g}]"
 
@@ -473,9 +493,8 @@ def fmt(e):
 def main(out_dir, cases):
     os.makedirs(out_dir, exist_ok=True)
     results = [analyse(c, out_dir) for c in cases]
-    print("| case | spraying (s) | passes / tablet | never coated | direct CoV [95 %] | renewal Eq. 2 [95 %] "
+    print_header("| case | spraying (s) | passes / tablet | never coated | direct CoV [95 %] | renewal Eq. 2 [95 %] "
           "| agree from (passes / tablet) | 30 min batch (renewal) | 2 h batch | residence mean, std (s) | cycle mean, std (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         f = r["final"]
         ag = f"{r['agree_from']['passes_per_tablet']:.2f} (t {r['agree_from']['t']:.2g} s)" if r["agree_from"] else "never"
@@ -494,9 +513,8 @@ def main(out_dir, cases):
         a = r["at_common_time"]
         print(f"at {t_common:.2f} s {r['case']}: direct {a['direct']:.3f} [{a['direct_lo']:.3f}, "
               f"{a['direct_hi']:.3f}], renewal {a['renewal']:.3f} [{a['renewal_lo']:.3f}, {a['renewal_hi']:.3f}]")
-    print("| case | successive cycles correlate | variance inflation F | Eq. 2 with memory at the end [95 %] "
+    print_header("| case | successive cycles correlate | variance inflation F | Eq. 2 with memory at the end [95 %] "
           "| direct CoV [95 %] | 30 min batch (with memory) [95 %] | 2 h batch [95 %] |")
-    print("|---|---|---|---|---|---|---|")
     for r in results:
         m, f = r["renewal_memory"], r["final"]
         print(f"| {r['case']} | {r['cycle_lag1_correlation']:.2f} | {r['cycle_variance_inflation']:.2f} | "
@@ -507,10 +525,9 @@ def main(out_dir, cases):
         print(f"{r['case']}: successive cycles correlate {r['cycle_lag1_correlation']:.3f}, variance "
               f"inflation {r['cycle_variance_inflation']:.2f}; Eq. 2 inflated: {c['t_end']:.3f} at the end "
               f"(direct {r['final']['direct']:.3f}), 30 min {c['30 min']:.3f}, 2 h {c['2 h']:.3f}")
-    print(f"| case | window CoV ~ w^p after the start [95 %] (null) | span's CoV carried to 30 min, 2 h "
+    print_header(f"| case | window CoV ~ w^p after the start [95 %] (null) | span's CoV carried to 30 min, 2 h "
           f"[95 %] | K(w) = CoV(w) sqrt(w) at w = span / 8, / 4, / 2, span (null) | two windows' mass, passes, "
           f"mean residence correlate (null) | cycle 1 with cycle 1 + L, L = 1 .. {LAG_CYCLES - 1} (tablets) |")
-    print("|---|---|---|---|---|---|")
     for r in results:
         d, g, w = r["window_decay"], r["cycle_lags"], r["window_memory"]
         nl = r["memoryless_null"]
@@ -522,45 +539,39 @@ def main(out_dir, cases):
               f"{k} ({kn}) | {w['mass']:.2f}, {w['passes']:.2f}, {w['mean_residence']:.2f} "
               f"({nw['mass']:.2f}, {nw['passes']:.2f}, {nw['mean_residence']:.2f}) | "
               f"{' '.join(f'{x:.2f}' for x in g['correlation'])} ({g['tablets']}) |")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
-    for r in results:
-        ax = axes[0] if r["case"].startswith("sphere") else axes[1]
+    def variance_time_curves(ax, r):
         line, = ax.plot([x["w"] for x in r["variance_time"]], [x["K"] for x in r["variance_time"]],
                         "o-", ms=3, label=r["case"])
         ax.plot([x["w"] for x in r["memoryless_null"]["variance_time"]],
                 [x["K"] for x in r["memoryless_null"]["variance_time"]], ":", color=line.get_color())
-    for ax, title in zip(axes, ("spheres", "biconvex tablets")):
+
+    def variance_time_axes(ax, title):
         ax.set_xscale("log")
         ax.set_xlabel("window w after the first quarter (s)")
         ax.set_ylabel(r"K(w) = CoV(w) $\sqrt{w}$ (s$^{1/2}$)")
         ax.set_title(f"{title}: data (solid), memoryless null (dotted)", fontsize=9)
-        ax.legend(fontsize=6)
         ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "variance_time.png"), dpi=110)
-    plt.close(fig)
-    print("| case | pass mass and residence correlate | passes under 1 % of the mean pass mass (their "
+    shape_panels(results, os.path.join(out_dir, "variance_time.png"), variance_time_curves,
+                 variance_time_axes)
+    print_header("| case | pass mass and residence correlate | passes under 1 % of the mean pass mass (their "
           "mass share) | Eq. 1 (pass mass as the reward) [95 %] | Eq. 1 with memory [95 %] | Eq. 2 | "
           "Eq. 2 with memory | direct [95 %] | Eq. 1 with memory: 30 min, 2 h [95 %] |")
-    print("|---|---|---|---|---|---|---|---|---|")
     for r in results:
         g, f, e = r["pass_mass"], r["final"], r["pass_mass"]["eq1_memory"]
         print(f"| {r['case']} | {g['mass_residence_correlation']:.2f} | {g['grazing_share']:.2f} "
               f"({g['grazing_mass_share']:.3f}) | {fmt(g['eq1'])} | {fmt(e['t_end'])} | {f['renewal']:.3g} | "
               f"{r['renewal_memory']['t_end']['value']:.3g} | {f['direct']:.3g} [{f['direct_lo']:.3g}, "
               f"{f['direct_hi']:.3g}] | {fmt(e['30 min'])}, {fmt(e['2 h'])} |")
-    print(f"| case | visits (passes of at least {VISIT_SHARE:.0%} of the mean pass mass) | successive "
+    print_header(f"| case | visits (passes of at least {VISIT_SHARE:.0%} of the mean pass mass) | successive "
           f"cycles correlate: all passes, visits | F: all passes, visits | Eq. 2 from the visits | "
           f"Eq. 1 from the visits | direct |")
-    print("|---|---|---|---|---|---|---|")
     for r in results:
         v = r["visits"]
         print(f"| {r['case']} | {v['share']:.2f} | {r['cycle_lag1_correlation']:.2f}, "
               f"{v['cycle_lag1_correlation']:.2f} | {r['cycle_variance_inflation']:.2f}, "
               f"{v['cycle_variance_inflation']:.2f} | {v['eq2']:.3g} | {v['eq1']:.3g} | {r['final']['direct']:.3g} |")
-    print("| case | window w (s) | correlation at lag w, 2w, ... (up to half the span) | the bed's revolution (s) | "
+    print_header("| case | window w (s) | correlation at lag w, 2w, ... (up to half the span) | the bed's revolution (s) | "
           "K(w), long-run K to half / three quarters of the span (s^1/2) | 30 min, 2 h batch CoV from the long-run K (half) |")
-    print("|---|---|---|---|---|---|")
     for r in results:
         g = r["window_lags"]
         half = LAG_WINDOWS // 2
@@ -569,31 +580,27 @@ def main(out_dir, cases):
         print(f"| {r['case']} | {g['window']:.2f} | {' '.join(f'{x:.2f}' for x in g['correlation'][:half])} | {rev} | "
               f"{g['K_window']:.2f}, {g['K_long_run_half']:.2f} / {g['K_long_run_three_quarters']:.2f} | "
               f"{b[0]:.3f}, {b[1]:.3f} |")
-    print("| case | back to the spray after (s): the window correlation's peak [its value] | its trough "
+    print_header("| case | back to the spray after (s): the window correlation's peak [its value] | its trough "
           "before [value] | the bed's revolution at omega_circ (s) | fine window (s) |")
-    print("|---|---|---|---|---|")
     for r in results:
         lp = r["spray_loop"]
         rev = f"{r['revolution_time']:.2f}" if r["revolution_time"] else "-"
         print(f"| {r['case']} | {lp['time']:.2f} [{lp['correlation']:.2f}] | {lp['trough_time']:.2f} "
               f"[{lp['trough_correlation']:.2f}] | {rev} | {lp['window']:.2f} |")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for r in results:
-        ax = axes[0] if r["case"].startswith("sphere") else axes[1]
+    def correlation_curve(ax, r):
         g = r["window_lags"]
         line, = ax.plot(g["lags"], g["correlation"], "o-", ms=3, label=r["case"])
         if r["revolution_time"]:
             ax.axvline(r["revolution_time"], color=line.get_color(), ls=":", lw=0.8)
-    for ax, title in zip(axes, ("spheres", "biconvex tablets")):
+
+    def correlation_axes(ax, title):
         ax.axhline(0, color="k", lw=0.5)
         ax.set_xlabel("lag between the windows (s)")
         ax.set_ylabel("correlation across tablets of the mass received")
         ax.set_title(f"{title}: dotted, the bed's revolution 2 pi / omega_circ", fontsize=9)
-        ax.legend(fontsize=6)
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "window_correlation.png"), dpi=110)
-    plt.close(fig)
+    shape_panels(results, os.path.join(out_dir, "window_correlation.png"), correlation_curve,
+                 correlation_axes)
     for r in results:
         print(f"check {r['case']}: Eq. 1 {r['check_eq1_vs_run']}")
     for r in results:
