@@ -282,12 +282,17 @@ def window_lags(p, t, n, windows=LAG_WINDOWS):
 
 def spray_loop(p, t, n, windows=LOOP_WINDOWS):
     """The time a tablet takes to come back to the spray, measured as the lag of the first
-    maximum of window_lags' correlation after its first minimum, on fine windows (the span after
-    the start in `windows`): the period of the regular loop through the spray."""
+    maximum of window_lags' correlation after its first minimum (of at least half the highest), on
+    fine windows (the span after the start in `windows`): the period of the regular loop through
+    the spray."""
     g = window_lags(p, t, n, windows)
     r = np.array(g["correlation"])
     first_min = int(np.argmin(r[: windows // 3]))
-    peak = first_min + int(np.argmax(r[first_min: first_min + windows // 3]))
+    highest = first_min + int(np.argmax(r[first_min: first_min + windows // 3]))
+    # the first local maximum after it of at least half the highest: the next loop's, not a later
+    # loop's if that one is higher, nor a ripple of the trough
+    peak = next((k for k in range(first_min + 1, highest)
+                 if r[k] >= r[k - 1] and r[k] > r[k + 1] and r[k] >= 0.5 * r[highest]), highest)
     return {"window": g["window"], "time": g["lags"][peak], "correlation": float(r[peak]),
             "trough_time": g["lags"][first_min], "trough_correlation": float(r[first_min])}
 
